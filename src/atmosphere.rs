@@ -1,0 +1,193 @@
+//! ISA troposphere, helium and Sutherland viscosity (paper Eqs 1–5) and the power-law wind
+//! (paper Eq 6).
+//!
+//! Heights: the functions here take the height **above ground** `height_m`; the atmosphere adds
+//! the site's ground altitude to get the altitude above sea level at which Eqs 1–5 are
+//! evaluated, while the wind (Eq 6) is a boundary-layer law in the height above ground.
+//! Only the troposphere is modelled: altitudes above 11 km above sea level are an error.
+
+use crate::config::AtmosphereExponents;
+use crate::error::{Error, Result};
+use crate::units::*;
+
+/// State of the air (and of helium at the same pressure and temperature) at one height.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AirState {
+    /// Temperature T (Eq 1) [K].
+    pub temperature_k: f64,
+    /// Pressure P (Eq 2) [Pa].
+    pub pressure_pa: f64,
+    /// Air density ρ (Eq 3) [kg/m³].
+    pub density_kg_per_m3: f64,
+    /// Helium density ρ_He (Eq 4) [kg/m³].
+    pub helium_density_kg_per_m3: f64,
+    /// Dynamic viscosity μ (Eq 5) [Pa·s].
+    pub viscosity_pa_s: f64,
+}
+
+/// The ISA troposphere above a site.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Atmosphere {
+    /// Ground altitude above sea level [m].
+    pub ground_altitude_m: f64,
+    /// Exponent n of P/P₀ = (T/T₀)ⁿ [-].
+    pub pressure_exponent: f64,
+    /// Exponent of ρ/ρ₀ = (T/T₀)^(n−1) [-].
+    pub density_exponent: f64,
+}
+
+impl Atmosphere {
+    /// The atmosphere above `ground_altitude_m`, with exponents printed in the paper
+    /// (5.2561 / 4.2561) or derived as n = g/(R_air·lapse) from `gravity_m_per_s2`.
+    pub fn new(
+        ground_altitude_m: f64,
+        exponents: AtmosphereExponents,
+        gravity_m_per_s2: f64,
+    ) -> Self {
+        let (pressure_exponent, density_exponent) = match exponents {
+            AtmosphereExponents::Printed => (PRINTED_PRESSURE_EXPONENT, PRINTED_DENSITY_EXPONENT),
+            AtmosphereExponents::Derived => {
+                let n = gravity_m_per_s2 / (AIR_GAS_CONSTANT_J_PER_KG_K * LAPSE_RATE_K_PER_M);
+                (n, n - 1.0)
+            }
+        };
+        Self {
+            ground_altitude_m,
+            pressure_exponent,
+            density_exponent,
+        }
+    }
+
+    /// Air and helium at `height_m` above ground.
+    ///
+    /// - T = T₀ − 0.0065 h (Eq 1), h above sea level
+    /// - P = P₀ (T/T₀)ⁿ (Eq 2)
+    /// - ρ = ρ₀ (T/T₀)ⁿ⁻¹ (Eq 3)
+    /// - ρ_He = P / (R_He T) (Eq 4)
+    /// - μ = μ₀ (T/T₀)^1.5 (T₀ + S)/(T + S) (Eq 5, Sutherland)
+    ///
+    /// # Errors
+    /// [`Error::AltitudeOutOfRange`] above the tropopause (11 km above sea level) or below
+    /// −500 m above sea level, or for a non-finite height.
+    pub fn at(&self, height_m: f64) -> Result<AirState> {
+        let altitude_m = self.ground_altitude_m + height_m;
+        if !(LOWEST_GROUND_ALTITUDE_M..=TROPOPAUSE_ALTITUDE_M).contains(&altitude_m) {
+            return Err(Error::AltitudeOutOfRange {
+                altitude_m,
+                min_m: LOWEST_GROUND_ALTITUDE_M,
+                max_m: TROPOPAUSE_ALTITUDE_M,
+            });
+        }
+        let temperature_k = SEA_LEVEL_TEMPERATURE_K - LAPSE_RATE_K_PER_M * altitude_m;
+        let ratio = temperature_k / SEA_LEVEL_TEMPERATURE_K;
+        let pressure_pa = SEA_LEVEL_PRESSURE_PA * ratio.powf(self.pressure_exponent);
+        Ok(AirState {
+            temperature_k,
+            pressure_pa,
+            density_kg_per_m3: SEA_LEVEL_AIR_DENSITY_KG_PER_M3 * ratio.powf(self.density_exponent),
+            helium_density_kg_per_m3: pressure_pa
+                / (HELIUM_GAS_CONSTANT_J_PER_KG_K * temperature_k),
+            viscosity_pa_s: sutherland_viscosity_pa_s(temperature_k),
+        })
+    }
+}
+
+/// Sutherland's law μ = μ₀ (T/T₀)^1.5 (T₀ + S)/(T + S) (paper Eq 5) [Pa·s].
+pub fn sutherland_viscosity_pa_s(temperature_k: f64) -> f64 {
+    let t0 = SEA_LEVEL_TEMPERATURE_K;
+    SEA_LEVEL_VISCOSITY_PA_S * (temperature_k / t0).powf(1.5) * (t0 + SUTHERLAND_CONSTANT_K)
+        / (temperature_k + SUTHERLAND_CONSTANT_K)
+}
+
+/// Power-law boundary-layer wind v(h) = v_ref (max(h, h_floor)/h_ref)^α (paper Eq 6; the floor
+/// is HATASIM's, 0.1 m, or 0 for the `paper` profile).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WindProfile {
+    /// v_ref [m/s].
+    pub reference_speed_m_per_s: f64,
+    /// h_ref [m above ground].
+    pub reference_height_m: f64,
+    /// α [-].
+    pub shear_exponent: f64,
+    /// Heights below this are taken at this height [m above ground].
+    pub floor_m: f64,
+}
+
+impl WindProfile {
+    /// Wind speed at `height_m` above ground [m/s]; 0 at or below the ground when the floor is 0.
+    pub fn speed_m_per_s(&self, height_m: f64) -> f64 {
+        let h = height_m.max(self.floor_m);
+        if h <= 0.0 || self.reference_speed_m_per_s == 0.0 {
+            return 0.0;
+        }
+        self.reference_speed_m_per_s * (h / self.reference_height_m).powf(self.shear_exponent)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn isa() -> Atmosphere {
+        Atmosphere::new(0.0, AtmosphereExponents::Printed, STANDARD_GRAVITY_M_PER_S2)
+    }
+
+    #[test]
+    fn sea_level_is_the_reference_state() {
+        let a = isa().at(0.0).unwrap();
+        assert_eq!(a.temperature_k, 288.15);
+        assert_eq!(a.pressure_pa, 101_325.0);
+        assert_eq!(a.density_kg_per_m3, 1.225);
+        assert_eq!(a.viscosity_pa_s, 1.79e-5);
+        // helium at sea level: P0 / (R_He T0)
+        assert_relative_eq!(a.helium_density_kg_per_m3, 0.169302, max_relative = 1e-5);
+    }
+
+    #[test]
+    fn eleven_km_matches_isa_tables() {
+        // ISA 1976 at 11 000 m: 216.65 K, 22 632 Pa, 0.36392 kg/m³ (tables, 4-5 digits)
+        let a = isa().at(11_000.0).unwrap();
+        assert_relative_eq!(a.temperature_k, 216.65, max_relative = 1e-12);
+        assert_relative_eq!(a.pressure_pa, 22_632.0, max_relative = 2e-4);
+        assert_relative_eq!(a.density_kg_per_m3, 0.36392, max_relative = 5e-4);
+    }
+
+    #[test]
+    fn hatasim_samples_are_reproduced() {
+        // shared/paper/hatasim-code-notes.md §2, exponent 9.8/(287·0.0065) = 5.253283
+        let atm = Atmosphere::new(0.0, AtmosphereExponents::Derived, 9.8);
+        assert_relative_eq!(atm.pressure_exponent, 5.253283, max_relative = 1e-6);
+        let a = atm.at(1000.0).unwrap();
+        assert_relative_eq!(a.density_kg_per_m3, 1.111708, max_relative = 1e-6);
+        assert_relative_eq!(a.helium_density_kg_per_m3, 0.153644, max_relative = 1e-5);
+        assert_relative_eq!(a.viscosity_pa_s, 1.758454e-5, max_relative = 1e-6);
+        // paper exponent 4.2561 at 1000 m: 1.111637
+        assert_relative_eq!(isa().at(1000.0).unwrap().density_kg_per_m3, 1.111637, max_relative = 1e-6);
+    }
+
+    #[test]
+    fn above_the_tropopause_is_an_error_naming_the_altitude() {
+        let e = isa().at(11_500.0).unwrap_err().to_string();
+        assert!(e.contains("11500.0 m above sea level"), "{e}");
+        let site = Atmosphere::new(2000.0, AtmosphereExponents::Printed, 9.80665);
+        assert!(site.at(9500.0).is_err());
+        assert!(site.at(8500.0).is_ok());
+        assert!(isa().at(f64::NAN).is_err());
+    }
+
+    #[test]
+    fn wind_follows_the_power_law_with_its_floor() {
+        let w = WindProfile {
+            reference_speed_m_per_s: 3.0,
+            reference_height_m: 10.0,
+            shear_exponent: 0.2,
+            floor_m: 0.1,
+        };
+        assert_eq!(w.speed_m_per_s(10.0), 3.0);
+        assert_relative_eq!(w.speed_m_per_s(1000.0), 3.0 * 100f64.powf(0.2), max_relative = 1e-14);
+        assert_eq!(w.speed_m_per_s(-1.0), w.speed_m_per_s(0.1));
+        let bare = WindProfile { floor_m: 0.0, ..w };
+        assert_eq!(bare.speed_m_per_s(0.0), 0.0);
+    }
+}

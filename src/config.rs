@@ -1,0 +1,443 @@
+//! Parameters of one design: one struct per physical object, `Default` = the paper's Table 1.
+//!
+//! Every struct deserialises from TOML with every field optional (missing fields take the
+//! Table 1 value) and unknown fields rejected, so a misspelt key is an error, not a silent
+//! default. [`Config::validate`] checks every range before any physics runs.
+//!
+//! Model profiles: the paper's published numbers follow the authors' MATLAB tool (HATASIM),
+//! which differs from the printed equations in a few places
+//! (`shared/paper/hatasim-code-notes.md` §7). [`ModelProfile::Hatasim`] reproduces the tool,
+//! [`ModelProfile::Paper`] the equations as printed; every switch that separates them is also
+//! a field of [`ModelSettings`], so a user can mix them.
+
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+use crate::error::{non_negative, positive, within, Error, Result};
+use crate::units;
+
+/// The spherical balloon (paper section 3.1, Table 1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Balloon {
+    /// Envelope diameter D [m]. Default 5.
+    pub diameter_m: f64,
+    /// Envelope mass m_env [kg]. Default 5.
+    pub envelope_mass_kg: f64,
+    /// Payload mass m_load [kg]. Default 5.
+    pub payload_mass_kg: f64,
+}
+
+impl Default for Balloon {
+    fn default() -> Self {
+        Self {
+            diameter_m: 5.0,
+            envelope_mass_kg: 5.0,
+            payload_mass_kg: 5.0,
+        }
+    }
+}
+
+/// The tether (paper section 3.2, Table 1: UHMWPE).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Tether {
+    /// Cross-section diameter d, unstretched [m]. Default 0.006.
+    pub diameter_m: f64,
+    /// Material density ρ_tet [kg/m³]. Default 970.
+    pub density_kg_per_m3: f64,
+    /// Young's modulus E [Pa]. Default 95e9.
+    pub elastic_modulus_pa: f64,
+    /// Failure strength used for the safety factor [Pa]. Default 1.06e9 (UHMWPE, paper §4.2).
+    pub failure_strength_pa: f64,
+}
+
+impl Default for Tether {
+    fn default() -> Self {
+        Self {
+            diameter_m: 0.006,
+            density_kg_per_m3: 970.0,
+            elastic_modulus_pa: 95e9,
+            failure_strength_pa: 1.06e9,
+        }
+    }
+}
+
+impl Tether {
+    /// Unstretched cross-section A_tet = π d²/4 (paper Eq 17) [m²].
+    pub fn area_m2(&self) -> f64 {
+        std::f64::consts::PI * self.diameter_m * self.diameter_m / 4.0
+    }
+    /// Axial stiffness E·A_tet [N].
+    pub fn axial_stiffness_n(&self) -> f64 {
+        self.elastic_modulus_pa * self.area_m2()
+    }
+    /// Weight per unstretched metre w = ρ_tet A_tet g (paper Eq 17 per unit K) [N/m].
+    pub fn weight_per_length_n_per_m(&self, gravity_m_per_s2: f64) -> f64 {
+        self.density_kg_per_m3 * self.area_m2() * gravity_m_per_s2
+    }
+}
+
+/// The power-law wind profile (paper Eq 6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Wind {
+    /// Reference wind speed v_ref [m/s]. Default 3. Zero is allowed (no wind).
+    pub reference_speed_m_per_s: f64,
+    /// Reference height h_ref [m above ground]. Default 10.
+    pub reference_height_m: f64,
+    /// Shear exponent α [-]. Default 0.2.
+    pub shear_exponent: f64,
+}
+
+impl Default for Wind {
+    fn default() -> Self {
+        Self {
+            reference_speed_m_per_s: 3.0,
+            reference_height_m: 10.0,
+            shear_exponent: 0.2,
+        }
+    }
+}
+
+/// Where the design stands in the atmosphere.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct Site {
+    /// Altitude of the ground anchor above sea level [m]. Default 0.
+    ///
+    /// All heights aerostat reports (`altitude_m`, node heights) are above this ground; the
+    /// atmosphere (Eqs 1–5) is evaluated at ground + height above sea level; the wind (Eq 6) at
+    /// the height above ground.
+    pub ground_altitude_m: f64,
+}
+
+/// Discretisation and solver settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Numerics {
+    /// Unstretched segment length K of the segment method (paper Eq 16) [m]. Default 0.1.
+    pub segment_length_m: f64,
+    /// Initial altitude step ΔH of the stepped ascent (Algorithm 1) [m]. Default 1.
+    pub initial_step_m: f64,
+    /// Factor applied to the step after an infeasible height [-]. Default 0.01.
+    pub step_factor: f64,
+    /// The stepped ascent stops once the step falls below this [m]. Default 0.01 (hard-coded
+    /// in HATASIM, not its "tolerance" field).
+    pub min_step_m: f64,
+    /// Ground threshold ε of the stop rule (paper Eq 24) [m]. Default 0.001.
+    pub ground_tolerance_m: f64,
+    /// Relative error tolerance of the adaptive ODE integrator (continuous method) [-].
+    /// Default 1e-10.
+    pub ode_relative_tolerance: f64,
+    /// Interpolation error allowed between ascent-path samples of the continuous method, in
+    /// each of L, H and X [m]. Default 0.05.
+    pub path_tolerance_m: f64,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Self {
+            segment_length_m: 0.1,
+            initial_step_m: 1.0,
+            step_factor: 0.01,
+            min_step_m: 0.01,
+            ground_tolerance_m: 0.001,
+            ode_relative_tolerance: 1e-10,
+            path_tolerance_m: 0.05,
+        }
+    }
+}
+
+/// Which published form of the model to follow.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum ModelProfile {
+    /// What the authors' HATASIM tool computes (the paper's published numbers).
+    #[default]
+    Hatasim,
+    /// The equations exactly as printed (paper Eqs 1–26).
+    Paper,
+}
+
+impl ModelProfile {
+    /// Name as used on the command line and in outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelProfile::Hatasim => "hatasim",
+            ModelProfile::Paper => "paper",
+        }
+    }
+}
+
+/// Source of the ISA exponents of Eqs 2–4.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AtmosphereExponents {
+    /// n = g/(R_air·lapse) from the profile's g (HATASIM: 5.253283 / 4.253283).
+    Derived,
+    /// 5.2561 / 4.2561 as printed in Eqs 2–4.
+    Printed,
+}
+
+/// Where the air density and viscosity of the tether drag (Eqs 18, 22) are taken.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TetherAir {
+    /// At the balloon altitude H for every segment (HATASIM).
+    Balloon,
+    /// At each segment's own height h_i (paper Eqs 18, 22).
+    Local,
+}
+
+/// Where the segment march stops.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopRule {
+    /// As soon as the lower node of the last whole segment is at or below ε (HATASIM).
+    LowerNode,
+    /// As soon as the centre of the last segment is below ε (paper Eq 24, Algorithm 1).
+    SegmentCentre,
+}
+
+/// The model profile and the switches that separate the profiles. A switch left out takes the
+/// profile's value; see [`ModelOptions`] for the resolved form.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct ModelSettings {
+    /// The base profile. Default `hatasim`.
+    pub profile: ModelProfile,
+    /// Gravity g [m/s²]: hatasim 9.8, paper 9.80665.
+    pub gravity_m_per_s2: Option<f64>,
+    /// ISA exponents: hatasim `derived`, paper `printed`.
+    pub atmosphere_exponents: Option<AtmosphereExponents>,
+    /// Air for the tether drag: hatasim `balloon`, paper `local`.
+    pub tether_air: Option<TetherAir>,
+    /// Height floor of the tether wind (v(max(h, floor))) [m]: hatasim 0.1, paper 0.
+    pub wind_floor_m: Option<f64>,
+    /// Segment stop rule: hatasim `lower_node`, paper `segment_centre`.
+    pub stop_rule: Option<StopRule>,
+    /// Exponent of Re in the cylinder curve 1 + 10/Re^e (Eq 21): hatasim 0.667, paper 2/3.
+    pub cylinder_exponent: Option<f64>,
+}
+
+/// The fully resolved model switches.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ModelOptions {
+    /// Base profile the switches started from.
+    pub profile: ModelProfile,
+    /// Gravity g [m/s²].
+    pub gravity_m_per_s2: f64,
+    /// ISA exponent source.
+    pub atmosphere_exponents: AtmosphereExponents,
+    /// Air for the tether drag.
+    pub tether_air: TetherAir,
+    /// Height floor of the tether wind [m].
+    pub wind_floor_m: f64,
+    /// Segment stop rule.
+    pub stop_rule: StopRule,
+    /// Cylinder-curve exponent [-].
+    pub cylinder_exponent: f64,
+}
+
+impl ModelSettings {
+    /// Settings of a bare profile, no overrides.
+    pub fn of(profile: ModelProfile) -> Self {
+        Self {
+            profile,
+            ..Self::default()
+        }
+    }
+
+    /// Fill every unset switch from the profile.
+    pub fn resolve(&self) -> ModelOptions {
+        let (g, exps, air, floor, stop, cyl) = match self.profile {
+            ModelProfile::Hatasim => (
+                units::HATASIM_GRAVITY_M_PER_S2,
+                AtmosphereExponents::Derived,
+                TetherAir::Balloon,
+                0.1,
+                StopRule::LowerNode,
+                0.667,
+            ),
+            ModelProfile::Paper => (
+                units::STANDARD_GRAVITY_M_PER_S2,
+                AtmosphereExponents::Printed,
+                TetherAir::Local,
+                0.0,
+                StopRule::SegmentCentre,
+                2.0 / 3.0,
+            ),
+        };
+        ModelOptions {
+            profile: self.profile,
+            gravity_m_per_s2: self.gravity_m_per_s2.unwrap_or(g),
+            atmosphere_exponents: self.atmosphere_exponents.unwrap_or(exps),
+            tether_air: self.tether_air.unwrap_or(air),
+            wind_floor_m: self.wind_floor_m.unwrap_or(floor),
+            stop_rule: self.stop_rule.unwrap_or(stop),
+            cylinder_exponent: self.cylinder_exponent.unwrap_or(cyl),
+        }
+    }
+}
+
+/// Everything that defines one design evaluation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct Config {
+    /// The balloon.
+    pub balloon: Balloon,
+    /// The tether.
+    pub tether: Tether,
+    /// The wind.
+    pub wind: Wind,
+    /// The site (ground altitude).
+    pub site: Site,
+    /// Discretisation and solvers.
+    pub numerics: Numerics,
+    /// Model profile and switches.
+    pub model: ModelSettings,
+}
+
+impl Config {
+    /// Parse a TOML document; every field optional, unknown fields rejected.
+    ///
+    /// # Errors
+    /// [`Error::Config`] with the parser's message (line, column, field).
+    pub fn from_toml_str(text: &str) -> Result<Self> {
+        toml::from_str(text).map_err(|e| Error::Config(e.to_string()))
+    }
+
+    /// Read and parse a TOML file.
+    ///
+    /// # Errors
+    /// [`Error::Config`] naming the file when it cannot be read or parsed.
+    pub fn from_toml_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::Config(format!("cannot read {}: {e}", path.display())))?;
+        toml::from_str(&text).map_err(|e| Error::Config(format!("{}: {e}", path.display())))
+    }
+
+    /// Check every parameter's range (not yet whether the balloon flies: that is physics).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the first field out of range.
+    pub fn validate(&self) -> Result<()> {
+        let b = &self.balloon;
+        positive("balloon.diameter_m", b.diameter_m)?;
+        non_negative("balloon.envelope_mass_kg", b.envelope_mass_kg)?;
+        non_negative("balloon.payload_mass_kg", b.payload_mass_kg)?;
+        let t = &self.tether;
+        positive("tether.diameter_m", t.diameter_m)?;
+        positive("tether.density_kg_per_m3", t.density_kg_per_m3)?;
+        positive("tether.elastic_modulus_pa", t.elastic_modulus_pa)?;
+        positive("tether.failure_strength_pa", t.failure_strength_pa)?;
+        let w = &self.wind;
+        non_negative("wind.reference_speed_m_per_s", w.reference_speed_m_per_s)?;
+        positive("wind.reference_height_m", w.reference_height_m)?;
+        within("wind.shear_exponent", w.shear_exponent, 0.0, 1.0)?;
+        within(
+            "site.ground_altitude_m",
+            self.site.ground_altitude_m,
+            units::LOWEST_GROUND_ALTITUDE_M,
+            units::TROPOPAUSE_ALTITUDE_M - 1.0,
+        )?;
+        let n = &self.numerics;
+        within("numerics.segment_length_m", n.segment_length_m, 1e-4, 100.0)?;
+        positive("numerics.initial_step_m", n.initial_step_m)?;
+        if !(n.step_factor > 0.0 && n.step_factor < 1.0) {
+            return Err(Error::InvalidParameter {
+                field: "numerics.step_factor".into(),
+                value: n.step_factor,
+                expected: "within (0, 1)".into(),
+            });
+        }
+        within("numerics.min_step_m", n.min_step_m, 1e-9, n.initial_step_m)?;
+        non_negative("numerics.ground_tolerance_m", n.ground_tolerance_m)?;
+        within(
+            "numerics.ode_relative_tolerance",
+            n.ode_relative_tolerance,
+            1e-14,
+            1e-3,
+        )?;
+        positive("numerics.path_tolerance_m", n.path_tolerance_m)?;
+        let m = self.model.resolve();
+        within("model.gravity_m_per_s2", m.gravity_m_per_s2, 0.1, 100.0)?;
+        non_negative("model.wind_floor_m", m.wind_floor_m)?;
+        within("model.cylinder_exponent", m.cylinder_exponent, 0.0, 2.0)?;
+        Ok(())
+    }
+
+    /// Total balloon mass without helium, m_env + m_load [kg].
+    pub fn balloon_mass_kg(&self) -> f64 {
+        self.balloon.envelope_mass_kg + self.balloon.payload_mass_kg
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_table_1() {
+        let c = Config::default();
+        assert_eq!(c.balloon.diameter_m, 5.0);
+        assert_eq!(c.balloon_mass_kg(), 10.0);
+        assert_eq!(c.tether.diameter_m, 0.006);
+        assert_eq!(c.numerics.segment_length_m, 0.1);
+        assert_eq!(c.model.profile, ModelProfile::Hatasim);
+        c.validate().unwrap();
+    }
+
+    #[test]
+    fn empty_toml_is_the_default() {
+        assert_eq!(Config::from_toml_str("").unwrap(), Config::default());
+    }
+
+    #[test]
+    fn unknown_field_is_rejected_with_its_name() {
+        let e = Config::from_toml_str("[balloon]\ndiameter = 5.0\n").unwrap_err();
+        assert!(e.to_string().contains("unknown field `diameter`"), "{e}");
+    }
+
+    #[test]
+    fn mistyped_value_is_rejected() {
+        let e = Config::from_toml_str("[balloon]\ndiameter_m = \"five\"\n").unwrap_err();
+        assert!(e.to_string().contains("diameter_m"), "{e}");
+    }
+
+    #[test]
+    fn profile_switches_resolve_and_can_be_mixed() {
+        let h = ModelSettings::of(ModelProfile::Hatasim).resolve();
+        assert_eq!(h.gravity_m_per_s2, 9.8);
+        assert_eq!(h.tether_air, TetherAir::Balloon);
+        let p = ModelSettings::of(ModelProfile::Paper).resolve();
+        assert_eq!(p.gravity_m_per_s2, 9.80665);
+        assert_eq!(p.stop_rule, StopRule::SegmentCentre);
+        let mixed = ModelSettings {
+            tether_air: Some(TetherAir::Local),
+            ..ModelSettings::of(ModelProfile::Hatasim)
+        }
+        .resolve();
+        assert_eq!(mixed.tether_air, TetherAir::Local);
+        assert_eq!(mixed.gravity_m_per_s2, 9.8);
+    }
+
+    #[test]
+    fn negative_and_nan_values_name_the_field() {
+        let mut c = Config::default();
+        c.balloon.diameter_m = -1.0;
+        let e = c.validate().unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "balloon.diameter_m = -1 is invalid: must be finite and > 0"
+        );
+        let mut c = Config::default();
+        c.tether.elastic_modulus_pa = f64::NAN;
+        assert!(c
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("tether.elastic_modulus_pa = NaN"));
+    }
+}

@@ -1,0 +1,113 @@
+//! The library's error type: every variant names the input, its value and the valid range.
+
+use thiserror::Error;
+
+/// Everything that can go wrong in the library. Messages name the field, its value and unit,
+/// and what would be valid, so that the CLI can print them unchanged.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Error {
+    /// A parameter outside its valid range (negative, zero, NaN, infinite, …).
+    #[error("{field} = {value} is invalid: must be {expected}")]
+    InvalidParameter {
+        /// Dotted name of the field, e.g. `balloon.diameter_m`.
+        field: String,
+        /// The offending value.
+        value: f64,
+        /// The valid range in words, e.g. `finite and > 0`.
+        expected: String,
+    },
+    /// An altitude outside the troposphere (the only layer of the ISA model used here).
+    #[error("altitude {altitude_m:.1} m above sea level is outside the troposphere model: must be within [{min_m}, {max_m}] m")]
+    AltitudeOutOfRange {
+        /// The altitude asked for [m above sea level].
+        altitude_m: f64,
+        /// Lowest accepted [m above sea level].
+        min_m: f64,
+        /// Highest accepted [m above sea level].
+        max_m: f64,
+    },
+    /// The balloon cannot lift itself at the ground.
+    #[error("net lift {net_lift_n:.1} N at ground: balloon.diameter_m = {diameter_m} is too small, D must be ≥ {min_diameter_m:.2} m for {mass_kg} kg of envelope and payload")]
+    BalloonTooSmall {
+        /// Net lift at the ground, buoyancy minus weight [N].
+        net_lift_n: f64,
+        /// The diameter asked for [m].
+        diameter_m: f64,
+        /// The smallest diameter with positive net lift at the ground [m].
+        min_diameter_m: f64,
+        /// Envelope plus payload mass [kg].
+        mass_kg: f64,
+    },
+    /// The tether is too heavy (or dragged too hard) for the balloon to rise one step.
+    #[error("tether too heavy to leave the ground: with net lift {net_lift_n:.1} N the balloon cannot rise to {altitude_m:.2} m (tether weight {weight_per_length_n_per_m:.4} N/m); use a lighter tether or a larger balloon")]
+    TetherTooHeavy {
+        /// Net lift at the ground [N].
+        net_lift_n: f64,
+        /// The first altitude that failed [m above ground].
+        altitude_m: f64,
+        /// Tether weight per unstretched metre [N/m].
+        weight_per_length_n_per_m: f64,
+    },
+    /// A released tether length beyond what the balloon can carry.
+    #[error("tether_length_m = {length_m} is beyond reach: L_max for this balloon is {max_length_m:.1} m (valid range [0, {max_length_m:.1}] m)")]
+    LengthBeyondMax {
+        /// The length asked for [m].
+        length_m: f64,
+        /// The largest released length with an equilibrium [m].
+        max_length_m: f64,
+    },
+    /// A numerical method failed to converge; `what` says which and why.
+    #[error("{what} did not converge: {detail}")]
+    NoConvergence {
+        /// The method or problem that failed.
+        what: String,
+        /// Residuals, iteration counts or the solver's own message.
+        detail: String,
+    },
+    /// A configuration file that cannot be read or parsed.
+    #[error("config: {0}")]
+    Config(String),
+}
+
+/// Result alias of the library.
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Check that `value` is finite and strictly positive.
+pub(crate) fn positive(field: &str, value: f64) -> Result<()> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter {
+            field: field.to_owned(),
+            value,
+            expected: "finite and > 0".to_owned(),
+        })
+    }
+}
+
+/// Check that `value` is finite and not negative.
+pub(crate) fn non_negative(field: &str, value: f64) -> Result<()> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter {
+            field: field.to_owned(),
+            value,
+            expected: "finite and ≥ 0".to_owned(),
+        })
+    }
+}
+
+/// Check that `value` is finite and within `[lo, hi]`.
+pub(crate) fn within(field: &str, value: f64, lo: f64, hi: f64) -> Result<()> {
+    if value.is_finite() && (lo..=hi).contains(&value) {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter {
+            field: field.to_owned(),
+            value,
+            expected: format!("finite and within [{lo}, {hi}]"),
+        })
+    }
+}

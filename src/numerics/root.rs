@@ -1,0 +1,150 @@
+//! Bracketing scalar root finding through argmin's `BrentRoot`.
+//!
+//! The function may fail (return `Err`); the first failure aborts the search and is returned
+//! unchanged, so a physics error inside a root search surfaces with its own message.
+
+use argmin::core::{CostFunction, Executor, State, TerminationReason, TerminationStatus};
+use std::cell::RefCell;
+
+/// A converged root.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Root {
+    /// The abscissa.
+    pub x: f64,
+    /// |f(x)|.
+    pub residual: f64,
+    /// Brent iterations taken.
+    pub iterations: u64,
+}
+
+/// Why a root search failed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RootError<E> {
+    /// f(lo) and f(hi) have the same sign.
+    NotBracketed {
+        /// f at the lower end.
+        f_lo: f64,
+        /// f at the upper end.
+        f_hi: f64,
+    },
+    /// The iteration limit was reached or the solver stopped for another reason.
+    NotConverged(String),
+    /// The function itself failed.
+    Function(E),
+}
+
+struct Problem<'a, F, E> {
+    f: F,
+    failure: &'a RefCell<Option<E>>,
+}
+
+impl<F, E> CostFunction for Problem<'_, F, E>
+where
+    F: Fn(f64) -> Result<f64, E>,
+{
+    type Param = f64;
+    type Output = f64;
+    fn cost(&self, x: &f64) -> Result<f64, argmin::core::Error> {
+        match (self.f)(*x) {
+            Ok(v) if v.is_finite() => Ok(v),
+            Ok(v) => Err(argmin::core::Error::msg(format!("f({x}) = {v}"))),
+            Err(e) => {
+                *self.failure.borrow_mut() = Some(e);
+                Err(argmin::core::Error::msg("function failed"))
+            }
+        }
+    }
+}
+
+/// Root of `f` in `[lo, hi]` to absolute tolerance `tol` in x (argmin `BrentRoot`; its
+/// effective tolerance is 2ε|x| + tol/2).
+///
+/// # Errors
+/// [`RootError::NotBracketed`] without a sign change, [`RootError::Function`] when `f` fails,
+/// [`RootError::NotConverged`] after `max_iters`.
+pub fn brent<F, E>(f: F, lo: f64, hi: f64, tol: f64, max_iters: u64) -> Result<Root, RootError<E>>
+where
+    F: Fn(f64) -> Result<f64, E>,
+{
+    let failure = RefCell::new(None);
+    // Evaluate the ends once ourselves to report a missing bracket with its values.
+    let f_lo = f(lo).map_err(RootError::Function)?;
+    let f_hi = f(hi).map_err(RootError::Function)?;
+    if f_lo == 0.0 {
+        return Ok(Root { x: lo, residual: 0.0, iterations: 0 });
+    }
+    if f_hi == 0.0 {
+        return Ok(Root { x: hi, residual: 0.0, iterations: 0 });
+    }
+    if !(f_lo.is_finite() && f_hi.is_finite()) || f_lo.signum() == f_hi.signum() {
+        return Err(RootError::NotBracketed { f_lo, f_hi });
+    }
+    let problem = Problem { f, failure: &failure };
+    let solver = argmin::solver::brent::BrentRoot::new(lo, hi, tol);
+    let run = Executor::new(problem, solver)
+        .configure(|s| s.max_iters(max_iters))
+        .run();
+    let result = match run {
+        Ok(r) => r,
+        Err(e) => {
+            return Err(match failure.into_inner() {
+                Some(inner) => RootError::Function(inner),
+                None => RootError::NotConverged(e.to_string()),
+            })
+        }
+    };
+    let state = result.state();
+    match state.get_termination_status() {
+        TerminationStatus::Terminated(TerminationReason::SolverConverged) => {
+            match state.get_best_param().or(state.get_param()) {
+                Some(&x) => Ok(Root {
+                    x,
+                    residual: state.get_best_cost(),
+                    iterations: state.get_iter(),
+                }),
+                None => Err(RootError::NotConverged("no parameter".into())),
+            }
+        }
+        other => Err(RootError::NotConverged(format!("{other:?} after {} iterations", state.get_iter()))),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn ok(f: impl Fn(f64) -> f64) -> impl Fn(f64) -> Result<f64, ()> {
+        move |x| Ok(f(x))
+    }
+
+    #[test]
+    fn finds_sqrt_two_and_is_symmetric_in_the_bracket() {
+        let a = brent(ok(|x| x * x - 2.0), 0.0, 2.0, 1e-13, 100).unwrap();
+        assert_relative_eq!(a.x, 2f64.sqrt(), max_relative = 1e-12);
+        let b = brent(ok(|x| x * x - 2.0), 2.0, 0.0, 1e-13, 100).unwrap();
+        assert_relative_eq!(b.x, a.x, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn missing_bracket_reports_both_ends() {
+        match brent(ok(|x| x * x + 1.0), -1.0, 1.0, 1e-10, 100) {
+            Err(RootError::NotBracketed { f_lo, f_hi }) => assert_eq!((f_lo, f_hi), (2.0, 2.0)),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn function_failure_is_returned_unchanged() {
+        let r = brent(
+            |x: f64| if x > 0.5 { Err("boom") } else { Ok(x - 0.7) },
+            0.0,
+            0.4,
+            1e-10,
+            100,
+        );
+        assert!(matches!(r, Err(RootError::NotBracketed { .. })));
+        let r = brent(|x: f64| if x > 0.6 && x < 0.9 { Err("boom") } else { Ok(x - 0.75) }, 0.0, 1.0, 1e-10, 100);
+        assert_eq!(r, Err(RootError::Function("boom")));
+    }
+}
