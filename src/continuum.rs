@@ -120,7 +120,12 @@ pub fn march_continuous(model: &Model, altitude_m: f64, node_spacing_m: f64) -> 
     match out.termination {
         Termination::Event(0) => {}
         Termination::Event(_) => {
-            return Ok(March::Infeasible(Infeasible::TetherOnGround { height_m: out.y[3].max(0.0), arc_length_m: out.t }))
+            return Ok(March::Infeasible(Infeasible::TetherOnGround {
+                height_m: out.y[3].max(0.0),
+                arc_length_m: out.t,
+                drift_m: out.y[2],
+                horizontal_force_n: out.y[0],
+            }))
         }
         other => {
             return Err(Error::NoConvergence {

@@ -119,6 +119,10 @@ pub enum Infeasible {
         height_m: f64,
         /// Unstretched length deployed there [m].
         arc_length_m: f64,
+        /// Drift of that point from the balloon attachment [m].
+        drift_m: f64,
+        /// Horizontal tension component there [N].
+        horizontal_force_n: f64,
     },
     /// Eq 26: buoyancy no longer carries balloon + deployed tether.
     Overweight {
@@ -211,7 +215,12 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
         deformed += ell;
         n += 1;
         if fz <= 0.0 {
-            return Ok(March::Infeasible(Infeasible::TetherOnGround { height_m: z_upper.max(0.0), arc_length_m: n as f64 * k }));
+            return Ok(March::Infeasible(Infeasible::TetherOnGround {
+                height_m: z_upper.max(0.0),
+                arc_length_m: n as f64 * k,
+                drift_m: x,
+                horizontal_force_n: fx,
+            }));
         }
         t = fx.hypot(fz);
         tmax = tmax.max(t);
