@@ -1,0 +1,209 @@
+//! Command-line arguments ("low" args: parse and validate only). Every dimensional flag
+//! carries its SI unit in its name.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+use aerostat::config::{Config, ModelProfile};
+use aerostat::Method;
+
+/// Design tethered spherical helium balloons (Ni et al. 2025 quasi-static model).
+#[derive(Debug, Parser)]
+#[command(name = "aerostat", version, about, long_about = None)]
+pub struct Cli {
+    /// What to compute.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// The ascent as tether is paid out: path, maximum altitude, tensions.
+    ///
+    /// Example: aerostat ascent --diameter-m 6 --wind-speed-m-per-s 4 --out path.csv
+    Ascent(AscentArgs),
+    /// The equilibrium at one released tether length: altitude, drift, tether nodes.
+    ///
+    /// Example: aerostat profile --length-m 1000 --json
+    Profile(ProfileArgs),
+    /// Print the resolved parameters as TOML (a starting point for --config).
+    Config(DesignArgs),
+}
+
+/// Solver method flag.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum MethodArg {
+    /// Adaptive ODE for the continuum (K → 0) tether; fast, the default.
+    Continuous,
+    /// The paper's segment march with segment length K.
+    Segments,
+}
+
+impl From<MethodArg> for Method {
+    fn from(m: MethodArg) -> Self {
+        match m {
+            MethodArg::Continuous => Method::Continuous,
+            MethodArg::Segments => Method::Segments,
+        }
+    }
+}
+
+/// Model profile flag.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum ModelArg {
+    /// What the authors' HATASIM tool computes (the paper's published numbers).
+    Hatasim,
+    /// The paper's equations exactly as printed.
+    Paper,
+}
+
+/// The design: a TOML file and flags that override it.
+#[derive(Debug, Args, Clone)]
+pub struct DesignArgs {
+    /// TOML file with any of [balloon], [tether], [wind], [site], [numerics], [model].
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Model profile [default: hatasim, or the config's].
+    #[arg(long, value_enum)]
+    pub model: Option<ModelArg>,
+    /// Balloon diameter D [m] (Table 1: 5).
+    #[arg(long, value_name = "M")]
+    pub diameter_m: Option<f64>,
+    /// Envelope mass [kg] (Table 1: 5).
+    #[arg(long, value_name = "KG")]
+    pub envelope_mass_kg: Option<f64>,
+    /// Payload mass [kg] (Table 1: 5).
+    #[arg(long, value_name = "KG")]
+    pub payload_mass_kg: Option<f64>,
+    /// Tether diameter d [m] (Table 1: 0.006).
+    #[arg(long, value_name = "M")]
+    pub tether_diameter_m: Option<f64>,
+    /// Tether density [kg/m³] (Table 1: 970).
+    #[arg(long, value_name = "KG_PER_M3")]
+    pub tether_density_kg_per_m3: Option<f64>,
+    /// Tether Young's modulus [Pa] (Table 1: 95e9).
+    #[arg(long, value_name = "PA")]
+    pub elastic_modulus_pa: Option<f64>,
+    /// Tether failure strength for the safety factor [Pa] (1.06e9).
+    #[arg(long, value_name = "PA")]
+    pub failure_strength_pa: Option<f64>,
+    /// Reference wind speed v_ref [m/s] (Table 1: 3).
+    #[arg(long, value_name = "M_PER_S")]
+    pub wind_speed_m_per_s: Option<f64>,
+    /// Reference height of the wind [m above ground] (Table 1: 10).
+    #[arg(long, value_name = "M")]
+    pub reference_height_m: Option<f64>,
+    /// Wind shear exponent α [-] (Table 1: 0.2).
+    #[arg(long, value_name = "ALPHA")]
+    pub shear_exponent: Option<f64>,
+    /// Ground altitude above sea level [m] (Table 1: 0).
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub ground_altitude_m: Option<f64>,
+    /// Segment length K of the segment method [m] (Table 1: 0.1).
+    #[arg(long, value_name = "M")]
+    pub segment_length_m: Option<f64>,
+    /// Initial altitude step of the stepped ascent [m] (Table 1: 1).
+    #[arg(long, value_name = "M")]
+    pub initial_step_m: Option<f64>,
+    /// Step factor after an infeasible altitude [-] (Table 1: 0.01).
+    #[arg(long, value_name = "FACTOR")]
+    pub step_factor: Option<f64>,
+    /// Smallest altitude step of the stepped ascent [m] (0.01).
+    #[arg(long, value_name = "M")]
+    pub min_step_m: Option<f64>,
+    /// Ground threshold ε of the segment stop rule [m] (Table 1: 0.001).
+    #[arg(long, value_name = "M")]
+    pub ground_tolerance_m: Option<f64>,
+    /// Relative tolerance of the ODE integrator [-] (1e-10).
+    #[arg(long, value_name = "RTOL")]
+    pub ode_relative_tolerance: Option<f64>,
+    /// Interpolation tolerance of the continuous ascent path [m] (0.05).
+    #[arg(long, value_name = "M")]
+    pub path_tolerance_m: Option<f64>,
+}
+
+impl DesignArgs {
+    /// The configuration: defaults, then the file, then the flags.
+    pub fn config(&self) -> anyhow::Result<Config> {
+        let mut c = match &self.config {
+            Some(path) => Config::from_toml_file(path)?,
+            None => Config::default(),
+        };
+        if let Some(m) = self.model {
+            c.model.profile = match m {
+                ModelArg::Hatasim => ModelProfile::Hatasim,
+                ModelArg::Paper => ModelProfile::Paper,
+            };
+        }
+        let set = |dst: &mut f64, src: Option<f64>| {
+            if let Some(v) = src {
+                *dst = v;
+            }
+        };
+        set(&mut c.balloon.diameter_m, self.diameter_m);
+        set(&mut c.balloon.envelope_mass_kg, self.envelope_mass_kg);
+        set(&mut c.balloon.payload_mass_kg, self.payload_mass_kg);
+        set(&mut c.tether.diameter_m, self.tether_diameter_m);
+        set(&mut c.tether.density_kg_per_m3, self.tether_density_kg_per_m3);
+        set(&mut c.tether.elastic_modulus_pa, self.elastic_modulus_pa);
+        set(&mut c.tether.failure_strength_pa, self.failure_strength_pa);
+        set(&mut c.wind.reference_speed_m_per_s, self.wind_speed_m_per_s);
+        set(&mut c.wind.reference_height_m, self.reference_height_m);
+        set(&mut c.wind.shear_exponent, self.shear_exponent);
+        set(&mut c.site.ground_altitude_m, self.ground_altitude_m);
+        set(&mut c.numerics.segment_length_m, self.segment_length_m);
+        set(&mut c.numerics.initial_step_m, self.initial_step_m);
+        set(&mut c.numerics.step_factor, self.step_factor);
+        set(&mut c.numerics.min_step_m, self.min_step_m);
+        set(&mut c.numerics.ground_tolerance_m, self.ground_tolerance_m);
+        set(&mut c.numerics.ode_relative_tolerance, self.ode_relative_tolerance);
+        set(&mut c.numerics.path_tolerance_m, self.path_tolerance_m);
+        c.validate()?;
+        Ok(c)
+    }
+}
+
+/// `aerostat ascent`.
+#[derive(Debug, Args)]
+pub struct AscentArgs {
+    /// The design.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Tether solver.
+    #[arg(long, value_enum, default_value = "continuous")]
+    pub method: MethodArg,
+    /// Write the path as CSV to this file.
+    #[arg(long, short = 'o', value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Print {"summary": …, "path": […]} as JSON instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `aerostat profile`.
+#[derive(Debug, Args)]
+pub struct ProfileArgs {
+    /// Released (unstretched) tether length L [m], within [0, L_max].
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub length_m: f64,
+    /// The design.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Tether solver.
+    #[arg(long, value_enum, default_value = "continuous")]
+    pub method: MethodArg,
+    /// HATASIM compatibility: take the stepped-ascent step whose length is nearest instead of
+    /// solving for the exact length (segments only).
+    #[arg(long)]
+    pub nearest_step: bool,
+    /// Node spacing of the continuous method's node table [m] (segments: every segment).
+    #[arg(long, value_name = "M", default_value_t = 1.0)]
+    pub node_spacing_m: f64,
+    /// Write the node table as CSV to this file.
+    #[arg(long, short = 'o', value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Print {"summary": …, "nodes": […]} as JSON instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
