@@ -11,8 +11,9 @@
 //!   an infeasible height go back to the last feasible one and multiply ΔH by the step factor;
 //!   stop once ΔH < `min_step_m`. H_max is the last feasible height.
 //! - [`Method::Continuous`]: H_max is the root of the signed squared anchor force
-//!   φ(H) = F_z,ground² above ground contact and −2 h T_h w beyond it (h where F_z vanished),
-//!   which is linear in H across the root, so Brent converges fast; L_max and X_max come from the
+//!   φ(H) = F_z,ground² while the tether reaches the ground and −((w h)² + 2 w h T_h) beyond,
+//!   with h the height where F_z vanished (the catenary from there needs ΔL with
+//!   (wΔL)² = (w h)² + 2 w h T_h to climb h), which is linear in H across the root, so Brent converges fast; L_max and X_max come from the
 //!   march at the root. The path is sampled in u with H = D/2 + (H_max − D/2)(1 − (1 − u)²)
 //!   (which makes L smooth at u = 1) and bisected until the midpoint of every interval is
 //!   within `path_tolerance_m` of the linear interpolation in each of L, H and X.
@@ -145,7 +146,7 @@ fn ceiling_m(model: &Model) -> f64 {
 /// # Errors
 /// [`Error::BalloonTooSmall`], [`Error::TetherTooHeavy`], or a solver failure.
 pub fn ascent(model: &Model, method: Method) -> Result<Ascent> {
-    model.check_lifts()?;
+    check_flies(model)?;
     let (path, top, marches, evaluations) = match method {
         Method::Segments => stepped_ascent(model)?,
         Method::Continuous => continuous_ascent(model)?,
@@ -176,11 +177,22 @@ pub fn ascent(model: &Model, method: Method) -> Result<Ascent> {
     })
 }
 
+/// The balloon lifts itself, and can carry at least one altitude step of vertical tether.
+///
+/// # Errors
+/// [`Error::BalloonTooSmall`] or [`Error::TetherTooHeavy`].
+pub fn check_flies(model: &Model) -> Result<()> {
+    let net = model.check_lifts()?;
+    if net <= model.tether_weight_n_per_m * model.config.numerics.initial_step_m {
+        return Err(too_heavy(model));
+    }
+    Ok(())
+}
+
 fn too_heavy(model: &Model) -> Error {
-    let net = model.ground_net_lift_n().unwrap_or(f64::NAN);
     Error::TetherTooHeavy {
-        net_lift_n: net,
-        altitude_m: 0.5 * model.diameter_m() + model.config.numerics.initial_step_m,
+        net_lift_n: model.ground_net_lift_n().unwrap_or(f64::NAN),
+        step_m: model.config.numerics.initial_step_m,
         weight_per_length_n_per_m: model.tether_weight_n_per_m,
     }
 }
@@ -248,7 +260,10 @@ fn anchor_force_signed(model: &Model, method: Method, altitude_m: f64) -> Result
     let phi = match &m {
         March::Grounded(s) => s.vertical_force_ground_n * s.vertical_force_ground_n,
         March::Infeasible(Infeasible::TetherOnGround { height_m, horizontal_force_n, .. }) => {
-            -2.0 * height_m * horizontal_force_n * model.tether_weight_n_per_m
+            // The catenary hanging from the point where F_z vanished would need the length ΔL
+            // to climb height_m: (wΔL)² = (w h)² + 2 w h T_h; −(wΔL)² continues F_z² smoothly.
+            let wh = model.tether_weight_n_per_m * height_m;
+            -(wh * wh + 2.0 * wh * horizontal_force_n)
         }
         March::Infeasible(Infeasible::Overweight { margin_n }) => -margin_n * margin_n,
         March::Infeasible(Infeasible::NoNetLift { net_lift_n }) => -net_lift_n * net_lift_n,
@@ -262,19 +277,26 @@ fn anchor_force_signed(model: &Model, method: Method, altitude_m: f64) -> Result
 /// # Errors
 /// [`Error::BalloonTooSmall`], [`Error::TetherTooHeavy`], or a solver failure.
 pub fn max_altitude(model: &Model, method: Method) -> Result<MaxAltitude> {
-    model.check_lifts()?;
+    check_flies(model)?;
     match method {
         Method::Segments => Ok(stepped_ascent(model)?.1),
-        Method::Continuous => continuous_max_altitude(model),
+        Method::Continuous => Ok(top_by_root(model, method)?.0),
     }
 }
 
-fn continuous_max_altitude(model: &Model) -> Result<MaxAltitude> {
-    Ok(continuous_top(model)?.0)
+/// The maximum altitude as the root of φ (see the module doc) for either method: well
+/// conditioned in L_max and X_max, unlike the stepped ascent.
+///
+/// # Errors
+/// [`Error::BalloonTooSmall`], [`Error::TetherTooHeavy`], or a solver failure.
+pub fn max_altitude_root(model: &Model, method: Method) -> Result<MaxAltitude> {
+    check_flies(model)?;
+    Ok(top_by_root(model, method)?.0)
 }
 
-/// H_max of the continuous method with the grounded solution there.
-fn continuous_top(model: &Model) -> Result<(MaxAltitude, TetherSolution)> {
+/// H_max as the root of φ with the grounded solution there; used by the continuous ascent and,
+/// for either method, to bound a profile's length.
+fn top_by_root(model: &Model, method: Method) -> Result<(MaxAltitude, TetherSolution)> {
     let lo = 0.5 * model.diameter_m();
     let ceiling = ceiling_m(model);
     // With wind the anchor force is smaller than without, so the no-wind root (inextensible)
@@ -285,7 +307,7 @@ fn continuous_top(model: &Model) -> Result<(MaxAltitude, TetherSolution)> {
     let marches = std::cell::Cell::new(0usize);
     let phi = |h: f64| -> Result<f64> {
         marches.set(marches.get() + 1);
-        Ok(anchor_force_signed(model, Method::Continuous, h)?.0)
+        Ok(anchor_force_signed(model, method, h)?.0)
     };
     let (root_m, limit) = if phi(hi)? > 0.0 {
         (hi, AscentLimit::Tropopause) // still lifting at the top of the model
@@ -303,7 +325,7 @@ fn continuous_top(model: &Model) -> Result<(MaxAltitude, TetherSolution)> {
     let mut backoff = 1e-9;
     let top = loop {
         marches.set(marches.get() + 1);
-        match march_continuous(model, h, 0.0)? {
+        match march(model, method, h, false, 0.0)? {
             March::Grounded(s) => break s,
             March::Infeasible(i) if backoff > 1e-3 => {
                 return Err(Error::NoConvergence {
@@ -332,7 +354,7 @@ fn path_altitude(lo: f64, top: f64, u: f64) -> f64 {
 }
 
 fn continuous_ascent(model: &Model) -> Result<PathResult> {
-    let (top, top_solution) = continuous_top(model)?;
+    let (top, top_solution) = top_by_root(model, Method::Continuous)?;
     let lo = 0.5 * model.diameter_m();
     let tol = model.config.numerics.path_tolerance_m;
     let mut marches = top.marches;
@@ -405,14 +427,14 @@ pub enum Lookup {
 /// above L_max, [`Error::BalloonTooSmall`], [`Error::TetherTooHeavy`], or a solver failure.
 pub fn profile(model: &Model, method: Method, length_m: f64, lookup: Lookup, node_spacing_m: f64) -> Result<TetherSolution> {
     crate::error::non_negative("tether_length_m", length_m)?;
-    model.check_lifts()?;
+    check_flies(model)?;
     let lo = 0.5 * model.diameter_m();
     let (top, path) = match (method, lookup) {
-        (Method::Segments, _) => {
+        (Method::Segments, Lookup::NearestStep) => {
             let (path, top, _, _) = stepped_ascent(model)?;
             (top, path)
         }
-        (Method::Continuous, _) => (continuous_max_altitude(model)?, Vec::new()),
+        _ => (top_by_root(model, method)?.0, Vec::new()),
     };
     if length_m > top.max_length_m {
         return Err(Error::LengthBeyondMax { length_m, max_length_m: top.max_length_m });

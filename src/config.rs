@@ -219,6 +219,9 @@ pub struct ModelSettings {
     pub stop_rule: Option<StopRule>,
     /// Exponent of Re in the cylinder curve 1 + 10/Re^e (Eq 21): hatasim 0.667, paper 2/3.
     pub cylinder_exponent: Option<f64>,
+    /// Normal drag on the tether (Eq 18) on or off; off gives the elastic catenary (analytic
+    /// checks). Both profiles: on.
+    pub tether_drag: Option<bool>,
 }
 
 /// The fully resolved model switches.
@@ -238,6 +241,8 @@ pub struct ModelOptions {
     pub stop_rule: StopRule,
     /// Cylinder-curve exponent [-].
     pub cylinder_exponent: f64,
+    /// Tether normal drag on.
+    pub tether_drag: bool,
 }
 
 impl ModelSettings {
@@ -277,6 +282,7 @@ impl ModelSettings {
             wind_floor_m: self.wind_floor_m.unwrap_or(floor),
             stop_rule: self.stop_rule.unwrap_or(stop),
             cylinder_exponent: self.cylinder_exponent.unwrap_or(cyl),
+            tether_drag: self.tether_drag.unwrap_or(true),
         }
     }
 }

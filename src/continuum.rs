@@ -56,6 +56,7 @@ pub fn march_continuous(model: &Model, altitude_m: f64, node_spacing_m: f64) -> 
     let w = model.tether_weight_n_per_m;
     let d = model.config.tether.diameter_m;
     let cyl = model.options.cylinder_exponent;
+    let drag_on = model.options.tether_drag;
     let balloon_air = (b.air.density_kg_per_m3, b.air.viscosity_pa_s);
     let rhs = |_s: f64, y: &[f64; 4]| -> [f64; 4] {
         let (fx, fz, _, h) = (y[0], y[1], y[2], y[3]);
@@ -64,7 +65,7 @@ pub fn march_continuous(model: &Model, altitude_m: f64, node_spacing_m: f64) -> 
         let stretch = 1.0 + t / ea;
         let (rho, mu) = tether_air(model, balloon_air, h);
         let vn = model.tether_wind.speed_m_per_s(h) * cs.max(0.0);
-        let q = drag::cylinder_normal_drag_n_per_m(rho, vn, d / stretch.sqrt(), mu, cyl) * stretch;
+        let q = if drag_on { drag::cylinder_normal_drag_n_per_m(rho, vn, d / stretch.sqrt(), mu, cyl) * stretch } else { 0.0 };
         [q * cs, -w - q * sn, stretch * sn, -stretch * cs]
     };
     let events = |_s: f64, y: &[f64; 4], g: &mut Vec<f64>| {

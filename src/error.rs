@@ -40,12 +40,12 @@ pub enum Error {
         mass_kg: f64,
     },
     /// The tether is too heavy (or dragged too hard) for the balloon to rise one step.
-    #[error("tether too heavy to leave the ground: with net lift {net_lift_n:.1} N the balloon cannot rise to {altitude_m:.2} m (tether weight {weight_per_length_n_per_m:.4} N/m); use a lighter tether or a larger balloon")]
+    #[error("tether too heavy to leave the ground: net lift {net_lift_n:.1} N at ground carries {:.3} m of tether weighing {weight_per_length_n_per_m:.4} N/m, less than one altitude step ({step_m} m); use a lighter tether or a larger balloon", net_lift_n / weight_per_length_n_per_m)]
     TetherTooHeavy {
         /// Net lift at the ground [N].
         net_lift_n: f64,
-        /// The first altitude that failed [m above ground].
-        altitude_m: f64,
+        /// The altitude step the balloon cannot make [m].
+        step_m: f64,
         /// Tether weight per unstretched metre [N/m].
         weight_per_length_n_per_m: f64,
     },

@@ -183,6 +183,7 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
     let seg_weight = model.tether_weight_n_per_m * k;
     let cyl = model.options.cylinder_exponent;
     let rule = model.options.stop_rule;
+    let drag_on = model.options.tether_drag;
     let balloon_air = (b.air.density_kg_per_m3, b.air.viscosity_pa_s);
     let top = altitude_m - 0.5 * model.diameter_m();
 
@@ -206,7 +207,7 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
         let (rho, mu) = tether_air(model, balloon_air, h_mid);
         let vn = model.tether_wind.speed_m_per_s(h_mid) * c;
         let di = d * (k / ell).sqrt();
-        let dn = drag::cylinder_normal_drag_n_per_m(rho, vn, di, mu, cyl) * ell;
+        let dn = if drag_on { drag::cylinder_normal_drag_n_per_m(rho, vn, di, mu, cyl) * ell } else { 0.0 };
         fx += dn * c;
         fz -= seg_weight + dn * s;
         x += ell * s;

@@ -9,7 +9,9 @@
 //!   extra right-hand-side evaluations.
 //! - Events: scalar functions g_k(t, y); an event fires when g_k changes sign over an accepted
 //!   step; its position is located on the dense output with Brent's method to `event_tol`, and
-//!   the integration stops there (all events here are terminal).
+//!   the integration stops there (all events here are terminal). At a fired event the other
+//!   functions are checked again, so one that dipped below zero inside the step and is still
+//!   below at the event is located too.
 //! - Discontinuous right-hand sides (piecewise drag curves) are handled by step rejection: the
 //!   error estimate of a step that straddles a jump is large, the step shrinks until the jump's
 //!   contribution is near tolerance, and integration continues at full order on the far side.
@@ -258,27 +260,41 @@ where
         }
         let mut step = DenseStep { t0: t, t1, h, r };
         events(t1, &y1, &mut g_new);
+        let locate = |k: usize, lo: f64, hi: f64| -> f64 {
+            let g = |s: f64| -> Result<f64, ()> {
+                let mut v = Vec::new();
+                events(s, &step.at(s), &mut v);
+                Ok(v[k])
+            };
+            root::brent(g, lo, hi, options.event_tol, 200).map_or(hi, |r| r.x)
+        };
         // First event (in t) whose sign changed over the step.
         let mut hit: Option<(usize, f64)> = None;
         for (k, (&a, &b)) in g_old.iter().zip(&g_new).enumerate() {
             if a == 0.0 || a.signum() == b.signum() && b != 0.0 {
                 continue;
             }
-            let located = if b == 0.0 {
-                t1
-            } else {
-                let g = |s: f64| -> Result<f64, ()> {
-                    let mut v = Vec::new();
-                    events(s, &step.at(s), &mut v);
-                    Ok(v[k])
-                };
-                match root::brent(g, t, t1, options.event_tol, 200) {
-                    Ok(r) => r.x,
-                    Err(_) => t1,
-                }
-            };
+            let located = if b == 0.0 { t1 } else { locate(k, t, t1) };
             if hit.is_none_or(|(_, tl)| located < tl) {
                 hit = Some((k, located));
+            }
+        }
+        // An event function can dip below zero and come back inside one step, which the ends
+        // do not show. At the first event found, check the others against their start-of-step
+        // signs and locate any that crossed before it. (This catches a dip that is still open
+        // at that event, as the tether height is where its vertical force vanishes; a dip that
+        // closes before any event is left to step-size control.)
+        if let Some((k0, te)) = hit {
+            let mut at_te = Vec::new();
+            events(te, &step.at(te), &mut at_te);
+            for (j, (&a, &c)) in g_old.iter().zip(&at_te).enumerate() {
+                if j == k0 || a == 0.0 || a.signum() == c.signum() && c != 0.0 {
+                    continue;
+                }
+                let located = if c == 0.0 { te } else { locate(j, t, te) };
+                if hit.is_none_or(|(_, tl)| located < tl) {
+                    hit = Some((j, located));
+                }
             }
         }
         if let Some((k, te)) = hit {
@@ -358,6 +374,30 @@ mod tests {
         assert_eq!(out.termination, Termination::Event(0));
         assert_relative_eq!(out.t, (200.0 / g).sqrt(), epsilon = 1e-10);
         assert!(out.y[0].abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_dip_below_zero_inside_one_step_is_not_missed() {
+        // y0 = (t − 1)² − 1e-4 dips below 0 on (0.99, 1.01) with its minimum where
+        // y1 = 1 − t fires (as the tether's height is lowest where its vertical force vanishes).
+        // A large step (exact polynomial RHS) jumps over the dip; the check at the second event
+        // finds it.
+        let opt = Options { rtol: 1e-6, atol: 1e-6, first_step: 1.2, event_tol: 1e-12, ..Options::default() };
+        let out = integrate(
+            |t, _: &[f64; 2]| [2.0 * (t - 1.0), -1.0],
+            0.0,
+            [1.0 - 1e-4, 1.0],
+            10.0,
+            |_, y, v| {
+                v.clear();
+                v.push(y[0]);
+                v.push(y[1]);
+            },
+            &opt,
+            |_| {},
+        );
+        assert_eq!(out.termination, Termination::Event(0));
+        assert_relative_eq!(out.t, 0.99, epsilon = 1e-9);
     }
 
     #[test]
