@@ -117,10 +117,18 @@ pub struct Ascent {
 }
 
 /// March with the chosen method (no nodes for segments; `node_spacing_m` for continuous).
-pub fn march(model: &Model, method: Method, altitude_m: f64, nodes: bool, node_spacing_m: f64) -> Result<March> {
+pub fn march(
+    model: &Model,
+    method: Method,
+    altitude_m: f64,
+    nodes: bool,
+    node_spacing_m: f64,
+) -> Result<March> {
     match method {
         Method::Segments => march_segments(model, altitude_m, nodes),
-        Method::Continuous => march_continuous(model, altitude_m, if nodes { node_spacing_m } else { 0.0 }),
+        Method::Continuous => {
+            march_continuous(model, altitude_m, if nodes { node_spacing_m } else { 0.0 })
+        }
     }
 }
 
@@ -151,7 +159,10 @@ pub fn ascent(model: &Model, method: Method) -> Result<Ascent> {
         Method::Segments => stepped_ascent(model)?,
         Method::Continuous => continuous_ascent(model)?,
     };
-    let Some(first_max) = path.iter().max_by(|a, b| a.tension_top_n.total_cmp(&b.tension_top_n)) else {
+    let Some(first_max) = path
+        .iter()
+        .max_by(|a, b| a.tension_top_n.total_cmp(&b.tension_top_n))
+    else {
         return Err(too_heavy(model));
     };
     let max_stress = path.iter().map(|p| p.stress_max_pa).fold(0.0, f64::max);
@@ -259,7 +270,11 @@ fn anchor_force_signed(model: &Model, method: Method, altitude_m: f64) -> Result
     let m = march(model, method, altitude_m, false, 0.0)?;
     let phi = match &m {
         March::Grounded(s) => s.vertical_force_ground_n * s.vertical_force_ground_n,
-        March::Infeasible(Infeasible::TetherOnGround { height_m, horizontal_force_n, .. }) => {
+        March::Infeasible(Infeasible::TetherOnGround {
+            height_m,
+            horizontal_force_n,
+            ..
+        }) => {
             // The catenary hanging from the point where F_z vanished would need the length ΔL
             // to climb height_m: (wΔL)² = (w h)² + 2 w h T_h; −(wΔL)² continues F_z² smoothly.
             let wh = model.tether_weight_n_per_m * height_m;
@@ -315,7 +330,10 @@ fn top_by_root(model: &Model, method: Method) -> Result<(MaxAltitude, TetherSolu
         let r = root::brent(phi, lo + 1e-9, hi, 1e-9, 200).map_err(|e| match e {
             root::RootError::Function(inner) => inner,
             root::RootError::NotBracketed { .. } => too_heavy(model),
-            other => Error::NoConvergence { what: "maximum altitude".into(), detail: format!("{other:?}") },
+            other => Error::NoConvergence {
+                what: "maximum altitude".into(),
+                detail: format!("{other:?}"),
+            },
         })?;
         (r.x, AscentLimit::TetherOnGround)
     };
@@ -330,7 +348,9 @@ fn top_by_root(model: &Model, method: Method) -> Result<(MaxAltitude, TetherSolu
             March::Infeasible(i) if backoff > 1e-3 => {
                 return Err(Error::NoConvergence {
                     what: "maximum altitude".into(),
-                    detail: format!("no equilibrium within 1 mm below the root H = {root_m} m: {i:?}"),
+                    detail: format!(
+                        "no equilibrium within 1 mm below the root H = {root_m} m: {i:?}"
+                    ),
                 })
             }
             March::Infeasible(_) => {
@@ -392,7 +412,9 @@ fn continuous_ascent(model: &Model) -> Result<PathResult> {
         let um = 0.5 * (ua + ub);
         let m = eval(um)?;
         let off = |f: fn(&PathPoint) -> f64| (f(&m) - 0.5 * (f(&a) + f(&b))).abs();
-        let worst = off(|p| p.tether_length_m).max(off(|p| p.altitude_m)).max(off(|p| p.drift_m));
+        let worst = off(|p| p.tether_length_m)
+            .max(off(|p| p.altitude_m))
+            .max(off(|p| p.drift_m));
         samples.insert(i + 1, (um, m));
         if worst <= tol {
             // Accept both halves; the inserted midpoint stays as a sample.
@@ -425,7 +447,13 @@ pub enum Lookup {
 /// # Errors
 /// [`Error::InvalidParameter`] for a negative or non-finite length, [`Error::LengthBeyondMax`]
 /// above L_max, [`Error::BalloonTooSmall`], [`Error::TetherTooHeavy`], or a solver failure.
-pub fn profile(model: &Model, method: Method, length_m: f64, lookup: Lookup, node_spacing_m: f64) -> Result<TetherSolution> {
+pub fn profile(
+    model: &Model,
+    method: Method,
+    length_m: f64,
+    lookup: Lookup,
+    node_spacing_m: f64,
+) -> Result<TetherSolution> {
     crate::error::non_negative("tether_length_m", length_m)?;
     check_flies(model)?;
     let lo = 0.5 * model.diameter_m();
@@ -437,12 +465,19 @@ pub fn profile(model: &Model, method: Method, length_m: f64, lookup: Lookup, nod
         _ => (top_by_root(model, method)?.0, Vec::new()),
     };
     if length_m > top.max_length_m {
-        return Err(Error::LengthBeyondMax { length_m, max_length_m: top.max_length_m });
+        return Err(Error::LengthBeyondMax {
+            length_m,
+            max_length_m: top.max_length_m,
+        });
     }
     let altitude_m = match lookup {
         Lookup::NearestStep if method == Method::Segments => path
             .iter()
-            .min_by(|a, b| (a.tether_length_m - length_m).abs().total_cmp(&(b.tether_length_m - length_m).abs()))
+            .min_by(|a, b| {
+                (a.tether_length_m - length_m)
+                    .abs()
+                    .total_cmp(&(b.tether_length_m - length_m).abs())
+            })
             .map(|p| p.altitude_m)
             .unwrap_or(top.max_altitude_m),
         _ => {
@@ -469,10 +504,11 @@ pub fn profile(model: &Model, method: Method, length_m: f64, lookup: Lookup, nod
         }
     };
     march(model, method, altitude_m, true, node_spacing_m)?
-        .grounded().ok_or_else(|| Error::NoConvergence {
-        what: format!("profile at tether_length_m = {length_m}"),
-        detail: format!("no equilibrium at H = {altitude_m} m"),
-    })
+        .grounded()
+        .ok_or_else(|| Error::NoConvergence {
+            what: format!("profile at tether_length_m = {length_m}"),
+            detail: format!("no equilibrium at H = {altitude_m} m"),
+        })
 }
 
 #[cfg(test)]
@@ -485,9 +521,15 @@ mod tests {
     fn continuous_maximum_is_where_the_tether_meets_the_ground_tangentially() {
         let m = Model::new(&Config::default()).unwrap();
         let top = max_altitude(&m, Method::Continuous).unwrap();
-        let below = march_continuous(&m, top.max_altitude_m - 1e-3, 0.0).unwrap().grounded().unwrap();
+        let below = march_continuous(&m, top.max_altitude_m - 1e-3, 0.0)
+            .unwrap()
+            .grounded()
+            .unwrap();
         assert!(below.vertical_force_ground_n < 0.05 * m.tether_weight_n_per_m * 100.0);
-        assert!(march_continuous(&m, top.max_altitude_m + 1e-3, 0.0).unwrap().grounded().is_none());
+        assert!(march_continuous(&m, top.max_altitude_m + 1e-3, 0.0)
+            .unwrap()
+            .grounded()
+            .is_none());
         assert_relative_eq!(top.max_altitude_m, 1052.2, epsilon = 0.5);
     }
 

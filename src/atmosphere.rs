@@ -163,7 +163,11 @@ mod tests {
         assert_relative_eq!(a.helium_density_kg_per_m3, 0.153644, max_relative = 1e-5);
         assert_relative_eq!(a.viscosity_pa_s, 1.758454e-5, max_relative = 1e-6);
         // paper exponent 4.2561 at 1000 m: 1.111637
-        assert_relative_eq!(isa().at(1000.0).unwrap().density_kg_per_m3, 1.111637, max_relative = 1e-6);
+        assert_relative_eq!(
+            isa().at(1000.0).unwrap().density_kg_per_m3,
+            1.111637,
+            max_relative = 1e-6
+        );
     }
 
     #[test]
@@ -185,7 +189,11 @@ mod tests {
             floor_m: 0.1,
         };
         assert_eq!(w.speed_m_per_s(10.0), 3.0);
-        assert_relative_eq!(w.speed_m_per_s(1000.0), 3.0 * 100f64.powf(0.2), max_relative = 1e-14);
+        assert_relative_eq!(
+            w.speed_m_per_s(1000.0),
+            3.0 * 100f64.powf(0.2),
+            max_relative = 1e-14
+        );
         assert_eq!(w.speed_m_per_s(-1.0), w.speed_m_per_s(0.1));
         let bare = WindProfile { floor_m: 0.0, ..w };
         assert_eq!(bare.speed_m_per_s(0.0), 0.0);

@@ -80,7 +80,9 @@ mod tests {
 
     #[test]
     fn buoyancy_is_rho_g_pi_d3_over_6() {
-        let air = Atmosphere::new(0.0, AtmosphereExponents::Printed, 9.80665).at(500.0).unwrap();
+        let air = Atmosphere::new(0.0, AtmosphereExponents::Printed, 9.80665)
+            .at(500.0)
+            .unwrap();
         let f = forces(5.0, 10.0, 9.80665, &air, &wind(3.0), 500.0);
         assert_relative_eq!(
             f.buoyancy_n,
@@ -93,7 +95,9 @@ mod tests {
     #[test]
     fn hatasim_balloon_forces_at_863_48_m() {
         // shared/paper/hatasim-code-notes.md §6: F_B 722.6637, W 197.876, F_D 118.4608 N
-        let air = Atmosphere::new(0.0, AtmosphereExponents::Derived, 9.8).at(863.48).unwrap();
+        let air = Atmosphere::new(0.0, AtmosphereExponents::Derived, 9.8)
+            .at(863.48)
+            .unwrap();
         let f = forces(5.0, 10.0, 9.8, &air, &wind(3.0), 863.48);
         assert_relative_eq!(f.buoyancy_n, 722.6637, max_relative = 2e-7);
         assert_relative_eq!(f.weight_n, 197.876, max_relative = 2e-6);
@@ -102,7 +106,9 @@ mod tests {
 
     #[test]
     fn equilibrium_closes_eq_7() {
-        let air = Atmosphere::new(0.0, AtmosphereExponents::Derived, 9.8).at(100.0).unwrap();
+        let air = Atmosphere::new(0.0, AtmosphereExponents::Derived, 9.8)
+            .at(100.0)
+            .unwrap();
         let f = forces(5.0, 10.0, 9.8, &air, &wind(3.0), 100.0);
         let vertical = f.buoyancy_n - f.weight_n - f.tension_n * f.angle_rad.cos();
         let horizontal = f.drag_n - f.tension_n * f.angle_rad.sin();
@@ -111,7 +117,9 @@ mod tests {
 
     #[test]
     fn no_wind_gives_a_vertical_tether_with_tension_equal_to_net_lift() {
-        let air = Atmosphere::new(0.0, AtmosphereExponents::Derived, 9.8).at(100.0).unwrap();
+        let air = Atmosphere::new(0.0, AtmosphereExponents::Derived, 9.8)
+            .at(100.0)
+            .unwrap();
         let f = forces(5.0, 10.0, 9.8, &air, &wind(0.0), 100.0);
         assert_eq!(f.drag_n, 0.0);
         assert_eq!(f.angle_rad, 0.0);

@@ -128,7 +128,7 @@ pub struct Numerics {
     /// Ground threshold ε of the stop rule (paper Eq 24) [m]. Default 0.001.
     pub ground_tolerance_m: f64,
     /// Relative error tolerance of the adaptive ODE integrator (continuous method) [-].
-    /// Default 1e-10.
+    /// Default 1e-8 (relative error of L and X ≈ 1e-9; the K = 0.1 m segment method: 2e-5).
     pub ode_relative_tolerance: f64,
     /// Interpolation error allowed between ascent-path samples of the continuous method, in
     /// each of L, H and X [m]. Default 0.05.
@@ -143,7 +143,7 @@ impl Default for Numerics {
             step_factor: 0.01,
             min_step_m: 0.01,
             ground_tolerance_m: 0.001,
-            ode_relative_tolerance: 1e-10,
+            ode_relative_tolerance: 1e-8,
             path_tolerance_m: 0.05,
         }
     }

@@ -34,7 +34,7 @@ use crate::drag;
 use crate::error::Result;
 use crate::model::Model;
 use crate::numerics::ode::{self, Termination};
-use crate::tether::{tether_air, Infeasible, March, Method, Node, TetherSolution};
+use crate::tether::{norm, tether_air, Infeasible, March, Method, Node, TetherSolution};
 use crate::Error;
 
 /// Integrate the tether below a balloon at centre height `altitude_m`.
@@ -49,7 +49,9 @@ pub fn march_continuous(model: &Model, altitude_m: f64, node_spacing_m: f64) -> 
     let b = model.balloon_at(altitude_m)?;
     let f = b.forces;
     if f.net_lift_n <= 0.0 {
-        return Ok(March::Infeasible(Infeasible::NoNetLift { net_lift_n: f.net_lift_n }));
+        return Ok(March::Infeasible(Infeasible::NoNetLift {
+            net_lift_n: f.net_lift_n,
+        }));
     }
     let top = altitude_m - 0.5 * model.diameter_m();
     let ea = model.axial_stiffness_n;
@@ -60,12 +62,16 @@ pub fn march_continuous(model: &Model, altitude_m: f64, node_spacing_m: f64) -> 
     let balloon_air = (b.air.density_kg_per_m3, b.air.viscosity_pa_s);
     let rhs = |_s: f64, y: &[f64; 4]| -> [f64; 4] {
         let (fx, fz, _, h) = (y[0], y[1], y[2], y[3]);
-        let t = fx.hypot(fz);
+        let t = norm(fx, fz);
         let (sn, cs) = (fx / t, fz / t);
         let stretch = 1.0 + t / ea;
         let (rho, mu) = tether_air(model, balloon_air, h);
         let vn = model.tether_wind.speed_m_per_s(h) * cs.max(0.0);
-        let q = if drag_on { drag::cylinder_normal_drag_n_per_m(rho, vn, d / stretch.sqrt(), mu, cyl) * stretch } else { 0.0 };
+        let q = if drag_on {
+            drag::cylinder_normal_drag_n_per_m(rho, vn, d / stretch.sqrt(), mu, cyl) * stretch
+        } else {
+            0.0
+        };
         [q * cs, -w - q * sn, stretch * sn, -stretch * cs]
     };
     let events = |_s: f64, y: &[f64; 4], g: &mut Vec<f64>| {
@@ -90,7 +96,7 @@ pub fn march_continuous(model: &Model, altitude_m: f64, node_spacing_m: f64) -> 
         arc_length_m: s,
         drift_m: y[2],
         altitude_m: y[3],
-        tension_n: y[0].hypot(y[1]),
+        tension_n: norm(y[0], y[1]),
         angle_rad: y[0].atan2(y[1]),
     };
     let y0 = [f.drag_n, f.net_lift_n, 0.0, top];
@@ -99,16 +105,23 @@ pub fn march_continuous(model: &Model, altitude_m: f64, node_spacing_m: f64) -> 
     }
     let mut next_node = node_spacing_m;
     let out = if top <= 0.0 {
-        ode::Outcome { t: 0.0, y: y0, termination: Termination::Event(0), accepted: 0, rejected: 0, evaluations: 0 }
+        ode::Outcome {
+            t: 0.0,
+            y: y0,
+            termination: Termination::Event(0),
+            accepted: 0,
+            rejected: 0,
+            evaluations: 0,
+        }
     } else {
         ode::integrate(rhs, 0.0, y0, s_max, events, &opts, |step| {
             let a = step.at(step.t0);
             let e = step.at(step.t1);
             // Deformed length: integral of (1 + T/EA) ds by Simpson on the dense output.
             let m = step.at(0.5 * (step.t0 + step.t1));
-            let ten = |y: &[f64; 4]| y[0].hypot(y[1]);
-            deformed += (step.t1 - step.t0) / 6.0
-                * (6.0 + (ten(&a) + 4.0 * ten(&m) + ten(&e)) / ea);
+            let ten = |y: &[f64; 4]| norm(y[0], y[1]);
+            deformed +=
+                (step.t1 - step.t0) / 6.0 * (6.0 + (ten(&a) + 4.0 * ten(&m) + ten(&e)) / ea);
             tmax = tmax.max(ten(&e));
             if node_spacing_m > 0.0 {
                 while next_node < step.t1 {
@@ -131,19 +144,32 @@ pub fn march_continuous(model: &Model, altitude_m: f64, node_spacing_m: f64) -> 
         other => {
             return Err(Error::NoConvergence {
                 what: format!("continuous tether march at H = {altitude_m} m"),
-                detail: format!("{other:?} after {} steps ({} rejected)", out.accepted, out.rejected),
+                detail: format!(
+                    "{other:?} after {} steps ({} rejected)",
+                    out.accepted, out.rejected
+                ),
             })
         }
     }
     let released = out.t;
-    if node_spacing_m > 0.0 && nodes.last().is_none_or(|n| n.arc_length_m < released) {
+    if node_spacing_m > 0.0 {
+        // The anchor is always the last node; a spaced node within a hair of it is replaced.
+        if nodes.len() > 1
+            && nodes
+                .last()
+                .is_some_and(|n| released - n.arc_length_m < 1e-6 * node_spacing_m)
+        {
+            nodes.pop();
+        }
         nodes.push(node(released, &out.y));
     }
     let margin = f.net_lift_n - released * w;
     if margin <= 0.0 {
-        return Ok(March::Infeasible(Infeasible::Overweight { margin_n: margin }));
+        return Ok(March::Infeasible(Infeasible::Overweight {
+            margin_n: margin,
+        }));
     }
-    let t_ground = out.y[0].hypot(out.y[1]);
+    let t_ground = norm(out.y[0], out.y[1]);
     Ok(March::Grounded(TetherSolution {
         method: Method::Continuous,
         altitude_m,
@@ -180,11 +206,18 @@ mod tests {
     #[test]
     fn no_wind_vertical_tether_with_linear_tension() {
         let m = model(|c| c.wind.reference_speed_m_per_s = 0.0);
-        let s = march_continuous(&m, 500.0, 10.0).unwrap().grounded().unwrap();
+        let s = march_continuous(&m, 500.0, 10.0)
+            .unwrap()
+            .grounded()
+            .unwrap();
         assert_eq!(s.drift_m, 0.0);
         let w = m.tether_weight_n_per_m;
         for n in &s.nodes {
-            assert_relative_eq!(n.tension_n, s.tension_top_n - w * n.arc_length_m, max_relative = 1e-9);
+            assert_relative_eq!(
+                n.tension_n,
+                s.tension_top_n - w * n.arc_length_m,
+                max_relative = 1e-9
+            );
         }
         // Exact elastic hanging chain: drop = L + (T0 L − w L²/2)/EA.
         let l = s.released_length_m;
@@ -196,9 +229,19 @@ mod tests {
     #[test]
     fn agrees_with_the_segment_method_to_its_order() {
         let m = model(|_| {});
-        let c = march_continuous(&m, 863.5, 0.0).unwrap().grounded().unwrap();
-        let s = march_segments(&m, 863.5, false).unwrap().grounded().unwrap();
-        assert_relative_eq!(c.released_length_m, s.continuous_length_m, max_relative = 5e-4);
+        let c = march_continuous(&m, 863.5, 0.0)
+            .unwrap()
+            .grounded()
+            .unwrap();
+        let s = march_segments(&m, 863.5, false)
+            .unwrap()
+            .grounded()
+            .unwrap();
+        assert_relative_eq!(
+            c.released_length_m,
+            s.continuous_length_m,
+            max_relative = 5e-4
+        );
         assert_relative_eq!(c.drift_m, s.drift_m, max_relative = 5e-4);
         assert!(c.evaluations < 2000, "{}", c.evaluations);
     }

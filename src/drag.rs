@@ -7,7 +7,12 @@
 //! computes 24/0 there and fails.
 
 /// Reynolds number Re = ρ v ℓ / μ (paper Eqs 13, 22) [-].
-pub fn reynolds(density_kg_per_m3: f64, speed_m_per_s: f64, length_m: f64, viscosity_pa_s: f64) -> f64 {
+pub fn reynolds(
+    density_kg_per_m3: f64,
+    speed_m_per_s: f64,
+    length_m: f64,
+    viscosity_pa_s: f64,
+) -> f64 {
     density_kg_per_m3 * speed_m_per_s * length_m / viscosity_pa_s
 }
 
@@ -42,7 +47,12 @@ pub fn cylinder_normal_drag_coefficient(re: f64, exponent: f64) -> f64 {
 }
 
 /// Drag force of a sphere F_D = ½ ρ v² (π D²/4) C_D(Re_D) (paper Eq 11) [N]; 0 when v = 0.
-pub fn sphere_drag_n(density_kg_per_m3: f64, speed_m_per_s: f64, diameter_m: f64, viscosity_pa_s: f64) -> f64 {
+pub fn sphere_drag_n(
+    density_kg_per_m3: f64,
+    speed_m_per_s: f64,
+    diameter_m: f64,
+    viscosity_pa_s: f64,
+) -> f64 {
     if speed_m_per_s <= 0.0 {
         return 0.0;
     }
@@ -64,7 +74,12 @@ pub fn cylinder_normal_drag_n_per_m(
     if normal_speed_m_per_s <= 0.0 {
         return 0.0;
     }
-    let re = reynolds(density_kg_per_m3, normal_speed_m_per_s, diameter_m, viscosity_pa_s);
+    let re = reynolds(
+        density_kg_per_m3,
+        normal_speed_m_per_s,
+        diameter_m,
+        viscosity_pa_s,
+    );
     0.5 * density_kg_per_m3
         * normal_speed_m_per_s
         * normal_speed_m_per_s
@@ -90,27 +105,47 @@ mod tests {
         assert_eq!(sphere_drag_coefficient(2e5), 0.47);
         assert_eq!(sphere_drag_coefficient(2e5 * (1.0 + 1e-12)), 0.2);
         // Schiller–Naumann just above 1 continues from 24·1.15
-        assert_relative_eq!(sphere_drag_coefficient(1.0 + 1e-12), 24.0 * 1.15, max_relative = 1e-9);
+        assert_relative_eq!(
+            sphere_drag_coefficient(1.0 + 1e-12),
+            24.0 * 1.15,
+            max_relative = 1e-9
+        );
     }
 
     #[test]
     fn cylinder_pieces_at_their_breakpoints() {
         let e = 2.0 / 3.0;
-        assert_relative_eq!(cylinder_normal_drag_coefficient(1.0, e), 4.0 * std::f64::consts::PI, max_relative = 1e-14);
-        assert_relative_eq!(cylinder_normal_drag_coefficient(1.0 + 1e-12, e), 11.0, max_relative = 1e-9);
-        assert_relative_eq!(cylinder_normal_drag_coefficient(100.0, e), 1.0 + 10.0 / 100f64.powf(e), max_relative = 1e-14);
+        assert_relative_eq!(
+            cylinder_normal_drag_coefficient(1.0, e),
+            4.0 * std::f64::consts::PI,
+            max_relative = 1e-14
+        );
+        assert_relative_eq!(
+            cylinder_normal_drag_coefficient(1.0 + 1e-12, e),
+            11.0,
+            max_relative = 1e-9
+        );
+        assert_relative_eq!(
+            cylinder_normal_drag_coefficient(100.0, e),
+            1.0 + 10.0 / 100f64.powf(e),
+            max_relative = 1e-14
+        );
         assert_eq!(cylinder_normal_drag_coefficient(100.0 + 1e-9, e), 1.2);
         assert_eq!(cylinder_normal_drag_coefficient(2e5, e), 1.2);
         assert_eq!(cylinder_normal_drag_coefficient(2.1e5, e), 0.3);
         // HATASIM's 0.667 differs from 2/3 by 0.05 % at Re = 50
-        let r = cylinder_normal_drag_coefficient(50.0, 0.667) / cylinder_normal_drag_coefficient(50.0, e);
+        let r = cylinder_normal_drag_coefficient(50.0, 0.667)
+            / cylinder_normal_drag_coefficient(50.0, e);
         assert!((r - 1.0).abs() < 1e-3 && r != 1.0);
     }
 
     #[test]
     fn no_wind_means_no_drag_not_nan() {
         assert_eq!(sphere_drag_n(1.2, 0.0, 5.0, 1.8e-5), 0.0);
-        assert_eq!(cylinder_normal_drag_n_per_m(1.2, 0.0, 0.006, 1.8e-5, 0.667), 0.0);
+        assert_eq!(
+            cylinder_normal_drag_n_per_m(1.2, 0.0, 0.006, 1.8e-5, 0.667),
+            0.0
+        );
     }
 
     #[test]
@@ -118,6 +153,10 @@ mod tests {
         let f = sphere_drag_n(1.2, 5.0, 5.0, 1.8e-5);
         let re = 1.2 * 5.0 * 5.0 / 1.8e-5;
         assert!(re > 2e5);
-        assert_relative_eq!(f, 0.5 * 1.2 * 25.0 * std::f64::consts::PI * 25.0 / 4.0 * 0.2, max_relative = 1e-14);
+        assert_relative_eq!(
+            f,
+            0.5 * 1.2 * 25.0 * std::f64::consts::PI * 25.0 / 4.0 * 0.2,
+            max_relative = 1e-14
+        );
     }
 }

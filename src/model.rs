@@ -55,9 +55,16 @@ impl Model {
             floor_m: 0.0,
         };
         Ok(Self {
-            atmosphere: Atmosphere::new(config.site.ground_altitude_m, options.atmosphere_exponents, g),
+            atmosphere: Atmosphere::new(
+                config.site.ground_altitude_m,
+                options.atmosphere_exponents,
+                g,
+            ),
             balloon_wind,
-            tether_wind: WindProfile { floor_m: options.wind_floor_m, ..balloon_wind },
+            tether_wind: WindProfile {
+                floor_m: options.wind_floor_m,
+                ..balloon_wind
+            },
             tether_weight_n_per_m: config.tether.weight_per_length_n_per_m(g),
             axial_stiffness_n: config.tether.axial_stiffness_n(),
             tether_area_m2: config.tether.area_m2(),
@@ -178,7 +185,11 @@ mod tests {
     fn too_small_a_balloon_says_how_large_it_must_be() {
         let mut c = Config::default();
         c.balloon.diameter_m = 2.0;
-        let e = Model::new(&c).unwrap().check_lifts().unwrap_err().to_string();
+        let e = Model::new(&c)
+            .unwrap()
+            .check_lifts()
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("net lift -"), "{e}");
         assert!(e.contains("D must be ≥ 2.63 m for 10 kg"), "{e}");
     }
@@ -187,6 +198,10 @@ mod tests {
     fn no_wind_maximum_altitude_matches_hatasim() {
         // shared/paper/hatasim-code-notes.md §5: 1758.7273 m (fzero TolX 1e-3)
         let m = Model::new(&Config::default()).unwrap();
-        assert_relative_eq!(m.no_wind_max_altitude_m().unwrap(), 1758.7273, epsilon = 2e-3);
+        assert_relative_eq!(
+            m.no_wind_max_altitude_m().unwrap(),
+            1758.7273,
+            epsilon = 2e-3
+        );
     }
 }

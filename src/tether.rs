@@ -150,6 +150,13 @@ impl March {
     }
 }
 
+/// √(a² + b²) for the tension from its components: forces here are far from overflow, and
+/// glibc's `hypot` (overflow-safe) costs a quarter of a march.
+#[inline]
+pub(crate) fn norm(a: f64, b: f64) -> f64 {
+    (a * a + b * b).sqrt()
+}
+
 /// Air density and viscosity of the tether drag at height `h` above ground.
 #[inline]
 pub(crate) fn tether_air(model: &Model, balloon: (f64, f64), h: f64) -> (f64, f64) {
@@ -174,7 +181,9 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
     let b = model.balloon_at(altitude_m)?;
     let f = b.forces;
     if f.net_lift_n <= 0.0 {
-        return Ok(March::Infeasible(Infeasible::NoNetLift { net_lift_n: f.net_lift_n }));
+        return Ok(March::Infeasible(Infeasible::NoNetLift {
+            net_lift_n: f.net_lift_n,
+        }));
     }
     let k = model.config.numerics.segment_length_m;
     let eps = model.config.numerics.ground_tolerance_m;
@@ -194,7 +203,13 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
     let mut tmax = t;
     let mut nodes = Vec::new();
     if record_nodes {
-        nodes.push(Node { arc_length_m: 0.0, drift_m: 0.0, altitude_m: top, tension_n: t, angle_rad: f.angle_rad });
+        nodes.push(Node {
+            arc_length_m: 0.0,
+            drift_m: 0.0,
+            altitude_m: top,
+            tension_n: t,
+            angle_rad: f.angle_rad,
+        });
     }
     // Stop quantity before the current segment (lower node or centre height), for the
     // continuous length.
@@ -207,7 +222,11 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
         let (rho, mu) = tether_air(model, balloon_air, h_mid);
         let vn = model.tether_wind.speed_m_per_s(h_mid) * c;
         let di = d * (k / ell).sqrt();
-        let dn = if drag_on { drag::cylinder_normal_drag_n_per_m(rho, vn, di, mu, cyl) * ell } else { 0.0 };
+        let dn = if drag_on {
+            drag::cylinder_normal_drag_n_per_m(rho, vn, di, mu, cyl) * ell
+        } else {
+            0.0
+        };
         fx += dn * c;
         fz -= seg_weight + dn * s;
         x += ell * s;
@@ -223,10 +242,16 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
                 horizontal_force_n: fx,
             }));
         }
-        t = fx.hypot(fz);
+        t = norm(fx, fz);
         tmax = tmax.max(t);
         if record_nodes {
-            nodes.push(Node { arc_length_m: n as f64 * k, drift_m: x, altitude_m: z, tension_n: t, angle_rad: fx.atan2(fz) });
+            nodes.push(Node {
+                arc_length_m: n as f64 * k,
+                drift_m: x,
+                altitude_m: z,
+                tension_n: t,
+                angle_rad: fx.atan2(fz),
+            });
         }
         let stop = match rule {
             StopRule::LowerNode => z,
@@ -234,7 +259,11 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
         };
         if stop <= eps && (rule == StopRule::LowerNode || stop < eps) {
             let span = prev_stop - stop;
-            continuous_fraction = if span > 0.0 { ((prev_stop - eps) / span).clamp(0.0, 1.0) } else { 1.0 };
+            continuous_fraction = if span > 0.0 {
+                ((prev_stop - eps) / span).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
             break;
         }
         prev_stop = stop;
@@ -242,7 +271,9 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
     let released = n as f64 * k;
     let margin = f.net_lift_n - released * model.tether_weight_n_per_m;
     if margin <= 0.0 {
-        return Ok(March::Infeasible(Infeasible::Overweight { margin_n: margin }));
+        return Ok(March::Infeasible(Infeasible::Overweight {
+            margin_n: margin,
+        }));
     }
     Ok(March::Grounded(TetherSolution {
         method: Method::Segments,
@@ -284,13 +315,20 @@ mod tests {
         let w = m.tether_weight_n_per_m;
         for node in &s.nodes {
             // tension falls by w per unstretched metre
-            assert_relative_eq!(node.tension_n, s.tension_top_n - w * node.arc_length_m, max_relative = 1e-12);
+            assert_relative_eq!(
+                node.tension_n,
+                s.tension_top_n - w * node.arc_length_m,
+                max_relative = 1e-12
+            );
             assert_eq!(node.angle_rad, 0.0);
         }
         // L = H − D/2 up to the elongation and the whole last segment
         let top = 500.0 - 2.5;
         let stretch: f64 = s.deformed_length_m - s.released_length_m;
-        assert!(s.released_length_m >= top - stretch - 1e-9 && s.released_length_m <= top - stretch + 0.1 + 1e-9);
+        assert!(
+            s.released_length_m >= top - stretch - 1e-9
+                && s.released_length_m <= top - stretch + 0.1 + 1e-9
+        );
         assert_relative_eq!(s.deformed_length_m, top, epsilon = 0.1);
     }
 
@@ -299,17 +337,31 @@ mod tests {
         let m = model(|_| {});
         let s = march_segments(&m, 863.5, true).unwrap().grounded().unwrap();
         let last = s.nodes.last().unwrap();
-        assert!(last.altitude_m <= 0.001 && last.altitude_m > -0.1, "{}", last.altitude_m);
+        assert!(
+            last.altitude_m <= 0.001 && last.altitude_m > -0.1,
+            "{}",
+            last.altitude_m
+        );
         let above = s.nodes[s.nodes.len() - 2].altitude_m;
         assert!(above > 0.001);
-        assert_relative_eq!(s.released_length_m, (s.nodes.len() - 1) as f64 * 0.1, max_relative = 1e-12);
-        assert!(s.continuous_length_m <= s.released_length_m && s.continuous_length_m > s.released_length_m - 0.1);
+        assert_relative_eq!(
+            s.released_length_m,
+            (s.nodes.len() - 1) as f64 * 0.1,
+            max_relative = 1e-12
+        );
+        assert!(
+            s.continuous_length_m <= s.released_length_m
+                && s.continuous_length_m > s.released_length_m - 0.1
+        );
     }
 
     #[test]
     fn tension_increases_towards_the_balloon() {
         let m = model(|_| {});
-        let s = march_segments(&m, 1000.0, true).unwrap().grounded().unwrap();
+        let s = march_segments(&m, 1000.0, true)
+            .unwrap()
+            .grounded()
+            .unwrap();
         for pair in s.nodes.windows(2) {
             assert!(pair[0].tension_n > pair[1].tension_n);
         }
@@ -319,7 +371,9 @@ mod tests {
     fn above_the_maximum_altitude_the_tether_lies_on_the_ground() {
         let m = model(|_| {});
         match march_segments(&m, 1053.0, false).unwrap() {
-            March::Infeasible(Infeasible::TetherOnGround { arc_length_m, .. }) => assert!(arc_length_m > 1600.0),
+            March::Infeasible(Infeasible::TetherOnGround { arc_length_m, .. }) => {
+                assert!(arc_length_m > 1600.0)
+            }
             other => panic!("{other:?}"),
         }
     }

@@ -22,8 +22,16 @@ fn published_table_1_example_with_the_segment_method() {
     let m = model(|_| {});
     let a = ascent::ascent(&m, Method::Segments).unwrap();
     let s = &a.summary;
-    assert!((s.max_altitude_m - 1052.18).abs() <= 0.05, "H_max {}", s.max_altitude_m);
-    assert!((s.max_length_m - 1657.5).abs() <= 2.0, "L_max {}", s.max_length_m);
+    assert!(
+        (s.max_altitude_m - 1052.18).abs() <= 0.05,
+        "H_max {}",
+        s.max_altitude_m
+    );
+    assert!(
+        (s.max_length_m - 1657.5).abs() <= 2.0,
+        "L_max {}",
+        s.max_length_m
+    );
     assert_relative_eq!(s.max_tension_n, 579.08, max_relative = 1e-4);
     assert_eq!(s.max_tension_altitude_m, 3.5);
     assert_relative_eq!(s.max_tension_length_m, 1.0, max_relative = 1e-12);
@@ -34,7 +42,11 @@ fn published_table_1_example_with_the_segment_method() {
     assert_relative_eq!(p.altitude_m, 863.5, max_relative = 1e-3);
     assert_relative_eq!(p.drift_m, 477.90, max_relative = 1e-3);
     assert_relative_eq!(p.tension_top_n, 537.99, max_relative = 1e-3);
-    assert_relative_eq!(p.tension_top_n / m.tether_area_m2, 19.03e6, max_relative = 1e-3);
+    assert_relative_eq!(
+        p.tension_top_n / m.tether_area_m2,
+        19.03e6,
+        max_relative = 1e-3
+    );
 }
 
 #[test]
@@ -45,7 +57,11 @@ fn nearest_step_lookup_picks_a_recorded_step() {
     assert!((p.released_length_m - 1500.0).abs() < 5.0);
     let exact = ascent::profile(&m, Method::Segments, 1500.0, Lookup::Root, 1.0).unwrap();
     assert!((exact.released_length_m - 1500.0).abs() < 1e-9);
-    assert!((p.altitude_m - 0.5).fract().abs() < 1e-9, "nearest step altitude {} is on the 1 m grid", p.altitude_m);
+    assert!(
+        (p.altitude_m - 0.5).fract().abs() < 1e-9,
+        "nearest step altitude {} is on the 1 m grid",
+        p.altitude_m
+    );
 }
 
 #[test]
@@ -56,16 +72,33 @@ fn the_continuous_method_meets_the_published_numbers_too() {
     assert_relative_eq!(p.drift_m, 477.90, max_relative = 1e-3);
     assert_relative_eq!(p.tension_top_n, 537.99, max_relative = 1e-3);
     let top = ascent::max_altitude(&m, Method::Continuous).unwrap();
-    assert!((top.max_altitude_m - 1052.18).abs() < 0.1, "{}", top.max_altitude_m);
-    assert!((top.max_length_m - 1657.5).abs() < 2.0, "{}", top.max_length_m);
+    assert!(
+        (top.max_altitude_m - 1052.18).abs() < 0.1,
+        "{}",
+        top.max_altitude_m
+    );
+    assert!(
+        (top.max_length_m - 1657.5).abs() < 2.0,
+        "{}",
+        top.max_length_m
+    );
 }
 
 #[test]
 fn the_paper_profile_differs_by_a_few_metres() {
     let h = ascent::max_altitude(&model(|_| {}), Method::Continuous).unwrap();
-    let p = ascent::max_altitude(&model(|c| c.model = ModelSettings::of(ModelProfile::Paper)), Method::Continuous).unwrap();
+    let p = ascent::max_altitude(
+        &model(|c| c.model = ModelSettings::of(ModelProfile::Paper)),
+        Method::Continuous,
+    )
+    .unwrap();
     let gap = h.max_altitude_m - p.max_altitude_m;
-    assert!(gap > 1.0 && gap < 20.0, "hatasim {} vs paper {}", h.max_altitude_m, p.max_altitude_m);
+    assert!(
+        gap > 1.0 && gap < 20.0,
+        "hatasim {} vs paper {}",
+        h.max_altitude_m,
+        p.max_altitude_m
+    );
 }
 
 #[test]
@@ -77,7 +110,11 @@ fn no_wind_ascent_reaches_the_no_wind_maximum_altitude() {
         assert!(a.path.iter().all(|p| p.drift_m == 0.0));
         // The tether stretches (≈ 0.2 m over 1.7 km), so the elastic ascent goes a little higher.
         let gap = a.summary.max_altitude_m - nw;
-        assert!(gap > -0.02 && gap < 0.5, "{method:?}: {} vs {nw}", a.summary.max_altitude_m);
+        assert!(
+            gap > -0.02 && gap < 0.5,
+            "{method:?}: {} vs {nw}",
+            a.summary.max_altitude_m
+        );
     }
 }
 
@@ -89,6 +126,8 @@ fn without_tether_drag_the_inextensible_tether_is_a_catenary() {
     let m = model(|c| {
         c.model.tether_drag = Some(false);
         c.tether.elastic_modulus_pa = 1e18;
+        // compared to 10 µm below: integrate well below that
+        c.numerics.ode_relative_tolerance = 1e-11;
     });
     let h = 800.0;
     let s = march_continuous(&m, h, 5.0).unwrap().grounded().unwrap();
@@ -99,27 +138,41 @@ fn without_tether_drag_the_inextensible_tether_is_a_catenary() {
         let v = v0 - w * n.arc_length_m;
         let x = a * ((v0 / hf).asinh() - (v / hf).asinh());
         let z = z0 - a * ((1.0 + (v0 / hf).powi(2)).sqrt() - (1.0 + (v / hf).powi(2)).sqrt());
-        assert!((n.drift_m - x).abs() < 1e-5 && (n.altitude_m - z).abs() < 1e-5, "s = {}", n.arc_length_m);
+        assert!(
+            (n.drift_m - x).abs() < 1e-5 && (n.altitude_m - z).abs() < 1e-5,
+            "s = {}",
+            n.arc_length_m
+        );
         assert_relative_eq!(n.tension_n, hf.hypot(v), max_relative = 1e-9);
     }
     // Ground end: the released length is where the catenary reaches z = 0.
     assert!(s.nodes.last().unwrap().altitude_m.abs() < 1e-6);
     let seg = march_segments(&m, h, false).unwrap().grounded().unwrap();
-    assert_relative_eq!(seg.continuous_length_m, s.released_length_m, max_relative = 2e-4);
+    assert_relative_eq!(
+        seg.continuous_length_m,
+        s.released_length_m,
+        max_relative = 2e-4
+    );
 }
 
 /// The three balloons of the convergence study (BENCHMARKS.md).
 fn study_balloons() -> Vec<(&'static str, Model)> {
     vec![
         ("Table 1", model(|_| {})),
-        ("D 3.5 m, v 1 m/s", model(|c| {
-            c.balloon.diameter_m = 3.5;
-            c.wind.reference_speed_m_per_s = 1.0;
-        })),
-        ("D 9 m, v 5 m/s", model(|c| {
-            c.balloon.diameter_m = 9.0;
-            c.wind.reference_speed_m_per_s = 5.0;
-        })),
+        (
+            "D 3.5 m, v 1 m/s",
+            model(|c| {
+                c.balloon.diameter_m = 3.5;
+                c.wind.reference_speed_m_per_s = 1.0;
+            }),
+        ),
+        (
+            "D 9 m, v 5 m/s",
+            model(|c| {
+                c.balloon.diameter_m = 9.0;
+                c.wind.reference_speed_m_per_s = 5.0;
+            }),
+        ),
     ]
 }
 
@@ -133,16 +186,28 @@ fn continuous_and_segment_methods_agree_within_0_05_percent() {
         // HATASIM's stepped maximum: H_max agrees; its L_max and X_max are ill-conditioned
         // (a 0.01 m step in H moves L by ~1 m), so those are compared on the root-found maxima.
         let stepped = ascent::max_altitude(&m, Method::Segments).unwrap();
-        assert!(rel(stepped.max_altitude_m, top.max_altitude_m) < 5e-4, "{name}: stepped H_max");
+        assert!(
+            rel(stepped.max_altitude_m, top.max_altitude_m) < 5e-4,
+            "{name}: stepped H_max"
+        );
         let seg_top = ascent::max_altitude_root(&m, Method::Segments).unwrap();
-        assert!(rel(seg_top.max_altitude_m, top.max_altitude_m) < 5e-4, "{name}: H_max");
-        assert!(rel(seg_top.max_length_m, top.max_length_m) < 5e-4, "{name}: L_max {} vs {}", seg_top.max_length_m, top.max_length_m);
+        assert!(
+            rel(seg_top.max_altitude_m, top.max_altitude_m) < 5e-4,
+            "{name}: H_max"
+        );
+        assert!(
+            rel(seg_top.max_length_m, top.max_length_m) < 5e-4,
+            "{name}: L_max {} vs {}",
+            seg_top.max_length_m,
+            top.max_length_m
+        );
         // At L_max the bottom of the tether lies along the ground, so X moves with L one for
         // one and the segment method's O(K) length error shows directly in X: for the 3.5 m
         // balloon (X_max 113 m) one segment is 0.09 %. Require 0.05 % or two segments.
         let gap_x = (seg_top.drift_at_max_length_m - top.drift_at_max_length_m).abs();
         assert!(
-            gap_x < (5e-4 * top.drift_at_max_length_m).max(2.0 * m.config.numerics.segment_length_m),
+            gap_x
+                < (5e-4 * top.drift_at_max_length_m).max(2.0 * m.config.numerics.segment_length_m),
             "{name}: X at L_max {} vs {}",
             seg_top.drift_at_max_length_m,
             top.drift_at_max_length_m
@@ -151,11 +216,25 @@ fn continuous_and_segment_methods_agree_within_0_05_percent() {
             let l = frac * top.max_length_m;
             let c = ascent::profile(&m, Method::Continuous, l, Lookup::Root, 0.0).unwrap();
             let s = ascent::profile(&m, Method::Segments, l, Lookup::Root, 0.0).unwrap();
-            assert!(rel(s.altitude_m, c.altitude_m) < 5e-4, "{name} L {l}: H {} vs {}", s.altitude_m, c.altitude_m);
+            assert!(
+                rel(s.altitude_m, c.altitude_m) < 5e-4,
+                "{name} L {l}: H {} vs {}",
+                s.altitude_m,
+                c.altitude_m
+            );
             // HATASIM's X counts the whole last segment, up to K sin θ_ground past the anchor.
-            let tol_x = 5e-4 * c.drift_m + m.config.numerics.segment_length_m * c.angle_ground_rad.sin();
-            assert!((s.drift_m - c.drift_m).abs() < tol_x, "{name} L {l}: X {} vs {}", s.drift_m, c.drift_m);
-            assert!(rel(s.tension_top_n, c.tension_top_n) < 5e-4, "{name} L {l}: T");
+            let tol_x =
+                5e-4 * c.drift_m + m.config.numerics.segment_length_m * c.angle_ground_rad.sin();
+            assert!(
+                (s.drift_m - c.drift_m).abs() < tol_x,
+                "{name} L {l}: X {} vs {}",
+                s.drift_m,
+                c.drift_m
+            );
+            assert!(
+                rel(s.tension_top_n, c.tension_top_n) < 5e-4,
+                "{name} L {l}: T"
+            );
         }
     }
 }
@@ -168,7 +247,10 @@ fn continuous_and_segment_methods_agree_within_0_05_percent() {
 #[test]
 fn segment_method_converges_at_first_order_in_k() {
     for (name, base) in study_balloons() {
-        let h = 0.8 * ascent::max_altitude(&base, Method::Continuous).unwrap().max_altitude_m;
+        let h = 0.8
+            * ascent::max_altitude(&base, Method::Continuous)
+                .unwrap()
+                .max_altitude_m;
         let c = march_continuous(&base, h, 0.0).unwrap().grounded().unwrap();
         let errors: Vec<(f64, f64)> = [0.1, 0.05, 0.025]
             .iter()
@@ -183,14 +265,21 @@ fn segment_method_converges_at_first_order_in_k() {
                 // HATASIM's X counts the whole last segment, part of which is below ground;
                 // interpolate to the ground crossing instead, as the length is.
                 let (a, b) = (s.nodes[s.nodes.len() - 2], s.nodes[s.nodes.len() - 1]);
-                let x = a.drift_m + (b.drift_m - a.drift_m) * a.altitude_m / (a.altitude_m - b.altitude_m);
-                ((s.continuous_length_m - c.released_length_m).abs(), (x - c.drift_m).abs())
+                let x = a.drift_m
+                    + (b.drift_m - a.drift_m) * a.altitude_m / (a.altitude_m - b.altitude_m);
+                (
+                    (s.continuous_length_m - c.released_length_m).abs(),
+                    (x - c.drift_m).abs(),
+                )
             })
             .collect();
         for w in errors.windows(2) {
             let order_l = (w[0].0 / w[1].0).log2();
             let order_x = (w[0].1 / w[1].1).log2();
-            assert!((0.8..1.25).contains(&order_l), "{name}: order in L {order_l} ({errors:?})");
+            assert!(
+                (0.8..1.25).contains(&order_l),
+                "{name}: order in L {order_l} ({errors:?})"
+            );
             assert!(order_x > 0.8, "{name}: order in X {order_x} ({errors:?})");
         }
     }

@@ -62,64 +62,64 @@ pub enum ModelArg {
 #[derive(Debug, Args, Clone)]
 pub struct DesignArgs {
     /// TOML file with any of [balloon], [tether], [wind], [site], [numerics], [model].
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", allow_negative_numbers = true)]
     pub config: Option<PathBuf>,
     /// Model profile [default: hatasim, or the config's].
     #[arg(long, value_enum)]
     pub model: Option<ModelArg>,
     /// Balloon diameter D [m] (Table 1: 5).
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub diameter_m: Option<f64>,
     /// Envelope mass [kg] (Table 1: 5).
-    #[arg(long, value_name = "KG")]
+    #[arg(long, value_name = "KG", allow_negative_numbers = true)]
     pub envelope_mass_kg: Option<f64>,
     /// Payload mass [kg] (Table 1: 5).
-    #[arg(long, value_name = "KG")]
+    #[arg(long, value_name = "KG", allow_negative_numbers = true)]
     pub payload_mass_kg: Option<f64>,
     /// Tether diameter d [m] (Table 1: 0.006).
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub tether_diameter_m: Option<f64>,
     /// Tether density [kg/m³] (Table 1: 970).
-    #[arg(long, value_name = "KG_PER_M3")]
+    #[arg(long, value_name = "KG_PER_M3", allow_negative_numbers = true)]
     pub tether_density_kg_per_m3: Option<f64>,
     /// Tether Young's modulus [Pa] (Table 1: 95e9).
-    #[arg(long, value_name = "PA")]
+    #[arg(long, value_name = "PA", allow_negative_numbers = true)]
     pub elastic_modulus_pa: Option<f64>,
     /// Tether failure strength for the safety factor [Pa] (1.06e9).
-    #[arg(long, value_name = "PA")]
+    #[arg(long, value_name = "PA", allow_negative_numbers = true)]
     pub failure_strength_pa: Option<f64>,
     /// Reference wind speed v_ref [m/s] (Table 1: 3).
-    #[arg(long, value_name = "M_PER_S")]
+    #[arg(long, value_name = "M_PER_S", allow_negative_numbers = true)]
     pub wind_speed_m_per_s: Option<f64>,
     /// Reference height of the wind [m above ground] (Table 1: 10).
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub reference_height_m: Option<f64>,
     /// Wind shear exponent α [-] (Table 1: 0.2).
-    #[arg(long, value_name = "ALPHA")]
+    #[arg(long, value_name = "ALPHA", allow_negative_numbers = true)]
     pub shear_exponent: Option<f64>,
     /// Ground altitude above sea level [m] (Table 1: 0).
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub ground_altitude_m: Option<f64>,
     /// Segment length K of the segment method [m] (Table 1: 0.1).
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub segment_length_m: Option<f64>,
     /// Initial altitude step of the stepped ascent [m] (Table 1: 1).
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub initial_step_m: Option<f64>,
     /// Step factor after an infeasible altitude [-] (Table 1: 0.01).
-    #[arg(long, value_name = "FACTOR")]
+    #[arg(long, value_name = "FACTOR", allow_negative_numbers = true)]
     pub step_factor: Option<f64>,
     /// Smallest altitude step of the stepped ascent [m] (0.01).
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub min_step_m: Option<f64>,
     /// Ground threshold ε of the segment stop rule [m] (Table 1: 0.001).
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub ground_tolerance_m: Option<f64>,
-    /// Relative tolerance of the ODE integrator [-] (1e-10).
-    #[arg(long, value_name = "RTOL")]
+    /// Relative tolerance of the ODE integrator [-] (1e-8).
+    #[arg(long, value_name = "RTOL", allow_negative_numbers = true)]
     pub ode_relative_tolerance: Option<f64>,
     /// Interpolation tolerance of the continuous ascent path [m] (0.05).
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub path_tolerance_m: Option<f64>,
 }
 
@@ -145,7 +145,10 @@ impl DesignArgs {
         set(&mut c.balloon.envelope_mass_kg, self.envelope_mass_kg);
         set(&mut c.balloon.payload_mass_kg, self.payload_mass_kg);
         set(&mut c.tether.diameter_m, self.tether_diameter_m);
-        set(&mut c.tether.density_kg_per_m3, self.tether_density_kg_per_m3);
+        set(
+            &mut c.tether.density_kg_per_m3,
+            self.tether_density_kg_per_m3,
+        );
         set(&mut c.tether.elastic_modulus_pa, self.elastic_modulus_pa);
         set(&mut c.tether.failure_strength_pa, self.failure_strength_pa);
         set(&mut c.wind.reference_speed_m_per_s, self.wind_speed_m_per_s);
@@ -157,7 +160,10 @@ impl DesignArgs {
         set(&mut c.numerics.step_factor, self.step_factor);
         set(&mut c.numerics.min_step_m, self.min_step_m);
         set(&mut c.numerics.ground_tolerance_m, self.ground_tolerance_m);
-        set(&mut c.numerics.ode_relative_tolerance, self.ode_relative_tolerance);
+        set(
+            &mut c.numerics.ode_relative_tolerance,
+            self.ode_relative_tolerance,
+        );
         set(&mut c.numerics.path_tolerance_m, self.path_tolerance_m);
         c.validate()?;
         Ok(c)

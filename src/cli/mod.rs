@@ -30,7 +30,9 @@ pub fn run() -> Result<u8> {
 
 fn limit_text(limit: AscentLimit) -> &'static str {
     match limit {
-        AscentLimit::TetherOnGround => "tether meets the ground tangentially (anchor vertical force → 0)",
+        AscentLimit::TetherOnGround => {
+            "tether meets the ground tangentially (anchor vertical force → 0)"
+        }
         AscentLimit::Overweight => "buoyancy no longer carries balloon and tether (Eq 26)",
         AscentLimit::Tropopause => "top of the troposphere model (11 km above sea level)",
     }
@@ -51,20 +53,56 @@ fn run_ascent(a: args::AscentArgs) -> Result<u8> {
         return Ok(0);
     }
     let s = &result.summary;
-    writeln!(out, "aerostat ascent: D = {} m, model {}, method {}", s.diameter_m, s.model, s.method.name())?;
-    writeln!(out, "  maximum altitude H_max       {:>12.3} m", s.max_altitude_m)?;
-    writeln!(out, "  released length L_max        {:>12.2} m", s.max_length_m)?;
-    writeln!(out, "  drift at L_max               {:>12.2} m", s.drift_at_max_length_m)?;
+    writeln!(
+        out,
+        "aerostat ascent: D = {} m, model {}, method {}",
+        s.diameter_m,
+        s.model,
+        s.method.name()
+    )?;
+    writeln!(
+        out,
+        "  maximum altitude H_max       {:>12.3} m",
+        s.max_altitude_m
+    )?;
+    writeln!(
+        out,
+        "  released length L_max        {:>12.2} m",
+        s.max_length_m
+    )?;
+    writeln!(
+        out,
+        "  drift at L_max               {:>12.2} m",
+        s.drift_at_max_length_m
+    )?;
     writeln!(
         out,
         "  max tension                  {:>12.2} N   (at the balloon, H = {:.2} m, L = {:.2} m)",
         s.max_tension_n, s.max_tension_altitude_m, s.max_tension_length_m
     )?;
-    writeln!(out, "  max stress                   {:>12.4} MPa", s.max_stress_pa / 1e6)?;
-    writeln!(out, "  min safety factor            {:>12.1}", s.min_safety_factor)?;
-    writeln!(out, "  no-wind maximum altitude     {:>12.3} m", s.no_wind_max_altitude_m)?;
+    writeln!(
+        out,
+        "  max stress                   {:>12.4} MPa",
+        s.max_stress_pa / 1e6
+    )?;
+    writeln!(
+        out,
+        "  min safety factor            {:>12.1}",
+        s.min_safety_factor
+    )?;
+    writeln!(
+        out,
+        "  no-wind maximum altitude     {:>12.3} m",
+        s.no_wind_max_altitude_m
+    )?;
     writeln!(out, "  limit: {}", limit_text(s.limit))?;
-    writeln!(out, "  path: {} rows, {} marches, {} evaluations", result.path.len(), s.marches, s.evaluations)?;
+    writeln!(
+        out,
+        "  path: {} rows, {} marches, {} evaluations",
+        result.path.len(),
+        s.marches,
+        s.evaluations
+    )?;
     if let Some(path) = &a.out {
         writeln!(out, "  path written to {}", path.display())?;
     }
@@ -99,9 +137,16 @@ fn run_profile(p: args::ProfileArgs) -> Result<u8> {
         bail!("--nearest-step applies to --method segments only (the continuous method solves for the exact length)");
     }
     if !(p.node_spacing_m.is_finite() && p.node_spacing_m > 0.0) {
-        bail!("--node-spacing-m = {} is invalid: must be finite and > 0", p.node_spacing_m);
+        bail!(
+            "--node-spacing-m = {} is invalid: must be finite and > 0",
+            p.node_spacing_m
+        );
     }
-    let lookup = if p.nearest_step { Lookup::NearestStep } else { Lookup::Root };
+    let lookup = if p.nearest_step {
+        Lookup::NearestStep
+    } else {
+        Lookup::Root
+    };
     let s = ascent::profile(&model, method, p.length_m, lookup, p.node_spacing_m)?;
     let stress = s.tension_max_n / model.tether_area_m2;
     let summary = ProfileSummary {
@@ -152,20 +197,64 @@ fn run_profile(p: args::ProfileArgs) -> Result<u8> {
             summary: &'a ProfileSummary,
             nodes: &'a [NodeRow],
         }
-        serde_json::to_writer(&mut out, &Doc { summary: &summary, nodes: &rows })?;
+        serde_json::to_writer(
+            &mut out,
+            &Doc {
+                summary: &summary,
+                nodes: &rows,
+            },
+        )?;
         writeln!(out)?;
         return Ok(0);
     }
     let m = &summary;
-    writeln!(out, "aerostat profile: D = {} m, L = {} m, model {}, method {}", m.diameter_m, p.length_m, m.model, m.method.name())?;
-    writeln!(out, "  released length L            {:>12.3} m", m.tether_length_m)?;
-    writeln!(out, "  altitude H                   {:>12.3} m", m.altitude_m)?;
+    writeln!(
+        out,
+        "aerostat profile: D = {} m, L = {} m, model {}, method {}",
+        m.diameter_m,
+        p.length_m,
+        m.model,
+        m.method.name()
+    )?;
+    writeln!(
+        out,
+        "  released length L            {:>12.3} m",
+        m.tether_length_m
+    )?;
+    writeln!(
+        out,
+        "  altitude H                   {:>12.3} m",
+        m.altitude_m
+    )?;
     writeln!(out, "  drift X                      {:>12.3} m", m.drift_m)?;
-    writeln!(out, "  tension at balloon           {:>12.3} N   ({:.2}° from vertical)", m.tension_top_n, m.angle_top_rad.to_degrees())?;
-    writeln!(out, "  tension at anchor            {:>12.3} N   ({:.2}° from vertical)", m.tension_ground_n, m.angle_ground_rad.to_degrees())?;
-    writeln!(out, "  max stress                   {:>12.4} MPa (safety factor {:.1})", m.stress_max_pa / 1e6, m.safety_factor)?;
-    writeln!(out, "  deformed length              {:>12.3} m", m.deformed_length_m)?;
-    writeln!(out, "  net lift / balloon drag      {:>12.3} N / {:.3} N", m.net_lift_n, m.balloon_drag_n)?;
+    writeln!(
+        out,
+        "  tension at balloon           {:>12.3} N   ({:.2}° from vertical)",
+        m.tension_top_n,
+        m.angle_top_rad.to_degrees()
+    )?;
+    writeln!(
+        out,
+        "  tension at anchor            {:>12.3} N   ({:.2}° from vertical)",
+        m.tension_ground_n,
+        m.angle_ground_rad.to_degrees()
+    )?;
+    writeln!(
+        out,
+        "  max stress                   {:>12.4} MPa (safety factor {:.1})",
+        m.stress_max_pa / 1e6,
+        m.safety_factor
+    )?;
+    writeln!(
+        out,
+        "  deformed length              {:>12.3} m",
+        m.deformed_length_m
+    )?;
+    writeln!(
+        out,
+        "  net lift / balloon drag      {:>12.3} N / {:.3} N",
+        m.net_lift_n, m.balloon_drag_n
+    )?;
     writeln!(out, "  nodes: {}", rows.len())?;
     if let Some(path) = &p.out {
         writeln!(out, "  nodes written to {}", path.display())?;

@@ -20,16 +20,23 @@ pub fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> Result<()> {
 
 /// Temporary sibling of `path` (same directory, so the rename is atomic).
 fn temporary_path(path: &Path) -> PathBuf {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
 }
 
 /// Run `fill` on a temporary file next to `path`, then rename it onto `path`; on any failure
 /// the temporary file is removed and `path` is left as it was.
-pub fn write_atomically(path: &Path, fill: impl FnOnce(&mut std::fs::File) -> Result<()>) -> Result<()> {
+pub fn write_atomically(
+    path: &Path,
+    fill: impl FnOnce(&mut std::fs::File) -> Result<()>,
+) -> Result<()> {
     let tmp = temporary_path(path);
     let result = (|| {
-        let mut file = std::fs::File::create(&tmp).with_context(|| format!("cannot create {}", path.display()))?;
+        let mut file = std::fs::File::create(&tmp)
+            .with_context(|| format!("cannot create {}", path.display()))?;
         fill(&mut file)?;
         file.flush()?;
         file.sync_all().ok();

@@ -18,6 +18,10 @@
 //!   This costs a handful of rejected steps per jump and leaves a local error of ~100× the
 //!   tolerance at the jump (measured in the tests below: 1.2e-8 for rtol 1e-10).
 
+// The stage formulas index several arrays (k1…k7, y, r) in lockstep; index loops say that
+// more plainly than zipped iterators.
+#![allow(clippy::needless_range_loop)]
+
 use crate::numerics::root;
 
 /// Options of the integrator.
@@ -101,7 +105,8 @@ impl<const N: usize> DenseStep<N> {
         let mut y = [0.0; N];
         for i in 0..N {
             y[i] = self.r[0][i]
-                + th * (self.r[1][i] + th1 * (self.r[2][i] + th * (self.r[3][i] + th1 * self.r[4][i])));
+                + th * (self.r[1][i]
+                    + th1 * (self.r[2][i] + th * (self.r[3][i] + th1 * self.r[4][i])));
         }
         y
     }
@@ -189,8 +194,18 @@ where
     } else {
         // Hairer's starting-step heuristic (explicit Euler probe).
         let d0 = (y.iter().map(|v| (v / scale(*v, *v)).powi(2)).sum::<f64>() / N as f64).sqrt();
-        let d1 = (k1.iter().zip(&y).map(|(k, v)| (k / scale(*v, *v)).powi(2)).sum::<f64>() / N as f64).sqrt();
-        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+        let d1 = (k1
+            .iter()
+            .zip(&y)
+            .map(|(k, v)| (k / scale(*v, *v)).powi(2))
+            .sum::<f64>()
+            / N as f64)
+            .sqrt();
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 {
+            1e-6
+        } else {
+            0.01 * d0 / d1
+        };
         h0.min(span)
     }
     .min(options.max_step);
@@ -213,19 +228,44 @@ where
             h = t_end - t;
         }
         if h <= 4.0 * f64::EPSILON * t.abs().max(1.0) {
-            return finish(t, y, Termination::StepUnderflow, accepted, rejected, evaluations);
+            return finish(
+                t,
+                y,
+                Termination::StepUnderflow,
+                accepted,
+                rejected,
+                evaluations,
+            );
         }
         let k2 = eval(t + C2 * h, &axpy(&y, h, &[(A21, &k1)]));
         let k3 = eval(t + C3 * h, &axpy(&y, h, &[(A31, &k1), (A32, &k2)]));
-        let k4 = eval(t + C4 * h, &axpy(&y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]));
-        let k5 = eval(t + C5 * h, &axpy(&y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]));
-        let k6 = eval(t + h, &axpy(&y, h, &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]));
-        let y1 = axpy(&y, h, &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
+        let k4 = eval(
+            t + C4 * h,
+            &axpy(&y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]),
+        );
+        let k5 = eval(
+            t + C5 * h,
+            &axpy(&y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
+        );
+        let k6 = eval(
+            t + h,
+            &axpy(
+                &y,
+                h,
+                &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
+            ),
+        );
+        let y1 = axpy(
+            &y,
+            h,
+            &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
+        );
         let t1 = if last { t_end } else { t + h };
         let k7 = eval(t1, &y1);
         let mut err = 0.0;
         for i in 0..N {
-            let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            let e =
+                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
             err += (e / scale(y[i], y1[i])).powi(2);
         }
         let err = (err / N as f64).sqrt();
@@ -235,7 +275,14 @@ where
             h *= 0.2;
             just_rejected = true;
             if !y1.iter().all(|v| v.is_finite()) && h < 1e-12 * span.abs() {
-                return finish(t, y, Termination::NonFinite, accepted, rejected, evaluations);
+                return finish(
+                    t,
+                    y,
+                    Termination::NonFinite,
+                    accepted,
+                    rejected,
+                    evaluations,
+                );
             }
             continue;
         }
@@ -256,7 +303,8 @@ where
             r[1][i] = dy;
             r[2][i] = bspl;
             r[3][i] = dy - h * k7[i] - bspl;
-            r[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+            r[4][i] =
+                h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
         }
         let mut step = DenseStep { t0: t, t1, h, r };
         events(t1, &y1, &mut g_new);
@@ -301,7 +349,14 @@ where
             let ye = step.at(te);
             step.t1 = te;
             on_step(&step);
-            return finish(te, ye, Termination::Event(k), accepted, rejected, evaluations);
+            return finish(
+                te,
+                ye,
+                Termination::Event(k),
+                accepted,
+                rejected,
+                evaluations,
+            );
         }
         on_step(&step);
         t = t1;
@@ -324,8 +379,20 @@ mod tests {
 
     #[test]
     fn exponential_growth_to_tolerance() {
-        let opt = Options { rtol: 1e-10, atol: 1e-12, ..Options::default() };
-        let out = integrate(|_, y: &[f64; 1]| [y[0]], 0.0, [1.0], 2.0, no_events, &opt, |_| {});
+        let opt = Options {
+            rtol: 1e-10,
+            atol: 1e-12,
+            ..Options::default()
+        };
+        let out = integrate(
+            |_, y: &[f64; 1]| [y[0]],
+            0.0,
+            [1.0],
+            2.0,
+            no_events,
+            &opt,
+            |_| {},
+        );
         assert_eq!(out.termination, Termination::End);
         assert_relative_eq!(out.y[0], 2f64.exp(), max_relative = 1e-9);
         assert!(out.evaluations < 400, "{}", out.evaluations);
@@ -333,7 +400,11 @@ mod tests {
 
     #[test]
     fn harmonic_oscillator_and_dense_output() {
-        let opt = Options { rtol: 1e-10, atol: 1e-12, ..Options::default() };
+        let opt = Options {
+            rtol: 1e-10,
+            atol: 1e-12,
+            ..Options::default()
+        };
         let mut worst: f64 = 0.0;
         let out = integrate(
             |_, y: &[f64; 2]| [y[1], -y[0]],
@@ -358,7 +429,12 @@ mod tests {
     fn terminal_event_is_located_to_its_tolerance() {
         // Free fall from 100 m: y = 100 − g t²/2 hits 0 at sqrt(200/g).
         let g = 9.81;
-        let opt = Options { rtol: 1e-10, atol: 1e-10, event_tol: 1e-12, ..Options::default() };
+        let opt = Options {
+            rtol: 1e-10,
+            atol: 1e-10,
+            event_tol: 1e-12,
+            ..Options::default()
+        };
         let out = integrate(
             |_, y: &[f64; 2]| [y[1], -g],
             0.0,
@@ -382,7 +458,13 @@ mod tests {
         // y1 = 1 − t fires (as the tether's height is lowest where its vertical force vanishes).
         // A large step (exact polynomial RHS) jumps over the dip; the check at the second event
         // finds it.
-        let opt = Options { rtol: 1e-6, atol: 1e-6, first_step: 1.2, event_tol: 1e-12, ..Options::default() };
+        let opt = Options {
+            rtol: 1e-6,
+            atol: 1e-6,
+            first_step: 1.2,
+            event_tol: 1e-12,
+            ..Options::default()
+        };
         let out = integrate(
             |t, _: &[f64; 2]| [2.0 * (t - 1.0), -1.0],
             0.0,
@@ -403,7 +485,11 @@ mod tests {
     #[test]
     fn a_jump_in_the_right_hand_side_costs_a_few_rejections_and_stays_near_tolerance() {
         // y' = 1 for t < 1, 3 after: y(2) = 1 + 3 = 4 exactly.
-        let opt = Options { rtol: 1e-10, atol: 1e-10, ..Options::default() };
+        let opt = Options {
+            rtol: 1e-10,
+            atol: 1e-10,
+            ..Options::default()
+        };
         let out = integrate(
             |t, _: &[f64; 1]| [if t < 1.0 { 1.0 } else { 3.0 }],
             0.0,

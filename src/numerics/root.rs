@@ -71,15 +71,26 @@ where
     let f_lo = f(lo).map_err(RootError::Function)?;
     let f_hi = f(hi).map_err(RootError::Function)?;
     if f_lo == 0.0 {
-        return Ok(Root { x: lo, residual: 0.0, iterations: 0 });
+        return Ok(Root {
+            x: lo,
+            residual: 0.0,
+            iterations: 0,
+        });
     }
     if f_hi == 0.0 {
-        return Ok(Root { x: hi, residual: 0.0, iterations: 0 });
+        return Ok(Root {
+            x: hi,
+            residual: 0.0,
+            iterations: 0,
+        });
     }
     if !(f_lo.is_finite() && f_hi.is_finite()) || f_lo.signum() == f_hi.signum() {
         return Err(RootError::NotBracketed { f_lo, f_hi });
     }
-    let problem = Problem { f, failure: &failure };
+    let problem = Problem {
+        f,
+        failure: &failure,
+    };
     let solver = argmin::solver::brent::BrentRoot::new(lo, hi, tol);
     let run = Executor::new(problem, solver)
         .configure(|s| s.max_iters(max_iters))
@@ -105,7 +116,10 @@ where
                 None => Err(RootError::NotConverged("no parameter".into())),
             }
         }
-        other => Err(RootError::NotConverged(format!("{other:?} after {} iterations", state.get_iter()))),
+        other => Err(RootError::NotConverged(format!(
+            "{other:?} after {} iterations",
+            state.get_iter()
+        ))),
     }
 }
 
@@ -144,7 +158,19 @@ mod tests {
             100,
         );
         assert!(matches!(r, Err(RootError::NotBracketed { .. })));
-        let r = brent(|x: f64| if x > 0.6 && x < 0.9 { Err("boom") } else { Ok(x - 0.75) }, 0.0, 1.0, 1e-10, 100);
+        let r = brent(
+            |x: f64| {
+                if x > 0.6 && x < 0.9 {
+                    Err("boom")
+                } else {
+                    Ok(x - 0.75)
+                }
+            },
+            0.0,
+            1.0,
+            1e-10,
+            100,
+        );
         assert_eq!(r, Err(RootError::Function("boom")));
     }
 }

@@ -1,0 +1,350 @@
+//! The `aerostat` binary, driven as a user would: outputs, files, exit codes, error messages.
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+use std::path::Path;
+
+fn aerostat() -> Command {
+    Command::cargo_bin("aerostat").expect("binary built")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = aerostat().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+fn csv_header(path: &Path) -> String {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .next()
+        .unwrap_or_default()
+        .to_owned()
+}
+
+mod ascent {
+    use super::*;
+
+    #[test]
+    fn prints_the_table_1_summary_by_default() {
+        aerostat()
+            .arg("ascent")
+            .assert()
+            .success()
+            .stdout(predicate::str::contains(
+                "D = 5 m, model hatasim, method continuous",
+            ))
+            .stdout(predicate::str::contains(
+                "maximum altitude H_max           1052.1",
+            ))
+            .stdout(predicate::str::contains("no-wind maximum altitude"));
+    }
+
+    #[test]
+    fn writes_the_path_csv_with_unit_suffixed_columns() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("path.csv");
+        aerostat()
+            .args(["ascent", "--method", "segments", "--out"])
+            .arg(&out)
+            .assert()
+            .success();
+        assert_eq!(
+            csv_header(&out),
+            "tether_length_m,altitude_m,drift_m,tension_top_n,tension_ground_n,stress_max_pa,deformed_length_m"
+        );
+        let rows = std::fs::read_to_string(&out).unwrap().lines().count() - 1;
+        assert!(rows > 1000, "{rows} rows");
+        // Nothing but the output is left in the folder.
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn json_has_summary_and_path_with_the_documented_keys() {
+        let v = json(&["ascent", "--json"]);
+        for key in [
+            "diameter_m",
+            "max_altitude_m",
+            "max_length_m",
+            "drift_at_max_length_m",
+            "max_tension_n",
+            "max_stress_pa",
+            "min_safety_factor",
+            "method",
+            "model",
+        ] {
+            assert!(v["summary"].get(key).is_some(), "summary lacks {key}");
+        }
+        assert_eq!(v["summary"]["method"], "continuous");
+        let row = &v["path"][3];
+        for key in [
+            "tether_length_m",
+            "altitude_m",
+            "drift_m",
+            "tension_top_n",
+            "tension_ground_n",
+            "stress_max_pa",
+            "deformed_length_m",
+        ] {
+            assert!(row[key].is_f64(), "path row lacks {key}");
+        }
+    }
+
+    #[test]
+    fn the_paper_profile_is_selectable_and_recorded() {
+        let v = json(&["ascent", "--json", "--model", "paper"]);
+        assert_eq!(v["summary"]["model"], "paper");
+        let h = v["summary"]["max_altitude_m"].as_f64().unwrap();
+        assert!((h - 1044.2).abs() < 1.0, "{h}");
+    }
+
+    #[test]
+    fn a_config_file_and_flags_combine() {
+        let dir = tempfile::tempdir().unwrap();
+        let cfg = dir.path().join("c.toml");
+        std::fs::write(
+            &cfg,
+            "[balloon]\ndiameter_m = 7.0\n[wind]\nreference_speed_m_per_s = 4.0\n",
+        )
+        .unwrap();
+        let v = json(&[
+            "ascent",
+            "--json",
+            "--config",
+            cfg.to_str().unwrap(),
+            "--diameter-m",
+            "6",
+        ]);
+        assert_eq!(v["summary"]["diameter_m"], 6.0);
+    }
+
+    #[test]
+    fn the_shipped_table_1_config_equals_the_defaults() {
+        let shipped = json(&["ascent", "--json", "--config", "queries/table1.toml"]);
+        let default = json(&["ascent", "--json"]);
+        assert_eq!(shipped["summary"], default["summary"]);
+    }
+}
+
+mod profile {
+    use super::*;
+
+    #[test]
+    fn at_1000_m_matches_the_paper() {
+        let v = json(&[
+            "profile",
+            "--length-m",
+            "1000",
+            "--json",
+            "--method",
+            "segments",
+        ]);
+        let s = &v["summary"];
+        let h = s["altitude_m"].as_f64().unwrap();
+        let x = s["drift_m"].as_f64().unwrap();
+        let t = s["tension_top_n"].as_f64().unwrap();
+        assert!((h - 863.5).abs() < 0.86, "{h}");
+        assert!((x - 477.90).abs() < 0.48, "{x}");
+        assert!((t - 537.99).abs() < 0.54, "{t}");
+        for key in [
+            "diameter_m",
+            "tether_length_m",
+            "tension_ground_n",
+            "stress_max_pa",
+            "deformed_length_m",
+            "method",
+            "model",
+        ] {
+            assert!(s.get(key).is_some(), "summary lacks {key}");
+        }
+        assert_eq!(v["nodes"].as_array().unwrap().len(), 10_001);
+    }
+
+    #[test]
+    fn writes_the_node_table() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("nodes.csv");
+        aerostat()
+            .args([
+                "profile",
+                "--length-m",
+                "500",
+                "--node-spacing-m",
+                "10",
+                "-o",
+            ])
+            .arg(&out)
+            .assert()
+            .success();
+        assert_eq!(
+            csv_header(&out),
+            "arc_length_m,drift_m,altitude_m,tension_n,angle_rad,stress_pa"
+        );
+        let text = std::fs::read_to_string(&out).unwrap();
+        assert_eq!(text.lines().count(), 1 + 51);
+        let last: Vec<f64> = text
+            .lines()
+            .last()
+            .unwrap()
+            .split(',')
+            .map(|c| c.parse().unwrap())
+            .collect();
+        assert!(
+            (last[0] - 500.0).abs() < 1e-6 && last[2].abs() < 1e-6,
+            "{last:?}"
+        );
+    }
+
+    #[test]
+    fn nearest_step_is_for_segments_only() {
+        aerostat()
+            .args(["profile", "--length-m", "1000", "--nearest-step"])
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(
+                "--nearest-step applies to --method segments only",
+            ));
+    }
+}
+
+mod bad_input {
+    use super::*;
+
+    fn fails_with(args: &[&str], message: &str) {
+        aerostat()
+            .args(args)
+            .assert()
+            .code(2)
+            .stdout(predicate::str::is_empty())
+            .stderr(predicate::str::contains(message));
+    }
+
+    #[test]
+    fn negative_zero_nan_and_infinite_values_name_the_field() {
+        fails_with(
+            &["ascent", "--diameter-m", "-5"],
+            "balloon.diameter_m = -5 is invalid: must be finite and > 0",
+        );
+        fails_with(
+            &["ascent", "--diameter-m", "0"],
+            "balloon.diameter_m = 0 is invalid",
+        );
+        fails_with(
+            &["ascent", "--tether-diameter-m", "NaN"],
+            "tether.diameter_m = NaN is invalid",
+        );
+        fails_with(
+            &["ascent", "--elastic-modulus-pa", "inf"],
+            "tether.elastic_modulus_pa = inf is invalid",
+        );
+        fails_with(
+            &["ascent", "--wind-speed-m-per-s", "-1"],
+            "wind.reference_speed_m_per_s = -1 is invalid: must be finite and ≥ 0",
+        );
+        fails_with(
+            &["ascent", "--step-factor", "1.5"],
+            "numerics.step_factor = 1.5 is invalid: must be within (0, 1)",
+        );
+    }
+
+    #[test]
+    fn a_balloon_too_small_to_lift_itself() {
+        fails_with(
+            &["ascent", "--diameter-m", "2"],
+            "net lift -54.7 N at ground",
+        );
+        fails_with(
+            &["profile", "--length-m", "10", "--diameter-m", "2.5"],
+            "D must be ≥ 2.63 m for 10 kg",
+        );
+    }
+
+    #[test]
+    fn a_tether_too_heavy_to_leave_the_ground() {
+        fails_with(
+            &["ascent", "--tether-density-kg-per-m3", "1e7"],
+            "tether too heavy to leave the ground",
+        );
+    }
+
+    #[test]
+    fn a_length_beyond_l_max() {
+        fails_with(
+            &["profile", "--length-m", "2000"],
+            "L_max for this balloon is 1657.",
+        );
+        fails_with(
+            &["profile", "--length-m", "-3"],
+            "tether_length_m = -3 is invalid",
+        );
+    }
+
+    #[test]
+    fn a_site_above_the_troposphere() {
+        fails_with(
+            &["ascent", "--ground-altitude-m", "12000"],
+            "site.ground_altitude_m = 12000 is invalid",
+        );
+    }
+
+    #[test]
+    fn unknown_or_mistyped_toml_fields() {
+        let dir = tempfile::tempdir().unwrap();
+        let unknown = dir.path().join("unknown.toml");
+        std::fs::write(&unknown, "[balloon]\ndiametre_m = 5.0\n").unwrap();
+        fails_with(
+            &["ascent", "--config", unknown.to_str().unwrap()],
+            "unknown field `diametre_m`",
+        );
+        let mistyped = dir.path().join("mistyped.toml");
+        std::fs::write(&mistyped, "[wind]\nreference_speed_m_per_s = \"fast\"\n").unwrap();
+        fails_with(
+            &["ascent", "--config", mistyped.to_str().unwrap()],
+            "reference_speed_m_per_s",
+        );
+        fails_with(
+            &["ascent", "--config", "/nonexistent/x.toml"],
+            "cannot read /nonexistent/x.toml",
+        );
+    }
+
+    #[test]
+    fn an_unwritable_output_leaves_nothing_behind() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("missing").join("path.csv");
+        aerostat()
+            .args(["ascent", "--out"])
+            .arg(&out)
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains("path.csv"));
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
+
+    #[test]
+    fn an_unknown_flag_is_a_usage_error() {
+        aerostat()
+            .args(["ascent", "--diameter", "5"])
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains("--diameter-m"));
+    }
+}
+
+#[test]
+fn config_prints_toml_that_reads_back() {
+    let out = aerostat()
+        .args(["config", "--diameter-m", "6.5", "--model", "paper"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let c = aerostat::Config::from_toml_str(&text).unwrap();
+    assert_eq!(c.balloon.diameter_m, 6.5);
+    assert_eq!(c.model.profile, aerostat::config::ModelProfile::Paper);
+}
