@@ -162,6 +162,7 @@ pub fn march_continuous(model: &Model, altitude_m: f64, node_spacing_m: f64) -> 
             nodes.pop();
         }
         nodes.push(node(released, &out.y));
+        crate::tether::to_anchor_frame(&mut nodes, out.y[2]);
     }
     let margin = f.net_lift_n - released * w;
     if margin <= 0.0 {

@@ -57,7 +57,7 @@ impl Method {
 pub struct Node {
     /// Unstretched arc length from the balloon attachment point [m].
     pub arc_length_m: f64,
-    /// Horizontal distance downwind of the attachment point [m].
+    /// Horizontal position downwind of the anchor [m] (the attachment point is at X).
     pub drift_m: f64,
     /// Height above ground [m].
     pub altitude_m: f64,
@@ -101,8 +101,16 @@ pub struct TetherSolution {
     pub balloon_drag_n: f64,
     /// Segment or right-hand-side evaluations spent.
     pub evaluations: usize,
-    /// The tether shape, top to bottom (empty unless asked for).
+    /// The tether shape, top to bottom (empty unless asked for), in the anchor frame.
     pub nodes: Vec<Node>,
+}
+
+/// Nodes are accumulated as the offset from the attachment point towards the anchor; turn
+/// that into positions downwind of the anchor.
+pub(crate) fn to_anchor_frame(nodes: &mut [Node], drift_m: f64) {
+    for n in nodes {
+        n.drift_m = drift_m - n.drift_m;
+    }
 }
 
 /// Why no tether reaches the ground at this altitude.
@@ -269,6 +277,7 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
         prev_stop = stop;
     }
     let released = n as f64 * k;
+    to_anchor_frame(&mut nodes, x);
     let margin = f.net_lift_n - released * model.tether_weight_n_per_m;
     if margin <= 0.0 {
         return Ok(March::Infeasible(Infeasible::Overweight {

@@ -139,7 +139,7 @@ fn without_tether_drag_the_inextensible_tether_is_a_catenary() {
         let x = a * ((v0 / hf).asinh() - (v / hf).asinh());
         let z = z0 - a * ((1.0 + (v0 / hf).powi(2)).sqrt() - (1.0 + (v / hf).powi(2)).sqrt());
         assert!(
-            (n.drift_m - x).abs() < 1e-5 && (n.altitude_m - z).abs() < 1e-5,
+            (s.drift_m - n.drift_m - x).abs() < 1e-5 && (n.altitude_m - z).abs() < 1e-5,
             "s = {}",
             n.arc_length_m
         );
@@ -265,8 +265,11 @@ fn segment_method_converges_at_first_order_in_k() {
                 // HATASIM's X counts the whole last segment, part of which is below ground;
                 // interpolate to the ground crossing instead, as the length is.
                 let (a, b) = (s.nodes[s.nodes.len() - 2], s.nodes[s.nodes.len() - 1]);
-                let x = a.drift_m
+                // Nodes are in the anchor frame: the drift at the ground crossing is X minus
+                // the interpolated position there.
+                let at_ground = a.drift_m
                     + (b.drift_m - a.drift_m) * a.altitude_m / (a.altitude_m - b.altitude_m);
+                let x = s.drift_m - at_ground;
                 (
                     (s.continuous_length_m - c.released_length_m).abs(),
                     (x - c.drift_m).abs(),
