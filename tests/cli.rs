@@ -194,9 +194,21 @@ mod profile {
             .split(',')
             .map(|c| c.parse().unwrap())
             .collect();
+        // anchor frame: the last node is the anchor itself, at (0, 0)
         assert!(
-            (last[0] - 500.0).abs() < 1e-6 && last[2].abs() < 1e-6,
+            (last[0] - 500.0).abs() < 1e-6 && last[1].abs() < 1e-9 && last[2].abs() < 1e-6,
             "{last:?}"
+        );
+        let first: Vec<f64> = text
+            .lines()
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .map(|c| c.parse().unwrap())
+            .collect();
+        assert!(
+            first[0] == 0.0 && first[1] > 100.0,
+            "the balloon end is downwind: {first:?}"
         );
     }
 
