@@ -1,7 +1,7 @@
 # Thin wrappers over cargo and the binary. `make` = `make check` = what CI runs.
 CARGO ?= cargo
 
-.PHONY: check fmt fmt-check lint test test-unit test-cli proptest-long build ascent bench convergence doc clean
+.PHONY: check fmt fmt-check lint test test-unit test-cli proptest-long build ascent bench convergence fem-convergence doc clean
 
 check: fmt-check lint test
 
@@ -38,6 +38,9 @@ bench:
 
 convergence:
 	$(CARGO) run --release --example convergence
+
+fem-convergence:
+	$(CARGO) run --release --example fem_convergence
 
 doc:
 	$(CARGO) doc --no-deps

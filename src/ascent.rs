@@ -457,12 +457,19 @@ pub fn profile(
     crate::error::non_negative("tether_length_m", length_m)?;
     check_flies(model)?;
     let lo = 0.5 * model.diameter_m();
-    let (top, path) = match (method, lookup) {
+    // `reach`: the largest length the root on L(H) can hit; for segments the top solution's
+    // whole-segment length exceeds its interpolated one by up to K, and lengths in between
+    // are answered by H_max itself.
+    let (top, path, reach) = match (method, lookup) {
         (Method::Segments, Lookup::NearestStep) => {
             let (path, top, _, _) = stepped_ascent(model)?;
-            (top, path)
+            let reach = top.max_length_m;
+            (top, path, reach)
         }
-        _ => (top_by_root(model, method)?.0, Vec::new()),
+        _ => {
+            let (top, s) = top_by_root(model, method)?;
+            (top, Vec::new(), s.continuous_length_m)
+        }
     };
     if length_m > top.max_length_m {
         return Err(Error::LengthBeyondMax {
@@ -483,6 +490,8 @@ pub fn profile(
         _ => {
             if length_m == 0.0 {
                 lo
+            } else if length_m >= reach {
+                top.max_altitude_m
             } else {
                 let f = |u: f64| -> Result<f64> {
                     let h = path_altitude(lo, top.max_altitude_m, u);

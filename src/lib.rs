@@ -7,10 +7,11 @@
 //!
 //! Layers, inside out:
 //! - physics: [`atmosphere`] (Eqs 1–6), [`drag`] (Eqs 12, 13, 21, 22), [`balloon`]
-//!   (Eqs 7–11), [`tether`] (segment method, Eqs 14–25), [`continuum`] (the K → 0 ODE);
-//! - numerics: [`numerics`] (Brent roots via argmin, Dormand–Prince 5(4));
+//!   (Eqs 7–11), [`tether`] (segment method, Eqs 14–25), [`continuum`] (the K → 0 ODE),
+//!   [`fem`] (elastic catenary finite elements, Eqs 27–37);
+//! - numerics: [`numerics`] (Brent roots via argmin, Dormand–Prince 5(4), dense linear solve);
 //! - model: [`model`] (one resolved design), [`ascent`] (ascent path, maximum altitude,
-//!   profile at a given released length);
+//!   profile at a given released length), [`verify`] (the three tether models compared);
 //! - edges: the `aerostat` binary (`cli`), which alone prints.
 //!
 //! Conventions: SI units everywhere, the unit in every name. Heights h and the balloon
@@ -25,10 +26,12 @@ pub mod config;
 pub mod continuum;
 pub mod drag;
 pub mod error;
+pub mod fem;
 pub mod model;
 pub mod numerics;
 pub mod tether;
 pub mod units;
+pub mod verify;
 
 pub use config::Config;
 pub use error::{Error, Result};

@@ -360,3 +360,51 @@ fn config_prints_toml_that_reads_back() {
     assert_eq!(c.balloon.diameter_m, 6.5);
     assert_eq!(c.model.profile, aerostat::config::ModelProfile::Paper);
 }
+
+mod verify {
+    use super::*;
+
+    #[test]
+    fn prints_the_three_methods_and_their_gaps() {
+        aerostat()
+            .args(["verify", "--length-m", "800", "--elements", "20"])
+            .assert()
+            .success()
+            .stdout(predicate::str::contains(
+                "segments    continuous           fem",
+            ))
+            .stdout(predicate::str::contains("fem vs continuous"))
+            .stdout(predicate::str::contains("20 elements"));
+    }
+
+    #[test]
+    fn json_has_the_documented_keys() {
+        let v = json(&["verify", "--length-m", "1000", "--json"]);
+        for method in ["segments", "continuous", "fem"] {
+            for key in ["altitude_m", "drift_m", "tension_top_n", "tension_ground_n"] {
+                assert!(v["methods"][method][key].is_f64(), "{method}.{key}");
+            }
+        }
+        for key in ["elements", "iterations", "residual_n"] {
+            assert!(v["methods"]["fem"].get(key).is_some(), "fem.{key}");
+        }
+        assert!(v["max_shape_gap_m"].as_f64().unwrap() < 0.5);
+        assert!(v["max_tension_gap_percent"].as_f64().unwrap() < 0.1);
+    }
+
+    #[test]
+    fn bad_element_counts_and_lengths_are_errors() {
+        aerostat()
+            .args(["verify", "--length-m", "1000", "--elements", "0"])
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(
+                "elements = 0 is invalid: must be an integer within [1, 2000]",
+            ));
+        aerostat()
+            .args(["verify", "--length-m", "3000"])
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains("L_max for this balloon is"));
+    }
+}

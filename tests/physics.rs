@@ -287,3 +287,134 @@ fn segment_method_converges_at_first_order_in_k() {
         }
     }
 }
+
+mod finite_elements {
+    use super::*;
+    use aerostat::fem::{self, FemOptions, Start};
+    use aerostat::verify;
+
+    /// The largest length every method reaches (the segment method's L_max is up to one
+    /// segment shorter).
+    fn common_max_length(m: &Model) -> f64 {
+        let c = ascent::max_altitude_root(m, Method::Continuous)
+            .unwrap()
+            .max_length_m;
+        let s = ascent::max_altitude_root(m, Method::Segments)
+            .unwrap()
+            .max_length_m;
+        c.min(s)
+    }
+
+    /// Paper §4.2: FE and the force-balance methods agree. Table 1 at L = 1000 m and at L_max:
+    /// H, X and the top tension to 0.1 %, the shapes to 0.5 m everywhere.
+    #[test]
+    fn fem_agrees_with_the_segment_and_continuous_methods() {
+        let m = model(|_| {});
+        for l in [1000.0, common_max_length(&m)] {
+            let c = verify::compare(&m, l, &FemOptions::default()).unwrap();
+            let v = &c.verification;
+            for (name, other) in [
+                ("continuous", &v.methods.continuous),
+                ("segments", &v.methods.segments),
+            ] {
+                let f = &v.methods.fem;
+                let rel = |a: f64, b: f64| ((a - b) / b).abs();
+                assert!(
+                    rel(f.altitude_m, other.altitude_m) < 1e-3,
+                    "L {l} {name}: H"
+                );
+                assert!(rel(f.drift_m, other.drift_m) < 1e-3, "L {l} {name}: X");
+                assert!(
+                    rel(f.tension_top_n, other.tension_top_n) < 1e-3,
+                    "L {l} {name}: T"
+                );
+            }
+            assert!(
+                v.max_shape_gap_m < 0.5,
+                "L {l}: shape gap {}",
+                v.max_shape_gap_m
+            );
+            assert!(
+                v.max_tension_gap_percent < 0.1,
+                "L {l}: tension gap {}",
+                v.max_tension_gap_percent
+            );
+            assert!(c.fem.residual_n < 1e-6, "residual {}", c.fem.residual_n);
+        }
+    }
+
+    /// More elements converge on the continuum at second order (the drag is lumped to nodes
+    /// with linear shape functions).
+    #[test]
+    fn more_elements_converge_at_second_order() {
+        let m = model(|_| {});
+        let c = ascent::profile(&m, Method::Continuous, 1000.0, Lookup::Root, 0.0).unwrap();
+        let gaps: Vec<f64> = [10, 20, 40]
+            .iter()
+            .map(|&n| {
+                let f = fem::solve(
+                    &m,
+                    1000.0,
+                    &FemOptions {
+                        elements: n,
+                        ..FemOptions::default()
+                    },
+                )
+                .unwrap();
+                (f.altitude_m - c.altitude_m).abs()
+            })
+            .collect();
+        for w in gaps.windows(2) {
+            let order = (w[0] / w[1]).log2();
+            assert!((1.7..2.3).contains(&order), "order {order} ({gaps:?})");
+        }
+    }
+
+    /// The FE equilibrium is the model's own: started from the vertical tether (wind in load
+    /// steps if needed) it is the same as from the continuous solution.
+    #[test]
+    fn the_fem_answer_does_not_depend_on_the_start() {
+        let m = model(|_| {});
+        let opts = |start| FemOptions {
+            elements: 20,
+            start,
+            ..FemOptions::default()
+        };
+        let a = fem::solve(&m, 1200.0, &opts(Start::Continuous)).unwrap();
+        let b = fem::solve(&m, 1200.0, &opts(Start::Vertical)).unwrap();
+        assert_relative_eq!(a.altitude_m, b.altitude_m, max_relative = 1e-9);
+        assert_relative_eq!(a.drift_m, b.drift_m, max_relative = 1e-9);
+        assert_relative_eq!(a.tension_ground_n, b.tension_ground_n, max_relative = 1e-8);
+    }
+
+    /// Newton without the force-march relaxation, from the continuous start: converges, and
+    /// quadratically at the end (each residual below a constant times the previous squared).
+    #[test]
+    fn newton_converges_quadratically_near_the_solution() {
+        let m = model(|_| {});
+        let f = fem::solve(
+            &m,
+            1000.0,
+            &FemOptions {
+                elements: 5,
+                relax_tolerance_m: f64::INFINITY,
+                ..FemOptions::default()
+            },
+        )
+        .unwrap();
+        let h = &f.residual_history_n;
+        assert!(h.len() >= 4, "{h:?}");
+        // the last steps above the round-off floor (1e-6 N)
+        let tail: Vec<f64> = h.iter().copied().filter(|r| *r > 1e-6).collect();
+        let k = tail.len();
+        assert!(k >= 3, "{h:?}");
+        let (r0, r1, r2) = (tail[k - 3], tail[k - 2], tail[k - 1]);
+        // Quadratic: r_{k+1} ≈ C r_k² with C not growing, so the contraction accelerates.
+        let (c1, c2) = (r1 / (r0 * r0), r2 / (r1 * r1));
+        assert!(c2 < 10.0 * c1, "C grew from {c1} to {c2}: {h:?}");
+        assert!(
+            r2 / r1 < 0.2 * (r1 / r0),
+            "contraction did not accelerate: {h:?}"
+        );
+    }
+}

@@ -27,6 +27,10 @@ pub enum Command {
     ///
     /// Example: aerostat profile --length-m 1000 --json
     Profile(ProfileArgs),
+    /// Cross-check one length with the segment, continuous and finite-element models.
+    ///
+    /// Example: aerostat verify --length-m 1000 --elements 40 --json
+    Verify(VerifyArgs),
     /// Print the resolved parameters as TOML (a starting point for --config).
     Config(DesignArgs),
 }
@@ -210,6 +214,27 @@ pub struct ProfileArgs {
     #[arg(long, short = 'o', value_name = "FILE")]
     pub out: Option<PathBuf>,
     /// Print {"summary": …, "nodes": […]} as JSON instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `aerostat verify`.
+#[derive(Debug, Args)]
+pub struct VerifyArgs {
+    /// Released (unstretched) tether length L [m], within (0, L_max].
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub length_m: f64,
+    /// The design.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Finite elements (equal unstretched lengths), 1–2000.
+    #[arg(long, value_name = "N", default_value_t = 40)]
+    pub elements: usize,
+    /// Start the FE Newton iteration from the vertical hanging tether instead of the continuous
+    /// solution (slower; the same equilibrium).
+    #[arg(long)]
+    pub vertical_start: bool,
+    /// Print {"methods": {...}, "max_shape_gap_m": …, "max_tension_gap_percent": …} as JSON.
     #[arg(long)]
     pub json: bool,
 }

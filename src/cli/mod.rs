@@ -19,6 +19,7 @@ pub fn run() -> Result<u8> {
     match cli.command {
         Command::Ascent(a) => run_ascent(a),
         Command::Profile(p) => run_profile(p),
+        Command::Verify(v) => run_verify(v),
         Command::Config(d) => {
             let c = d.config()?;
             let text = toml::to_string(&c)?;
@@ -259,5 +260,80 @@ fn run_profile(p: args::ProfileArgs) -> Result<u8> {
     if let Some(path) = &p.out {
         writeln!(out, "  nodes written to {}", path.display())?;
     }
+    Ok(0)
+}
+
+fn run_verify(v: args::VerifyArgs) -> Result<u8> {
+    let config = v.design.config()?;
+    let model = Model::new(&config)?;
+    let options = aerostat::fem::FemOptions {
+        elements: v.elements,
+        start: if v.vertical_start {
+            aerostat::fem::Start::Vertical
+        } else {
+            aerostat::fem::Start::Continuous
+        },
+        ..Default::default()
+    };
+    let c = aerostat::verify::compare(&model, v.length_m, &options)?;
+    let r = &c.verification;
+    let mut out = std::io::stdout().lock();
+    if v.json {
+        serde_json::to_writer(&mut out, r)?;
+        writeln!(out)?;
+        return Ok(0);
+    }
+    let m = &r.methods;
+    writeln!(
+        out,
+        "aerostat verify: D = {} m, L = {} m, model {}",
+        model.diameter_m(),
+        v.length_m,
+        model.options.profile.name()
+    )?;
+    writeln!(
+        out,
+        "  {:<22}{:>14}{:>14}{:>14}",
+        "", "segments", "continuous", "fem"
+    )?;
+    let row = |out: &mut std::io::StdoutLock,
+               name: &str,
+               f: fn(&aerostat::verify::MethodResult) -> f64| {
+        writeln!(
+            out,
+            "  {:<22}{:>14.3}{:>14.3}{:>14.3}",
+            name,
+            f(&m.segments),
+            f(&m.continuous),
+            f(&m.fem)
+        )
+    };
+    row(&mut out, "altitude [m]", |x| x.altitude_m)?;
+    row(&mut out, "drift [m]", |x| x.drift_m)?;
+    row(&mut out, "tension at top [N]", |x| x.tension_top_n)?;
+    row(&mut out, "tension at ground [N]", |x| x.tension_ground_n)?;
+    row(&mut out, "released length [m]", |x| x.tether_length_m)?;
+    writeln!(
+        out,
+        "  fem: {} elements, {} Newton iterations, residual {:.2e} N",
+        c.fem.elements, c.fem.iterations, c.fem.residual_n
+    )?;
+    let g = &r.gaps;
+    for (name, gap) in [
+        ("fem vs continuous", g.fem_vs_continuous),
+        ("fem vs segments", g.fem_vs_segments),
+        ("segments vs continuous", g.segments_vs_continuous),
+    ] {
+        writeln!(
+            out,
+            "  {name:<24} shape gap {:>8.4} m   tension gap {:>8.4} %",
+            gap.shape_m, gap.tension_percent
+        )?;
+    }
+    writeln!(
+        out,
+        "  largest: shape {:.4} m, tension {:.4} %",
+        r.max_shape_gap_m, r.max_tension_gap_percent
+    )?;
     Ok(0)
 }
