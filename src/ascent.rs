@@ -442,6 +442,97 @@ pub enum Lookup {
     NearestStep,
 }
 
+/// What a design can reach: the root-found maximum and the largest length the root on L(H)
+/// hits (for segments the top solution's whole-segment length exceeds its interpolated one by
+/// up to K; lengths in between are answered by H_max itself).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reach {
+    /// Method the reach was found with.
+    pub method: Method,
+    /// The maximum altitude and L_max.
+    pub top: MaxAltitude,
+    /// The solution at H_max.
+    pub top_solution: TetherSolution,
+    /// Largest continuous length [m].
+    pub reach_m: f64,
+}
+
+/// The reach of the design with `method` (checks that it flies).
+///
+/// # Errors
+/// [`Error::BalloonTooSmall`], [`Error::TetherTooHeavy`], or a solver failure.
+pub fn reach(model: &Model, method: Method) -> Result<Reach> {
+    check_flies(model)?;
+    let (top, top_solution) = top_by_root(model, method)?;
+    Ok(Reach {
+        method,
+        reach_m: top_solution.continuous_length_m,
+        top,
+        top_solution,
+    })
+}
+
+/// The equilibrium at released length `length_m` within a known reach, solving L(H) = L by
+/// Brent on the path parameter u ∈ [`u_lo`, 1] (H = D/2 + (H_max − D/2)(1 − (1 − u)²)); returns
+/// the solution and its u, so a caller walking up in L can narrow the next bracket.
+///
+/// # Errors
+/// [`Error::LengthBeyondMax`] above L_max, or a solver failure.
+pub fn at_length(
+    model: &Model,
+    reach: &Reach,
+    length_m: f64,
+    u_lo: f64,
+    node_spacing_m: f64,
+) -> Result<(TetherSolution, f64)> {
+    crate::error::non_negative("tether_length_m", length_m)?;
+    let top = &reach.top;
+    if length_m > top.max_length_m {
+        return Err(Error::LengthBeyondMax {
+            length_m,
+            max_length_m: top.max_length_m,
+        });
+    }
+    let lo = 0.5 * model.diameter_m();
+    let u = if length_m == 0.0 {
+        0.0
+    } else if length_m >= reach.reach_m {
+        1.0
+    } else {
+        let f = |u: f64| -> Result<f64> {
+            let h = path_altitude(lo, top.max_altitude_m, u);
+            Ok(match march(model, reach.method, h, false, 0.0)? {
+                March::Grounded(s) => s.continuous_length_m - length_m,
+                March::Infeasible(_) => top.max_length_m - length_m,
+            })
+        };
+        root::brent(f, u_lo.clamp(0.0, 1.0), 1.0, 1e-13, 200)
+            .map_err(|e| match e {
+                root::RootError::Function(inner) => inner,
+                other => Error::NoConvergence {
+                    what: format!("altitude for tether_length_m = {length_m}"),
+                    detail: format!("{other:?}"),
+                },
+            })?
+            .x
+    };
+    if u >= 1.0 && node_spacing_m <= 0.0 {
+        return Ok((reach.top_solution.clone(), 1.0));
+    }
+    let altitude_m = if u >= 1.0 {
+        top.max_altitude_m
+    } else {
+        path_altitude(lo, top.max_altitude_m, u)
+    };
+    let s = march(model, reach.method, altitude_m, true, node_spacing_m)?
+        .grounded()
+        .ok_or_else(|| Error::NoConvergence {
+            what: format!("profile at tether_length_m = {length_m}"),
+            detail: format!("no equilibrium at H = {altitude_m} m"),
+        })?;
+    Ok((s, u))
+}
+
 /// The equilibrium at released length `length_m`, with the tether nodes.
 ///
 /// # Errors
@@ -456,68 +547,31 @@ pub fn profile(
 ) -> Result<TetherSolution> {
     crate::error::non_negative("tether_length_m", length_m)?;
     check_flies(model)?;
-    let lo = 0.5 * model.diameter_m();
-    // `reach`: the largest length the root on L(H) can hit; for segments the top solution's
-    // whole-segment length exceeds its interpolated one by up to K, and lengths in between
-    // are answered by H_max itself.
-    let (top, path, reach) = match (method, lookup) {
-        (Method::Segments, Lookup::NearestStep) => {
-            let (path, top, _, _) = stepped_ascent(model)?;
-            let reach = top.max_length_m;
-            (top, path, reach)
+    if lookup == Lookup::NearestStep && method == Method::Segments {
+        let (path, top, _, _) = stepped_ascent(model)?;
+        if length_m > top.max_length_m {
+            return Err(Error::LengthBeyondMax {
+                length_m,
+                max_length_m: top.max_length_m,
+            });
         }
-        _ => {
-            let (top, s) = top_by_root(model, method)?;
-            (top, Vec::new(), s.continuous_length_m)
-        }
-    };
-    if length_m > top.max_length_m {
-        return Err(Error::LengthBeyondMax {
-            length_m,
-            max_length_m: top.max_length_m,
-        });
-    }
-    let altitude_m = match lookup {
-        Lookup::NearestStep if method == Method::Segments => path
+        let altitude_m = path
             .iter()
             .min_by(|a, b| {
                 (a.tether_length_m - length_m)
                     .abs()
                     .total_cmp(&(b.tether_length_m - length_m).abs())
             })
-            .map(|p| p.altitude_m)
-            .unwrap_or(top.max_altitude_m),
-        _ => {
-            if length_m == 0.0 {
-                lo
-            } else if length_m >= reach {
-                top.max_altitude_m
-            } else {
-                let f = |u: f64| -> Result<f64> {
-                    let h = path_altitude(lo, top.max_altitude_m, u);
-                    let m = march(model, method, h, false, 0.0)?;
-                    Ok(match m {
-                        March::Grounded(s) => s.continuous_length_m - length_m,
-                        March::Infeasible(_) => top.max_length_m - length_m,
-                    })
-                };
-                let r = root::brent(f, 0.0, 1.0, 1e-13, 200).map_err(|e| match e {
-                    root::RootError::Function(inner) => inner,
-                    other => Error::NoConvergence {
-                        what: format!("altitude for tether_length_m = {length_m}"),
-                        detail: format!("{other:?}"),
-                    },
-                })?;
-                path_altitude(lo, top.max_altitude_m, r.x)
-            }
-        }
-    };
-    march(model, method, altitude_m, true, node_spacing_m)?
-        .grounded()
-        .ok_or_else(|| Error::NoConvergence {
-            what: format!("profile at tether_length_m = {length_m}"),
-            detail: format!("no equilibrium at H = {altitude_m} m"),
-        })
+            .map_or(top.max_altitude_m, |p| p.altitude_m);
+        return march(model, method, altitude_m, true, node_spacing_m)?
+            .grounded()
+            .ok_or_else(|| Error::NoConvergence {
+                what: format!("profile at tether_length_m = {length_m}"),
+                detail: format!("no equilibrium at H = {altitude_m} m"),
+            });
+    }
+    let r = reach(model, method)?;
+    Ok(at_length(model, &r, length_m, 0.0, node_spacing_m)?.0)
 }
 
 #[cfg(test)]
