@@ -68,6 +68,12 @@ pub enum Error {
     /// A configuration file that cannot be read or parsed.
     #[error("config: {0}")]
     Config(String),
+    /// A file that cannot be read or written.
+    #[error("{0}")]
+    Io(String),
+    /// A design database that is missing, corrupt, or does not match the question.
+    #[error("database {0}")]
+    Database(String),
 }
 
 /// Result alias of the library.

@@ -29,6 +29,8 @@ pub mod error;
 pub mod fem;
 pub mod model;
 pub mod numerics;
+pub mod store;
+pub mod sweep;
 pub mod tether;
 pub mod units;
 pub mod verify;

@@ -31,6 +31,10 @@ pub enum Command {
     ///
     /// Example: aerostat verify --length-m 1000 --elements 40 --json
     Verify(VerifyArgs),
+    /// Build the design database: a parallel sweep over diameter × tether length into Parquet.
+    ///
+    /// Example: aerostat build --d-max-m 10 --out data/design.parquet --threads 2
+    Build(BuildArgs),
     /// Print the resolved parameters as TOML (a starting point for --config).
     Config(DesignArgs),
 }
@@ -237,4 +241,52 @@ pub struct VerifyArgs {
     /// Print {"methods": {...}, "max_shape_gap_m": …, "max_tension_gap_percent": …} as JSON.
     #[arg(long)]
     pub json: bool,
+}
+
+/// The database grid and output (shared by `build` and the commands that build on demand).
+#[derive(Debug, Args, Clone)]
+pub struct GridArgs {
+    /// Smallest diameter [m] (default: the smallest that flies, rounded up to the step: 2.63
+    /// for Table 1).
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub d_min_m: Option<f64>,
+    /// Largest diameter [m].
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 10.0,
+        allow_negative_numbers = true
+    )]
+    pub d_max_m: f64,
+    /// Diameter step [m].
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 0.01,
+        allow_negative_numbers = true
+    )]
+    pub d_step_m: f64,
+    /// Samples of the normalised length u = L/L_max(D) in [0, 1] per diameter.
+    #[arg(long, value_name = "N", default_value_t = 101)]
+    pub length_samples: usize,
+}
+
+/// `aerostat build`.
+#[derive(Debug, Args)]
+pub struct BuildArgs {
+    /// The design (everything but the diameter, which the grid sweeps).
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// The grid.
+    #[command(flatten)]
+    pub grid: GridArgs,
+    /// Output Parquet file (a shard defaults to data/design.shard-I-of-N.parquet).
+    #[arg(long, short = 'o', value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Build only shard I of N (interleaved blocks of 8 diameters), e.g. 2/8.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
 }

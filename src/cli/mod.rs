@@ -2,6 +2,7 @@
 //! module that prints.
 
 mod args;
+mod database;
 mod output;
 
 use anyhow::{bail, Result};
@@ -20,6 +21,7 @@ pub fn run() -> Result<u8> {
         Command::Ascent(a) => run_ascent(a),
         Command::Profile(p) => run_profile(p),
         Command::Verify(v) => run_verify(v),
+        Command::Build(b) => run_build(b),
         Command::Config(d) => {
             let c = d.config()?;
             let text = toml::to_string(&c)?;
@@ -260,6 +262,25 @@ fn run_profile(p: args::ProfileArgs) -> Result<u8> {
     if let Some(path) = &p.out {
         writeln!(out, "  nodes written to {}", path.display())?;
     }
+    Ok(0)
+}
+
+fn run_build(b: args::BuildArgs) -> Result<u8> {
+    let config = b.design.config()?;
+    let shard = b
+        .shard
+        .as_deref()
+        .map(aerostat::sweep::Shard::parse)
+        .transpose()?;
+    let out = b.out.clone().unwrap_or_else(|| match shard {
+        Some(s) => std::path::PathBuf::from(format!(
+            "data/design.shard-{}-of-{}.parquet",
+            s.index, s.count
+        )),
+        None => std::path::PathBuf::from(database::DEFAULT_DB),
+    });
+    let summary = database::build(&config, &b.grid, shard, b.threads, &out)?;
+    println!("{summary}");
     Ok(0)
 }
 

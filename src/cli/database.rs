@@ -1,0 +1,118 @@
+//! Building and opening the design database from the command line: grid defaults, thread
+//! pool, the progress bar (only on a terminal), and the build-on-demand used by the queries.
+
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::Path;
+use std::time::Instant;
+
+use aerostat::config::Config;
+use aerostat::store::{self, DbMetadata, DesignTable};
+use aerostat::sweep::{self, Shard, SweepGrid};
+
+use super::args::GridArgs;
+
+/// Where `build` writes and the queries read by default.
+pub const DEFAULT_DB: &str = "data/design.parquet";
+
+/// The grid the flags describe, with the default smallest diameter resolved.
+pub fn grid(config: &Config, g: &GridArgs) -> Result<SweepGrid> {
+    let d_min_m = match g.d_min_m {
+        Some(d) => d,
+        None => sweep::smallest_flying_diameter_m(config, g.d_step_m)?,
+    };
+    let grid = SweepGrid {
+        d_min_m,
+        d_max_m: g.d_max_m,
+        d_step_m: g.d_step_m,
+        length_samples: g.length_samples,
+    };
+    grid.validate()?;
+    Ok(grid)
+}
+
+/// Run the sweep and write the database; returns a one-paragraph summary.
+pub fn build(
+    config: &Config,
+    g: &GridArgs,
+    shard: Option<Shard>,
+    threads: Option<usize>,
+    out: &Path,
+) -> Result<String> {
+    let grid = grid(config, g)?;
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
+    let diameters = (0..grid.diameter_count())
+        .filter(|&i| shard.is_none_or(|s| s.holds(i)))
+        .count();
+    let bar = if std::io::stderr().is_terminal() {
+        let b = ProgressBar::new(diameters as u64);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:40}] {pos}/{len} diameters, eta {eta}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        b
+    } else {
+        ProgressBar::hidden()
+    };
+    let start = Instant::now();
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        anyhow::ensure!(
+            (1..=1024).contains(&n),
+            "--threads = {n} is invalid: must be within [1, 1024]"
+        );
+        pool = pool.num_threads(n);
+    }
+    let pool = pool.build().context("cannot start the worker threads")?;
+    let rows = pool.install(|| sweep::run(config, &grid, shard, &|| bar.inc(1)))?;
+    bar.finish_and_clear();
+    let seconds = start.elapsed().as_secs_f64();
+    let meta = DbMetadata {
+        parameters: config.clone(),
+        grid: grid.clone(),
+        method: "continuous".into(),
+        crate_version: env!("CARGO_PKG_VERSION").into(),
+        schema_version: store::SCHEMA_VERSION,
+        shard,
+        build_seconds: seconds,
+    };
+    store::write(out, &rows, &meta)?;
+    let failed = rows.iter().filter(|r| r.status != "ok").count();
+    Ok(format!(
+        "aerostat build: {} rows ({diameters} diameters {}–{} m × {} lengths{}), {failed} failed, {seconds:.1} s → {}",
+        rows.len(),
+        grid.d_min_m,
+        grid.d_max_m,
+        grid.length_samples,
+        shard.map_or(String::new(), |s| format!(", shard {}/{}", s.index, s.count)),
+        out.display()
+    ))
+}
+
+/// Open the database at `path` for `config`: build the default one first if it is missing and
+/// `path` is the default, rebuild on request, and refuse one built with other parameters.
+pub fn open(config: &Config, path: &Path, rebuild: bool) -> Result<DesignTable> {
+    let is_default = path == Path::new(DEFAULT_DB);
+    if rebuild || (!path.exists() && is_default) {
+        let defaults = GridArgs {
+            d_min_m: None,
+            d_max_m: 10.0,
+            d_step_m: 0.01,
+            length_samples: 101,
+        };
+        eprintln!(
+            "aerostat: building the design database {} (once; a few seconds)…",
+            path.display()
+        );
+        let summary = build(config, &defaults, None, None, path)?;
+        eprintln!("{summary}");
+    }
+    let table = store::load(path)?;
+    store::check_matches(&table, config, path)?;
+    Ok(table)
+}

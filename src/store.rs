@@ -1,0 +1,595 @@
+//! The design database on disk: Parquet files written with arrow-rs (ZSTD), one or many shard
+//! files read back into a [`DesignTable`] grid, and atomic file writes.
+//!
+//! File layout: one row per (D, L) cell with the columns of [`crate::sweep::DesignRow`]
+//! (SI units, unit in each name; value columns nullable, null for a failed cell), sorted by
+//! `diameter_m` then `tether_length_m`. Key-value metadata (`aerostat.*`): the full parameter
+//! set as JSON (`parameters`), the grid (`grid`), the solver method, the crate version, the
+//! schema version, the shard and the build duration. Any Parquet reader sees the table and the
+//! metadata (pandas, polars, DuckDB, pyarrow).
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray};
+use arrow_schema::{DataType, Field, Schema};
+use parquet::arrow::ArrowWriter;
+use parquet::basic::{Compression, ZstdLevel};
+use parquet::file::metadata::KeyValue;
+use parquet::file::properties::WriterProperties;
+use serde::{Deserialize, Serialize};
+
+use crate::config::Config;
+use crate::error::{Error, Result};
+use crate::sweep::{DesignRow, Shard, SweepGrid};
+
+/// Version of the file layout; bumped on any column or metadata change.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// Value columns in file order (after `diameter_m, tether_length_m, length_fraction`).
+pub const VALUE_COLUMNS: [&str; 10] = [
+    "altitude_m",
+    "drift_m",
+    "tension_top_n",
+    "tension_ground_n",
+    "stress_max_pa",
+    "safety_factor",
+    "deformed_length_m",
+    "angle_top_rad",
+    "net_lift_n",
+    "balloon_drag_n",
+];
+
+/// What a database file says about itself.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DbMetadata {
+    /// Parameters of every design in it.
+    pub parameters: Config,
+    /// The sweep grid.
+    pub grid: SweepGrid,
+    /// Tether solver.
+    pub method: String,
+    /// Crate version that wrote it.
+    pub crate_version: String,
+    /// [`SCHEMA_VERSION`] at writing.
+    pub schema_version: u32,
+    /// The shard this file holds (None: the whole grid).
+    pub shard: Option<Shard>,
+    /// Wall time of the build [s].
+    pub build_seconds: f64,
+}
+
+/// Write `path` through a temporary sibling renamed into place: on any failure the temporary
+/// file is removed and `path` is left as it was.
+///
+/// # Errors
+/// [`Error::Io`] naming the path.
+pub fn write_atomically(
+    path: &Path,
+    fill: impl FnOnce(&mut File) -> std::result::Result<(), String>,
+) -> Result<()> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+    let io = |what: &str, e: &dyn std::fmt::Display| {
+        Error::Io(format!("{what} {}: {e}", path.display()))
+    };
+    let result = (|| {
+        let mut file = File::create(&tmp).map_err(|e| io("cannot create", &e))?;
+        fill(&mut file).map_err(|e| io("cannot write", &e))?;
+        file.flush().map_err(|e| io("cannot write", &e))?;
+        file.sync_all().ok();
+        std::fs::rename(&tmp, path).map_err(|e| io("cannot write", &e))
+    })();
+    if result.is_err() {
+        std::fs::remove_file(&tmp).ok();
+    }
+    result
+}
+
+fn schema() -> Schema {
+    let mut fields = vec![
+        Field::new("diameter_m", DataType::Float64, false),
+        Field::new("tether_length_m", DataType::Float64, false),
+        Field::new("length_fraction", DataType::Float64, false),
+    ];
+    fields.extend(
+        VALUE_COLUMNS
+            .iter()
+            .map(|c| Field::new(*c, DataType::Float64, true)),
+    );
+    fields.push(Field::new("status", DataType::Utf8, false));
+    Schema::new(fields)
+}
+
+fn value(r: &DesignRow, column: &str) -> Option<f64> {
+    match column {
+        "altitude_m" => r.altitude_m,
+        "drift_m" => r.drift_m,
+        "tension_top_n" => r.tension_top_n,
+        "tension_ground_n" => r.tension_ground_n,
+        "stress_max_pa" => r.stress_max_pa,
+        "safety_factor" => r.safety_factor,
+        "deformed_length_m" => r.deformed_length_m,
+        "angle_top_rad" => r.angle_top_rad,
+        "net_lift_n" => r.net_lift_n,
+        "balloon_drag_n" => r.balloon_drag_n,
+        _ => None,
+    }
+}
+
+/// Write `rows` (sorted by D then L) and `meta` to `path` as Parquet (ZSTD), atomically.
+///
+/// # Errors
+/// [`Error::Io`] when the file cannot be written.
+pub fn write(path: &Path, rows: &[DesignRow], meta: &DbMetadata) -> Result<()> {
+    let schema = Arc::new(schema());
+    let col = |f: &dyn Fn(&DesignRow) -> f64| -> ArrayRef {
+        Arc::new(Float64Array::from_iter_values(rows.iter().map(f)))
+    };
+    let mut columns: Vec<ArrayRef> = vec![
+        col(&|r| r.diameter_m),
+        col(&|r| r.tether_length_m),
+        col(&|r| r.length_fraction),
+    ];
+    for c in VALUE_COLUMNS {
+        columns.push(Arc::new(
+            rows.iter().map(|r| value(r, c)).collect::<Float64Array>(),
+        ));
+    }
+    columns.push(Arc::new(
+        rows.iter()
+            .map(|r| Some(r.status.as_str()))
+            .collect::<StringArray>(),
+    ));
+    let batch =
+        RecordBatch::try_new(schema.clone(), columns).map_err(|e| Error::Io(e.to_string()))?;
+    let kv = vec![
+        KeyValue::new("aerostat.parameters".to_owned(), to_json(&meta.parameters)),
+        KeyValue::new("aerostat.grid".to_owned(), to_json(&meta.grid)),
+        KeyValue::new("aerostat.method".to_owned(), meta.method.clone()),
+        KeyValue::new(
+            "aerostat.crate_version".to_owned(),
+            meta.crate_version.clone(),
+        ),
+        KeyValue::new(
+            "aerostat.schema_version".to_owned(),
+            meta.schema_version.to_string(),
+        ),
+        KeyValue::new("aerostat.shard".to_owned(), to_json(&meta.shard)),
+        KeyValue::new(
+            "aerostat.build_seconds".to_owned(),
+            format!("{:.3}", meta.build_seconds),
+        ),
+        KeyValue::new(
+            "aerostat.units".to_owned(),
+            "SI; heights above the ground anchor; see column names".to_owned(),
+        ),
+    ];
+    let props = WriterProperties::builder()
+        .set_compression(Compression::ZSTD(ZstdLevel::default()))
+        .set_key_value_metadata(Some(kv))
+        .build();
+    write_atomically(path, |file| {
+        let mut w = ArrowWriter::try_new(file, schema, Some(props)).map_err(|e| e.to_string())?;
+        w.write(&batch).map_err(|e| e.to_string())?;
+        w.close().map_err(|e| e.to_string())?;
+        Ok(())
+    })
+}
+
+/// JSON text of a metadata value (configs, grids and shards always serialise).
+fn to_json<T: Serialize>(value: &T) -> String {
+    serde_json::to_string(value).unwrap_or_else(|e| format!("\"unserialisable: {e}\""))
+}
+
+/// Read one file's aerostat metadata.
+///
+/// # Errors
+/// [`Error::Database`] for a file that is not Parquet, is truncated, or lacks the metadata.
+pub fn read_metadata(path: &Path) -> Result<DbMetadata> {
+    use parquet::file::reader::FileReader;
+    let bad = |why: String| Error::Database(format!("{}: {why}", path.display()));
+    let file = File::open(path).map_err(|e| bad(format!("cannot open: {e}")))?;
+    let reader = parquet::file::reader::SerializedFileReader::new(file)
+        .map_err(|e| bad(format!("not a Parquet file or truncated ({e})")))?;
+    let kv: BTreeMap<String, String> = reader
+        .metadata()
+        .file_metadata()
+        .key_value_metadata()
+        .map(|v| {
+            v.iter()
+                .filter_map(|k| Some((k.key.clone(), k.value.clone()?)))
+                .collect()
+        })
+        .unwrap_or_default();
+    let get = |k: &str| {
+        kv.get(k)
+            .ok_or_else(|| bad(format!("not an aerostat database (no {k} metadata)")))
+    };
+    let schema_version: u32 = get("aerostat.schema_version")?
+        .parse()
+        .map_err(|e| bad(format!("schema version: {e}")))?;
+    if schema_version != SCHEMA_VERSION {
+        return Err(bad(format!(
+            "schema version {schema_version}, this aerostat reads {SCHEMA_VERSION}: rebuild it"
+        )));
+    }
+    let parse = |k: &str| -> Result<serde_json::Value> {
+        serde_json::from_str(get(k)?).map_err(|e| bad(format!("{k}: {e}")))
+    };
+    Ok(DbMetadata {
+        parameters: serde_json::from_value(parse("aerostat.parameters")?)
+            .map_err(|e| bad(format!("parameters: {e}")))?,
+        grid: serde_json::from_value(parse("aerostat.grid")?)
+            .map_err(|e| bad(format!("grid: {e}")))?,
+        method: get("aerostat.method")?.clone(),
+        crate_version: get("aerostat.crate_version")?.clone(),
+        schema_version,
+        shard: serde_json::from_value(parse("aerostat.shard")?)
+            .map_err(|e| bad(format!("shard: {e}")))?,
+        build_seconds: get("aerostat.build_seconds")?.parse().unwrap_or(f64::NAN),
+    })
+}
+
+/// The Parquet files of a database: `path` itself, or every `*.parquet` in it if a directory.
+///
+/// # Errors
+/// [`Error::Database`] when the path is missing or the directory holds none.
+pub fn database_files(path: &Path) -> Result<Vec<PathBuf>> {
+    if path.is_dir() {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(path)
+            .map_err(|e| Error::Database(format!("{}: {e}", path.display())))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "parquet"))
+            .collect();
+        files.sort();
+        if files.is_empty() {
+            return Err(Error::Database(format!(
+                "{}: no .parquet files in this directory",
+                path.display()
+            )));
+        }
+        Ok(files)
+    } else if path.exists() {
+        Ok(vec![path.to_path_buf()])
+    } else {
+        Err(Error::Database(format!(
+            "{}: no such database (build it with `aerostat build`)",
+            path.display()
+        )))
+    }
+}
+
+/// Differences between two parameter sets, as "field = a (database) vs b (query)" lines.
+pub fn parameter_differences(database: &Config, query: &Config) -> Vec<String> {
+    fn flatten(prefix: &str, v: &serde_json::Value, out: &mut BTreeMap<String, String>) {
+        match v {
+            serde_json::Value::Object(m) => {
+                for (k, x) in m {
+                    flatten(
+                        &if prefix.is_empty() {
+                            k.clone()
+                        } else {
+                            format!("{prefix}.{k}")
+                        },
+                        x,
+                        out,
+                    );
+                }
+            }
+            other => {
+                out.insert(prefix.to_owned(), other.to_string());
+            }
+        }
+    }
+    let (mut a, mut b) = (BTreeMap::new(), BTreeMap::new());
+    flatten(
+        "",
+        &serde_json::to_value(database).unwrap_or_default(),
+        &mut a,
+    );
+    flatten("", &serde_json::to_value(query).unwrap_or_default(), &mut b);
+    let keys: std::collections::BTreeSet<&String> = a.keys().chain(b.keys()).collect();
+    keys.into_iter()
+        .filter(|k| a.get(*k) != b.get(*k))
+        .map(|k| {
+            format!(
+                "{k} = {} (database) vs {} (query)",
+                a.get(k).map_or("–", |s| s),
+                b.get(k).map_or("–", |s| s)
+            )
+        })
+        .collect()
+}
+
+/// A database in memory: the rectangular (D, u) grid of every column, row-major
+/// (`index = i·n_u + j` for diameter i, length fraction j). Failed cells hold NaN and
+/// `ok = false`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignTable {
+    /// Metadata (equal across shards).
+    pub meta: DbMetadata,
+    /// Diameters D_i [m].
+    pub diameters: Vec<f64>,
+    /// Length fractions u_j [-].
+    pub fractions: Vec<f64>,
+    /// Released length L [m].
+    pub tether_length_m: Vec<f64>,
+    /// Value columns by name ([`VALUE_COLUMNS`]).
+    pub values: BTreeMap<&'static str, Vec<f64>>,
+    /// Cell solved.
+    pub ok: Vec<bool>,
+    /// Files it was read from.
+    pub files: Vec<PathBuf>,
+}
+
+impl DesignTable {
+    /// Number of length fractions.
+    pub fn n_u(&self) -> usize {
+        self.fractions.len()
+    }
+
+    /// A value column.
+    pub fn column(&self, name: &str) -> &[f64] {
+        self.values.get(name).map_or(&[], |v| v.as_slice())
+    }
+
+    /// L_max of diameter `i` [m] (NaN if that diameter failed).
+    pub fn max_length_m(&self, i: usize) -> f64 {
+        let k = (i + 1) * self.n_u() - 1;
+        if self.ok[k] {
+            self.tether_length_m[k]
+        } else {
+            f64::NAN
+        }
+    }
+}
+
+/// A file's columns by name, nullable values (the last one, `status`, is Some(1) for "ok").
+type Columns = Vec<(String, Vec<Option<f64>>)>;
+
+fn read_columns(path: &Path) -> Result<Columns> {
+    use arrow_array::Array;
+    use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+    let bad = |why: String| Error::Database(format!("{}: {why}", path.display()));
+    let file = File::open(path).map_err(|e| bad(format!("cannot open: {e}")))?;
+    let reader = ParquetRecordBatchReaderBuilder::try_new(file)
+        .map_err(|e| bad(format!("not a Parquet file or truncated ({e})")))?
+        .build()
+        .map_err(|e| bad(e.to_string()))?;
+    let mut names: Vec<&str> = vec!["diameter_m", "tether_length_m", "length_fraction"];
+    names.extend(VALUE_COLUMNS);
+    let mut out: Vec<(String, Vec<Option<f64>>)> =
+        names.iter().map(|n| (n.to_string(), Vec::new())).collect();
+    let mut status = Vec::new();
+    for batch in reader {
+        let batch = batch.map_err(|e| bad(format!("corrupt data ({e})")))?;
+        for (name, col) in out.iter_mut() {
+            let a = batch
+                .column_by_name(name)
+                .ok_or_else(|| bad(format!("missing column {name}")))?;
+            let a = a
+                .as_any()
+                .downcast_ref::<Float64Array>()
+                .ok_or_else(|| bad(format!("column {name} is not Float64")))?;
+            col.extend((0..a.len()).map(|k| a.is_valid(k).then(|| a.value(k))));
+        }
+        let s = batch
+            .column_by_name("status")
+            .ok_or_else(|| bad("missing column status".into()))?;
+        let s = s
+            .as_any()
+            .downcast_ref::<StringArray>()
+            .ok_or_else(|| bad("column status is not text".into()))?;
+        status.extend((0..s.len()).map(|k| {
+            if s.is_valid(k) && s.value(k) == "ok" {
+                Some(1.0)
+            } else {
+                None
+            }
+        }));
+    }
+    out.push(("status".into(), status));
+    Ok(out)
+}
+
+/// Load a database — one file or a directory of shard files — into a [`DesignTable`].
+///
+/// # Errors
+/// [`Error::Database`] for a missing, non-Parquet, truncated or foreign file, shards built with
+/// different parameters or grids, and missing or duplicated diameters.
+pub fn load(path: &Path) -> Result<DesignTable> {
+    let files = database_files(path)?;
+    let meta = read_metadata(&files[0])?;
+    for f in &files[1..] {
+        let m = read_metadata(f)?;
+        let diffs = parameter_differences(&meta.parameters, &m.parameters);
+        if !diffs.is_empty() || m.grid != meta.grid || m.method != meta.method {
+            return Err(Error::Database(format!(
+                "shards disagree: {} and {} were built with different parameters or grids ({})",
+                files[0].display(),
+                f.display(),
+                if diffs.is_empty() {
+                    "grid or method".to_owned()
+                } else {
+                    diffs.join("; ")
+                }
+            )));
+        }
+    }
+    let grid = &meta.grid;
+    let (n_d, n_u) = (grid.diameter_count(), grid.length_samples);
+    let mut cells: Vec<Columns> = Vec::new();
+    let mut by_diameter: Vec<Option<(usize, usize)>> = vec![None; n_d]; // (file, first row)
+    for (fi, f) in files.iter().enumerate() {
+        let cols = read_columns(f)?;
+        let d = &cols[0].1;
+        if d.len() % n_u != 0 {
+            return Err(Error::Database(format!(
+                "{}: {} rows is not a whole number of diameters × {n_u} lengths",
+                f.display(),
+                d.len()
+            )));
+        }
+        for start in (0..d.len()).step_by(n_u) {
+            let dm = d[start].unwrap_or(f64::NAN);
+            let i = ((dm - grid.d_min_m) / grid.d_step_m).round();
+            if !(i >= 0.0 && (i as usize) < n_d && (grid.diameter(i as usize) - dm).abs() < 1e-6) {
+                return Err(Error::Database(format!(
+                    "{}: diameter {dm} m is not on the grid",
+                    f.display()
+                )));
+            }
+            let i = i as usize;
+            if by_diameter[i].is_some() {
+                return Err(Error::Database(format!(
+                    "diameter {dm} m appears twice (overlapping shards?)"
+                )));
+            }
+            by_diameter[i] = Some((fi, start));
+        }
+        cells.push(cols);
+    }
+    let missing: Vec<f64> = (0..n_d)
+        .filter(|&i| by_diameter[i].is_none())
+        .map(|i| grid.diameter(i))
+        .collect();
+    if !missing.is_empty() {
+        return Err(Error::Database(format!(
+            "{}: {} of {n_d} diameters missing (first {} m): a shard is missing",
+            path.display(),
+            missing.len(),
+            missing[0]
+        )));
+    }
+    let mut table = DesignTable {
+        meta: meta.clone(),
+        diameters: grid.diameters(),
+        fractions: grid.fractions(),
+        tether_length_m: Vec::with_capacity(n_d * n_u),
+        values: VALUE_COLUMNS
+            .iter()
+            .map(|c| (*c, Vec::with_capacity(n_d * n_u)))
+            .collect(),
+        ok: Vec::with_capacity(n_d * n_u),
+        files: files.clone(),
+    };
+    for slot in by_diameter.iter().take(n_d) {
+        let (fi, start) = slot.ok_or_else(|| Error::Database("internal: diameter slot".into()))?;
+        let cols = &cells[fi];
+        for j in 0..n_u {
+            let k = start + j;
+            let ok = cols[cols.len() - 1].1[k].is_some();
+            table.ok.push(ok);
+            table.tether_length_m.push(cols[1].1[k].unwrap_or(f64::NAN));
+            for (c, name) in VALUE_COLUMNS.iter().enumerate() {
+                let v = cols[3 + c].1[k].filter(|_| ok).unwrap_or(f64::NAN);
+                if let Some(col) = table.values.get_mut(name) {
+                    col.push(v);
+                }
+            }
+        }
+    }
+    Ok(table)
+}
+
+/// Check that a database answers questions about `config`.
+///
+/// # Errors
+/// [`Error::Database`] naming every differing field.
+pub fn check_matches(table: &DesignTable, config: &Config, path: &Path) -> Result<()> {
+    let diffs = parameter_differences(&table.meta.parameters, config);
+    if diffs.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::Database(format!(
+            "{} was built with other parameters than this query's: {} (rebuild with --rebuild or `aerostat build`)",
+            path.display(),
+            diffs.join("; ")
+        )))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep;
+
+    fn tiny() -> (Vec<DesignRow>, DbMetadata) {
+        let grid = SweepGrid {
+            d_min_m: 4.0,
+            d_max_m: 4.2,
+            d_step_m: 0.1,
+            length_samples: 4,
+        };
+        let config = Config::default();
+        let rows = sweep::run(&config, &grid, None, &|| {}).unwrap();
+        let meta = DbMetadata {
+            parameters: config,
+            grid,
+            method: "continuous".into(),
+            crate_version: env!("CARGO_PKG_VERSION").into(),
+            schema_version: SCHEMA_VERSION,
+            shard: None,
+            build_seconds: 0.1,
+        };
+        (rows, meta)
+    }
+
+    #[test]
+    fn write_then_load_round_trips_every_value() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("db.parquet");
+        let (rows, meta) = tiny();
+        write(&path, &rows, &meta).unwrap();
+        let t = load(&path).unwrap();
+        assert_eq!(t.meta, meta);
+        assert_eq!(t.tether_length_m.len(), rows.len());
+        for (k, r) in rows.iter().enumerate() {
+            assert_eq!(t.tether_length_m[k], r.tether_length_m);
+            assert_eq!(Some(t.column("altitude_m")[k]), r.altitude_m);
+            assert_eq!(Some(t.column("balloon_drag_n")[k]), r.balloon_drag_n);
+        }
+        assert_eq!(t.max_length_m(1), rows[7].tether_length_m);
+    }
+
+    #[test]
+    fn garbage_and_truncated_files_are_clear_errors() {
+        let dir = tempfile::tempdir().unwrap();
+        let junk = dir.path().join("junk.parquet");
+        std::fs::write(&junk, b"this is not parquet").unwrap();
+        let e = load(&junk).unwrap_err().to_string();
+        assert!(e.contains("not a Parquet file or truncated"), "{e}");
+        let (rows, meta) = tiny();
+        let good = dir.path().join("good.parquet");
+        write(&good, &rows, &meta).unwrap();
+        let bytes = std::fs::read(&good).unwrap();
+        let cut = dir.path().join("cut.parquet");
+        std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+        assert!(load(&cut)
+            .unwrap_err()
+            .to_string()
+            .contains("not a Parquet file or truncated"));
+        assert!(load(&dir.path().join("none.parquet"))
+            .unwrap_err()
+            .to_string()
+            .contains("no such database"));
+    }
+
+    #[test]
+    fn mismatched_parameters_name_the_fields() {
+        let mut other = Config::default();
+        other.balloon.payload_mass_kg = 6.0;
+        let d = parameter_differences(&Config::default(), &other);
+        assert_eq!(
+            d,
+            vec!["balloon.payload_mass_kg = 5.0 (database) vs 6.0 (query)".to_owned()]
+        );
+    }
+}

@@ -1,0 +1,381 @@
+//! The design sweep: every balloon diameter D of a grid, every released length L from 0 to
+//! that diameter's L_max, evaluated with the continuous method, in parallel over diameters.
+//!
+//! Grid: D_i = d_min + i·Δd (i = 0 … n_d − 1, up to d_max), and for each diameter the
+//! normalised length u_j = L / L_max(D) = j/(n_u − 1), so that the grid is rectangular in
+//! (D, u) whatever L_max(D) is; L is stored too. The row with u = 1 is the diameter's maximum
+//! (H_max, L_max, X at L_max). Rows are ordered by D then L and do not depend on the thread
+//! count. A cell that fails is a row with status = the error message and no values; the sweep
+//! does not abort.
+//!
+//! Shards: `Shard { index: I, count: N }` (1-based) takes the diameter blocks b ≡ I − 1 (mod N)
+//! of `SHARD_BLOCK` consecutive diameters, so N machines each get a similar spread of sizes.
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::ascent::{self, Reach};
+use crate::config::Config;
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::tether::TetherSolution;
+use crate::Method;
+
+/// Consecutive diameters per shard block.
+pub const SHARD_BLOCK: usize = 8;
+
+/// The (D, u) grid of a sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepGrid {
+    /// Smallest diameter [m].
+    pub d_min_m: f64,
+    /// Largest diameter [m] (included when on the step).
+    pub d_max_m: f64,
+    /// Diameter step [m].
+    pub d_step_m: f64,
+    /// Samples of u = L/L_max in [0, 1], both ends included.
+    pub length_samples: usize,
+}
+
+impl SweepGrid {
+    /// Check the grid's ranges.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the flag-like field.
+    pub fn validate(&self) -> Result<()> {
+        crate::error::positive("d_min_m", self.d_min_m)?;
+        crate::error::positive("d_step_m", self.d_step_m)?;
+        if !(self.d_max_m.is_finite() && self.d_max_m >= self.d_min_m) {
+            return Err(Error::InvalidParameter {
+                field: "d_max_m".into(),
+                value: self.d_max_m,
+                expected: format!("finite and ≥ d_min_m = {}", self.d_min_m),
+            });
+        }
+        if self.diameter_count() > 100_000 {
+            return Err(Error::InvalidParameter {
+                field: "d_step_m".into(),
+                value: self.d_step_m,
+                expected: "large enough for at most 100000 diameters".into(),
+            });
+        }
+        if !(2..=100_000).contains(&self.length_samples) {
+            return Err(Error::InvalidParameter {
+                field: "length_samples".into(),
+                value: self.length_samples as f64,
+                expected: "an integer within [2, 100000]".into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Number of diameters.
+    pub fn diameter_count(&self) -> usize {
+        ((self.d_max_m - self.d_min_m) / self.d_step_m + 1e-9).floor() as usize + 1
+    }
+
+    /// Diameter `i` [m], rounded to 1e-9 m so that it prints as written.
+    pub fn diameter(&self, i: usize) -> f64 {
+        ((self.d_min_m + i as f64 * self.d_step_m) * 1e9).round() / 1e9
+    }
+
+    /// All diameters [m].
+    pub fn diameters(&self) -> Vec<f64> {
+        (0..self.diameter_count())
+            .map(|i| self.diameter(i))
+            .collect()
+    }
+
+    /// u_j = j/(n_u − 1).
+    pub fn fractions(&self) -> Vec<f64> {
+        let n = self.length_samples;
+        (0..n).map(|j| j as f64 / (n - 1) as f64).collect()
+    }
+}
+
+/// The smallest diameter on a `step_m` grid whose balloon flies (net lift at the ground
+/// positive and able to carry one altitude step of tether) — 2.63 m for Table 1 [m].
+///
+/// # Errors
+/// As [`Model::min_diameter_m`].
+pub fn smallest_flying_diameter_m(config: &Config, step_m: f64) -> Result<f64> {
+    crate::error::positive("d_step_m", step_m)?;
+    let model = Model::new(config)?;
+    let mut d = (model.min_diameter_m()? / step_m - 1e-9).ceil() * step_m;
+    for _ in 0..10_000 {
+        let mut c = config.clone();
+        c.balloon.diameter_m = (d * 1e9).round() / 1e9;
+        if ascent::check_flies(&Model::new(&c)?).is_ok() {
+            return Ok(c.balloon.diameter_m);
+        }
+        d += step_m;
+    }
+    Err(Error::NoConvergence {
+        what: "smallest flying diameter".into(),
+        detail: "none within 10000 steps".into(),
+    })
+}
+
+/// One shard of N (1-based index).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// I in 1..=N.
+    pub index: usize,
+    /// N.
+    pub count: usize,
+}
+
+impl Shard {
+    /// Parse "I/N".
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] unless 1 ≤ I ≤ N.
+    pub fn parse(text: &str) -> Result<Self> {
+        let bad = || Error::InvalidParameter {
+            field: format!("shard \"{text}\""),
+            value: f64::NAN,
+            expected: "I/N with integers 1 ≤ I ≤ N".into(),
+        };
+        let (i, n) = text.split_once('/').ok_or_else(bad)?;
+        let (index, count) = (
+            i.trim().parse::<usize>().map_err(|_| bad())?,
+            n.trim().parse::<usize>().map_err(|_| bad())?,
+        );
+        if index == 0 || index > count {
+            return Err(bad());
+        }
+        Ok(Self { index, count })
+    }
+
+    /// Whether diameter index `i` belongs to this shard.
+    pub fn holds(&self, i: usize) -> bool {
+        (i / SHARD_BLOCK) % self.count == self.index - 1
+    }
+}
+
+/// One database row (one (D, L) cell). Value fields are `None` for a failed cell.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DesignRow {
+    /// Balloon diameter D [m].
+    pub diameter_m: f64,
+    /// Released (unstretched) tether length L [m] (NaN-free: 0 for a failed diameter).
+    pub tether_length_m: f64,
+    /// u = L / L_max(D) [-].
+    pub length_fraction: f64,
+    /// Balloon altitude H [m above ground].
+    pub altitude_m: Option<f64>,
+    /// Drift X [m].
+    pub drift_m: Option<f64>,
+    /// Tension at the balloon [N].
+    pub tension_top_n: Option<f64>,
+    /// Tension at the anchor [N].
+    pub tension_ground_n: Option<f64>,
+    /// Largest stress along the tether [Pa].
+    pub stress_max_pa: Option<f64>,
+    /// Failure strength / largest stress [-].
+    pub safety_factor: Option<f64>,
+    /// Deformed tether length [m].
+    pub deformed_length_m: Option<f64>,
+    /// Tether angle at the balloon from the vertical [rad].
+    pub angle_top_rad: Option<f64>,
+    /// Net lift F_B − W_bal [N].
+    pub net_lift_n: Option<f64>,
+    /// Balloon drag [N].
+    pub balloon_drag_n: Option<f64>,
+    /// "ok" or why the cell failed.
+    pub status: String,
+}
+
+fn row(model: &Model, d: f64, u: f64, l: f64, s: &TetherSolution) -> DesignRow {
+    let stress = s.tension_max_n / model.tether_area_m2;
+    DesignRow {
+        diameter_m: d,
+        tether_length_m: l,
+        length_fraction: u,
+        altitude_m: Some(s.altitude_m),
+        drift_m: Some(s.drift_m),
+        tension_top_n: Some(s.tension_top_n),
+        tension_ground_n: Some(s.tension_ground_n),
+        stress_max_pa: Some(stress),
+        safety_factor: Some(model.config.tether.failure_strength_pa / stress),
+        deformed_length_m: Some(s.deformed_length_m),
+        angle_top_rad: Some(s.angle_top_rad),
+        net_lift_n: Some(s.net_lift_n),
+        balloon_drag_n: Some(s.balloon_drag_n),
+        status: "ok".into(),
+    }
+}
+
+fn failed(d: f64, u: f64, l: f64, e: &Error) -> DesignRow {
+    DesignRow {
+        diameter_m: d,
+        tether_length_m: l,
+        length_fraction: u,
+        altitude_m: None,
+        drift_m: None,
+        tension_top_n: None,
+        tension_ground_n: None,
+        stress_max_pa: None,
+        safety_factor: None,
+        deformed_length_m: None,
+        angle_top_rad: None,
+        net_lift_n: None,
+        balloon_drag_n: None,
+        status: e.to_string(),
+    }
+}
+
+/// All rows of one diameter.
+pub fn diameter_rows(config: &Config, d: f64, fractions: &[f64]) -> Vec<DesignRow> {
+    let mut c = config.clone();
+    c.balloon.diameter_m = d;
+    let reach: Result<(Model, Reach)> = Model::new(&c).and_then(|m| {
+        let r = ascent::reach(&m, Method::Continuous)?;
+        Ok((m, r))
+    });
+    let (model, reach) = match reach {
+        Ok(x) => x,
+        Err(e) => return fractions.iter().map(|&u| failed(d, u, 0.0, &e)).collect(),
+    };
+    let mut u_lo = 0.0;
+    fractions
+        .iter()
+        .map(|&u| {
+            let l = if u >= 1.0 {
+                reach.top.max_length_m
+            } else {
+                u * reach.top.max_length_m
+            };
+            match ascent::at_length(&model, &reach, l, u_lo, 0.0) {
+                Ok((s, up)) => {
+                    u_lo = up;
+                    row(&model, d, u, l, &s)
+                }
+                Err(e) => failed(d, u, l, &e),
+            }
+        })
+        .collect()
+}
+
+/// Run the sweep (or one shard of it) on the current rayon pool; `progress` is called once per
+/// finished diameter from the worker threads. Rows come back sorted by D then L.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for a bad grid or config.
+pub fn run(
+    config: &Config,
+    grid: &SweepGrid,
+    shard: Option<Shard>,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<DesignRow>> {
+    config.validate()?;
+    grid.validate()?;
+    let fractions = grid.fractions();
+    let indices: Vec<usize> = (0..grid.diameter_count())
+        .filter(|&i| shard.is_none_or(|s| s.holds(i)))
+        .collect();
+    let blocks: Vec<Vec<DesignRow>> = indices
+        .par_iter()
+        .map(|&i| {
+            let rows = diameter_rows(config, grid.diameter(i), &fractions);
+            progress();
+            rows
+        })
+        .collect();
+    Ok(blocks.into_iter().flatten().collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grid() -> SweepGrid {
+        SweepGrid {
+            d_min_m: 4.0,
+            d_max_m: 4.2,
+            d_step_m: 0.1,
+            length_samples: 5,
+        }
+    }
+
+    #[test]
+    fn grid_counts_include_both_ends() {
+        let g = SweepGrid {
+            d_min_m: 2.63,
+            d_max_m: 10.0,
+            d_step_m: 0.01,
+            length_samples: 101,
+        };
+        assert_eq!(g.diameter_count(), 738);
+        assert_eq!(g.diameter(737), 10.0);
+        assert_eq!(g.diameter(1), 2.64);
+        assert_eq!(g.fractions()[100], 1.0);
+    }
+
+    #[test]
+    fn table_1_sweep_starts_at_2_63_m() {
+        assert_eq!(
+            smallest_flying_diameter_m(&Config::default(), 0.01).unwrap(),
+            2.63
+        );
+    }
+
+    #[test]
+    fn shards_partition_the_diameters() {
+        let shards: Vec<Shard> = (1..=3)
+            .map(|i| Shard::parse(&format!("{i}/3")).unwrap())
+            .collect();
+        for i in 0..100 {
+            assert_eq!(
+                shards.iter().filter(|s| s.holds(i)).count(),
+                1,
+                "diameter {i}"
+            );
+        }
+        assert!(
+            Shard::parse("0/3").is_err()
+                && Shard::parse("4/3").is_err()
+                && Shard::parse("x").is_err()
+        );
+    }
+
+    #[test]
+    fn rows_end_at_the_maximum_and_start_on_the_ground() {
+        let rows = run(&Config::default(), &grid(), None, &|| {}).unwrap();
+        assert_eq!(rows.len(), 15);
+        let first = &rows[0];
+        assert_eq!(first.tether_length_m, 0.0);
+        assert_eq!(first.altitude_m, Some(2.0)); // centre at D/2
+        let last = &rows[4];
+        assert_eq!(last.length_fraction, 1.0);
+        let top = ascent::max_altitude(
+            &Model::new(&Config {
+                balloon: crate::config::Balloon {
+                    diameter_m: 4.0,
+                    ..Default::default()
+                },
+                ..Default::default()
+            })
+            .unwrap(),
+            Method::Continuous,
+        )
+        .unwrap();
+        assert_eq!(last.tether_length_m, top.max_length_m);
+        assert!(rows.iter().all(|r| r.status == "ok"));
+    }
+
+    #[test]
+    fn a_diameter_that_cannot_fly_gives_failed_rows_not_an_abort() {
+        let g = SweepGrid {
+            d_min_m: 2.0,
+            d_max_m: 3.0,
+            d_step_m: 1.0,
+            length_samples: 3,
+        };
+        let rows = run(&Config::default(), &g, None, &|| {}).unwrap();
+        assert_eq!(rows.len(), 6);
+        assert!(rows[0].status.contains("net lift") && rows[0].altitude_m.is_none());
+        assert_eq!(rows[3].status, "ok");
+    }
+}
