@@ -29,6 +29,7 @@ pub mod error;
 pub mod fem;
 pub mod model;
 pub mod numerics;
+pub mod query;
 pub mod store;
 pub mod sweep;
 pub mod tether;

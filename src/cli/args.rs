@@ -35,6 +35,14 @@ pub enum Command {
     ///
     /// Example: aerostat build --d-max-m 10 --out data/design.parquet --threads 2
     Build(BuildArgs),
+    /// Inverse design: give two of drift, altitude, diameter, length; get the other two.
+    ///
+    /// Example: aerostat query --x-m 4000 --h-m 4000
+    Query(QueryArgs),
+    /// Inverse design for every row of a CSV target list.
+    ///
+    /// Example: aerostat batch queries/paper.csv -o results.csv
+    Batch(BatchArgs),
     /// Print the resolved parameters as TOML (a starting point for --config).
     Config(DesignArgs),
 }
@@ -289,4 +297,97 @@ pub struct BuildArgs {
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
+}
+
+/// Metric flag.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum MetricArg {
+    /// Euclidean distance in metres.
+    Euclidean,
+    /// Each quantity relative to its target.
+    Relative,
+}
+
+/// Constraints shared by `query` and `batch` (batch rows may override them).
+#[derive(Debug, Args, Clone)]
+pub struct ConstraintArgs {
+    /// Largest tether stress [Pa].
+    #[arg(long, value_name = "PA", allow_negative_numbers = true)]
+    pub max_stress_pa: Option<f64>,
+    /// Smallest safety factor [-].
+    #[arg(long, value_name = "SF", allow_negative_numbers = true)]
+    pub min_safety_factor: Option<f64>,
+    /// Largest balloon diameter [m].
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub max_diameter_m: Option<f64>,
+    /// Largest released tether length [m].
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub max_length_m: Option<f64>,
+    /// Distance measure for the nearest design.
+    #[arg(long, value_enum, default_value = "euclidean")]
+    pub metric: MetricArg,
+}
+
+/// The database shared by `query` and `batch`.
+#[derive(Debug, Args, Clone)]
+pub struct DbArgs {
+    /// Database file or directory of shards (the default one is built if missing).
+    #[arg(long, value_name = "PATH", default_value = "data/design.parquet")]
+    pub db: PathBuf,
+    /// Rebuild the database with this query's parameters first.
+    #[arg(long)]
+    pub rebuild: bool,
+}
+
+/// `aerostat query`.
+#[derive(Debug, Args)]
+pub struct QueryArgs {
+    /// Target drift X [m].
+    #[arg(long = "x-m", value_name = "M", allow_negative_numbers = true)]
+    pub x_m: Option<f64>,
+    /// Target altitude H [m above ground].
+    #[arg(long = "h-m", value_name = "M", allow_negative_numbers = true)]
+    pub h_m: Option<f64>,
+    /// Given balloon diameter D [m].
+    #[arg(long = "d-m", value_name = "M", allow_negative_numbers = true)]
+    pub d_m: Option<f64>,
+    /// Given released tether length L [m].
+    #[arg(long = "l-m", value_name = "M", allow_negative_numbers = true)]
+    pub l_m: Option<f64>,
+    /// Constraints.
+    #[command(flatten)]
+    pub constraints: ConstraintArgs,
+    /// Database.
+    #[command(flatten)]
+    pub db: DbArgs,
+    /// The design parameters (must match the database's).
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Print {"status", "solutions": [...], "target"} as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `aerostat batch`.
+#[derive(Debug, Args)]
+pub struct BatchArgs {
+    /// CSV with a header: id (optional), drift_m, altitude_m, diameter_m, tether_length_m (two
+    /// non-empty per row), optional max_stress_pa, min_safety_factor, max_diameter_m,
+    /// max_length_m.
+    pub targets: PathBuf,
+    /// Output: .csv, .parquet or .json (default: CSV on stdout).
+    #[arg(long, short = 'o', value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Print the results as a JSON array on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Constraints for rows that give none.
+    #[command(flatten)]
+    pub constraints: ConstraintArgs,
+    /// Database.
+    #[command(flatten)]
+    pub db: DbArgs,
+    /// The design parameters (must match the database's).
+    #[command(flatten)]
+    pub design: DesignArgs,
 }

@@ -3,6 +3,7 @@
 
 mod args;
 mod database;
+mod inverse;
 mod output;
 
 use anyhow::{bail, Result};
@@ -22,6 +23,8 @@ pub fn run() -> Result<u8> {
         Command::Profile(p) => run_profile(p),
         Command::Verify(v) => run_verify(v),
         Command::Build(b) => run_build(b),
+        Command::Query(q) => inverse::run_query(q),
+        Command::Batch(b) => inverse::run_batch(b),
         Command::Config(d) => {
             let c = d.config()?;
             let text = toml::to_string(&c)?;

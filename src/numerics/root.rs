@@ -174,3 +174,128 @@ mod tests {
         assert_eq!(r, Err(RootError::Function("boom")));
     }
 }
+
+/// A located minimum.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Minimum {
+    /// The abscissa.
+    pub x: f64,
+    /// f(x).
+    pub value: f64,
+    /// Iterations taken.
+    pub iterations: u64,
+}
+
+/// Minimum of `f` on `[lo, hi]` by argmin's `BrentOpt` (golden section with parabolic steps);
+/// the function must be finite on the interval (return a large value for infeasible points).
+///
+/// # Errors
+/// [`RootError::Function`] when `f` fails, [`RootError::NotConverged`] otherwise.
+pub fn brent_minimum<F, E>(f: F, lo: f64, hi: f64, max_iters: u64) -> Result<Minimum, RootError<E>>
+where
+    F: Fn(f64) -> Result<f64, E>,
+{
+    let failure = RefCell::new(None);
+    let problem = Problem {
+        f,
+        failure: &failure,
+    };
+    let run = Executor::new(problem, argmin::solver::brent::BrentOpt::new(lo, hi))
+        .configure(|s| s.max_iters(max_iters))
+        .run();
+    match run {
+        Ok(r) => {
+            let s = r.state();
+            match s.get_best_param() {
+                Some(&x) => Ok(Minimum {
+                    x,
+                    value: s.get_best_cost(),
+                    iterations: s.get_iter(),
+                }),
+                None => Err(RootError::NotConverged("no parameter".into())),
+            }
+        }
+        Err(e) => Err(match failure.into_inner() {
+            Some(inner) => RootError::Function(inner),
+            None => RootError::NotConverged(e.to_string()),
+        }),
+    }
+}
+
+/// Minimum of `f` over the unit square [0, 1]² by argmin's Nelder–Mead, started from `start`
+/// (the caller maps its box onto the square; `f` sees points clamped into it).
+///
+/// # Errors
+/// [`RootError::Function`] when `f` fails, [`RootError::NotConverged`] otherwise.
+pub fn nelder_mead_unit_square<F, E>(
+    f: F,
+    start: [f64; 2],
+    step: f64,
+    max_iters: u64,
+) -> Result<(Minimum, [f64; 2]), RootError<E>>
+where
+    F: Fn([f64; 2]) -> Result<f64, E>,
+{
+    struct Square<'a, F, E> {
+        f: F,
+        failure: &'a RefCell<Option<E>>,
+    }
+    impl<F, E> CostFunction for Square<'_, F, E>
+    where
+        F: Fn([f64; 2]) -> Result<f64, E>,
+    {
+        type Param = Vec<f64>;
+        type Output = f64;
+        fn cost(&self, p: &Vec<f64>) -> Result<f64, argmin::core::Error> {
+            let q = [p[0].clamp(0.0, 1.0), p[1].clamp(0.0, 1.0)];
+            // outside the square: the clamped value plus a slope back towards it
+            let outside = (p[0] - q[0]).abs() + (p[1] - q[1]).abs();
+            match (self.f)(q) {
+                Ok(v) if v.is_finite() => Ok(v * (1.0 + outside)),
+                Ok(v) => Err(argmin::core::Error::msg(format!("f = {v}"))),
+                Err(e) => {
+                    *self.failure.borrow_mut() = Some(e);
+                    Err(argmin::core::Error::msg("function failed"))
+                }
+            }
+        }
+    }
+    let failure = RefCell::new(None);
+    let simplex = vec![
+        vec![start[0], start[1]],
+        vec![(start[0] + step).min(1.0), start[1]],
+        vec![start[0], (start[1] + step).min(1.0)],
+    ];
+    let solver = argmin::solver::neldermead::NelderMead::new(simplex)
+        .with_sd_tolerance(1e-12)
+        .map_err(|e| RootError::NotConverged(e.to_string()))?;
+    let run = Executor::new(
+        Square {
+            f,
+            failure: &failure,
+        },
+        solver,
+    )
+    .configure(|s| s.max_iters(max_iters))
+    .run();
+    match run {
+        Ok(r) => {
+            let s = r.state();
+            match s.get_best_param() {
+                Some(p) => Ok((
+                    Minimum {
+                        x: f64::NAN,
+                        value: s.get_best_cost(),
+                        iterations: s.get_iter(),
+                    },
+                    [p[0].clamp(0.0, 1.0), p[1].clamp(0.0, 1.0)],
+                )),
+                None => Err(RootError::NotConverged("no parameter".into())),
+            }
+        }
+        Err(e) => Err(match failure.into_inner() {
+            Some(inner) => RootError::Function(inner),
+            None => RootError::NotConverged(e.to_string()),
+        }),
+    }
+}

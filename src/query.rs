@@ -1,0 +1,856 @@
+//! Inverse design on the database: given any two of diameter D, released length L, drift X and
+//! altitude H, find the other two (paper §5.2), refined on the forward model so that answers
+//! are not limited by the grid spacing.
+//!
+//! - **X\* and H\*** (the main case): the isolines X(D, u) = X\* and H(D, u) = H\* of the
+//!   database grid (marching squares, the `contour` crate, with its half-cell origin and its
+//!   border rings split into open polylines) are intersected; each intersection seeds a Brent
+//!   root in D of X(D, H\*) − X\*, where one continuous march with the balloon at H\* gives X and
+//!   L at once, so the refined design hits H\* exactly and X\* to the root tolerance. Several
+//!   intersections → all, sorted by tether length. None (or none within the constraints) → the
+//!   nearest feasible design: the closest grid cell by the metric (brute force over the whole
+//!   grid), refined on the model along the boundary it lies on (the maxima curve L = L_max(D),
+//!   or a diameter bound; argmin's Brent minimiser) or inside (argmin's Nelder–Mead), a
+//!   refinement kept only if it is feasible and closer.
+//! - **D and X\* or H\***: a root on the ascent path of that balloon (Brent in H); out of reach →
+//!   the nearest end (usually L_max).
+//! - **L and X\* or H\***: the grid diameters that reach L bracket a Brent root in D on the model;
+//!   no sign change → the nearest, refined by Brent minimisation.
+//! - **D and L**: a forward evaluation.
+//!
+//! Constraints (maximum stress, minimum safety factor, maximum diameter, maximum length) make a
+//! design infeasible. In the X\*/H\* case they shape the nearest-feasible search; in the 1-D cases
+//! the length and diameter limits bound the line and a stress or safety-factor violation is
+//! reported as an error naming the constraint.
+
+use serde::Serialize;
+
+use crate::ascent::{self, Reach};
+use crate::config::Config;
+use crate::continuum::march_continuous;
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::numerics::root;
+use crate::store::DesignTable;
+use crate::tether::{March, TetherSolution};
+use crate::Method;
+
+/// A design is exact when it reproduces each target to this [m].
+pub const EXACT_TOLERANCE_M: f64 = 0.01;
+
+/// Limits a design must respect.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Constraints {
+    /// Largest tether stress [Pa].
+    pub max_stress_pa: Option<f64>,
+    /// Smallest safety factor [-].
+    pub min_safety_factor: Option<f64>,
+    /// Largest balloon diameter [m].
+    pub max_diameter_m: Option<f64>,
+    /// Largest released length [m].
+    pub max_length_m: Option<f64>,
+}
+
+/// How "nearest" is measured.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Metric {
+    /// Euclidean distance in metres.
+    #[default]
+    Euclidean,
+    /// Each quantity relative to its target.
+    Relative,
+}
+
+/// What is asked: exactly two of the four given.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Target {
+    /// Target drift X\* [m].
+    pub drift_m: Option<f64>,
+    /// Target altitude H\* [m above ground].
+    pub altitude_m: Option<f64>,
+    /// Given diameter D [m].
+    pub diameter_m: Option<f64>,
+    /// Given released length L [m].
+    pub tether_length_m: Option<f64>,
+}
+
+/// A question.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Query {
+    /// Targets and given values.
+    pub target: Target,
+    /// Limits.
+    pub constraints: Constraints,
+    /// Distance measure for the nearest design.
+    pub metric: Metric,
+}
+
+/// Exact or only nearest.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    /// Every target met to [`EXACT_TOLERANCE_M`].
+    Exact,
+    /// No design meets the targets: the closest feasible one.
+    Nearest,
+}
+
+/// One design.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Solution {
+    /// Balloon diameter [m].
+    pub diameter_m: f64,
+    /// Released length [m].
+    pub tether_length_m: f64,
+    /// Drift [m].
+    pub drift_m: f64,
+    /// Altitude [m above ground].
+    pub altitude_m: f64,
+    /// Euclidean distance of the given quantities from their targets [m].
+    pub distance_m: f64,
+    /// Tension at the balloon [N].
+    pub tension_top_n: f64,
+    /// Largest tether stress [Pa].
+    pub stress_max_pa: f64,
+    /// Safety factor [-].
+    pub safety_factor: f64,
+    /// Model evaluations spent refining it.
+    pub refine_iterations: u64,
+}
+
+/// The answer to a query.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Answer {
+    /// Exact or nearest.
+    pub status: Status,
+    /// Designs, the primary one first.
+    pub solutions: Vec<Solution>,
+    /// The question.
+    pub target: Target,
+}
+
+fn invalid(field: &str, value: f64, expected: &str) -> Error {
+    Error::InvalidParameter {
+        field: field.into(),
+        value,
+        expected: expected.into(),
+    }
+}
+
+impl Query {
+    /// Check the question: exactly two of the four, each finite and in range.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the offending input.
+    pub fn validate(&self) -> Result<()> {
+        let t = &self.target;
+        let given = [t.drift_m, t.altitude_m, t.diameter_m, t.tether_length_m]
+            .iter()
+            .filter(|v| v.is_some())
+            .count();
+        if given != 2 {
+            return Err(invalid(
+                "query",
+                given as f64,
+                "exactly two of drift_m, altitude_m, diameter_m, tether_length_m (got that many)",
+            ));
+        }
+        for (name, v, positive) in [
+            ("drift_m", t.drift_m, false),
+            ("altitude_m", t.altitude_m, true),
+            ("diameter_m", t.diameter_m, true),
+            ("tether_length_m", t.tether_length_m, false),
+        ] {
+            if let Some(v) = v {
+                if positive {
+                    crate::error::positive(name, v)?
+                } else {
+                    crate::error::non_negative(name, v)?
+                }
+            }
+        }
+        let c = &self.constraints;
+        for (name, v) in [
+            ("max_stress_pa", c.max_stress_pa),
+            ("min_safety_factor", c.min_safety_factor),
+            ("max_diameter_m", c.max_diameter_m),
+            ("max_length_m", c.max_length_m),
+        ] {
+            if let Some(v) = v {
+                crate::error::positive(name, v)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The query engine: a database and the parameters it was built with.
+pub struct Engine<'a> {
+    table: &'a DesignTable,
+    config: &'a Config,
+}
+
+/// A polyline in (D, u).
+type Polyline = Vec<(f64, f64)>;
+
+impl<'a> Engine<'a> {
+    /// An engine over `table`, whose parameters must be `config` (see
+    /// [`crate::store::check_matches`]).
+    pub fn new(table: &'a DesignTable, config: &'a Config) -> Self {
+        Self { table, config }
+    }
+
+    fn model(&self, d: f64) -> Result<Model> {
+        let mut c = self.config.clone();
+        c.balloon.diameter_m = d;
+        Model::new(&c)
+    }
+
+    fn grid_step(&self) -> f64 {
+        self.table.meta.grid.d_step_m
+    }
+
+    fn d_range(&self, q: &Query) -> (f64, f64) {
+        let g = &self.table.meta.grid;
+        let hi = q
+            .constraints
+            .max_diameter_m
+            .map_or(g.d_max_m, |m| m.min(g.d_max_m));
+        (g.d_min_m, hi)
+    }
+
+    fn solution(&self, d: f64, s: &TetherSolution, q: &Query, iterations: u64) -> Solution {
+        let area = self.config.tether.area_m2();
+        let stress = s.tension_max_n / area;
+        let mut sol = Solution {
+            diameter_m: d,
+            tether_length_m: s.released_length_m,
+            drift_m: s.drift_m,
+            altitude_m: s.altitude_m,
+            distance_m: 0.0,
+            tension_top_n: s.tension_top_n,
+            stress_max_pa: stress,
+            safety_factor: self.config.tether.failure_strength_pa / stress,
+            refine_iterations: iterations,
+        };
+        sol.distance_m = distance(&q.target, &sol, Metric::Euclidean);
+        sol
+    }
+
+    fn feasible(&self, s: &Solution, q: &Query) -> bool {
+        let c = &q.constraints;
+        c.max_stress_pa.is_none_or(|m| s.stress_max_pa <= m)
+            && c.min_safety_factor.is_none_or(|m| s.safety_factor >= m)
+            && c.max_diameter_m.is_none_or(|m| s.diameter_m <= m + 1e-12)
+            && c.max_length_m.is_none_or(|m| s.tether_length_m <= m + 1e-9)
+    }
+
+    /// Answer `q`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a malformed query, [`Error::LengthBeyondMax`] for a D and
+    /// L that do not fit, a constraint violation in a 1-D query, or a solver failure.
+    pub fn answer(&self, q: &Query) -> Result<Answer> {
+        q.validate()?;
+        let t = q.target;
+        let (status, solutions) = match (t.drift_m, t.altitude_m, t.diameter_m, t.tether_length_m) {
+            (Some(x), Some(h), None, None) => self.drift_and_altitude(q, x, h)?,
+            (x, h, Some(d), None) => self.given_diameter(q, d, x, h)?,
+            (x, h, None, Some(l)) => self.given_length(q, l, x, h)?,
+            (None, None, Some(d), Some(l)) => {
+                let m = self.model(d)?;
+                let s = ascent::profile(&m, Method::Continuous, l, ascent::Lookup::Root, 0.0)?;
+                (Status::Exact, vec![self.solution(d, &s, q, 0)])
+            }
+            _ => {
+                return Err(invalid(
+                    "query",
+                    f64::NAN,
+                    "two of drift_m, altitude_m, diameter_m, tether_length_m",
+                ))
+            }
+        };
+        for s in &solutions {
+            if !self.feasible(s, q) {
+                return Err(invalid(
+                    "constraints",
+                    s.stress_max_pa,
+                    "met by the design on this line (stress or safety factor violated at the answer; relax --max-stress-pa / --min-safety-factor)",
+                ));
+            }
+        }
+        Ok(Answer {
+            status,
+            solutions,
+            target: t,
+        })
+    }
+
+    // ---- X* and H* ------------------------------------------------------------------------
+
+    fn isolines(&self, column: &str, level: f64) -> Result<Vec<Polyline>> {
+        let t = self.table;
+        let (nx, ny) = (t.diameters.len(), t.n_u());
+        if nx < 2 || ny < 2 {
+            return Ok(Vec::new());
+        }
+        let v = t.column(column);
+        // contour wants values[j·nx + i], i along x (D), j along y (u)
+        let mut values = vec![f64::NAN; nx * ny];
+        for i in 0..nx {
+            for j in 0..ny {
+                values[j * nx + i] = v[i * ny + j];
+            }
+        }
+        let (dx, dy) = (self.grid_step(), 1.0 / (ny - 1) as f64);
+        let (x0, y0) = (t.diameters[0], 0.0);
+        // d3 convention: sample i sits at i + 0.5 → shift the origin by half a cell
+        let builder = contour::ContourBuilder::new(nx, ny, false)
+            .x_origin(x0 - 0.5 * dx)
+            .y_origin(y0 - 0.5 * dy)
+            .x_step(dx)
+            .y_step(dy);
+        let lines = builder
+            .lines(&values, &[level])
+            .map_err(|e| Error::NoConvergence {
+                what: format!("isoline {column} = {level}"),
+                detail: format!("{e:?}"),
+            })?;
+        let (xa, xb) = (x0 - 0.49 * dx, x0 + (nx as f64 - 0.51) * dx);
+        let (ya, yb) = (y0 - 0.49 * dy, y0 + (ny as f64 - 0.51) * dy);
+        let on_border = |x: f64, y: f64| x < xa || x > xb || y < ya || y > yb;
+        let mut out = Vec::new();
+        for line in &lines {
+            for ring in &line.geometry().0 {
+                // split the closed ring at the padded border into open polylines
+                let mut current: Polyline = Vec::new();
+                for c in &ring.0 {
+                    if on_border(c.x, c.y) {
+                        if current.len() > 1 {
+                            out.push(std::mem::take(&mut current));
+                        }
+                        current.clear();
+                    } else {
+                        current.push((c.x, c.y));
+                    }
+                }
+                if current.len() > 1 {
+                    out.push(current);
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// Intersections of the X = X\* and H = H\* isolines in (D, u).
+    pub fn isoline_intersections(&self, x: f64, h: f64) -> Result<Vec<(f64, f64)>> {
+        let (xs, hs) = (
+            self.isolines("drift_m", x)?,
+            self.isolines("altitude_m", h)?,
+        );
+        let mut points = Vec::new();
+        for a in &xs {
+            for b in &hs {
+                for s in a.windows(2) {
+                    for r in b.windows(2) {
+                        if let Some(p) = segment_intersection(s[0], s[1], r[0], r[1]) {
+                            points.push(p);
+                        }
+                    }
+                }
+            }
+        }
+        points.sort_by(|p, q| p.0.total_cmp(&q.0));
+        points.dedup_by(|p, q| (p.0 - q.0).abs() < 1e-9 && (p.1 - q.1).abs() < 1e-9);
+        Ok(points)
+    }
+
+    /// The tether below balloon D at altitude H, if it reaches the ground.
+    fn at_altitude(&self, d: f64, h: f64) -> Result<Option<TetherSolution>> {
+        let m = self.model(d)?;
+        if ascent::check_flies(&m).is_err() {
+            return Ok(None);
+        }
+        match march_continuous(&m, h, 0.0) {
+            Ok(March::Grounded(s)) => Ok(Some(s)),
+            Ok(March::Infeasible(_)) | Err(Error::AltitudeOutOfRange { .. }) => Ok(None),
+            Err(e) => Err(e),
+        }
+    }
+
+    fn drift_and_altitude(&self, q: &Query, x: f64, h: f64) -> Result<(Status, Vec<Solution>)> {
+        let (d_lo, d_hi) = (self.table.meta.grid.d_min_m, self.table.meta.grid.d_max_m);
+        let step = self.grid_step();
+        let mut found: Vec<Solution> = Vec::new();
+        for (dc, _) in self.isoline_intersections(x, h)? {
+            let g = |d: f64| -> Result<f64> {
+                Ok(match self.at_altitude(d, h)? {
+                    Some(s) => s.drift_m - x,
+                    None => f64::NAN,
+                })
+            };
+            // bracket around the grid estimate, inside the range where H* is reachable
+            let mut bracket = None;
+            for w in [1.5, 3.0] {
+                let (a, b) = ((dc - w * step).max(d_lo), (dc + w * step).min(d_hi));
+                let (mut a, mut ga) = (a, g(a)?);
+                let (mut b2, mut gb) = (b, g(b)?);
+                for _ in 0..20 {
+                    if ga.is_finite() {
+                        break;
+                    }
+                    a = 0.5 * (a + dc);
+                    ga = g(a)?;
+                }
+                for _ in 0..20 {
+                    if gb.is_finite() {
+                        break;
+                    }
+                    b2 = 0.5 * (b2 + dc);
+                    gb = g(b2)?;
+                }
+                if ga.is_finite() && gb.is_finite() && ga * gb <= 0.0 {
+                    bracket = Some((a, b2));
+                    break;
+                }
+            }
+            let Some((a, b)) = bracket else { continue };
+            let r = root::brent(
+                |d| g(d).map(|v| if v.is_finite() { v } else { 1e12 }),
+                a,
+                b,
+                1e-10,
+                100,
+            )
+            .map_err(|e| match e {
+                root::RootError::Function(inner) => inner,
+                other => Error::NoConvergence {
+                    what: "drift root in D".into(),
+                    detail: format!("{other:?}"),
+                },
+            })?;
+            if let Some(s) = self.at_altitude(r.x, h)? {
+                let sol = self.solution(r.x, &s, q, r.iterations + 2);
+                if sol.distance_m <= EXACT_TOLERANCE_M
+                    && !found
+                        .iter()
+                        .any(|f| (f.diameter_m - sol.diameter_m).abs() < 1e-6)
+                {
+                    found.push(sol);
+                }
+            }
+        }
+        found.retain(|s| self.feasible(s, q));
+        found.sort_by(|a, b| a.tether_length_m.total_cmp(&b.tether_length_m));
+        if !found.is_empty() {
+            return Ok((Status::Exact, found));
+        }
+        Ok((Status::Nearest, vec![self.nearest(q, x, h)?]))
+    }
+
+    /// The feasible design closest to (X\*, H\*): grid brute force, then model refinement.
+    fn nearest(&self, q: &Query, x: f64, h: f64) -> Result<Solution> {
+        let t = self.table;
+        let n_u = t.n_u();
+        let (d_lo, d_hi) = self.d_range(q);
+        let (xs, hs, ls) = (
+            t.column("drift_m"),
+            t.column("altitude_m"),
+            &t.tether_length_m,
+        );
+        let (stress, sf) = (t.column("stress_max_pa"), t.column("safety_factor"));
+        let c = &q.constraints;
+        let metric = |xv: f64, hv: f64| distance2(x, h, xv, hv, q.metric);
+        let mut best: Option<(usize, usize, f64)> = None;
+        for (i, &d) in t.diameters.iter().enumerate() {
+            if d > d_hi + 1e-12 || d < d_lo - 1e-12 {
+                continue;
+            }
+            for j in 0..n_u {
+                let k = i * n_u + j;
+                let ok = t.ok[k]
+                    && c.max_stress_pa.is_none_or(|m| stress[k] <= m)
+                    && c.min_safety_factor.is_none_or(|m| sf[k] >= m)
+                    && c.max_length_m.is_none_or(|m| ls[k] <= m);
+                if ok {
+                    let dist = metric(xs[k], hs[k]);
+                    if best.is_none_or(|b| dist < b.2) {
+                        best = Some((i, j, dist));
+                    }
+                }
+            }
+        }
+        let (bi, bj, _) = best.ok_or_else(|| {
+            invalid(
+                "constraints",
+                f64::NAN,
+                "met by at least one design in the database",
+            )
+        })?;
+        // The grid cell itself, on the model (grid values are model values).
+        let cell_d = t.diameters[bi];
+        let cell = self
+            .at_altitude(cell_d, hs[bi * n_u + bj])?
+            .map(|s| self.solution(cell_d, &s, q, 1));
+        let score = |s: &Solution| metric(s.drift_m, s.altitude_m);
+        let mut chosen = cell;
+        let step = self.grid_step();
+        let (da, db) = ((cell_d - step).max(d_lo), (cell_d + step).min(d_hi));
+        let iterations = std::cell::Cell::new(0u64);
+        let refined: Option<Solution> = if bj == n_u - 1 && c.max_length_m.is_none() {
+            // On the maxima curve: minimise along D with L = L_max(D).
+            let top = |d: f64| -> Result<Option<(Reach, Model)>> {
+                iterations.set(iterations.get() + 1);
+                let m = self.model(d)?;
+                Ok(ascent::reach(&m, Method::Continuous).ok().map(|r| (r, m)))
+            };
+            let f = |d: f64| -> Result<f64> {
+                Ok(match top(d)? {
+                    Some((r, _)) => metric(r.top_solution.drift_m, r.top_solution.altitude_m),
+                    None => 1e30,
+                })
+            };
+            match root::brent_minimum(f, da, db, 100) {
+                Ok(mn) => top(mn.x)?
+                    .map(|(r, _)| self.solution(mn.x, &r.top_solution, q, iterations.get())),
+                Err(root::RootError::Function(e)) => return Err(e),
+                Err(_) => None,
+            }
+        } else {
+            // Elsewhere: Nelder–Mead in (D, H) over the neighbouring cells.
+            let j0 = bj.saturating_sub(1);
+            let j1 = (bj + 1).min(n_u - 1);
+            let (ha, hb) = (hs[bi * n_u + j0], hs[bi * n_u + j1]);
+            let map = |p: [f64; 2]| (da + p[0] * (db - da), ha + p[1] * (hb - ha));
+            let eval = |p: [f64; 2]| -> Result<Option<Solution>> {
+                iterations.set(iterations.get() + 1);
+                let (d, hh) = map(p);
+                Ok(self
+                    .at_altitude(d, hh)?
+                    .map(|s| self.solution(d, &s, q, 0))
+                    .filter(|s| self.feasible(s, q)))
+            };
+            let f = |p: [f64; 2]| -> Result<f64> { Ok(eval(p)?.map_or(1e30, |s| score(&s))) };
+            let start = [
+                if db > da {
+                    (cell_d - da) / (db - da)
+                } else {
+                    0.0
+                },
+                if hb > ha {
+                    (hs[bi * n_u + bj] - ha) / (hb - ha)
+                } else {
+                    0.0
+                },
+            ];
+            match root::nelder_mead_unit_square(f, start, 0.25, 200) {
+                Ok((_, p)) => eval(p)?.map(|mut s| {
+                    s.refine_iterations = iterations.get();
+                    s
+                }),
+                Err(root::RootError::Function(e)) => return Err(e),
+                Err(_) => None,
+            }
+        };
+        if let Some(r) = refined.filter(|s| self.feasible(s, q)) {
+            if chosen.is_none_or(|c| score(&r) <= score(&c)) {
+                chosen = Some(r);
+            }
+        }
+        chosen.ok_or_else(|| Error::NoConvergence {
+            what: "nearest design".into(),
+            detail: format!("no equilibrium at the best grid cell D = {cell_d} m"),
+        })
+    }
+
+    // ---- D given --------------------------------------------------------------------------
+
+    fn given_diameter(
+        &self,
+        q: &Query,
+        d: f64,
+        x: Option<f64>,
+        h: Option<f64>,
+    ) -> Result<(Status, Vec<Solution>)> {
+        if let Some(m) = q.constraints.max_diameter_m {
+            if d > m {
+                return Err(invalid("diameter_m", d, &format!("≤ max_diameter_m = {m}")));
+            }
+        }
+        let model = self.model(d)?;
+        let reach = ascent::reach(&model, Method::Continuous)?;
+        let lo = 0.5 * d;
+        // the top of the line: L_max, or the length limit
+        let (h_top, top) = match q.constraints.max_length_m {
+            Some(lm) if lm < reach.top.max_length_m => {
+                let (s, _) = ascent::at_length(&model, &reach, lm, 0.0, 0.0)?;
+                (s.altitude_m, s)
+            }
+            _ => (reach.top.max_altitude_m, reach.top_solution.clone()),
+        };
+        let value = |s: &TetherSolution| if x.is_some() { s.drift_m } else { s.altitude_m };
+        let target = x.or(h).unwrap_or(f64::NAN);
+        if target >= value(&top) {
+            let exact = (target - value(&top)).abs() <= EXACT_TOLERANCE_M;
+            return Ok((
+                if exact {
+                    Status::Exact
+                } else {
+                    Status::Nearest
+                },
+                vec![self.solution(d, &top, q, 1)],
+            ));
+        }
+        if h.is_some() && target <= lo {
+            let s = ascent::at_length(&model, &reach, 0.0, 0.0, 0.0)?.0;
+            let exact = (target - lo).abs() <= EXACT_TOLERANCE_M;
+            return Ok((
+                if exact {
+                    Status::Exact
+                } else {
+                    Status::Nearest
+                },
+                vec![self.solution(d, &s, q, 1)],
+            ));
+        }
+        if let Some(hh) = h {
+            let s = self
+                .at_altitude(d, hh)?
+                .ok_or_else(|| Error::NoConvergence {
+                    what: "altitude query".into(),
+                    detail: format!("no equilibrium at H = {hh} m"),
+                })?;
+            return Ok((Status::Exact, vec![self.solution(d, &s, q, 1)]));
+        }
+        let f = |hh: f64| -> Result<f64> {
+            Ok(self
+                .at_altitude(d, hh)?
+                .map_or(f64::NAN, |s| s.drift_m - target))
+        };
+        let r = root::brent(f, lo, h_top, 1e-10, 100).map_err(|e| match e {
+            root::RootError::Function(inner) => inner,
+            other => Error::NoConvergence {
+                what: "drift root in H".into(),
+                detail: format!("{other:?}"),
+            },
+        })?;
+        let s = self
+            .at_altitude(d, r.x)?
+            .ok_or_else(|| Error::NoConvergence {
+                what: "drift query".into(),
+                detail: format!("no equilibrium at H = {} m", r.x),
+            })?;
+        Ok((
+            Status::Exact,
+            vec![self.solution(d, &s, q, r.iterations + 2)],
+        ))
+    }
+
+    // ---- L given --------------------------------------------------------------------------
+
+    fn given_length(
+        &self,
+        q: &Query,
+        l: f64,
+        x: Option<f64>,
+        h: Option<f64>,
+    ) -> Result<(Status, Vec<Solution>)> {
+        if let Some(m) = q.constraints.max_length_m {
+            if l > m {
+                return Err(invalid(
+                    "tether_length_m",
+                    l,
+                    &format!("≤ max_length_m = {m}"),
+                ));
+            }
+        }
+        let t = self.table;
+        let n_u = t.n_u();
+        let column = if x.is_some() { "drift_m" } else { "altitude_m" };
+        let target = x.or(h).unwrap_or(f64::NAN);
+        let (d_lo, d_hi) = self.d_range(q);
+        // grid diameters that reach L, with the grid value at L (linear in u)
+        let v = t.column(column);
+        let mut samples: Vec<(f64, f64)> = Vec::new();
+        for (i, &d) in t.diameters.iter().enumerate() {
+            let lmax = t.max_length_m(i);
+            if !(lmax >= l) || d < d_lo || d > d_hi {
+                continue;
+            }
+            let u = l / lmax * (n_u - 1) as f64;
+            let j = (u.floor() as usize).min(n_u - 2);
+            let w = u - j as f64;
+            let value = v[i * n_u + j] * (1.0 - w) + v[i * n_u + j + 1] * w;
+            samples.push((d, value - target));
+        }
+        if samples.is_empty() {
+            let longest = (0..t.diameters.len())
+                .map(|i| t.max_length_m(i))
+                .fold(0.0, f64::max);
+            return Err(Error::LengthBeyondMax {
+                length_m: l,
+                max_length_m: longest,
+            });
+        }
+        let eval = |d: f64| -> Result<Option<TetherSolution>> {
+            let m = self.model(d)?;
+            let Ok(r) = ascent::reach(&m, Method::Continuous) else {
+                return Ok(None);
+            };
+            if l > r.top.max_length_m {
+                return Ok(None);
+            }
+            Ok(Some(ascent::at_length(&m, &r, l, 0.0, 0.0)?.0))
+        };
+        let value_of = |s: &TetherSolution| if x.is_some() { s.drift_m } else { s.altitude_m };
+        let mut found = Vec::new();
+        for w in samples.windows(2) {
+            let ((da, ga), (db, gb)) = (w[0], w[1]);
+            if ga * gb > 0.0 {
+                continue;
+            }
+            let g = |d: f64| -> Result<f64> {
+                Ok(eval(d)?.map_or(f64::NAN, |s| value_of(&s) - target))
+            };
+            if let Ok(r) = root::brent(g, da, db, 1e-10, 100) {
+                if let Some(s) = eval(r.x)? {
+                    let sol = self.solution(r.x, &s, q, r.iterations + 2);
+                    if sol.distance_m <= EXACT_TOLERANCE_M {
+                        found.push(sol);
+                    }
+                }
+            }
+        }
+        if !found.is_empty() {
+            return Ok((Status::Exact, found));
+        }
+        // nearest: the grid diameter with the smallest miss, refined between its neighbours
+        let k = (0..samples.len())
+            .min_by(|&a, &b| samples[a].1.abs().total_cmp(&samples[b].1.abs()))
+            .unwrap_or(0);
+        let (da, db) = (
+            samples[k.saturating_sub(1)].0,
+            samples[(k + 1).min(samples.len() - 1)].0,
+        );
+        let miss = |d: f64| -> Result<f64> {
+            Ok(eval(d)?.map_or(1e30, |s| (value_of(&s) - target).abs()))
+        };
+        let dbest = if db > da {
+            root::brent_minimum(miss, da, db, 100)
+                .map(|m| m.x)
+                .unwrap_or(samples[k].0)
+        } else {
+            samples[k].0
+        };
+        let dbest = if miss(dbest)? <= miss(samples[k].0)? {
+            dbest
+        } else {
+            samples[k].0
+        };
+        let s = eval(dbest)?.ok_or_else(|| Error::NoConvergence {
+            what: "length query".into(),
+            detail: format!("no equilibrium for D = {dbest} m"),
+        })?;
+        let sol = self.solution(dbest, &s, q, 1);
+        let status = if sol.distance_m <= EXACT_TOLERANCE_M {
+            Status::Exact
+        } else {
+            Status::Nearest
+        };
+        Ok((status, vec![sol]))
+    }
+}
+
+fn distance2(x: f64, h: f64, xv: f64, hv: f64, metric: Metric) -> f64 {
+    match metric {
+        Metric::Euclidean => (xv - x).powi(2) + (hv - h).powi(2),
+        Metric::Relative => {
+            ((xv - x) / x.abs().max(1e-9)).powi(2) + ((hv - h) / h.abs().max(1e-9)).powi(2)
+        }
+    }
+}
+
+/// Euclidean distance of a design's given quantities from the targets [m].
+fn distance(t: &Target, s: &Solution, _m: Metric) -> f64 {
+    let mut d2 = 0.0;
+    for (target, value) in [
+        (t.drift_m, s.drift_m),
+        (t.altitude_m, s.altitude_m),
+        (t.diameter_m, s.diameter_m),
+        (t.tether_length_m, s.tether_length_m),
+    ] {
+        if let Some(v) = target {
+            d2 += (value - v).powi(2);
+        }
+    }
+    d2.sqrt()
+}
+
+/// Intersection of segments p1p2 and q1q2, if any.
+fn segment_intersection(
+    p1: (f64, f64),
+    p2: (f64, f64),
+    q1: (f64, f64),
+    q2: (f64, f64),
+) -> Option<(f64, f64)> {
+    let r = (p2.0 - p1.0, p2.1 - p1.1);
+    let s = (q2.0 - q1.0, q2.1 - q1.1);
+    let den = r.0 * s.1 - r.1 * s.0;
+    if den == 0.0 {
+        return None;
+    }
+    let w = (q1.0 - p1.0, q1.1 - p1.1);
+    let t = (w.0 * s.1 - w.1 * s.0) / den;
+    let u = (w.0 * r.1 - w.1 * r.0) / den;
+    ((0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u)).then(|| (p1.0 + t * r.0, p1.1 + t * r.1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn segments_cross_where_expected() {
+        assert_eq!(
+            segment_intersection((0.0, 0.0), (2.0, 2.0), (0.0, 2.0), (2.0, 0.0)),
+            Some((1.0, 1.0))
+        );
+        assert_eq!(
+            segment_intersection((0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)),
+            None
+        );
+        assert_eq!(
+            segment_intersection((0.0, 0.0), (1.0, 1.0), (2.0, 0.0), (3.0, -1.0)),
+            None
+        );
+    }
+
+    #[test]
+    fn a_query_needs_exactly_two_givens() {
+        let q = Query {
+            target: Target {
+                drift_m: Some(1.0),
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        assert!(q
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("exactly two"));
+        let q = Query {
+            target: Target {
+                drift_m: Some(-1.0),
+                altitude_m: Some(5.0),
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        assert_eq!(
+            q.validate().unwrap_err().to_string(),
+            "drift_m = -1 is invalid: must be finite and ≥ 0"
+        );
+    }
+}
