@@ -675,7 +675,7 @@ impl<'a> Engine<'a> {
         let mut samples: Vec<(f64, f64)> = Vec::new();
         for (i, &d) in t.diameters.iter().enumerate() {
             let lmax = t.max_length_m(i);
-            if !(lmax >= l) || d < d_lo || d > d_hi {
+            if lmax.is_nan() || lmax < l || d < d_lo || d > d_hi {
                 continue;
             }
             let u = l / lmax * (n_u - 1) as f64;
@@ -803,7 +803,7 @@ fn segment_intersection(
     let w = (q1.0 - p1.0, q1.1 - p1.1);
     let t = (w.0 * s.1 - w.1 * s.0) / den;
     let u = (w.0 * r.1 - w.1 * r.0) / den;
-    ((0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u)).then(|| (p1.0 + t * r.0, p1.1 + t * r.1))
+    ((0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u)).then_some((p1.0 + t * r.0, p1.1 + t * r.1))
 }
 
 #[cfg(test)]
