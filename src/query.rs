@@ -803,7 +803,8 @@ fn segment_intersection(
     let w = (q1.0 - p1.0, q1.1 - p1.1);
     let t = (w.0 * s.1 - w.1 * s.0) / den;
     let u = (w.0 * r.1 - w.1 * r.0) / den;
-    ((0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u)).then_some((p1.0 + t * r.0, p1.1 + t * r.1))
+    ((0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u))
+        .then_some((p1.0 + t * r.0, p1.1 + t * r.1))
 }
 
 #[cfg(test)]

@@ -171,7 +171,7 @@ fn parse_row(
         number(CONSTRAINT_COLUMNS[3]),
     ];
     if !problems.is_empty() {
-        return Err((id, targets, problems.join("; ")));
+        return Err((RowInputs { id, targets }, problems.join("; ")));
     }
     let q = Query {
         target: Target {
@@ -189,9 +189,9 @@ fn parse_row(
         metric,
     };
     if let Err(e) = q.validate() {
-        return Err((id, targets, e.to_string()));
+        return Err((RowInputs { id, targets }, e.to_string()));
     }
-    Ok((id, q, targets))
+    Ok((RowInputs { id, targets }, q))
 }
 
 fn batch_row(
