@@ -125,13 +125,19 @@ const CONSTRAINT_COLUMNS: [&str; 4] = [
     "max_length_m",
 ];
 
+/// A row's id and its target cells (echoed in the output, parsed or not).
+struct RowInputs {
+    id: String,
+    targets: [Option<f64>; 4],
+}
+
 /// Parse one CSV record into a query; the message names the row's bad cell.
 fn parse_row(
     header: &[String],
     record: &csv::StringRecord,
     defaults: Constraints,
     metric: Metric,
-) -> std::result::Result<(String, Query, [Option<f64>; 4]), (String, [Option<f64>; 4], String)> {
+) -> std::result::Result<(RowInputs, Query), (RowInputs, String)> {
     let cell = |name: &str| {
         header
             .iter()
