@@ -293,10 +293,12 @@ pub fn run_batch(a: BatchArgs) -> Result<u8> {
                 Err(format!("row {}: unreadable CSV ({e})", k + 1)),
             ),
             Ok(rec) => match parse_row(&header, rec, defaults, metric) {
-                Err((id, t, msg)) => batch_row(id, t, Err(format!("row {}: {msg}", k + 1))),
-                Ok((id, q, t)) => batch_row(
+                Err((RowInputs { id, targets }, msg)) => {
+                    batch_row(id, targets, Err(format!("row {}: {msg}", k + 1)))
+                }
+                Ok((RowInputs { id, targets }, q)) => batch_row(
                     id,
-                    t,
+                    targets,
                     engine.answer(&q).map_err(|e| format!("row {}: {e}", k + 1)),
                 ),
             },
