@@ -189,6 +189,8 @@ impl Query {
 pub struct Engine<'a> {
     table: &'a DesignTable,
     config: &'a Config,
+    /// X and H in the contour crate's layout (values[j·n_d + i]), made once.
+    contour_grids: [Vec<f64>; 2],
 }
 
 /// A polyline in (D, u).
@@ -198,7 +200,24 @@ impl<'a> Engine<'a> {
     /// An engine over `table`, whose parameters must be `config` (see
     /// [`crate::store::check_matches`]).
     pub fn new(table: &'a DesignTable, config: &'a Config) -> Self {
-        Self { table, config }
+        let (nx, ny) = (table.diameters.len(), table.n_u());
+        let transpose = |name: &str| {
+            let v = table.column(name);
+            let mut out = vec![f64::NAN; nx * ny];
+            if v.len() == nx * ny {
+                for i in 0..nx {
+                    for j in 0..ny {
+                        out[j * nx + i] = v[i * ny + j];
+                    }
+                }
+            }
+            out
+        };
+        Self {
+            table,
+            config,
+            contour_grids: [transpose("drift_m"), transpose("altitude_m")],
+        }
     }
 
     fn model(&self, d: f64) -> Result<Model> {
@@ -295,14 +314,8 @@ impl<'a> Engine<'a> {
         if nx < 2 || ny < 2 {
             return Ok(Vec::new());
         }
-        let v = t.column(column);
         // contour wants values[j·nx + i], i along x (D), j along y (u)
-        let mut values = vec![f64::NAN; nx * ny];
-        for i in 0..nx {
-            for j in 0..ny {
-                values[j * nx + i] = v[i * ny + j];
-            }
-        }
+        let values = &self.contour_grids[usize::from(column == "altitude_m")];
         let (dx, dy) = (self.grid_step(), 1.0 / (ny - 1) as f64);
         let (x0, y0) = (t.diameters[0], 0.0);
         // d3 convention: sample i sits at i + 0.5 → shift the origin by half a cell
@@ -312,7 +325,7 @@ impl<'a> Engine<'a> {
             .x_step(dx)
             .y_step(dy);
         let lines = builder
-            .lines(&values, &[level])
+            .lines(values, &[level])
             .map_err(|e| Error::NoConvergence {
                 what: format!("isoline {column} = {level}"),
                 detail: format!("{e:?}"),
@@ -349,12 +362,27 @@ impl<'a> Engine<'a> {
             self.isolines("drift_m", x)?,
             self.isolines("altitude_m", h)?,
         );
+        // Marching-squares segments stay inside one grid cell: bucket the H segments by the
+        // column of their left end and test each X segment against its own and the
+        // neighbouring columns only.
+        let (d0, dd) = (self.table.diameters[0], self.grid_step());
+        let column = |p: (f64, f64), q: (f64, f64)| {
+            ((p.0.min(q.0) - d0) / dd + 1.0).floor().max(0.0) as usize
+        };
+        let n_cols = self.table.diameters.len() + 2;
+        let mut buckets: Vec<Vec<((f64, f64), (f64, f64))>> = vec![Vec::new(); n_cols];
+        for line in &hs {
+            for w in line.windows(2) {
+                buckets[column(w[0], w[1]).min(n_cols - 1)].push((w[0], w[1]));
+            }
+        }
         let mut points = Vec::new();
-        for a in &xs {
-            for b in &hs {
-                for s in a.windows(2) {
-                    for r in b.windows(2) {
-                        if let Some(p) = segment_intersection(s[0], s[1], r[0], r[1]) {
+        for line in &xs {
+            for w in line.windows(2) {
+                let c = column(w[0], w[1]).min(n_cols - 1);
+                for bucket in &buckets[c.saturating_sub(1)..(c + 2).min(n_cols)] {
+                    for &(r0, r1) in bucket {
+                        if let Some(p) = segment_intersection(w[0], w[1], r0, r1) {
                             points.push(p);
                         }
                     }
@@ -380,40 +408,119 @@ impl<'a> Engine<'a> {
     }
 
     fn drift_and_altitude(&self, q: &Query, x: f64, h: f64) -> Result<(Status, Vec<Solution>)> {
+        let mut found: Vec<Solution> = Vec::new();
+        let seeds: Vec<f64> = self
+            .isoline_intersections(x, h)?
+            .into_iter()
+            .map(|p| p.0)
+            .collect();
+        self.refine_seeds(q, x, h, &seeds, &mut found)?;
+        if found.is_empty() {
+            // Fallback: the sign changes of X − X* along H = H* between grid columns.
+            let seeds = self.column_seeds(x, h);
+            self.refine_seeds(q, x, h, &seeds, &mut found)?;
+        }
+        found.retain(|s| self.feasible(s, q));
+        found.sort_by(|a, b| a.tether_length_m.total_cmp(&b.tether_length_m));
+        if !found.is_empty() {
+            return Ok((Status::Exact, found));
+        }
+        Ok((Status::Nearest, vec![self.nearest(q, x, h)?]))
+    }
+
+    /// Diameters between grid columns where X − X* changes sign along H = H* (X interpolated
+    /// in u at the H* crossing of each column).
+    fn column_seeds(&self, x: f64, h: f64) -> Vec<f64> {
+        let t = self.table;
+        let n_u = t.n_u();
+        let (xs, hs) = (t.column("drift_m"), t.column("altitude_m"));
+        let at = |i: usize| -> Option<f64> {
+            let col = |j: usize| (hs[i * n_u + j], xs[i * n_u + j]);
+            (0..n_u - 1).find_map(|j| {
+                let ((h0, x0), (h1, x1)) = (col(j), col(j + 1));
+                (h0 <= h && h <= h1 && h1 > h0).then(|| x0 + (x1 - x0) * (h - h0) / (h1 - h0) - x)
+            })
+        };
+        let values: Vec<Option<f64>> = (0..t.diameters.len()).map(at).collect();
+        values
+            .windows(2)
+            .enumerate()
+            .filter_map(|(i, w)| match (w[0], w[1]) {
+                (Some(a), Some(b)) if a * b <= 0.0 => {
+                    Some(0.5 * (t.diameters[i] + t.diameters[i + 1]))
+                }
+                // H* becomes reachable between these columns: a root sits at the edge if X − X*
+                // on the maxima curve (u = 1 row) where H_max = H* has the other sign
+                (None, Some(v)) | (Some(v), None) => {
+                    let top = |k: usize| (hs[k * n_u + n_u - 1], xs[k * n_u + n_u - 1]);
+                    let ((h0, x0), (h1, x1)) = (top(i), top(i + 1));
+                    let edge = if h1 != h0 {
+                        x0 + (x1 - x0) * ((h - h0) / (h1 - h0)).clamp(0.0, 1.0)
+                    } else {
+                        x0
+                    } - x;
+                    (edge * v <= 0.0).then_some(if w[0].is_none() {
+                        t.diameters[i + 1]
+                    } else {
+                        t.diameters[i]
+                    })
+                }
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// Refine each seed diameter by a Brent root in D of X(D, H*) − X*, adding the exact
+    /// designs to `found` (once each).
+    fn refine_seeds(
+        &self,
+        q: &Query,
+        x: f64,
+        h: f64,
+        seeds: &[f64],
+        found: &mut Vec<Solution>,
+    ) -> Result<()> {
         let (d_lo, d_hi) = (self.table.meta.grid.d_min_m, self.table.meta.grid.d_max_m);
         let step = self.grid_step();
-        let mut found: Vec<Solution> = Vec::new();
-        for (dc, _) in self.isoline_intersections(x, h)? {
+        for &dc in seeds {
             let g = |d: f64| -> Result<f64> {
                 Ok(match self.at_altitude(d, h)? {
                     Some(s) => s.drift_m - x,
                     None => f64::NAN,
                 })
             };
-            // bracket around the grid estimate, inside the range where H* is reachable
-            let mut bracket = None;
-            for w in [1.5, 3.0] {
-                let (a, b) = ((dc - w * step).max(d_lo), (dc + w * step).min(d_hi));
-                let (mut a, mut ga) = (a, g(a)?);
-                let (mut b2, mut gb) = (b, g(b)?);
-                for _ in 0..20 {
-                    if ga.is_finite() {
-                        break;
+            // Bracket around the grid estimate, inside the range where H* is reachable. Where
+            // the isolines cross at a shallow angle (short tethers) the estimate can be many
+            // cells off, so the bracket widens geometrically (each try is one march).
+            // The last feasible point between an infeasible `bad` and a feasible `good` end
+            // (H* just reachable), by bisection on feasibility.
+            let boundary = |mut bad: f64, mut good: f64| -> Result<(f64, f64)> {
+                let mut g_good = g(good)?;
+                for _ in 0..24 {
+                    let mid = 0.5 * (bad + good);
+                    let gm = g(mid)?;
+                    if gm.is_finite() {
+                        (good, g_good) = (mid, gm);
+                    } else {
+                        bad = mid;
                     }
-                    a = 0.5 * (a + dc);
-                    ga = g(a)?;
                 }
-                for _ in 0..20 {
-                    if gb.is_finite() {
-                        break;
-                    }
-                    b2 = 0.5 * (b2 + dc);
-                    gb = g(b2)?;
+                Ok((good, g_good))
+            };
+            let mut bracket = None;
+            let mut w = 1.5;
+            while bracket.is_none() && w * step <= 2.0 * (d_hi - d_lo) {
+                let (mut a, mut b) = ((dc - w * step).max(d_lo), (dc + w * step).min(d_hi));
+                let (mut ga, mut gb) = (g(a)?, g(b)?);
+                if !ga.is_finite() && gb.is_finite() {
+                    (a, ga) = boundary(a, b)?;
+                } else if ga.is_finite() && !gb.is_finite() {
+                    (b, gb) = boundary(b, a)?;
                 }
                 if ga.is_finite() && gb.is_finite() && ga * gb <= 0.0 {
-                    bracket = Some((a, b2));
-                    break;
+                    bracket = Some((a, b));
                 }
+                w *= 2.0;
             }
             let Some((a, b)) = bracket else { continue };
             let r = root::brent(
@@ -441,12 +548,7 @@ impl<'a> Engine<'a> {
                 }
             }
         }
-        found.retain(|s| self.feasible(s, q));
-        found.sort_by(|a, b| a.tether_length_m.total_cmp(&b.tether_length_m));
-        if !found.is_empty() {
-            return Ok((Status::Exact, found));
-        }
-        Ok((Status::Nearest, vec![self.nearest(q, x, h)?]))
+        Ok(())
     }
 
     /// The feasible design closest to (X\*, H\*): grid brute force, then model refinement.
@@ -511,7 +613,7 @@ impl<'a> Engine<'a> {
                     None => 1e30,
                 })
             };
-            match root::brent_minimum(f, da, db, 100) {
+            match root::brent_minimum(f, da, db, 1e-6, 100) {
                 Ok(mn) => top(mn.x)?
                     .map(|(r, _)| self.solution(mn.x, &r.top_solution, q, iterations.get())),
                 Err(root::RootError::Function(e)) => return Err(e),
@@ -737,7 +839,7 @@ impl<'a> Engine<'a> {
             Ok(eval(d)?.map_or(1e30, |s| (value_of(&s) - target).abs()))
         };
         let dbest = if db > da {
-            root::brent_minimum(miss, da, db, 100)
+            root::brent_minimum(miss, da, db, 1e-6, 100)
                 .map(|m| m.x)
                 .unwrap_or(samples[k].0)
         } else {

@@ -112,7 +112,7 @@ pub fn open(config: &Config, path: &Path, rebuild: bool) -> Result<DesignTable> 
         let summary = build(config, &defaults, None, None, path)?;
         eprintln!("{summary}");
     }
-    let table = store::load(path)?;
+    let table = store::load_columns(path, &store::QUERY_COLUMNS)?;
     store::check_matches(&table, config, path)?;
     Ok(table)
 }

@@ -186,12 +186,19 @@ pub struct Minimum {
     pub iterations: u64,
 }
 
-/// Minimum of `f` on `[lo, hi]` by argmin's `BrentOpt` (golden section with parabolic steps);
-/// the function must be finite on the interval (return a large value for infeasible points).
+/// Minimum of `f` on `[lo, hi]` to absolute tolerance `tol` in x by argmin's `BrentOpt`
+/// (golden section with parabolic steps); the function must be finite on the interval (return a
+/// large value for infeasible points).
 ///
 /// # Errors
 /// [`RootError::Function`] when `f` fails, [`RootError::NotConverged`] otherwise.
-pub fn brent_minimum<F, E>(f: F, lo: f64, hi: f64, max_iters: u64) -> Result<Minimum, RootError<E>>
+pub fn brent_minimum<F, E>(
+    f: F,
+    lo: f64,
+    hi: f64,
+    tol: f64,
+    max_iters: u64,
+) -> Result<Minimum, RootError<E>>
 where
     F: Fn(f64) -> Result<f64, E>,
 {
@@ -200,7 +207,9 @@ where
         f,
         failure: &failure,
     };
-    let run = Executor::new(problem, argmin::solver::brent::BrentOpt::new(lo, hi))
+    // argmin's tolerance is eps·|x| + t; the caller's `tol` is absolute in x
+    let solver = argmin::solver::brent::BrentOpt::new(lo, hi).set_tolerance(1e-12, tol);
+    let run = Executor::new(problem, solver)
         .configure(|s| s.max_iters(max_iters))
         .run();
     match run {
