@@ -196,6 +196,9 @@ pub struct Engine<'a> {
 /// A polyline in (D, u).
 type Polyline = Vec<(f64, f64)>;
 
+/// A line segment in (D, u).
+type Segment = ((f64, f64), (f64, f64));
+
 impl<'a> Engine<'a> {
     /// An engine over `table`, whose parameters must be `config` (see
     /// [`crate::store::check_matches`]).
@@ -370,7 +373,7 @@ impl<'a> Engine<'a> {
             ((p.0.min(q.0) - d0) / dd + 1.0).floor().max(0.0) as usize
         };
         let n_cols = self.table.diameters.len() + 2;
-        let mut buckets: Vec<Vec<((f64, f64), (f64, f64))>> = vec![Vec::new(); n_cols];
+        let mut buckets: Vec<Vec<Segment>> = vec![Vec::new(); n_cols];
         for line in &hs {
             for w in line.windows(2) {
                 buckets[column(w[0], w[1]).min(n_cols - 1)].push((w[0], w[1]));
