@@ -1,0 +1,435 @@
+//! Inverse design through the binary and the library, on a small database built once.
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use aerostat::ascent::{self, Lookup};
+use aerostat::query::{Engine, Query, Status, Target};
+use aerostat::{store, Config, Method, Model};
+
+/// D = 3 … 9 m every 0.25 m × 21 lengths, built once for this test binary.
+fn db() -> &'static Path {
+    static DB: OnceLock<PathBuf> = OnceLock::new();
+    DB.get_or_init(|| {
+        // Cargo's scratch folder for integration tests: rebuilt every run, never left in /tmp
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("query-tests");
+        std::fs::create_dir_all(&dir).unwrap();
+        let out = dir.join("small.parquet");
+        Command::cargo_bin("aerostat")
+            .unwrap()
+            .args([
+                "build",
+                "--d-min-m",
+                "3",
+                "--d-max-m",
+                "9",
+                "--d-step-m",
+                "0.25",
+                "--length-samples",
+                "21",
+                "-o",
+            ])
+            .arg(&out)
+            .assert()
+            .success();
+        out
+    })
+}
+
+fn aerostat() -> Command {
+    Command::cargo_bin("aerostat").unwrap()
+}
+
+fn query_json(args: &[&str]) -> (i32, serde_json::Value) {
+    let out = aerostat()
+        .arg("query")
+        .arg("--db")
+        .arg(db())
+        .args(args)
+        .arg("--json")
+        .output()
+        .unwrap();
+    let v = serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|_| panic!("{}", String::from_utf8_lossy(&out.stderr)));
+    (out.status.code().unwrap_or(-1), v)
+}
+
+/// Run a design forward: (X, H) at (D, L).
+fn forward(d: f64, l: f64) -> (f64, f64) {
+    let mut c = Config::default();
+    c.balloon.diameter_m = d;
+    let s = ascent::profile(
+        &Model::new(&c).unwrap(),
+        Method::Continuous,
+        l,
+        Lookup::Root,
+        0.0,
+    )
+    .unwrap();
+    (s.drift_m, s.altitude_m)
+}
+
+#[test]
+fn the_first_paper_case_is_exact_and_reproduces_its_targets() {
+    let (code, v) = query_json(&["--x-m", "4000", "--h-m", "4000"]);
+    assert_eq!(code, 0);
+    assert_eq!(v["status"], "exact");
+    let s = &v["solutions"][0];
+    for key in [
+        "diameter_m",
+        "tether_length_m",
+        "drift_m",
+        "altitude_m",
+        "distance_m",
+        "tension_top_n",
+        "stress_max_pa",
+        "safety_factor",
+        "refine_iterations",
+    ] {
+        assert!(s.get(key).is_some(), "solution lacks {key}");
+    }
+    let (d, l) = (
+        s["diameter_m"].as_f64().unwrap(),
+        s["tether_length_m"].as_f64().unwrap(),
+    );
+    let (x, h) = forward(d, l);
+    assert!(
+        (x - 4000.0).abs() < 0.01 && (h - 4000.0).abs() < 0.01,
+        "forward ({x}, {h}) at D {d} L {l}"
+    );
+    assert_eq!(v["target"]["drift_m"], 4000.0);
+}
+
+#[test]
+fn a_nearest_answer_exits_1_and_is_still_printed() {
+    aerostat()
+        .args(["query", "--x-m", "2000", "--h-m", "1500", "--db"])
+        .arg(db())
+        .assert()
+        .code(1)
+        .stdout(predicate::str::contains(
+            "no exact design; nearest feasible design",
+        ));
+    let (code, v) = query_json(&["--d-m", "8", "--h-m", "4000"]);
+    assert_eq!((code, v["status"].as_str()), (1, Some("nearest")));
+    // D stays fixed; the nearest is the top of its ascent
+    let s = &v["solutions"][0];
+    assert_eq!(s["diameter_m"], 8.0);
+    let top = ascent::max_altitude(
+        &Model::new(&Config {
+            balloon: aerostat::config::Balloon {
+                diameter_m: 8.0,
+                ..Default::default()
+            },
+            ..Default::default()
+        })
+        .unwrap(),
+        Method::Continuous,
+    )
+    .unwrap();
+    assert!((s["tether_length_m"].as_f64().unwrap() - top.max_length_m).abs() < 1e-6);
+}
+
+#[test]
+fn one_dimensional_queries_hit_their_targets() {
+    let (_, v) = query_json(&["--l-m", "267", "--x-m", "150"]);
+    let s = &v["solutions"][0];
+    assert_eq!(v["status"], "exact");
+    let (x, _) = forward(s["diameter_m"].as_f64().unwrap(), 267.0);
+    assert!((x - 150.0).abs() < 0.01, "{x}");
+    let (_, v) = query_json(&["--d-m", "6", "--x-m", "800"]);
+    let l = v["solutions"][0]["tether_length_m"].as_f64().unwrap();
+    assert!((forward(6.0, l).0 - 800.0).abs() < 0.01);
+    let (_, v) = query_json(&["--d-m", "6", "--h-m", "1500"]);
+    let l = v["solutions"][0]["tether_length_m"].as_f64().unwrap();
+    assert!((forward(6.0, l).1 - 1500.0).abs() < 0.01);
+    let (code, v) = query_json(&["--d-m", "5", "--l-m", "1000"]);
+    assert_eq!(code, 0);
+    assert!((v["solutions"][0]["altitude_m"].as_f64().unwrap() - 863.535).abs() < 0.01);
+}
+
+/// Random designs inside the feasible set, run forward and queried back: the answer reproduces
+/// the targets to 0.01 m, and it is the design they came from unless another one also fits.
+#[test]
+fn random_feasible_targets_come_back_to_their_design() {
+    let table = store::load_columns(db(), &store::QUERY_COLUMNS).unwrap();
+    let config = Config::default();
+    let engine = Engine::new(&table, &config);
+    let mut seed = 12345u64;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..12 {
+        let d = 3.2 + 5.6 * next();
+        let mut c = Config::default();
+        c.balloon.diameter_m = d;
+        let m = Model::new(&c).unwrap();
+        let r = ascent::reach(&m, Method::Continuous).unwrap();
+        let l = (0.1 + 0.8 * next()) * r.top.max_length_m;
+        let s = ascent::at_length(&m, &r, l, 0.0, 0.0).unwrap().0;
+        let q = Query {
+            target: Target {
+                drift_m: Some(s.drift_m),
+                altitude_m: Some(s.altitude_m),
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let a = engine.answer(&q).unwrap();
+        assert_eq!(a.status, Status::Exact, "D {d} L {l}");
+        for sol in &a.solutions {
+            let (x, h) = forward(sol.diameter_m, sol.tether_length_m);
+            assert!((x - s.drift_m).abs() < 0.01 && (h - s.altitude_m).abs() < 0.01);
+        }
+        assert!(
+            a.solutions
+                .iter()
+                .any(|sol| (sol.diameter_m - d).abs() < 1e-5
+                    && (sol.tether_length_m - l).abs() < 1e-3),
+            "D {d} L {l} not among {:?}",
+            a.solutions
+        );
+    }
+}
+
+/// The nearest feasible design is at least as close as every database cell, and lies on the
+/// boundary of the feasible set (here: the maxima curve L = L_max(D) or a diameter bound).
+#[test]
+fn the_nearest_design_beats_every_grid_point_and_lies_on_the_boundary() {
+    let table = store::load(db()).unwrap();
+    let config = Config::default();
+    let engine = Engine::new(&table, &config);
+    for (x, h) in [(2000.0, 1500.0), (200.0, 4500.0), (6000.0, 800.0)] {
+        let q = Query {
+            target: Target {
+                drift_m: Some(x),
+                altitude_m: Some(h),
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let a = engine.answer(&q).unwrap();
+        assert_eq!(a.status, Status::Nearest, "({x}, {h})");
+        let s = a.solutions[0];
+        let best_grid = (0..table.tether_length_m.len())
+            .filter(|&k| table.ok[k])
+            .map(|k| (table.column("drift_m")[k] - x).hypot(table.column("altitude_m")[k] - h))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            s.distance_m <= best_grid + 1e-9,
+            "({x}, {h}): {} vs grid {best_grid}",
+            s.distance_m
+        );
+        let mut c = Config::default();
+        c.balloon.diameter_m = s.diameter_m;
+        let top = ascent::max_altitude(&Model::new(&c).unwrap(), Method::Continuous).unwrap();
+        let on_max = (s.tether_length_m - top.max_length_m).abs() < 1e-3 * top.max_length_m;
+        let on_bound = (s.diameter_m - 3.0).abs() < 1e-9 || (s.diameter_m - 9.0).abs() < 1e-9;
+        assert!(
+            on_max || on_bound,
+            "({x}, {h}): D {} L {} (L_max {})",
+            s.diameter_m,
+            s.tether_length_m,
+            top.max_length_m
+        );
+    }
+}
+
+#[test]
+fn constraints_make_designs_infeasible() {
+    let (_, free) = query_json(&["--x-m", "4000", "--h-m", "4000"]);
+    let d = free["solutions"][0]["diameter_m"].as_f64().unwrap();
+    let (code, v) = query_json(&[
+        "--x-m",
+        "4000",
+        "--h-m",
+        "4000",
+        "--max-diameter-m",
+        &format!("{}", d - 0.5),
+    ]);
+    assert_eq!((code, v["status"].as_str()), (1, Some("nearest")));
+    assert!(v["solutions"][0]["diameter_m"].as_f64().unwrap() <= d - 0.5 + 1e-9);
+    let (code, v) = query_json(&["--x-m", "4000", "--h-m", "4000", "--max-stress-pa", "5e7"]);
+    assert_eq!(code, 1);
+    assert!(v["solutions"][0]["stress_max_pa"].as_f64().unwrap() <= 5e7);
+}
+
+#[test]
+fn bad_queries_and_databases_are_clear_errors() {
+    let fails = |args: &[&str], msg: &str| {
+        aerostat()
+            .arg("query")
+            .args(args)
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(msg));
+    };
+    let db = db().to_str().unwrap();
+    fails(&["--x-m", "4000", "--db", db], "exactly two of");
+    fails(
+        &["--x-m", "1", "--h-m", "2", "--d-m", "5", "--db", db],
+        "exactly two of",
+    );
+    fails(
+        &["--x-m", "-5", "--h-m", "100", "--db", db],
+        "drift_m = -5 is invalid",
+    );
+    fails(
+        &[
+            "--x-m",
+            "5",
+            "--h-m",
+            "100",
+            "--db",
+            "/nonexistent/db.parquet",
+        ],
+        "no such database",
+    );
+    fails(
+        &[
+            "--x-m",
+            "5",
+            "--h-m",
+            "100",
+            "--db",
+            db,
+            "--payload-mass-kg",
+            "6",
+        ],
+        "balloon.payload_mass_kg = 5.0 (database) vs 6.0 (query)",
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let junk = dir.path().join("junk.parquet");
+    std::fs::write(&junk, b"PAR1 not really").unwrap();
+    fails(
+        &["--x-m", "5", "--h-m", "100", "--db", junk.to_str().unwrap()],
+        "not a Parquet file or truncated",
+    );
+    fails(
+        &["--d-m", "5", "--l-m", "5000", "--db", db],
+        "L_max for this balloon is",
+    );
+}
+
+#[test]
+fn a_batch_keeps_every_row_in_order_with_its_status() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("targets.csv");
+    std::fs::write(
+        &input,
+        "id,drift_m,altitude_m,diameter_m,tether_length_m,max_stress_pa\n\
+         good,4000,4000,,,\n\
+         far,2000,1500,,,\n\
+         text,abc,1500,,,\n\
+         negative,-3,1500,,,\n\
+         three,100,200,5,,\n\
+         one,100,,,,\n\
+         short,100\n\
+         length,150,,,267,\n\
+         diameter,,4000,8,,\n",
+    )
+    .unwrap();
+    let out = dir.path().join("results.csv");
+    aerostat()
+        .arg("batch")
+        .arg(&input)
+        .arg("--db")
+        .arg(db())
+        .arg("-o")
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("9 rows"));
+    let mut r = csv::Reader::from_path(&out).unwrap();
+    let header: Vec<String> = r.headers().unwrap().iter().map(str::to_owned).collect();
+    for col in [
+        "id",
+        "status",
+        "diameter_m",
+        "tether_length_m",
+        "n_solutions",
+        "distance_m",
+        "error",
+    ] {
+        assert!(
+            header.contains(&col.to_owned()),
+            "{col} missing from {header:?}"
+        );
+    }
+    let rows: Vec<csv::StringRecord> = r.records().map(|x| x.unwrap()).collect();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let got: Vec<(String, String)> = rows
+        .iter()
+        .map(|x| (x[col("id")].to_owned(), x[col("status")].to_owned()))
+        .collect();
+    let expect = [
+        ("good", "exact"),
+        ("far", "nearest"),
+        ("text", "error"),
+        ("negative", "error"),
+        ("three", "error"),
+        ("one", "error"),
+        ("short", "error"),
+        ("length", "exact"),
+        ("diameter", "nearest"),
+    ];
+    assert_eq!(
+        got,
+        expect.map(|(a, b)| (a.to_owned(), b.to_owned())).to_vec()
+    );
+    let error = |k: usize| rows[k][col("error")].to_owned();
+    assert!(
+        error(2).contains("row 3: drift_m = \"abc\" is not a finite number"),
+        "{}",
+        error(2)
+    );
+    assert!(error(3).contains("drift_m = -3 is invalid"), "{}", error(3));
+    assert!(error(4).contains("exactly two of"), "{}", error(4));
+    assert!(
+        error(6).contains("has 2 fields, the header 6"),
+        "{}",
+        error(6)
+    );
+    // Parquet and JSON outputs of the same batch
+    let pq = dir.path().join("results.parquet");
+    aerostat()
+        .arg("batch")
+        .arg(&input)
+        .arg("--db")
+        .arg(db())
+        .arg("-o")
+        .arg(&pq)
+        .assert()
+        .success();
+    assert!(std::fs::metadata(&pq).unwrap().len() > 0);
+    let out = aerostat()
+        .arg("batch")
+        .arg(&input)
+        .arg("--db")
+        .arg(db())
+        .arg("--json")
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v.as_array().unwrap().len(), 9);
+}
+
+#[test]
+fn an_unknown_batch_column_is_refused_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("t.csv");
+    std::fs::write(&input, "id,drift,altitude_m\nx,1,2\n").unwrap();
+    aerostat()
+        .arg("batch")
+        .arg(&input)
+        .arg("--db")
+        .arg(db())
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("unknown column \"drift\""));
+}
