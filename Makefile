@@ -1,7 +1,7 @@
 # Thin wrappers over cargo and the binary. `make` = `make check` = what CI runs.
 CARGO ?= cargo
 
-.PHONY: check fmt fmt-check lint test test-unit test-cli proptest-long build ascent bench convergence fem-convergence doc clean
+.PHONY: check fmt fmt-check lint test test-unit test-cli proptest-long build ascent db queries bench convergence fem-convergence doc clean
 
 check: fmt-check lint test
 
@@ -32,6 +32,14 @@ build:
 # The main job on the built-in defaults (the paper's Table 1 balloon).
 ascent:
 	$(CARGO) run --release -- ascent --out data/ascent.csv
+
+# The default design database (D 2.63–10 m × 101 lengths) and the shipped target lists.
+db:
+	$(CARGO) run --release -- build --out data/design.parquet
+
+queries: db
+	$(CARGO) run --release -- batch queries/paper.csv -o data/paper-results.csv
+	$(CARGO) run --release -- batch queries/example.csv -o data/example-results.csv
 
 bench:
 	$(CARGO) bench --bench forward
