@@ -1,7 +1,7 @@
 # Thin wrappers over cargo and the binary. `make` = `make check` = what CI runs.
 CARGO ?= cargo
 
-.PHONY: check fmt fmt-check lint test test-unit test-cli proptest-long build ascent db queries bench convergence fem-convergence doc clean
+.PHONY: check fmt fmt-check lint test test-unit test-cli proptest-long build ascent db queries figures bench convergence fem-convergence doc clean
 
 check: fmt-check lint test
 
@@ -40,6 +40,14 @@ db:
 queries: db
 	$(CARGO) run --release -- batch queries/paper.csv -o data/paper-results.csv
 	$(CARGO) run --release -- batch queries/example.csv -o data/example-results.csv
+
+# The Table 1 figures in docs/ (README).
+figures: db
+	$(CARGO) run --release -- plot ascent -o docs/ascent.png
+	$(CARGO) run --release -- plot map -o docs/map.png
+	$(CARGO) run --release -- plot query --x-m 4000 --h-m 4000 -o docs/query.png
+	-$(CARGO) run --release -- plot query --x-m 2000 --h-m 1500 -o docs/query-nearest.png
+	$(CARGO) run --release -- plot verify --length-m 1000 -o docs/verify.png
 
 bench:
 	$(CARGO) bench --bench forward

@@ -194,7 +194,7 @@ pub struct Engine<'a> {
 }
 
 /// A polyline in (D, u).
-type Polyline = Vec<(f64, f64)>;
+pub type Polyline = Vec<(f64, f64)>;
 
 /// A line segment in (D, u).
 type Segment = ((f64, f64), (f64, f64));
@@ -311,7 +311,12 @@ impl<'a> Engine<'a> {
 
     // ---- X* and H* ------------------------------------------------------------------------
 
-    fn isolines(&self, column: &str, level: f64) -> Result<Vec<Polyline>> {
+    /// The isolines `column` = `level` of the database grid as open polylines in (D, u)
+    /// (`column`: `drift_m` or `altitude_m`).
+    ///
+    /// # Errors
+    /// [`Error::NoConvergence`] if the contour extraction fails.
+    pub fn isolines(&self, column: &str, level: f64) -> Result<Vec<Polyline>> {
         let t = self.table;
         let (nx, ny) = (t.diameters.len(), t.n_u());
         if nx < 2 || ny < 2 {

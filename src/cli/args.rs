@@ -43,8 +43,89 @@ pub enum Command {
     ///
     /// Example: aerostat batch queries/paper.csv -o results.csv
     Batch(BatchArgs),
+    /// Figures (SVG or PNG by the extension of --out).
+    #[command(subcommand)]
+    Plot(PlotCommand),
     /// Print the resolved parameters as TOML (a starting point for --config).
     Config(DesignArgs),
+}
+
+/// `aerostat plot …`.
+#[derive(Debug, Subcommand)]
+pub enum PlotCommand {
+    /// Drift and altitude against L, tension along the tether, ascent path coloured by stress.
+    Ascent(PlotAscentArgs),
+    /// Filled maps of X(D, L) and H(D, L) with isolines and the L_max(D) boundary.
+    Map(PlotMapArgs),
+    /// The X = X* and H = H* isolines in the (D, L) plane and the answer.
+    Query(PlotQueryArgs),
+    /// Segment, continuous and finite-element tether shapes overlaid.
+    Verify(PlotVerifyArgs),
+}
+
+/// `aerostat plot ascent`.
+#[derive(Debug, Args)]
+pub struct PlotAscentArgs {
+    /// Output image (.svg or .png).
+    #[arg(long, short = 'o', value_name = "FILE", default_value = "ascent.svg")]
+    pub out: PathBuf,
+    /// Released lengths whose tether is drawn, comma-separated, "max" for L_max.
+    #[arg(long, value_name = "M,…", default_value = "1000,max")]
+    pub lengths_m: String,
+    /// The design.
+    #[command(flatten)]
+    pub design: DesignArgs,
+}
+
+/// `aerostat plot map`.
+#[derive(Debug, Args)]
+pub struct PlotMapArgs {
+    /// Output image (.svg or .png).
+    #[arg(long, short = 'o', value_name = "FILE", default_value = "map.png")]
+    pub out: PathBuf,
+    /// Database.
+    #[command(flatten)]
+    pub db: DbArgs,
+    /// The design parameters (must match the database's).
+    #[command(flatten)]
+    pub design: DesignArgs,
+}
+
+/// `aerostat plot query`.
+#[derive(Debug, Args)]
+pub struct PlotQueryArgs {
+    /// Target drift X [m].
+    #[arg(long = "x-m", value_name = "M", allow_negative_numbers = true)]
+    pub x_m: f64,
+    /// Target altitude H [m].
+    #[arg(long = "h-m", value_name = "M", allow_negative_numbers = true)]
+    pub h_m: f64,
+    /// Output image (.svg or .png).
+    #[arg(long, short = 'o', value_name = "FILE", default_value = "query.svg")]
+    pub out: PathBuf,
+    /// Database.
+    #[command(flatten)]
+    pub db: DbArgs,
+    /// The design parameters (must match the database's).
+    #[command(flatten)]
+    pub design: DesignArgs,
+}
+
+/// `aerostat plot verify`.
+#[derive(Debug, Args)]
+pub struct PlotVerifyArgs {
+    /// Released length [m].
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub length_m: f64,
+    /// Finite elements.
+    #[arg(long, value_name = "N", default_value_t = 40)]
+    pub elements: usize,
+    /// Output image (.svg or .png).
+    #[arg(long, short = 'o', value_name = "FILE", default_value = "verify.svg")]
+    pub out: PathBuf,
+    /// The design.
+    #[command(flatten)]
+    pub design: DesignArgs,
 }
 
 /// Solver method flag.

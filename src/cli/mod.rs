@@ -5,6 +5,7 @@ mod args;
 mod database;
 mod inverse;
 mod output;
+mod plot;
 
 use anyhow::{bail, Result};
 use clap::Parser;
@@ -25,6 +26,12 @@ pub fn run() -> Result<u8> {
         Command::Build(b) => run_build(b),
         Command::Query(q) => inverse::run_query(q),
         Command::Batch(b) => inverse::run_batch(b),
+        Command::Plot(p) => match p {
+            args::PlotCommand::Ascent(a) => plot::ascent(a),
+            args::PlotCommand::Map(a) => plot::map(a),
+            args::PlotCommand::Query(a) => plot::query(a),
+            args::PlotCommand::Verify(a) => plot::verify(a),
+        },
         Command::Config(d) => {
             let c = d.config()?;
             let text = toml::to_string(&c)?;
