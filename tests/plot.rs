@@ -1,5 +1,6 @@
 //! `aerostat plot …` through the binary: valid SVG and PNG files, clear errors.
 
+mod common;
 use assert_cmd::Command;
 use predicates::prelude::*;
 use std::path::{Path, PathBuf};
@@ -7,29 +8,7 @@ use std::sync::OnceLock;
 
 fn db() -> &'static Path {
     static DB: OnceLock<PathBuf> = OnceLock::new();
-    DB.get_or_init(|| {
-        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("plot-tests");
-        std::fs::create_dir_all(&dir).unwrap();
-        let out = dir.join("small.parquet");
-        Command::cargo_bin("aerostat")
-            .unwrap()
-            .args([
-                "build",
-                "--d-min-m",
-                "3",
-                "--d-max-m",
-                "9",
-                "--d-step-m",
-                "0.25",
-                "--length-samples",
-                "21",
-                "-o",
-            ])
-            .arg(&out)
-            .assert()
-            .success();
-        out
-    })
+    DB.get_or_init(|| common::build_small_db("plot-tests"))
 }
 
 fn plot(kind: &str, out: &Path, extra: &[&str]) {

@@ -1,5 +1,6 @@
 //! Inverse design through the binary and the library, on a small database built once.
 
+mod common;
 use assert_cmd::Command;
 use predicates::prelude::*;
 use std::path::{Path, PathBuf};
@@ -9,33 +10,9 @@ use aerostat::ascent::{self, Lookup};
 use aerostat::query::{Engine, Query, Status, Target};
 use aerostat::{store, Config, Method, Model};
 
-/// D = 3 … 9 m every 0.25 m × 21 lengths, built once for this test binary.
 fn db() -> &'static Path {
     static DB: OnceLock<PathBuf> = OnceLock::new();
-    DB.get_or_init(|| {
-        // Cargo's scratch folder for integration tests: rebuilt every run, never left in /tmp
-        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("query-tests");
-        std::fs::create_dir_all(&dir).unwrap();
-        let out = dir.join("small.parquet");
-        Command::cargo_bin("aerostat")
-            .unwrap()
-            .args([
-                "build",
-                "--d-min-m",
-                "3",
-                "--d-max-m",
-                "9",
-                "--d-step-m",
-                "0.25",
-                "--length-samples",
-                "21",
-                "-o",
-            ])
-            .arg(&out)
-            .assert()
-            .success();
-        out
-    })
+    DB.get_or_init(|| common::build_small_db("query-tests"))
 }
 
 fn aerostat() -> Command {
