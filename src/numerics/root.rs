@@ -67,28 +67,8 @@ where
     F: Fn(f64) -> Result<f64, E>,
 {
     let failure = RefCell::new(None);
-    // Evaluate the ends once ourselves to report a missing bracket with its values.
-    let f_lo = f(lo).map_err(RootError::Function)?;
-    let f_hi = f(hi).map_err(RootError::Function)?;
-    if f_lo == 0.0 {
-        return Ok(Root {
-            x: lo,
-            residual: 0.0,
-            iterations: 0,
-        });
-    }
-    if f_hi == 0.0 {
-        return Ok(Root {
-            x: hi,
-            residual: 0.0,
-            iterations: 0,
-        });
-    }
-    if !(f_lo.is_finite() && f_hi.is_finite()) || f_lo.signum() == f_hi.signum() {
-        return Err(RootError::NotBracketed { f_lo, f_hi });
-    }
     let problem = Problem {
-        f,
+        f: &f,
         failure: &failure,
     };
     let solver = argmin::solver::brent::BrentRoot::new(lo, hi, tol);
@@ -98,10 +78,19 @@ where
     let result = match run {
         Ok(r) => r,
         Err(e) => {
-            return Err(match failure.into_inner() {
-                Some(inner) => RootError::Function(inner),
-                None => RootError::NotConverged(e.to_string()),
-            })
+            if let Some(inner) = failure.into_inner() {
+                return Err(RootError::Function(inner));
+            }
+            // argmin evaluates the ends itself; only a failed search pays for them again, to
+            // tell a missing bracket (with its values) from another failure.
+            let f_lo = f(lo).map_err(RootError::Function)?;
+            let f_hi = f(hi).map_err(RootError::Function)?;
+            if !(f_lo.is_finite() && f_hi.is_finite())
+                || (f_lo.signum() == f_hi.signum() && f_lo != 0.0 && f_hi != 0.0)
+            {
+                return Err(RootError::NotBracketed { f_lo, f_hi });
+            }
+            return Err(RootError::NotConverged(e.to_string()));
         }
     };
     let state = result.state();
