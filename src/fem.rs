@@ -567,7 +567,7 @@ impl Problem {
                 }
                 // Drag-load derivatives by forward differences over the element's free DOFs.
                 let delta = 1e-6 * self.element.length_m.max(1.0);
-                for (node, col) in [(e, i), (e + 1, j)] {
+                for col in [i, j] {
                     let Some(col) = col else { continue };
                     for c in 0..2 {
                         let mut u2 = st.u.clone();
@@ -576,7 +576,6 @@ impl Problem {
                         let (xj2, zj2) = self.position(&u2, e + 1);
                         let f2 = self.element.solve(xj2 - xi2, zj2 - zi2, Some(f))?.0;
                         let p2 = self.drag_loads(model, f2, zi2, air);
-                        let _ = node;
                         for (rowdof, off) in [(i, 0usize), (j, 2usize)] {
                             if let Some(rd) = rowdof {
                                 jac[rd * m + col + c] += (p2[off] - p[off]) / delta;

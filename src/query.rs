@@ -256,7 +256,7 @@ impl<'a> Engine<'a> {
             safety_factor: self.config.tether.failure_strength_pa / stress,
             refine_iterations: iterations,
         };
-        sol.distance_m = distance(&q.target, &sol, Metric::Euclidean);
+        sol.distance_m = distance(&q.target, &sol);
         sol
     }
 
@@ -655,7 +655,7 @@ impl<'a> Engine<'a> {
                 },
             ];
             match root::nelder_mead_unit_square(f, start, 0.25, 200) {
-                Ok((_, p)) => eval(p)?.map(|mut s| {
+                Ok(m) => eval(m.point)?.map(|mut s| {
                     s.refine_iterations = iterations.get();
                     s
                 }),
@@ -882,7 +882,7 @@ fn distance2(x: f64, h: f64, xv: f64, hv: f64, metric: Metric) -> f64 {
 }
 
 /// Euclidean distance of a design's given quantities from the targets [m].
-fn distance(t: &Target, s: &Solution, _m: Metric) -> f64 {
+fn distance(t: &Target, s: &Solution) -> f64 {
     let mut d2 = 0.0;
     for (target, value) in [
         (t.drift_m, s.drift_m),

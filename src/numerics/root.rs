@@ -164,6 +164,25 @@ mod tests {
     }
 }
 
+/// The error of a failed argmin run: the function's own error if it failed, else argmin's.
+fn solver_failure<E>(failure: RefCell<Option<E>>, e: argmin::core::Error) -> RootError<E> {
+    match failure.into_inner() {
+        Some(inner) => RootError::Function(inner),
+        None => RootError::NotConverged(e.to_string()),
+    }
+}
+
+/// A located minimum over the unit square.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SquareMinimum {
+    /// The minimiser, inside [0, 1]².
+    pub point: [f64; 2],
+    /// f there.
+    pub value: f64,
+    /// Iterations taken.
+    pub iterations: u64,
+}
+
 /// A located minimum.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Minimum {
@@ -213,10 +232,7 @@ where
                 None => Err(RootError::NotConverged("no parameter".into())),
             }
         }
-        Err(e) => Err(match failure.into_inner() {
-            Some(inner) => RootError::Function(inner),
-            None => RootError::NotConverged(e.to_string()),
-        }),
+        Err(e) => Err(solver_failure(failure, e)),
     }
 }
 
@@ -230,7 +246,7 @@ pub fn nelder_mead_unit_square<F, E>(
     start: [f64; 2],
     step: f64,
     max_iters: u64,
-) -> Result<(Minimum, [f64; 2]), RootError<E>>
+) -> Result<SquareMinimum, RootError<E>>
 where
     F: Fn([f64; 2]) -> Result<f64, E>,
 {
@@ -280,20 +296,14 @@ where
         Ok(r) => {
             let s = r.state();
             match s.get_best_param() {
-                Some(p) => Ok((
-                    Minimum {
-                        x: f64::NAN,
-                        value: s.get_best_cost(),
-                        iterations: s.get_iter(),
-                    },
-                    [p[0].clamp(0.0, 1.0), p[1].clamp(0.0, 1.0)],
-                )),
+                Some(p) => Ok(SquareMinimum {
+                    point: [p[0].clamp(0.0, 1.0), p[1].clamp(0.0, 1.0)],
+                    value: s.get_best_cost(),
+                    iterations: s.get_iter(),
+                }),
                 None => Err(RootError::NotConverged("no parameter".into())),
             }
         }
-        Err(e) => Err(match failure.into_inner() {
-            Some(inner) => RootError::Function(inner),
-            None => RootError::NotConverged(e.to_string()),
-        }),
+        Err(e) => Err(solver_failure(failure, e)),
     }
 }
