@@ -134,6 +134,61 @@ fn style(size: u32) -> TextStyle<'static> {
     (FONT, size).into_font().into()
 }
 
+/// Margin, caption size and y-label width of a panel.
+struct Frame {
+    margin: u32,
+    caption_size: u32,
+    y_label_area: u32,
+}
+
+type Chart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// A captioned chart on `area` with f64 axes over the ranges and labelled axes: the layout
+/// every panel shares.
+fn chart<'a, DB: DrawingBackend + 'a, S: AsRef<str>>(
+    area: &'a DrawingArea<DB, Shift>,
+    frame: Frame,
+    caption: S,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    x_desc: &str,
+    y_desc: &str,
+) -> Result<Chart<'a, DB>> {
+    let mut c = ChartBuilder::on(area)
+        .margin(frame.margin)
+        .caption(caption.as_ref(), style(frame.caption_size))
+        .x_label_area_size(45)
+        .y_label_area_size(frame.y_label_area)
+        .build_cartesian_2d(x, y)
+        .map_err(err)?;
+    c.configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style(style(14))
+        .axis_desc_style(style(15))
+        .draw()
+        .map_err(err)?;
+    Ok(c)
+}
+
+/// The series legend of `c` in a framed box at `position`.
+fn legend<'a, DB: DrawingBackend + 'a>(
+    c: &mut Chart<'a, DB>,
+    position: SeriesLabelPosition,
+) -> Result<()> {
+    c.configure_series_labels()
+        .position(position)
+        .border_style(BLACK)
+        .background_style(WHITE)
+        .label_font(style(14))
+        .draw()
+        .map_err(err)
+}
+
 /// A vertical colour bar in `area` from `lo` to `hi` with a label.
 fn colour_bar<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -230,20 +285,19 @@ pub fn ascent(a: PlotAscentArgs) -> Result<u8> {
         let root = root.titled(&title, style(22)).map_err(err)?;
         let panels = root.split_evenly((1, 3));
         // (a) X and H against L
-        let mut c = ChartBuilder::on(&panels[0])
-            .margin(15)
-            .caption("(a) drift and altitude", style(18))
-            .x_label_area_size(45)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0.0..l_max * 1.02, 0.0..top * 1.05)
-            .map_err(err)?;
-        c.configure_mesh()
-            .x_desc("released tether length L [m]")
-            .y_desc("[m]")
-            .label_style(style(14))
-            .axis_desc_style(style(15))
-            .draw()
-            .map_err(err)?;
+        let mut c = chart(
+            &panels[0],
+            Frame {
+                margin: 15,
+                caption_size: 18,
+                y_label_area: 60,
+            },
+            "(a) drift and altitude",
+            0.0..l_max * 1.02,
+            0.0..top * 1.05,
+            "released tether length L [m]",
+            "[m]",
+        )?;
         c.draw_series(LineSeries::new(
             path.iter().map(|p| (p.tether_length_m, p.altitude_m)),
             BLUE.stroke_width(2),
@@ -258,32 +312,25 @@ pub fn ascent(a: PlotAscentArgs) -> Result<u8> {
         .map_err(err)?
         .label("drift X")
         .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], RED.stroke_width(2)));
-        c.configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .border_style(BLACK)
-            .background_style(WHITE)
-            .label_font(style(14))
-            .draw()
-            .map_err(err)?;
+        legend(&mut c, SeriesLabelPosition::UpperLeft)?;
         // (b) tension along the tether
         let t_hi = profiles
             .iter()
             .flat_map(|(_, ns)| ns.iter().map(|n| n.tension_n))
             .fold(0.0, f64::max);
-        let mut c = ChartBuilder::on(&panels[1])
-            .margin(15)
-            .caption("(b) tension along the tether", style(18))
-            .x_label_area_size(45)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0.0..l_max * 1.02, 0.0..t_hi * 1.1)
-            .map_err(err)?;
-        c.configure_mesh()
-            .x_desc("unstretched length from the anchor [m]")
-            .y_desc("tension [N]")
-            .label_style(style(14))
-            .axis_desc_style(style(15))
-            .draw()
-            .map_err(err)?;
+        let mut c = chart(
+            &panels[1],
+            Frame {
+                margin: 15,
+                caption_size: 18,
+                y_label_area: 60,
+            },
+            "(b) tension along the tether",
+            0.0..l_max * 1.02,
+            0.0..t_hi * 1.1,
+            "unstretched length from the anchor [m]",
+            "tension [N]",
+        )?;
         for (k, (l, nodes)) in profiles.iter().enumerate() {
             let col = Palette99::pick(k).to_rgba();
             c.draw_series(LineSeries::new(
@@ -294,29 +341,22 @@ pub fn ascent(a: PlotAscentArgs) -> Result<u8> {
             .label(format!("L = {l:.1} m"))
             .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], col.stroke_width(2)));
         }
-        c.configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .border_style(BLACK)
-            .background_style(WHITE)
-            .label_font(style(14))
-            .draw()
-            .map_err(err)?;
+        legend(&mut c, SeriesLabelPosition::LowerRight)?;
         // (c) path and tether profiles coloured by stress
         let (left, bar) = panels[2].split_horizontally(panels[2].dim_in_pixel().0 - 110);
-        let mut c = ChartBuilder::on(&left)
-            .margin(15)
-            .caption("(c) ascent path and tether stress", style(18))
-            .x_label_area_size(45)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0.0..top * 1.05, 0.0..top * 1.05)
-            .map_err(err)?;
-        c.configure_mesh()
-            .x_desc("drift X [m]")
-            .y_desc("altitude H [m]")
-            .label_style(style(14))
-            .axis_desc_style(style(15))
-            .draw()
-            .map_err(err)?;
+        let mut c = chart(
+            &left,
+            Frame {
+                margin: 15,
+                caption_size: 18,
+                y_label_area: 60,
+            },
+            "(c) ascent path and tether stress",
+            0.0..top * 1.05,
+            0.0..top * 1.05,
+            "drift X [m]",
+            "altitude H [m]",
+        )?;
         c.draw_series(LineSeries::new(
             path.iter().map(|p| (p.drift_m, p.altitude_m)),
             BLACK.stroke_width(2),
@@ -412,20 +452,19 @@ fn draw_map<DB: DrawingBackend>(
         .fold(0.0, f64::max);
     let (plot, bar) = area.split_horizontally(area.dim_in_pixel().0 - 110);
     let (d0, d1) = (table.diameters[0], table.diameters[nd - 1]);
-    let mut c = ChartBuilder::on(&plot)
-        .margin(15)
-        .caption(title, style(18))
-        .x_label_area_size(45)
-        .y_label_area_size(70)
-        .build_cartesian_2d(d0..d1, 0.0..l_top * 1.03)
-        .map_err(err)?;
-    c.configure_mesh()
-        .x_desc("balloon diameter D [m]")
-        .y_desc("released tether length L [m]")
-        .label_style(style(14))
-        .axis_desc_style(style(15))
-        .draw()
-        .map_err(err)?;
+    let mut c = chart(
+        &plot,
+        Frame {
+            margin: 15,
+            caption_size: 18,
+            y_label_area: 70,
+        },
+        title,
+        d0..d1,
+        0.0..l_top * 1.03,
+        "balloon diameter D [m]",
+        "released tether length L [m]",
+    )?;
     // cells, subsampled to at most ~180 × 60 quads
     let (si, sj) = (nd.div_ceil(180).max(1), nu.div_ceil(60).max(1));
     let mut quads = Vec::new();
@@ -481,13 +520,7 @@ fn draw_map<DB: DrawingBackend>(
     .map_err(err)?
     .label("L_max(D)")
     .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.stroke_width(2)));
-    c.configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .border_style(BLACK)
-        .background_style(WHITE)
-        .label_font(style(14))
-        .draw()
-        .map_err(err)?;
+    legend(&mut c, SeriesLabelPosition::UpperLeft)?;
     colour_bar(&bar, 0.0, hi, "[m]")
 }
 
@@ -561,26 +594,19 @@ pub fn query(a: PlotQueryArgs) -> Result<u8> {
             Status::Exact => "exact design",
             Status::Nearest => "no exact design: nearest feasible",
         };
-        let mut c = ChartBuilder::on(&root)
-            .margin(20)
-            .caption(
-                format!("Inverse design X = {} m, H = {} m ({status})", a.x_m, a.h_m),
-                style(20),
-            )
-            .x_label_area_size(45)
-            .y_label_area_size(70)
-            .build_cartesian_2d(
-                table.diameters[0]..table.diameters[nd - 1],
-                0.0..l_top * 1.03,
-            )
-            .map_err(err)?;
-        c.configure_mesh()
-            .x_desc("balloon diameter D [m]")
-            .y_desc("released tether length L [m]")
-            .label_style(style(14))
-            .axis_desc_style(style(15))
-            .draw()
-            .map_err(err)?;
+        let mut c = chart(
+            &root,
+            Frame {
+                margin: 20,
+                caption_size: 20,
+                y_label_area: 70,
+            },
+            format!("Inverse design X = {} m, H = {} m ({status})", a.x_m, a.h_m),
+            table.diameters[0]..table.diameters[nd - 1],
+            0.0..l_top * 1.03,
+            "balloon diameter D [m]",
+            "released tether length L [m]",
+        )?;
         c.draw_series(LineSeries::new(
             (0..nd).map(|i| (table.diameters[i], table.max_length_m(i))),
             BLACK.stroke_width(2),
@@ -622,13 +648,7 @@ pub fn query(a: PlotQueryArgs) -> Result<u8> {
             )))
             .map_err(err)?;
         }
-        c.configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .border_style(BLACK)
-            .background_style(WHITE)
-            .label_font(style(14))
-            .draw()
-            .map_err(err)?;
+        legend(&mut c, SeriesLabelPosition::UpperLeft)?;
         Ok::<(), anyhow::Error>(())
     })?;
     println!("aerostat plot query → {}", a.out.display());
@@ -654,26 +674,22 @@ pub fn verify(a: PlotVerifyArgs) -> Result<u8> {
         .fold(1.0, f64::max);
     render!(&a.out, (900, 760), |root| {
         let g = &c.verification;
-        let mut ch = ChartBuilder::on(&root)
-            .margin(20)
-            .caption(
-                format!(
-                    "Tether at L = {} m: largest gaps {:.3} m in shape, {:.4} % in tension",
-                    a.length_m, g.max_shape_gap_m, g.max_tension_gap_percent
-                ),
-                style(19),
-            )
-            .x_label_area_size(45)
-            .y_label_area_size(70)
-            .build_cartesian_2d(0.0..top * 1.05, 0.0..top * 1.05)
-            .map_err(err)?;
-        ch.configure_mesh()
-            .x_desc("drift from the anchor [m]")
-            .y_desc("altitude [m]")
-            .label_style(style(14))
-            .axis_desc_style(style(15))
-            .draw()
-            .map_err(err)?;
+        let mut ch = chart(
+            &root,
+            Frame {
+                margin: 20,
+                caption_size: 19,
+                y_label_area: 70,
+            },
+            format!(
+                "Tether at L = {} m: largest gaps {:.3} m in shape, {:.4} % in tension",
+                a.length_m, g.max_shape_gap_m, g.max_tension_gap_percent
+            ),
+            0.0..top * 1.05,
+            0.0..top * 1.05,
+            "drift from the anchor [m]",
+            "altitude [m]",
+        )?;
         let stride = (c.segments.nodes.len() / 2000).max(1);
         ch.draw_series(LineSeries::new(
             c.segments
@@ -707,13 +723,7 @@ pub fn verify(a: PlotVerifyArgs) -> Result<u8> {
             c.fem.elements
         ))
         .legend(|(x, y)| Circle::new((x + 10, y), 4, BLACK.filled()));
-        ch.configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .border_style(BLACK)
-            .background_style(WHITE)
-            .label_font(style(14))
-            .draw()
-            .map_err(err)?;
+        legend(&mut ch, SeriesLabelPosition::UpperLeft)?;
         Ok::<(), anyhow::Error>(())
     })?;
     println!("aerostat plot verify → {}", a.out.display());
