@@ -374,6 +374,13 @@ impl Config {
         Ok(())
     }
 
+    /// The same design with balloon diameter `diameter_m` [m].
+    pub fn with_diameter_m(&self, diameter_m: f64) -> Self {
+        let mut c = self.clone();
+        c.balloon.diameter_m = diameter_m;
+        c
+    }
+
     /// Total balloon mass without helium, m_env + m_load [kg].
     pub fn balloon_mass_kg(&self) -> f64 {
         self.balloon.envelope_mass_kg + self.balloon.payload_mass_kg

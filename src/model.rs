@@ -112,8 +112,7 @@ impl Model {
     /// [`Error::NoConvergence`] if no diameter up to 1 km lifts (e.g. a site with no air).
     pub fn min_diameter_m(&self) -> Result<f64> {
         let lift = |d: f64| -> Result<f64> {
-            let mut c = self.config.clone();
-            c.balloon.diameter_m = d;
+            let c = self.config.with_diameter_m(d);
             Model::new(&c)?.ground_net_lift_n()
         };
         root::brent(lift, 1e-3, 1000.0, 1e-9, 200)

@@ -224,8 +224,7 @@ impl<'a> Engine<'a> {
     }
 
     fn model(&self, d: f64) -> Result<Model> {
-        let mut c = self.config.clone();
-        c.balloon.diameter_m = d;
+        let c = self.config.with_diameter_m(d);
         Model::new(&c)
     }
 

@@ -228,8 +228,7 @@ fn failed(d: f64, u: f64, l: f64, e: &Error) -> DesignRow {
 
 /// All rows of one diameter.
 pub fn diameter_rows(config: &Config, d: f64, fractions: &[f64]) -> Vec<DesignRow> {
-    let mut c = config.clone();
-    c.balloon.diameter_m = d;
+    let c = config.with_diameter_m(d);
     let reach: Result<(Model, Reach)> = Model::new(&c).and_then(|m| {
         let r = ascent::reach(&m, Method::Continuous)?;
         Ok((m, r))
