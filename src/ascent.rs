@@ -23,6 +23,7 @@ use serde::Serialize;
 use crate::continuum::march_continuous;
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::numerics::recent::Recent;
 use crate::numerics::root;
 use crate::tether::{march_segments, Infeasible, March, Method, TetherSolution};
 
@@ -312,6 +313,17 @@ pub fn max_altitude_root(model: &Model, method: Method) -> Result<MaxAltitude> {
 /// H_max as the root of φ with the grounded solution there; used by the continuous ascent and,
 /// for either method, to bound a profile's length.
 fn top_by_root(model: &Model, method: Method) -> Result<(MaxAltitude, TetherSolution)> {
+    top_by_root_near(model, method, None)
+}
+
+/// [`top_by_root`], starting from a bracket around `hint_m` (an estimate of H_max, e.g.
+/// interpolated between database columns) when given: a good hint halves the marches; a poor
+/// one only costs the few marches that find it wanting.
+fn top_by_root_near(
+    model: &Model,
+    method: Method,
+    hint_m: Option<f64>,
+) -> Result<(MaxAltitude, TetherSolution)> {
     let lo = 0.5 * model.diameter_m();
     let ceiling = ceiling_m(model);
     // With wind the anchor force is smaller than without, so the no-wind root (inextensible)
@@ -319,15 +331,26 @@ fn top_by_root(model: &Model, method: Method) -> Result<(MaxAltitude, TetherSolu
     let no_wind = model.no_wind_max_altitude_m().unwrap_or(ceiling);
     let strain = model.ground_net_lift_n()? / model.axial_stiffness_n;
     let hi = (no_wind + (no_wind - lo) * 2.0 * strain + 1.0).min(ceiling);
-    let marches = std::cell::Cell::new(0usize);
-    let phi = |h: f64| -> Result<f64> {
-        marches.set(marches.get() + 1);
-        Ok(anchor_force_signed(model, method, h)?.0)
-    };
-    let (root_m, limit) = if phi(hi)? > 0.0 {
+    // shared by the bracket search, Brent's own end evaluations and the final check
+    let seen = Recent::default();
+    let at = |h: f64| seen.get(h, |h| anchor_force_signed(model, method, h));
+    let phi = |h: f64| -> Result<f64> { Ok(at(h)?.0) };
+    let (mut a, mut b) = (lo + 1e-9, hi);
+    if let Some(g) = hint_m.filter(|g| g.is_finite() && *g > lo && *g < hi) {
+        let mut half = 0.05;
+        while half < 50.0 {
+            let (ta, tb) = ((g - half).max(lo + 1e-9), (g + half).min(hi));
+            if phi(ta)? > 0.0 && (tb >= hi || phi(tb)? <= 0.0) {
+                (a, b) = (ta, tb);
+                break;
+            }
+            half *= 20.0;
+        }
+    }
+    let (root_m, limit) = if b >= hi && phi(hi)? > 0.0 {
         (hi, AscentLimit::Tropopause) // still lifting at the top of the model
     } else {
-        let r = root::brent(phi, lo + 1e-9, hi, 1e-9, 200).map_err(|e| match e {
+        let r = root::brent(phi, a, b, 1e-9, 200).map_err(|e| match e {
             root::RootError::Function(inner) => inner,
             root::RootError::NotBracketed { .. } => too_heavy(model),
             other => Error::NoConvergence {
@@ -342,8 +365,7 @@ fn top_by_root(model: &Model, method: Method) -> Result<(MaxAltitude, TetherSolu
     let mut h = root_m;
     let mut backoff = 1e-9;
     let top = loop {
-        marches.set(marches.get() + 1);
-        match march(model, method, h, false, 0.0)? {
+        match at(h)?.1 {
             March::Grounded(s) => break s,
             March::Infeasible(i) if backoff > 1e-3 => {
                 return Err(Error::NoConvergence {
@@ -364,7 +386,7 @@ fn top_by_root(model: &Model, method: Method) -> Result<(MaxAltitude, TetherSolu
         max_length_m: top.released_length_m,
         drift_at_max_length_m: top.drift_m,
         limit,
-        marches: marches.get(),
+        marches: seen.evaluations() as usize,
     };
     Ok((max, top))
 }
@@ -462,8 +484,21 @@ pub struct Reach {
 /// # Errors
 /// [`Error::BalloonTooSmall`], [`Error::TetherTooHeavy`], or a solver failure.
 pub fn reach(model: &Model, method: Method) -> Result<Reach> {
+    reach_near(model, method, None)
+}
+
+/// [`reach`], with an estimate of H_max to start the root from (see the database's maxima
+/// row); the answer is the same to the root tolerance, with fewer marches for a good hint.
+///
+/// # Errors
+/// As [`reach`].
+pub fn reach_near(
+    model: &Model,
+    method: Method,
+    max_altitude_hint_m: Option<f64>,
+) -> Result<Reach> {
     check_flies(model)?;
-    let (top, top_solution) = top_by_root(model, method)?;
+    let (top, top_solution) = top_by_root_near(model, method, max_altitude_hint_m)?;
     Ok(Reach {
         method,
         reach_m: top_solution.continuous_length_m,
@@ -601,5 +636,26 @@ mod tests {
         let m = Model::new(&Config::default()).unwrap();
         let s = profile(&m, Method::Continuous, 1000.0, Lookup::Root, 10.0).unwrap();
         assert_relative_eq!(s.released_length_m, 1000.0, epsilon = 1e-6);
+    }
+
+    #[test]
+    fn a_hint_changes_the_cost_of_the_maximum_not_its_value() {
+        let m = Model::new(&Config::default()).unwrap();
+        let cold = reach(&m, Method::Continuous).unwrap();
+        let h = cold.top.max_altitude_m;
+        // a good hint (as the database gives), a poor one, and nonsense
+        for (hint, fewer) in [(h + 0.003, true), (h - 40.0, false), (f64::NAN, false)] {
+            let warm = reach_near(&m, Method::Continuous, Some(hint)).unwrap();
+            assert_relative_eq!(warm.top.max_altitude_m, h, epsilon = 1e-8);
+            assert_relative_eq!(warm.top.max_length_m, cold.top.max_length_m, epsilon = 0.01);
+            if fewer {
+                assert!(
+                    warm.top.marches < cold.top.marches,
+                    "{} vs {}",
+                    warm.top.marches,
+                    cold.top.marches
+                );
+            }
+        }
     }
 }

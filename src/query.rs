@@ -30,6 +30,7 @@ use crate::config::Config;
 use crate::continuum::march_continuous;
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::numerics::recent::Recent;
 use crate::numerics::root;
 use crate::store::DesignTable;
 use crate::tether::{March, TetherSolution};
@@ -191,6 +192,9 @@ pub struct Engine<'a> {
     config: &'a Config,
     /// X and H in the contour crate's layout (values[j·n_d + i]), made once.
     contour_grids: [Vec<f64>; 2],
+    /// Per diameter: X and H finite and non-decreasing in u (true of every design the model
+    /// produces; a column where it fails is scanned cell by cell instead).
+    rising: Vec<bool>,
 }
 
 /// A polyline in (D, u).
@@ -198,6 +202,18 @@ pub type Polyline = Vec<(f64, f64)>;
 
 /// A line segment in (D, u).
 type Segment = ((f64, f64), (f64, f64));
+
+/// The two gridded columns the isolines are drawn from, in `contour_grids` order.
+const GRID_COLUMNS: [&str; 2] = ["drift_m", "altitude_m"];
+
+/// A rectangle of grid samples, diameters `i0..=i1` by length fractions `j0..=j1`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Window {
+    i0: usize,
+    i1: usize,
+    j0: usize,
+    j1: usize,
+}
 
 impl<'a> Engine<'a> {
     /// An engine over `table`, whose parameters must be `config` (see
@@ -216,16 +232,48 @@ impl<'a> Engine<'a> {
             }
             out
         };
+        let rising = (0..nx)
+            .map(|i| {
+                GRID_COLUMNS.iter().all(|name| {
+                    let v = table.column(name);
+                    v.len() == nx * ny
+                        && v[i * ny..(i + 1) * ny]
+                            .windows(2)
+                            .all(|w| w[0].is_finite() && w[1].is_finite() && w[0] <= w[1])
+                })
+            })
+            .collect();
         Self {
             table,
             config,
-            contour_grids: [transpose("drift_m"), transpose("altitude_m")],
+            rising,
+            contour_grids: GRID_COLUMNS.map(transpose),
         }
     }
 
     fn model(&self, d: f64) -> Result<Model> {
         let c = self.config.with_diameter_m(d);
         Model::new(&c)
+    }
+
+    /// H_max at diameter `d` interpolated along the database's maxima row (u = 1), quadratic
+    /// through the three nearest columns; None outside the grid or next to a failed column.
+    fn max_altitude_hint(&self, d: f64) -> Option<f64> {
+        let t = self.table;
+        let (nx, ny) = (t.diameters.len(), t.n_u());
+        let hs = t.column("altitude_m");
+        if nx < 3 || hs.len() != nx * ny {
+            return None;
+        }
+        let p = (d - t.diameters[0]) / self.grid_step();
+        if !(-0.5..=nx as f64 - 0.5).contains(&p) {
+            return None;
+        }
+        let i = (p.round() as usize).clamp(1, nx - 2);
+        let top = |k: usize| t.ok[(k + 1) * ny - 1].then(|| hs[(k + 1) * ny - 1]);
+        let (a, b, c) = (top(i - 1)?, top(i)?, top(i + 1)?);
+        let s = p - i as f64;
+        Some(b + 0.5 * s * (c - a) + 0.5 * s * s * (c - 2.0 * b + a))
     }
 
     fn grid_step(&self) -> f64 {
@@ -316,29 +364,51 @@ impl<'a> Engine<'a> {
     /// # Errors
     /// [`Error::NoConvergence`] if the contour extraction fails.
     pub fn isolines(&self, column: &str, level: f64) -> Result<Vec<Polyline>> {
-        let t = self.table;
-        let (nx, ny) = (t.diameters.len(), t.n_u());
+        let (nx, ny) = (self.table.diameters.len(), self.table.n_u());
         if nx < 2 || ny < 2 {
             return Ok(Vec::new());
         }
+        let all = Window {
+            i0: 0,
+            i1: nx - 1,
+            j0: 0,
+            j1: ny - 1,
+        };
+        self.isolines_in(usize::from(column == "altitude_m"), level, all)
+    }
+
+    /// The isolines of grid `which` (0 = X, 1 = H) = `level` over the samples of `w` only, as
+    /// open polylines in (D, u). Inside the window the marching-squares segments are those of
+    /// the whole grid; the ring closures through the window's padded border are removed.
+    fn isolines_in(&self, which: usize, level: f64, w: Window) -> Result<Vec<Polyline>> {
+        let t = self.table;
+        let nx = t.diameters.len();
+        let (wx, wy) = (w.i1 - w.i0 + 1, w.j1 - w.j0 + 1);
+        if wx < 2 || wy < 2 {
+            return Ok(Vec::new());
+        }
         // contour wants values[j·nx + i], i along x (D), j along y (u)
-        let values = &self.contour_grids[usize::from(column == "altitude_m")];
-        let (dx, dy) = (self.grid_step(), 1.0 / (ny - 1) as f64);
-        let (x0, y0) = (t.diameters[0], 0.0);
+        let grid = &self.contour_grids[which];
+        let mut values = Vec::with_capacity(wx * wy);
+        for j in w.j0..=w.j1 {
+            values.extend_from_slice(&grid[j * nx + w.i0..=j * nx + w.i1]);
+        }
+        let (dx, dy) = (self.grid_step(), 1.0 / (t.n_u() - 1) as f64);
+        let (x0, y0) = (t.diameters[w.i0], w.j0 as f64 * dy);
         // d3 convention: sample i sits at i + 0.5 → shift the origin by half a cell
-        let builder = contour::ContourBuilder::new(nx, ny, false)
+        let builder = contour::ContourBuilder::new(wx, wy, false)
             .x_origin(x0 - 0.5 * dx)
             .y_origin(y0 - 0.5 * dy)
             .x_step(dx)
             .y_step(dy);
         let lines = builder
-            .lines(values, &[level])
+            .lines(&values, &[level])
             .map_err(|e| Error::NoConvergence {
-                what: format!("isoline {column} = {level}"),
+                what: format!("isoline {} = {level}", GRID_COLUMNS[which]),
                 detail: format!("{e:?}"),
             })?;
-        let (xa, xb) = (x0 - 0.49 * dx, x0 + (nx as f64 - 0.51) * dx);
-        let (ya, yb) = (y0 - 0.49 * dy, y0 + (ny as f64 - 0.51) * dy);
+        let (xa, xb) = (x0 - 0.49 * dx, x0 + (wx as f64 - 0.51) * dx);
+        let (ya, yb) = (y0 - 0.49 * dy, y0 + (wy as f64 - 0.51) * dy);
         let on_border = |x: f64, y: f64| x < xa || x > xb || y < ya || y > yb;
         let mut out = Vec::new();
         for line in &lines {
@@ -363,12 +433,87 @@ impl<'a> Engine<'a> {
         Ok(out)
     }
 
+    /// Windows of the grid, one sample wider than the cells they cover, that hold every cell
+    /// where both X − X\* and H − H\* change sign: the only cells where the two isolines can
+    /// cross. Columns closer than three cells share a window.
+    fn crossing_windows(&self, x: f64, h: f64) -> Vec<Window> {
+        let t = self.table;
+        let (nx, ny) = (t.diameters.len(), t.n_u());
+        let (xs, hs) = (t.column("drift_m"), t.column("altitude_m"));
+        if nx < 2 || ny < 2 || xs.len() != nx * ny || hs.len() != nx * ny {
+            return Vec::new();
+        }
+        let column = |v: &'a [f64], i: usize| &v[i * ny..(i + 1) * ny];
+        // Cells j of the column pair (i, i + 1) where `v` − `level` changes sign: for columns
+        // that rise with u, those between the two columns' first samples at or above the level
+        // (a binary search each); for any other column pair, a scan of its cells (NaN counts as
+        // below, as in contour).
+        let straddling = |v: &'a [f64], level: f64, i: usize| -> Option<(usize, usize)> {
+            let (a, b) = (column(v, i), column(v, i + 1));
+            if self.rising[i] && self.rising[i + 1] {
+                let (pa, pb) = (
+                    a.partition_point(|&s| s < level),
+                    b.partition_point(|&s| s < level),
+                );
+                let lo = pa.min(pb).max(1) - 1;
+                let hi = (pa.max(pb).max(1) - 1).min(ny - 2);
+                return (pa.min(pb) < ny && pa.max(pb) > 0 && lo <= hi).then_some((lo, hi));
+            }
+            let above = |s: f64| s >= level;
+            let cells = (0..ny - 1).filter(|&j| {
+                let c = [above(a[j]), above(a[j + 1]), above(b[j]), above(b[j + 1])];
+                c.iter().any(|&y| y) && !c.iter().all(|&y| y)
+            });
+            let mut range: Option<(usize, usize)> = None;
+            for j in cells {
+                range = Some(range.map_or((j, j), |(lo, _)| (lo, j)));
+            }
+            range
+        };
+        let mut windows: Vec<Window> = Vec::new();
+        for i in 0..nx - 1 {
+            let (Some(cx), Some(ch)) = (straddling(xs, x, i), straddling(hs, h, i)) else {
+                continue;
+            };
+            // both isolines pass this column pair; the window covers both cell ranges
+            if cx.0.max(ch.0) > cx.1.min(ch.1) {
+                continue; // in different cells: they cannot cross here
+            }
+            let cell = Window {
+                i0: i.saturating_sub(1),
+                i1: (i + 2).min(nx - 1),
+                j0: cx.0.max(ch.0).saturating_sub(1),
+                j1: (cx.1.min(ch.1) + 2).min(ny - 1),
+            };
+            match windows.last_mut() {
+                Some(last) if cell.i0 <= last.i1 + 1 => {
+                    last.i1 = cell.i1;
+                    last.j0 = last.j0.min(cell.j0);
+                    last.j1 = last.j1.max(cell.j1);
+                }
+                _ => windows.push(cell),
+            }
+        }
+        windows
+    }
+
     /// Intersections of the X = X\* and H = H\* isolines in (D, u).
+    ///
+    /// # Errors
+    /// [`Error::NoConvergence`] if the contour extraction fails.
     pub fn isoline_intersections(&self, x: f64, h: f64) -> Result<Vec<(f64, f64)>> {
-        let (xs, hs) = (
-            self.isolines("drift_m", x)?,
-            self.isolines("altitude_m", h)?,
-        );
+        let mut points = Vec::new();
+        for w in self.crossing_windows(x, h) {
+            let (xs, hs) = (self.isolines_in(0, x, w)?, self.isolines_in(1, h, w)?);
+            self.intersect(&xs, &hs, &mut points);
+        }
+        points.sort_by(|p, q| p.0.total_cmp(&q.0));
+        points.dedup_by(|p, q| (p.0 - q.0).abs() < 1e-9 && (p.1 - q.1).abs() < 1e-9);
+        Ok(points)
+    }
+
+    /// Add the crossings of the polylines `xs` and `hs` to `points`.
+    fn intersect(&self, xs: &[Polyline], hs: &[Polyline], points: &mut Vec<(f64, f64)>) {
         // Marching-squares segments stay inside one grid cell: bucket the H segments by the
         // column of their left end and test each X segment against its own and the
         // neighbouring columns only.
@@ -378,13 +523,12 @@ impl<'a> Engine<'a> {
         };
         let n_cols = self.table.diameters.len() + 2;
         let mut buckets: Vec<Vec<Segment>> = vec![Vec::new(); n_cols];
-        for line in &hs {
+        for line in hs {
             for w in line.windows(2) {
                 buckets[column(w[0], w[1]).min(n_cols - 1)].push((w[0], w[1]));
             }
         }
-        let mut points = Vec::new();
-        for line in &xs {
+        for line in xs {
             for w in line.windows(2) {
                 let c = column(w[0], w[1]).min(n_cols - 1);
                 for bucket in &buckets[c.saturating_sub(1)..(c + 2).min(n_cols)] {
@@ -396,9 +540,6 @@ impl<'a> Engine<'a> {
                 }
             }
         }
-        points.sort_by(|p, q| p.0.total_cmp(&q.0));
-        points.dedup_by(|p, q| (p.0 - q.0).abs() < 1e-9 && (p.1 - q.1).abs() < 1e-9);
-        Ok(points)
     }
 
     /// The tether below balloon D at altitude H, if it reaches the ground.
@@ -490,15 +631,18 @@ impl<'a> Engine<'a> {
         let (d_lo, d_hi) = (self.table.meta.grid.d_min_m, self.table.meta.grid.d_max_m);
         let step = self.grid_step();
         for &dc in seeds {
+            let recent = Recent::default();
+            let at = |d: f64| recent.get(d, |d| self.at_altitude(d, h));
             let g = |d: f64| -> Result<f64> {
-                Ok(match self.at_altitude(d, h)? {
+                Ok(match at(d)? {
                     Some(s) => s.drift_m - x,
                     None => f64::NAN,
                 })
             };
-            // Bracket around the grid estimate, inside the range where H* is reachable. Where
-            // the isolines cross at a shallow angle (short tethers) the estimate can be many
-            // cells off, so the bracket widens geometrically (each try is one march).
+            // Bracket around the grid estimate (good to a small part of a cell), inside the range
+            // where H* is reachable. Where the isolines cross at a shallow angle (short tethers)
+            // the estimate can be many cells off, so the bracket widens geometrically (each try
+            // is two marches).
             // The last feasible point between an infeasible `bad` and a feasible `good` end
             // (H* just reachable), by bisection on feasibility.
             let boundary = |mut bad: f64, mut good: f64| -> Result<(f64, f64)> {
@@ -515,8 +659,8 @@ impl<'a> Engine<'a> {
                 Ok((good, g_good))
             };
             let mut bracket = None;
-            let mut w = 1.5;
-            while bracket.is_none() && w * step <= 2.0 * (d_hi - d_lo) {
+            let mut w = 0.25;
+            while bracket.is_none() && w * step <= 4.0 * (d_hi - d_lo) {
                 let (mut a, mut b) = ((dc - w * step).max(d_lo), (dc + w * step).min(d_hi));
                 let (mut ga, mut gb) = (g(a)?, g(b)?);
                 if !ga.is_finite() && gb.is_finite() {
@@ -527,7 +671,7 @@ impl<'a> Engine<'a> {
                 if ga.is_finite() && gb.is_finite() && ga * gb <= 0.0 {
                     bracket = Some((a, b));
                 }
-                w *= 2.0;
+                w *= 4.0;
             }
             let Some((a, b)) = bracket else { continue };
             let r = root::brent(
@@ -544,8 +688,8 @@ impl<'a> Engine<'a> {
                     detail: format!("{other:?}"),
                 },
             })?;
-            if let Some(s) = self.at_altitude(r.x, h)? {
-                let sol = self.solution(r.x, &s, q, r.iterations + 2);
+            if let Some(s) = at(r.x)? {
+                let sol = self.solution(r.x, &s, q, recent.evaluations());
                 if sol.distance_m <= EXACT_TOLERANCE_M
                     && !found
                         .iter()
@@ -607,22 +751,54 @@ impl<'a> Engine<'a> {
         let step = self.grid_step();
         let (da, db) = ((cell_d - step).max(d_lo), (cell_d + step).min(d_hi));
         let iterations = std::cell::Cell::new(0u64);
+        // Without stress, safety-factor or length limits the feasible set is the (D, L) box
+        // under the maxima curve, and a smooth distance has its minimum on that boundary:
+        // refine along the edge the best cell lies on (1-D Brent); otherwise in 2-D.
+        let box_only =
+            c.max_stress_pa.is_none() && c.min_safety_factor.is_none() && c.max_length_m.is_none();
+        let d_edge = if cell_d + step > d_hi + 1e-12 {
+            Some(d_hi)
+        } else if cell_d - step < d_lo - 1e-12 {
+            Some(d_lo)
+        } else {
+            None
+        };
         let refined: Option<Solution> = if bj == n_u - 1 && c.max_length_m.is_none() {
-            // On the maxima curve: minimise along D with L = L_max(D).
-            let top = |d: f64| -> Result<Option<(Reach, Model)>> {
-                iterations.set(iterations.get() + 1);
-                let m = self.model(d)?;
-                Ok(ascent::reach(&m, Method::Continuous).ok().map(|r| (r, m)))
+            // On the maxima curve: minimise along D with L = L_max(D), each H_max root started
+            // from the database's maxima row.
+            let recent = Recent::default();
+            let top = |d: f64| -> Result<Option<Reach>> {
+                recent.get(d, |d| {
+                    let m = self.model(d)?;
+                    Ok(ascent::reach_near(&m, Method::Continuous, self.max_altitude_hint(d)).ok())
+                })
             };
             let f = |d: f64| -> Result<f64> {
                 Ok(match top(d)? {
-                    Some((r, _)) => metric(r.top_solution.drift_m, r.top_solution.altitude_m),
+                    Some(r) => metric(r.top_solution.drift_m, r.top_solution.altitude_m),
                     None => 1e30,
                 })
             };
-            match root::brent_minimum(f, da, db, 1e-6, 100) {
+            // L_max and X_max carry a few mm of noise from the H_max root (L(H) has a
+            // vertical tangent there), so D needs no finer tolerance than this
+            match root::brent_minimum(f, da, db, 1e-5, 100) {
                 Ok(mn) => top(mn.x)?
-                    .map(|(r, _)| self.solution(mn.x, &r.top_solution, q, iterations.get())),
+                    .map(|r| self.solution(mn.x, &r.top_solution, q, recent.evaluations())),
+                Err(root::RootError::Function(e)) => return Err(e),
+                Err(_) => None,
+            }
+        } else if let (Some(d), true) = (d_edge, box_only) {
+            // On a diameter bound: minimise along H at that diameter.
+            let j0 = bj.saturating_sub(1);
+            let j1 = (bj + 1).min(n_u - 1);
+            let (ha, hb) = (hs[bi * n_u + j0], hs[bi * n_u + j1]);
+            let recent = Recent::default();
+            let at = |hh: f64| recent.get(hh, |hh| self.at_altitude(d, hh));
+            let f = |hh: f64| -> Result<f64> {
+                Ok(at(hh)?.map_or(1e30, |s| metric(s.drift_m, s.altitude_m)))
+            };
+            match root::brent_minimum(f, ha, hb, 1e-9, 100) {
+                Ok(mn) => at(mn.x)?.map(|s| self.solution(d, &s, q, recent.evaluations())),
                 Err(root::RootError::Function(e)) => return Err(e),
                 Err(_) => None,
             }
@@ -758,6 +934,117 @@ impl<'a> Engine<'a> {
 
     // ---- L given --------------------------------------------------------------------------
 
+    /// The grid's estimate at diameter `d` and length `l`: (H, L_max), linear in u along the
+    /// two neighbouring columns and linear in D between them; None if either column fails or
+    /// does not reach `l`.
+    fn grid_at_length(&self, d: f64, l: f64) -> Option<(f64, f64)> {
+        let t = self.table;
+        let (nx, n_u) = (t.diameters.len(), t.n_u());
+        let hs = t.column("altitude_m");
+        if nx < 2 || n_u < 2 || hs.len() != nx * n_u {
+            return None;
+        }
+        let p = (d - t.diameters[0]) / self.grid_step();
+        let i = (p.floor().max(0.0) as usize).min(nx - 2);
+        let w = (p - i as f64).clamp(0.0, 1.0);
+        let column = |k: usize| -> Option<(f64, f64)> {
+            let lmax = t.max_length_m(k);
+            if lmax.is_nan() || lmax < l {
+                return None;
+            }
+            let u = l / lmax * (n_u - 1) as f64;
+            let j = (u.floor() as usize).min(n_u - 2);
+            let f = u - j as f64;
+            Some((hs[k * n_u + j] * (1.0 - f) + hs[k * n_u + j + 1] * f, lmax))
+        };
+        let ((ha, la), (hb, lb)) = (column(i)?, column(i + 1)?);
+        Some((ha + w * (hb - ha), la + w * (lb - la)))
+    }
+
+    /// The equilibrium of balloon `d` at released length `l`, or None beyond its L_max: a Brent
+    /// root in H of L(H) − l bracketed around the grid's estimate; next to L_max, where L(H)
+    /// turns vertical, or when the estimate fails, [`ascent::at_length`] on the path parameter.
+    fn at_length_near(&self, d: f64, l: f64) -> Result<Option<TetherSolution>> {
+        if let Some((h0, lmax)) = self.grid_at_length(d, l).filter(|e| l < 0.98 * e.1) {
+            let recent = Recent::default();
+            let at = |hh: f64| recent.get(hh, |hh| self.at_altitude(d, hh));
+            let r = |hh: f64| -> Result<f64> {
+                Ok(at(hh)?.map_or(f64::NAN, |s| s.released_length_m - l))
+            };
+            let floor = 0.5 * d + 1e-9;
+            let mut half = 0.5 + 1e-4 * h0;
+            for _ in 0..3 {
+                let (a, b) = ((h0 - half).max(floor), h0 + half);
+                let (ra, rb) = (r(a)?, r(b)?);
+                if ra <= 0.0 && rb >= 0.0 {
+                    match root::brent(r, a, b, 1e-10, 100) {
+                        Ok(root) => return at(root.x),
+                        Err(root::RootError::Function(e)) => return Err(e),
+                        Err(_) => break,
+                    }
+                }
+                if !rb.is_finite() && lmax > l {
+                    break; // the bracket reaches past H_max: leave it to the path parameter
+                }
+                half *= 8.0;
+            }
+        }
+        let m = self.model(d)?;
+        let Ok(reach) = ascent::reach_near(&m, Method::Continuous, self.max_altitude_hint(d))
+        else {
+            return Ok(None);
+        };
+        if l > reach.top.max_length_m {
+            return Ok(None);
+        }
+        Ok(Some(ascent::at_length(&m, &reach, l, 0.0, 0.0)?.0))
+    }
+
+    /// The diameter between grid columns `i − 1` (short of `l`) and `i` (reaching it) whose
+    /// L_max is `l`, with its top solution: Brent on L_max(D) − l, started from the maxima
+    /// row's inverse interpolation.
+    /// Also returns the evaluations it took.
+    fn length_edge(&self, i: usize, l: f64) -> Result<(Option<(f64, TetherSolution)>, u64)> {
+        let t = self.table;
+        let (da, db) = (t.diameters[i - 1], t.diameters[i]);
+        let recent = Recent::default();
+        let top = |d: f64| -> Result<Option<Reach>> {
+            recent.get(d, |d| {
+                let m = self.model(d)?;
+                Ok(ascent::reach_near(&m, Method::Continuous, self.max_altitude_hint(d)).ok())
+            })
+        };
+        let f = |d: f64| -> Result<f64> { Ok(top(d)?.map_or(-l, |r| r.top.max_length_m - l)) };
+        let (la, lb) = (t.max_length_m(i - 1), t.max_length_m(i));
+        let guess = if la.is_finite() && lb > la {
+            da + (db - da) * ((l - la) / (lb - la)).clamp(0.0, 1.0)
+        } else {
+            0.5 * (da + db)
+        };
+        let eps = 0.01 * (db - da);
+        let (a, b) = ((guess - eps).max(da), (guess + eps).min(db));
+        let (a, b) = if f(a)? <= 0.0 && f(b)? >= 0.0 {
+            (a, b)
+        } else {
+            (da, db)
+        };
+        let Ok(r) = root::brent(f, a, b, 1e-9, 100) else {
+            return Ok((None, recent.evaluations()));
+        };
+        // the side of the root that reaches l (L_max carries mm of noise: step out until it does)
+        let mut d = r.x;
+        let mut nudge = 1e-9;
+        while f(d)? < 0.0 {
+            if nudge > 1e-4 {
+                return Ok((None, recent.evaluations()));
+            }
+            d = (r.x + nudge).min(db);
+            nudge *= 4.0;
+        }
+        let edge = top(d)?.map(|reach| (d, reach.top_solution));
+        Ok((edge, recent.evaluations()))
+    }
+
     fn given_length(
         &self,
         q: &Query,
@@ -779,9 +1066,9 @@ impl<'a> Engine<'a> {
         let column = if x.is_some() { "drift_m" } else { "altitude_m" };
         let target = x.or(h).unwrap_or(f64::NAN);
         let (d_lo, d_hi) = self.d_range(q);
-        // grid diameters that reach L, with the grid value at L (linear in u)
+        // grid diameters that reach L: (column, D, grid value at L − target), linear in u
         let v = t.column(column);
-        let mut samples: Vec<(f64, f64)> = Vec::new();
+        let mut samples: Vec<(usize, f64, f64)> = Vec::new();
         for (i, &d) in t.diameters.iter().enumerate() {
             let lmax = t.max_length_m(i);
             if lmax.is_nan() || lmax < l || d < d_lo || d > d_hi {
@@ -791,7 +1078,7 @@ impl<'a> Engine<'a> {
             let j = (u.floor() as usize).min(n_u - 2);
             let w = u - j as f64;
             let value = v[i * n_u + j] * (1.0 - w) + v[i * n_u + j + 1] * w;
-            samples.push((d, value - target));
+            samples.push((i, d, value - target));
         }
         if samples.is_empty() {
             let longest = (0..t.diameters.len())
@@ -802,72 +1089,111 @@ impl<'a> Engine<'a> {
                 max_length_m: longest,
             });
         }
-        let eval = |d: f64| -> Result<Option<TetherSolution>> {
-            let m = self.model(d)?;
-            let Ok(r) = ascent::reach(&m, Method::Continuous) else {
-                return Ok(None);
-            };
-            if l > r.top.max_length_m {
-                return Ok(None);
-            }
-            Ok(Some(ascent::at_length(&m, &r, l, 0.0, 0.0)?.0))
-        };
         let value_of = |s: &TetherSolution| if x.is_some() { s.drift_m } else { s.altitude_m };
+        let recent = Recent::default();
+        let eval = |d: f64| recent.get(d, |d| self.at_length_near(d, l));
+        let g =
+            |d: f64| -> Result<f64> { Ok(eval(d)?.map_or(f64::NAN, |s| value_of(&s) - target)) };
+        // A root in D on [a, b]. With H* given, L(D, H*) = l is one march per evaluation (and
+        // H* out of reach at D means that D needs more than L_max ≥ l); with X* the drift at
+        // length l, each evaluation a root in H.
+        let solve = |a: f64, b: f64| -> Result<Option<Solution>> {
+            let r = if let Some(hh) = h {
+                let at = Recent::default();
+                let f = |d: f64| -> Result<f64> {
+                    Ok(at
+                        .get(d, |d| self.at_altitude(d, hh))?
+                        .map_or(1e12, |s| s.released_length_m - l))
+                };
+                root::brent(f, a, b, 1e-10, 100)
+            } else {
+                root::brent(
+                    |d| g(d).map(|v| if v.is_finite() { v } else { 1e12 }),
+                    a,
+                    b,
+                    1e-10,
+                    100,
+                )
+            };
+            match r {
+                Ok(r) => Ok(eval(r.x)?
+                    .map(|s| self.solution(r.x, &s, q, recent.evaluations()))
+                    .filter(|s| s.distance_m <= EXACT_TOLERANCE_M)),
+                Err(root::RootError::Function(e)) => Err(e),
+                Err(_) => Ok(None),
+            }
+        };
         let mut found = Vec::new();
         for w in samples.windows(2) {
-            let ((da, ga), (db, gb)) = (w[0], w[1]);
-            if ga * gb > 0.0 {
-                continue;
-            }
-            let g = |d: f64| -> Result<f64> {
-                Ok(eval(d)?.map_or(f64::NAN, |s| value_of(&s) - target))
-            };
-            if let Ok(r) = root::brent(g, da, db, 1e-10, 100) {
-                if let Some(s) = eval(r.x)? {
-                    let sol = self.solution(r.x, &s, q, r.iterations + 2);
-                    if sol.distance_m <= EXACT_TOLERANCE_M {
-                        found.push(sol);
-                    }
-                }
+            let ((_, da, ga), (_, db, gb)) = (w[0], w[1]);
+            if ga * gb <= 0.0 {
+                found.extend(solve(da, db)?);
             }
         }
         if !found.is_empty() {
             return Ok((Status::Exact, found));
         }
-        // nearest: the grid diameter with the smallest miss, refined between its neighbours
+        // Below the first reaching column lies the edge where L_max(D) = l, the design at its
+        // maximum altitude: a root between it and the first column, or else a candidate nearest.
+        let (i0, d0, g0) = samples[0];
+        let (edge, edge_evaluations) = if i0 > 0 && t.diameters[i0 - 1] >= d_lo - 1e-12 {
+            self.length_edge(i0, l)?
+        } else {
+            (None, 0)
+        };
+        if let Some((de, se)) = &edge {
+            if (value_of(se) - target) * g0 <= 0.0 {
+                if let Some(mut sol) = solve(*de, d0)? {
+                    sol.refine_iterations += edge_evaluations;
+                    return Ok((Status::Exact, vec![sol]));
+                }
+            }
+        }
+        // Nearest: the grid diameter with the smallest miss. At an end of the line (the edge
+        // above, or the diameter bound) with the miss growing inwards, the end itself;
+        // elsewhere Brent minimisation between its neighbours.
         let k = (0..samples.len())
-            .min_by(|&a, &b| samples[a].1.abs().total_cmp(&samples[b].1.abs()))
+            .min_by(|&a, &b| samples[a].2.abs().total_cmp(&samples[b].2.abs()))
             .unwrap_or(0);
-        let (da, db) = (
-            samples[k.saturating_sub(1)].0,
-            samples[(k + 1).min(samples.len() - 1)].0,
-        );
+        let last = samples.len() - 1;
+        let grows = |other: usize| samples[other].2.abs() >= samples[k].2.abs();
         let miss = |d: f64| -> Result<f64> {
             Ok(eval(d)?.map_or(1e30, |s| (value_of(&s) - target).abs()))
         };
-        let dbest = if db > da {
-            root::brent_minimum(miss, da, db, 1e-6, 100)
-                .map(|m| m.x)
-                .unwrap_or(samples[k].0)
+        let mut candidates: Vec<(f64, TetherSolution)> = Vec::new();
+        if k == 0 && (last == 0 || grows(1)) {
+            candidates.extend(edge);
+            candidates.extend(eval(samples[0].1)?.map(|s| (samples[0].1, s)));
+        } else if k == last && grows(last - 1) {
+            // the diameter bound may lie between grid columns
+            let end = if d_hi - samples[k].1 < self.grid_step() {
+                d_hi
+            } else {
+                samples[k].1
+            };
+            candidates.extend(eval(end)?.map(|s| (end, s)));
+            candidates.extend(eval(samples[k].1)?.map(|s| (samples[k].1, s)));
         } else {
-            samples[k].0
-        };
-        let dbest = if miss(dbest)? <= miss(samples[k].0)? {
-            dbest
-        } else {
-            samples[k].0
-        };
-        let s = eval(dbest)?.ok_or_else(|| Error::NoConvergence {
-            what: "length query".into(),
-            detail: format!("no equilibrium for D = {dbest} m"),
-        })?;
-        let sol = self.solution(dbest, &s, q, 1);
-        let status = if sol.distance_m <= EXACT_TOLERANCE_M {
+            let (da, db) = (samples[k.saturating_sub(1)].1, samples[(k + 1).min(last)].1);
+            if let Ok(m) = root::brent_minimum(miss, da, db, 1e-6, 100) {
+                candidates.extend(eval(m.x)?.map(|s| (m.x, s)));
+            }
+            candidates.extend(eval(samples[k].1)?.map(|s| (samples[k].1, s)));
+        }
+        let best = candidates
+            .iter()
+            .map(|(d, s)| self.solution(*d, s, q, recent.evaluations() + edge_evaluations))
+            .min_by(|a, b| a.distance_m.total_cmp(&b.distance_m))
+            .ok_or_else(|| Error::NoConvergence {
+                what: "length query".into(),
+                detail: format!("no equilibrium at L = {l} m near D = {} m", samples[k].1),
+            })?;
+        let status = if best.distance_m <= EXACT_TOLERANCE_M {
             Status::Exact
         } else {
             Status::Nearest
         };
-        Ok((status, vec![sol]))
+        Ok((status, vec![best]))
     }
 }
 

@@ -217,6 +217,152 @@ fn the_nearest_design_beats_every_grid_point_and_lies_on_the_boundary() {
     }
 }
 
+/// Length-given queries on random designs: (L, X*) and (L, H*) both come back to the design
+/// they were made from, including designs just above the edge L = L_max(D), whose root lies
+/// between that edge and the first grid column that reaches L.
+#[test]
+fn length_queries_come_back_to_their_design_up_to_the_edge() {
+    let table = store::load_columns(db(), &store::QUERY_COLUMNS).unwrap();
+    let config = Config::default();
+    let engine = Engine::new(&table, &config);
+    let mut seed = 777u64;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for k in 0..10 {
+        let d = 3.3 + 5.4 * next();
+        let mut c = Config::default();
+        c.balloon.diameter_m = d;
+        let m = Model::new(&c).unwrap();
+        let r = ascent::reach(&m, Method::Continuous).unwrap();
+        // half the cases within 0.2 % of L_max: below the first grid column reaching L
+        let u = if k % 2 == 0 {
+            0.1 + 0.8 * next()
+        } else {
+            0.998 + 0.0019 * next()
+        };
+        let l = u * r.top.max_length_m;
+        let s = ascent::at_length(&m, &r, l, 0.0, 0.0).unwrap().0;
+        for (x, h) in [(Some(s.drift_m), None), (None, Some(s.altitude_m))] {
+            let q = Query {
+                target: Target {
+                    tether_length_m: Some(l),
+                    drift_m: x,
+                    altitude_m: h,
+                    ..Default::default()
+                },
+                ..Default::default()
+            };
+            let a = engine.answer(&q).unwrap();
+            assert_eq!(a.status, Status::Exact, "D {d} L {l} u {u} {x:?} {h:?}");
+            let sol = a.solutions[0];
+            assert!((sol.diameter_m - d).abs() < 1e-6, "D {d} vs {sol:?}");
+            let (xf, hf) = forward(sol.diameter_m, l);
+            let miss = x.map_or(hf - s.altitude_m, |_| xf - s.drift_m);
+            assert!(miss.abs() < 0.01, "forward misses by {miss} m");
+        }
+    }
+}
+
+/// A drift no design reaches at this length: the nearest is the balloon that only just reaches
+/// L (on the edge L = L_max(D), where the drift at L is largest), closer than every grid column.
+#[test]
+fn an_unreachable_drift_at_a_given_length_is_answered_on_the_edge() {
+    let table = store::load_columns(db(), &store::QUERY_COLUMNS).unwrap();
+    let config = Config::default();
+    let engine = Engine::new(&table, &config);
+    let (l, x) = (1500.0, 5000.0);
+    let q = Query {
+        target: Target {
+            tether_length_m: Some(l),
+            drift_m: Some(x),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let a = engine.answer(&q).unwrap();
+    assert_eq!(a.status, Status::Nearest);
+    let s = a.solutions[0];
+    let model = |d: f64| {
+        let mut c = Config::default();
+        c.balloon.diameter_m = d;
+        Model::new(&c).unwrap()
+    };
+    let top = ascent::max_altitude(&model(s.diameter_m), Method::Continuous).unwrap();
+    assert!(
+        (top.max_length_m - l).abs() < 0.01,
+        "L_max {} at D {}",
+        top.max_length_m,
+        s.diameter_m
+    );
+    assert!((s.tether_length_m - l).abs() < 0.01);
+    let miss = (s.drift_m - x).abs();
+    for &d in &table.diameters {
+        let m = model(d);
+        let r = ascent::reach(&m, Method::Continuous).unwrap();
+        if r.top.max_length_m >= l {
+            let xd = ascent::at_length(&m, &r, l, 0.0, 0.0).unwrap().0.drift_m;
+            assert!(
+                miss <= (xd - x).abs() + 1e-9,
+                "column D {d}: {xd} beats {}",
+                s.drift_m
+            );
+        }
+    }
+}
+
+/// The engine intersects the isolines only in windows around the cells where both change
+/// sign; the crossings are those of the whole-grid isolines, found here by brute force.
+#[test]
+fn windowed_isoline_crossings_are_the_whole_grid_crossings() {
+    let table = store::load_columns(db(), &store::QUERY_COLUMNS).unwrap();
+    let config = Config::default();
+    let engine = Engine::new(&table, &config);
+    let cross = |p1: (f64, f64), p2: (f64, f64), q1: (f64, f64), q2: (f64, f64)| {
+        let (r, s) = ((p2.0 - p1.0, p2.1 - p1.1), (q2.0 - q1.0, q2.1 - q1.1));
+        let den = r.0 * s.1 - r.1 * s.0;
+        let w = (q1.0 - p1.0, q1.1 - p1.1);
+        let (t, u) = ((w.0 * s.1 - w.1 * s.0) / den, (w.0 * r.1 - w.1 * r.0) / den);
+        (den != 0.0 && (0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u))
+            .then_some((p1.0 + t * r.0, p1.1 + t * r.1))
+    };
+    let mut total = 0;
+    for (x, h) in [
+        (4000.0, 4000.0),
+        (300.0, 600.0),
+        (1500.0, 3000.0),
+        (2500.0, 900.0),
+    ] {
+        let xs = engine.isolines("drift_m", x).unwrap();
+        let hs = engine.isolines("altitude_m", h).unwrap();
+        let mut brute = Vec::new();
+        for a in xs.iter().flat_map(|l| l.windows(2)) {
+            for b in hs.iter().flat_map(|l| l.windows(2)) {
+                brute.extend(cross(a[0], a[1], b[0], b[1]));
+            }
+        }
+        let fast = engine.isoline_intersections(x, h).unwrap();
+        assert!(!fast.is_empty() || brute.is_empty());
+        for p in &brute {
+            assert!(
+                fast.iter()
+                    .any(|f| (f.0 - p.0).abs() < 1e-9 && (f.1 - p.1).abs() < 1e-9),
+                "({x}, {h}): crossing {p:?} missing from {fast:?}"
+            );
+        }
+        for f in &fast {
+            assert!(brute
+                .iter()
+                .any(|p| (f.0 - p.0).abs() < 1e-9 && (f.1 - p.1).abs() < 1e-9));
+        }
+        total += brute.len();
+    }
+    assert!(total >= 3, "the targets should cross somewhere ({total})");
+}
+
 #[test]
 fn constraints_make_designs_infeasible() {
     let (_, free) = query_json(&["--x-m", "4000", "--h-m", "4000"]);
