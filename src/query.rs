@@ -584,10 +584,16 @@ impl<'a> Engine<'a> {
         let (xs, hs) = (t.column("drift_m"), t.column("altitude_m"));
         let at = |i: usize| -> Option<f64> {
             let col = |j: usize| (hs[i * n_u + j], xs[i * n_u + j]);
-            (0..n_u - 1).find_map(|j| {
+            let crossing = |j: usize| {
                 let ((h0, x0), (h1, x1)) = (col(j), col(j + 1));
                 (h0 <= h && h <= h1 && h1 > h0).then(|| x0 + (x1 - x0) * (h - h0) / (h1 - h0) - x)
-            })
+            };
+            if self.rising[i] {
+                // the first sample above H* ends the one cell that can hold it
+                let p = hs[i * n_u..(i + 1) * n_u].partition_point(|&v| v <= h);
+                return (1..n_u).contains(&p).then(|| crossing(p - 1)).flatten();
+            }
+            (0..n_u - 1).find_map(crossing)
         };
         let values: Vec<Option<f64>> = (0..t.diameters.len()).map(at).collect();
         values
@@ -715,22 +721,26 @@ impl<'a> Engine<'a> {
         let (stress, sf) = (t.column("stress_max_pa"), t.column("safety_factor"));
         let c = &q.constraints;
         let metric = |xv: f64, hv: f64| distance2(x, h, xv, hv, q.metric);
+        let (wx, wh) = weights(x, h, q.metric);
+        let limited =
+            c.max_stress_pa.is_some() || c.min_safety_factor.is_some() || c.max_length_m.is_some();
         let mut best: Option<(usize, usize, f64)> = None;
         for (i, &d) in t.diameters.iter().enumerate() {
             if d > d_hi + 1e-12 || d < d_lo - 1e-12 {
                 continue;
             }
+            let column = i * n_u..(i + 1) * n_u;
+            let (cx, ch, cok) = (&xs[column.clone()], &hs[column.clone()], &t.ok[column]);
             for j in 0..n_u {
                 let k = i * n_u + j;
-                let ok = t.ok[k]
-                    && c.max_stress_pa.is_none_or(|m| stress[k] <= m)
-                    && c.min_safety_factor.is_none_or(|m| sf[k] >= m)
-                    && c.max_length_m.is_none_or(|m| ls[k] <= m);
-                if ok {
-                    let dist = metric(xs[k], hs[k]);
-                    if best.is_none_or(|b| dist < b.2) {
-                        best = Some((i, j, dist));
-                    }
+                let ok = cok[j]
+                    && (!limited
+                        || (c.max_stress_pa.is_none_or(|m| stress[k] <= m)
+                            && c.min_safety_factor.is_none_or(|m| sf[k] >= m)
+                            && c.max_length_m.is_none_or(|m| ls[k] <= m)));
+                let dist = wx * (cx[j] - x).powi(2) + wh * (ch[j] - h).powi(2);
+                if ok && best.is_none_or(|b| dist < b.2) {
+                    best = Some((i, j, dist));
                 }
             }
         }
@@ -779,9 +789,19 @@ impl<'a> Engine<'a> {
                     None => 1e30,
                 })
             };
-            // L_max and X_max carry a few mm of noise from the H_max root (L(H) has a
-            // vertical tangent there), so D needs no finer tolerance than this
-            match root::brent_minimum(f, da, db, 1e-5, 100) {
+            // Started on the parabola through the maxima row's distances. L_max and X_max
+            // carry a few mm of noise from the H_max root (L(H) has a vertical tangent
+            // there): a tolerance of 1e-4 m in D costs < 1e-5 m of distance.
+            let guess = (bi > 0 && bi + 1 < t.diameters.len())
+                .then(|| {
+                    let p = |i: usize| {
+                        let k = (i + 1) * n_u - 1;
+                        (t.diameters[i], metric(xs[k], hs[k]))
+                    };
+                    parabola_vertex([p(bi - 1), p(bi), p(bi + 1)])
+                })
+                .flatten();
+            match root::brent_minimum_near(f, da, db, guess, 0.3 * step, 1e-4, 100) {
                 Ok(mn) => top(mn.x)?
                     .map(|r| self.solution(mn.x, &r.top_solution, q, recent.evaluations())),
                 Err(root::RootError::Function(e)) => return Err(e),
@@ -797,7 +817,19 @@ impl<'a> Engine<'a> {
             let f = |hh: f64| -> Result<f64> {
                 Ok(at(hh)?.map_or(1e30, |s| metric(s.drift_m, s.altitude_m)))
             };
-            match root::brent_minimum(f, ha, hb, 1e-9, 100) {
+            // started on the parabola through the column's distances; 1e-4 m in H costs
+            // < 1e-8 m of distance
+            let guess = (j0 < bj && bj < j1)
+                .then(|| {
+                    let p = |j: usize| {
+                        let k = bi * n_u + j;
+                        (hs[k], metric(xs[k], hs[k]))
+                    };
+                    parabola_vertex([p(j0), p(bj), p(j1)])
+                })
+                .flatten();
+            let half = 0.3 * (hb - ha).abs().max(1e-3);
+            match root::brent_minimum_near(f, ha, hb, guess, half, 1e-4, 100) {
                 Ok(mn) => at(mn.x)?.map(|s| self.solution(d, &s, q, recent.evaluations())),
                 Err(root::RootError::Function(e)) => return Err(e),
                 Err(_) => None,
@@ -1197,13 +1229,27 @@ impl<'a> Engine<'a> {
     }
 }
 
-fn distance2(x: f64, h: f64, xv: f64, hv: f64, metric: Metric) -> f64 {
+/// The weights of the squared misses in X and H under `metric`.
+fn weights(x: f64, h: f64, metric: Metric) -> (f64, f64) {
     match metric {
-        Metric::Euclidean => (xv - x).powi(2) + (hv - h).powi(2),
-        Metric::Relative => {
-            ((xv - x) / x.abs().max(1e-9)).powi(2) + ((hv - h) / h.abs().max(1e-9)).powi(2)
-        }
+        Metric::Euclidean => (1.0, 1.0),
+        Metric::Relative => (x.abs().max(1e-9).powi(-2), h.abs().max(1e-9).powi(-2)),
     }
+}
+
+/// The squared distance of (`xv`, `hv`) from the targets (`x`, `h`) under `metric`.
+fn distance2(x: f64, h: f64, xv: f64, hv: f64, metric: Metric) -> f64 {
+    let (wx, wh) = weights(x, h, metric);
+    wx * (xv - x).powi(2) + wh * (hv - h).powi(2)
+}
+
+/// The abscissa of the vertex of the parabola through three points, if it opens upwards.
+fn parabola_vertex(p: [(f64, f64); 3]) -> Option<f64> {
+    let [(x0, y0), (x1, y1), (x2, y2)] = p;
+    let (a, b) = ((y1 - y0) / (x1 - x0), (y2 - y1) / (x2 - x1));
+    let curvature = (b - a) / (x2 - x0);
+    // y = y0 + a (x − x0) + curvature (x − x0)(x − x1)
+    (curvature > 0.0 && curvature.is_finite()).then(|| 0.5 * (x0 + x1) - a / (2.0 * curvature))
 }
 
 /// Euclidean distance of a design's given quantities from the targets [m].

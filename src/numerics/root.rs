@@ -122,6 +122,27 @@ mod tests {
     }
 
     #[test]
+    fn a_window_around_a_good_guess_finds_the_minimum_and_a_bad_one_is_widened() {
+        let calls = std::cell::Cell::new(0u64);
+        let f = |x: f64| -> Result<f64, ()> {
+            calls.set(calls.get() + 1);
+            Ok((x - 0.3).powi(2) + 1.0)
+        };
+        let cold = brent_minimum(f, 0.0, 1.0, 1e-8, 100).unwrap();
+        let cold_calls = calls.replace(0);
+        let warm = brent_minimum_near(f, 0.0, 1.0, Some(0.31), 0.05, 1e-8, 100).unwrap();
+        assert!(calls.replace(0) <= cold_calls, "a window costs no more");
+        // the guess is off by more than the window: the minimum would sit on its edge
+        let far = brent_minimum_near(f, 0.0, 1.0, Some(0.8), 0.05, 1e-8, 100).unwrap();
+        for m in [cold, warm, far] {
+            assert_relative_eq!(m.x, 0.3, epsilon = 1e-6);
+        }
+        // a minimum on the interval's own end is kept from the window
+        let end = brent_minimum_near(f, 0.32, 1.0, Some(0.33), 0.05, 1e-8, 100).unwrap();
+        assert_relative_eq!(end.x, 0.32, epsilon = 1e-6);
+    }
+
+    #[test]
     fn finds_sqrt_two_and_is_symmetric_in_the_bracket() {
         let a = brent(ok(|x| x * x - 2.0), 0.0, 2.0, 1e-13, 100).unwrap();
         assert_relative_eq!(a.x, 2f64.sqrt(), max_relative = 1e-12);
@@ -234,6 +255,41 @@ where
         }
         Err(e) => Err(solver_failure(failure, e)),
     }
+}
+
+/// [`brent_minimum`] on [`lo`, `hi`], first on the window ±`half_width` around `guess` (e.g.
+/// the vertex of a parabola through gridded values): kept if its minimum is inside the window
+/// (or on an end it shares with [`lo`, `hi`]), else the search is redone on all of [`lo`, `hi`].
+///
+/// # Errors
+/// As [`brent_minimum`].
+pub fn brent_minimum_near<F, E>(
+    f: F,
+    lo: f64,
+    hi: f64,
+    guess: Option<f64>,
+    half_width: f64,
+    tol: f64,
+    max_iters: u64,
+) -> Result<Minimum, RootError<E>>
+where
+    F: Fn(f64) -> Result<f64, E>,
+{
+    let mut spent = 0;
+    if let Some(g) = guess.filter(|g| (lo..=hi).contains(g)) {
+        let (a, b) = ((g - half_width).max(lo), (g + half_width).min(hi));
+        if b - a > 4.0 * tol {
+            let m = brent_minimum(&f, a, b, tol, max_iters)?;
+            let inside = |end: f64, outer: f64| end == outer || (m.x - end).abs() > 2.0 * tol;
+            if inside(a, lo) && inside(b, hi) {
+                return Ok(m);
+            }
+            spent = m.iterations;
+        }
+    }
+    let mut m = brent_minimum(&f, lo, hi, tol, max_iters)?;
+    m.iterations += spent;
+    Ok(m)
 }
 
 /// Minimum of `f` over the unit square [0, 1]² by argmin's Nelder–Mead, started from `start`
