@@ -1,7 +1,7 @@
 # Thin wrappers over cargo and the binary. `make` = `make check` = what CI runs.
 CARGO ?= cargo
 
-.PHONY: check fmt fmt-check lint test test-unit test-cli proptest-long build ascent db queries figures bench convergence fem-convergence doc clean
+.PHONY: check fmt fmt-check lint test test-unit test-cli proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc clean
 
 check: fmt-check lint test
 
@@ -51,6 +51,12 @@ figures: db
 
 bench:
 	$(CARGO) bench --bench forward
+
+# 10,000 random targets (seed 11) against the default database (built if missing); the batch
+# prints its own timing.
+bench-batch:
+	$(CARGO) run --release --example targets -- 10000 11 > target/targets-10k.csv
+	$(CARGO) run --release -- batch target/targets-10k.csv -o target/targets-10k-results.csv
 
 convergence:
 	$(CARGO) run --release --example convergence

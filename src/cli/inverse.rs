@@ -283,6 +283,7 @@ pub fn run_batch(a: BatchArgs) -> Result<u8> {
         .collect();
     let table = database::open(&config, &a.db.db, a.db.rebuild)?;
     let engine = Engine::new(&table, &config);
+    let started = std::time::Instant::now();
     let rows: Vec<BatchRow> = records
         .par_iter()
         .enumerate()
@@ -304,6 +305,7 @@ pub fn run_batch(a: BatchArgs) -> Result<u8> {
             },
         })
         .collect();
+    let answered_s = started.elapsed().as_secs_f64();
     match &a.out {
         Some(path) if path.extension().is_some_and(|e| e == "parquet") => {
             write_parquet(path, &rows)?
@@ -328,14 +330,16 @@ pub fn run_batch(a: BatchArgs) -> Result<u8> {
         }
     }
     let count = |s: &str| rows.iter().filter(|r| r.status == s).count();
+    let threads = rayon::current_num_threads();
     if let Some(path) = &a.out {
         println!(
-            "aerostat batch: {} rows → {} ({} exact, {} nearest, {} errors)",
+            "aerostat batch: {} rows → {} ({} exact, {} nearest, {} errors; answered in {answered_s:.2} s on {threads} thread{})",
             rows.len(),
             path.display(),
             count("exact"),
             count("nearest"),
-            count("error")
+            count("error"),
+            if threads == 1 { "" } else { "s" }
         );
     }
     Ok(0)

@@ -5,7 +5,7 @@
 use std::cell::RefCell;
 
 /// How many evaluations are kept.
-const KEPT: usize = 6;
+const KEPT: usize = 8;
 
 /// A small most-recent-first cache keyed by the exact argument.
 #[derive(Debug)]
