@@ -19,6 +19,10 @@
 //! x is downwind from the anchor; the unstretched arc length s runs from the balloon
 //! attachment point (H − D/2) down to the anchor; θ is measured from the vertical.
 
+// Units are written in brackets, `[m]`, `[N]`, `[Pa]`, as in the paper; rustdoc would take each
+// for a link to an item of that name.
+#![allow(rustdoc::broken_intra_doc_links)]
+
 pub mod ascent;
 pub mod atmosphere;
 pub mod balloon;

@@ -7,21 +7,33 @@
 //!   border rings split into open polylines) are intersected; each intersection seeds a Brent
 //!   root in D of X(D, H\*) − X\*, where one continuous march with the balloon at H\* gives X and
 //!   L at once, so the refined design hits H\* exactly and X\* to the root tolerance. Several
-//!   intersections → all, sorted by tether length. None (or none within the constraints) → the
-//!   nearest feasible design: the closest grid cell by the metric (brute force over the whole
-//!   grid), refined on the model along the boundary it lies on (the maxima curve L = L_max(D),
-//!   or a diameter bound; argmin's Brent minimiser) or inside (argmin's Nelder–Mead), a
-//!   refinement kept only if it is feasible and closer.
+//!   intersections → all, sorted by tether length. The isolines are only extracted in windows
+//!   around the cells where both X − X\* and H − H\* change sign (found by a binary search per
+//!   column, X and H rising with u), the only cells where they can cross. None (or none within
+//!   the constraints) → the nearest feasible design: the closest grid cell by the metric (brute
+//!   force over the whole grid), refined on the model along the boundary it lies on (the maxima
+//!   curve L = L_max(D), each H_max root started from the database's maxima row, or a diameter
+//!   bound; argmin's Brent minimiser started on the parabola through the grid's distances) or,
+//!   with stress, safety-factor or length limits, inside (argmin's Nelder–Mead); a refinement
+//!   is kept only if it is feasible and closer.
 //! - **D and X\* or H\***: a root on the ascent path of that balloon (Brent in H); out of reach →
 //!   the nearest end (usually L_max).
-//! - **L and X\* or H\***: the grid diameters that reach L bracket a Brent root in D on the model;
-//!   no sign change → the nearest, refined by Brent minimisation.
+//! - **L and X\* or H\***: the grid diameters that reach L bracket a Brent root in D on the model
+//!   (with H\*: L(D, H\*) = L, one march per step; with X\*: each step a Brent root in H of
+//!   L(H) = L bracketed from the grid). Below the first column that reaches L lies the edge
+//!   L_max(D) = L (Brent on L_max(D)); between it and that column there may be a root, and it is
+//!   where the nearest lies when the target is beyond the small-balloon end. No sign change →
+//!   the nearest: an end of the line, or a Brent minimisation between grid diameters.
 //! - **D and L**: a forward evaluation.
 //!
 //! Constraints (maximum stress, minimum safety factor, maximum diameter, maximum length) make a
 //! design infeasible. In the X\*/H\* case they shape the nearest-feasible search; in the 1-D cases
 //! the length and diameter limits bound the line and a stress or safety-factor violation is
 //! reported as an error naming the constraint.
+//!
+//! Accuracy: exact answers reproduce their targets to the root tolerance (≪ 1 mm); a nearest
+//! answer on the maxima curve carries a few mm of noise, since L_max and X there inherit the
+//! H_max root's tolerance through the vertical tangent of L(H).
 
 use serde::Serialize;
 
