@@ -282,10 +282,17 @@ impl<'a> Engine<'a> {
             return None;
         }
         let i = (p.round() as usize).clamp(1, nx - 2);
-        let top = |k: usize| t.ok[(k + 1) * ny - 1].then(|| hs[(k + 1) * ny - 1]);
+        let top = |k: usize| t.ok[t.top_index(k)].then(|| hs[t.top_index(k)]);
         let (a, b, c) = (top(i - 1)?, top(i)?, top(i + 1)?);
         let s = p - i as f64;
         Some(b + 0.5 * s * (c - a) + 0.5 * s * s * (c - 2.0 * b + a))
+    }
+
+    /// What balloon `m` reaches (its H_max root started from the maxima row), or None if it
+    /// does not fly.
+    fn reach(&self, m: &Model) -> Option<Reach> {
+        let hint = self.max_altitude_hint(m.diameter_m());
+        ascent::reach_near(m, Method::Continuous, hint).ok()
     }
 
     fn grid_step(&self) -> f64 {
@@ -618,7 +625,7 @@ impl<'a> Engine<'a> {
                 // H* becomes reachable between these columns: a root sits at the edge if X − X*
                 // on the maxima curve (u = 1 row) where H_max = H* has the other sign
                 (None, Some(v)) | (Some(v), None) => {
-                    let top = |k: usize| (hs[k * n_u + n_u - 1], xs[k * n_u + n_u - 1]);
+                    let top = |k: usize| (hs[t.top_index(k)], xs[t.top_index(k)]);
                     let ((h0, x0), (h1, x1)) = (top(i), top(i + 1));
                     let edge = if h1 != h0 {
                         x0 + (x1 - x0) * ((h - h0) / (h1 - h0)).clamp(0.0, 1.0)
@@ -776,8 +783,6 @@ impl<'a> Engine<'a> {
         // Without stress, safety-factor or length limits the feasible set is the (D, L) box
         // under the maxima curve, and a smooth distance has its minimum on that boundary:
         // refine along the edge the best cell lies on (1-D Brent); otherwise in 2-D.
-        let box_only =
-            c.max_stress_pa.is_none() && c.min_safety_factor.is_none() && c.max_length_m.is_none();
         let d_edge = if cell_d + step > d_hi + 1e-12 {
             Some(d_hi)
         } else if cell_d - step < d_lo - 1e-12 {
@@ -789,12 +794,7 @@ impl<'a> Engine<'a> {
             // On the maxima curve: minimise along D with L = L_max(D), each H_max root started
             // from the database's maxima row.
             let recent = Recent::default();
-            let top = |d: f64| -> Result<Option<Reach>> {
-                recent.get(d, |d| {
-                    let m = self.model(d)?;
-                    Ok(ascent::reach_near(&m, Method::Continuous, self.max_altitude_hint(d)).ok())
-                })
-            };
+            let top = |d: f64| recent.get(d, |d| Ok(self.reach(&self.model(d)?)));
             let f = |d: f64| -> Result<f64> {
                 Ok(match top(d)? {
                     Some(r) => metric(r.top_solution.drift_m, r.top_solution.altitude_m),
@@ -807,7 +807,7 @@ impl<'a> Engine<'a> {
             let guess = (bi > 0 && bi + 1 < t.diameters.len())
                 .then(|| {
                     let p = |i: usize| {
-                        let k = (i + 1) * n_u - 1;
+                        let k = t.top_index(i);
                         (t.diameters[i], metric(xs[k], hs[k]))
                     };
                     parabola_vertex([p(bi - 1), p(bi), p(bi + 1)])
@@ -819,7 +819,7 @@ impl<'a> Engine<'a> {
                 Err(root::RootError::Function(e)) => return Err(e),
                 Err(_) => None,
             }
-        } else if let (Some(d), true) = (d_edge, box_only) {
+        } else if let (Some(d), false) = (d_edge, limited) {
             // On a diameter bound: minimise along H at that diameter.
             let j0 = bj.saturating_sub(1);
             let j1 = (bj + 1).min(n_u - 1);
@@ -978,29 +978,34 @@ impl<'a> Engine<'a> {
 
     // ---- L given --------------------------------------------------------------------------
 
+    /// `values` (a table column) of grid diameter `k` at released length `l`, linear in u; None
+    /// if that diameter failed or does not reach `l`.
+    fn column_at_length(&self, values: &[f64], k: usize, l: f64) -> Option<f64> {
+        let n_u = self.table.n_u();
+        let lmax = self.table.max_length_m(k);
+        if lmax.is_nan() || lmax < l || n_u < 2 || values.len() < (k + 1) * n_u {
+            return None;
+        }
+        let u = l / lmax * (n_u - 1) as f64;
+        let j = (u.floor() as usize).min(n_u - 2);
+        let w = u - j as f64;
+        Some(values[k * n_u + j] * (1.0 - w) + values[k * n_u + j + 1] * w)
+    }
+
     /// The grid's estimate at diameter `d` and length `l`: (H, L_max), linear in u along the
     /// two neighbouring columns and linear in D between them; None if either column fails or
     /// does not reach `l`.
     fn grid_at_length(&self, d: f64, l: f64) -> Option<(f64, f64)> {
         let t = self.table;
-        let (nx, n_u) = (t.diameters.len(), t.n_u());
-        let hs = t.column("altitude_m");
-        if nx < 2 || n_u < 2 || hs.len() != nx * n_u {
+        let nx = t.diameters.len();
+        if nx < 2 {
             return None;
         }
         let p = (d - t.diameters[0]) / self.grid_step();
         let i = (p.floor().max(0.0) as usize).min(nx - 2);
         let w = (p - i as f64).clamp(0.0, 1.0);
-        let column = |k: usize| -> Option<(f64, f64)> {
-            let lmax = t.max_length_m(k);
-            if lmax.is_nan() || lmax < l {
-                return None;
-            }
-            let u = l / lmax * (n_u - 1) as f64;
-            let j = (u.floor() as usize).min(n_u - 2);
-            let f = u - j as f64;
-            Some((hs[k * n_u + j] * (1.0 - f) + hs[k * n_u + j + 1] * f, lmax))
-        };
+        let hs = t.column("altitude_m");
+        let column = |k: usize| Some((self.column_at_length(hs, k, l)?, t.max_length_m(k)));
         let ((ha, la), (hb, lb)) = (column(i)?, column(i + 1)?);
         Some((ha + w * (hb - ha), la + w * (lb - la)))
     }
@@ -1034,8 +1039,7 @@ impl<'a> Engine<'a> {
             }
         }
         let m = self.model(d)?;
-        let Ok(reach) = ascent::reach_near(&m, Method::Continuous, self.max_altitude_hint(d))
-        else {
+        let Some(reach) = self.reach(&m) else {
             return Ok(None);
         };
         if l > reach.top.max_length_m {
@@ -1052,12 +1056,7 @@ impl<'a> Engine<'a> {
         let t = self.table;
         let (da, db) = (t.diameters[i - 1], t.diameters[i]);
         let recent = Recent::default();
-        let top = |d: f64| -> Result<Option<Reach>> {
-            recent.get(d, |d| {
-                let m = self.model(d)?;
-                Ok(ascent::reach_near(&m, Method::Continuous, self.max_altitude_hint(d)).ok())
-            })
-        };
+        let top = |d: f64| recent.get(d, |d| Ok(self.reach(&self.model(d)?)));
         let f = |d: f64| -> Result<f64> { Ok(top(d)?.map_or(-l, |r| r.top.max_length_m - l)) };
         let (la, lb) = (t.max_length_m(i - 1), t.max_length_m(i));
         let guess = if la.is_finite() && lb > la {
@@ -1106,7 +1105,6 @@ impl<'a> Engine<'a> {
             }
         }
         let t = self.table;
-        let n_u = t.n_u();
         let column = if x.is_some() { "drift_m" } else { "altitude_m" };
         let target = x.or(h).unwrap_or(f64::NAN);
         let (d_lo, d_hi) = self.d_range(q);
@@ -1114,15 +1112,12 @@ impl<'a> Engine<'a> {
         let v = t.column(column);
         let mut samples: Vec<(usize, f64, f64)> = Vec::new();
         for (i, &d) in t.diameters.iter().enumerate() {
-            let lmax = t.max_length_m(i);
-            if lmax.is_nan() || lmax < l || d < d_lo || d > d_hi {
+            if d < d_lo || d > d_hi {
                 continue;
             }
-            let u = l / lmax * (n_u - 1) as f64;
-            let j = (u.floor() as usize).min(n_u - 2);
-            let w = u - j as f64;
-            let value = v[i * n_u + j] * (1.0 - w) + v[i * n_u + j + 1] * w;
-            samples.push((i, d, value - target));
+            if let Some(value) = self.column_at_length(v, i, l) {
+                samples.push((i, d, value - target));
+            }
         }
         if samples.is_empty() {
             let longest = (0..t.diameters.len())

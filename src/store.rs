@@ -340,9 +340,14 @@ impl DesignTable {
         self.values.get(name).map_or(&[], |v| v.as_slice())
     }
 
+    /// The row of diameter `i`'s maximum (u = 1).
+    pub fn top_index(&self, i: usize) -> usize {
+        (i + 1) * self.n_u() - 1
+    }
+
     /// L_max of diameter `i` [m] (NaN if that diameter failed).
     pub fn max_length_m(&self, i: usize) -> f64 {
-        let k = (i + 1) * self.n_u() - 1;
+        let k = self.top_index(i);
         if self.ok[k] {
             self.tether_length_m[k]
         } else {
