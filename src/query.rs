@@ -27,9 +27,13 @@
 //! - **D and L**: a forward evaluation.
 //!
 //! Constraints (maximum stress, minimum safety factor, maximum diameter, maximum length) make a
-//! design infeasible. In the X\*/H\* case they shape the nearest-feasible search; in the 1-D cases
-//! the length and diameter limits bound the line and a stress or safety-factor violation is
-//! reported as an error naming the constraint.
+//! design infeasible. In the X\*/H\* case they shape the nearest-feasible search. In the 1-D
+//! cases the length and diameter limits bound the line; a stress or safety-factor limit (one
+//! stress limit: the safety factor's is the failure strength over it) that the free answer
+//! breaks is searched along the line (33 altitudes of the ascent for D, the grid diameters for
+//! L): a root between feasible samples, else the nearest of the best feasible sample and the
+//! points where the stress meets the limit. Only D and L both given, with nothing to move, make
+//! a violation an error.
 //!
 //! Accuracy: exact answers reproduce their targets to the root tolerance (≪ 1 mm); a nearest
 //! answer on the maxima curve carries a few mm of noise, since L_max and X there inherit the
@@ -344,8 +348,22 @@ impl<'a> Engine<'a> {
         let t = q.target;
         let (status, solutions) = match (t.drift_m, t.altitude_m, t.diameter_m, t.tether_length_m) {
             (Some(x), Some(h), None, None) => self.drift_and_altitude(q, x, h)?,
-            (x, h, Some(d), None) => self.given_diameter(q, d, x, h)?,
-            (x, h, None, Some(l)) => self.given_length(q, l, x, h)?,
+            (x, h, Some(d), None) => {
+                let free = self.given_diameter(q, d, x, h)?;
+                if free.1.iter().all(|s| self.feasible(s, q)) {
+                    free
+                } else {
+                    self.diameter_line_limited(q, d, x, h)?
+                }
+            }
+            (x, h, None, Some(l)) => {
+                let free = self.given_length(q, l, x, h)?;
+                if free.1.iter().all(|s| self.feasible(s, q)) {
+                    free
+                } else {
+                    self.length_line_limited(q, l, x, h)?
+                }
+            }
             (None, None, Some(d), Some(l)) => {
                 let m = self.model(d)?;
                 let s = ascent::profile(&m, Method::Continuous, l, ascent::Lookup::Root, 0.0)?;
@@ -364,7 +382,7 @@ impl<'a> Engine<'a> {
                 return Err(invalid(
                     "constraints",
                     s.stress_max_pa,
-                    "met by the design on this line (stress or safety factor violated at the answer; relax --max-stress-pa / --min-safety-factor)",
+                    "met by the given design (its stress or safety factor violates the limits; relax --max-stress-pa / --min-safety-factor)",
                 ));
             }
         }
@@ -910,14 +928,7 @@ impl<'a> Engine<'a> {
         let model = self.model(d)?;
         let reach = ascent::reach(&model, Method::Continuous)?;
         let lo = 0.5 * d;
-        // the top of the line: L_max, or the length limit
-        let (h_top, top) = match q.constraints.max_length_m {
-            Some(lm) if lm < reach.top.max_length_m => {
-                let (s, _) = ascent::at_length(&model, &reach, lm, 0.0, 0.0)?;
-                (s.altitude_m, s)
-            }
-            _ => (reach.top.max_altitude_m, reach.top_solution.clone()),
-        };
+        let (h_top, top) = line_top(&model, &reach, q)?;
         let value = |s: &TetherSolution| if x.is_some() { s.drift_m } else { s.altitude_m };
         let target = x.or(h).unwrap_or(f64::NAN);
         if target >= value(&top) {
@@ -974,6 +985,169 @@ impl<'a> Engine<'a> {
             Status::Exact,
             vec![self.solution(d, &s, q, r.iterations + 2)],
         ))
+    }
+
+    // ---- a line under a stress limit ----------------------------------------------------------
+
+    /// The largest tether stress `q` allows [Pa]: its stress limit, or the failure strength over
+    /// its smallest safety factor, whichever is lower; None without either.
+    fn stress_limit(&self, q: &Query) -> Option<f64> {
+        let c = &q.constraints;
+        let from_sf = c
+            .min_safety_factor
+            .map(|sf| self.config.tether.failure_strength_pa / sf);
+        match (c.max_stress_pa, from_sf) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
+    }
+
+    /// A 1-D query whose free answer breaks the stress limit: along the line's parameter t,
+    /// `samples` (t, value − target, stress) in increasing t mark where the line is feasible;
+    /// `eval(t)` solves the design at t, `miss` is its signed miss. Exact answers are roots of
+    /// the miss between feasible samples; otherwise the nearest is the best feasible sample or a
+    /// point where the stress reaches the limit (Brent on stress − limit, on the feasible side).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the constraints if no design on the line meets them.
+    fn limited_line(
+        &self,
+        q: &Query,
+        samples: &[(f64, f64, f64)],
+        eval: impl Fn(f64) -> Result<Option<(f64, TetherSolution)>>,
+        miss: impl Fn(&TetherSolution) -> f64,
+    ) -> Result<(Status, Vec<Solution>)> {
+        let limit = self.stress_limit(q).unwrap_or(f64::INFINITY);
+        let area = self.config.tether.area_m2();
+        let recent = Recent::default();
+        let at = |t: f64| recent.get(t, &eval);
+        let solution = |t: f64| -> Result<Option<Solution>> {
+            Ok(at(t)?
+                .map(|(d, s)| self.solution(d, &s, q, recent.evaluations()))
+                .filter(|s| self.feasible(s, q)))
+        };
+        let over = |t: f64| -> Result<f64> {
+            Ok(at(t)?.map_or(f64::NAN, |(_, s)| s.tension_max_n / area - limit))
+        };
+        let mut exact: Vec<Solution> = Vec::new();
+        let mut near: Vec<Solution> = Vec::new();
+        for w in samples.windows(2) {
+            let ((ta, ga, sa), (tb, gb, sb)) = (w[0], w[1]);
+            let (fa, fb) = (sa <= limit, sb <= limit);
+            if fa != fb {
+                if let Ok(r) = root::brent(over, ta, tb, 1e-9, 100) {
+                    // step from the root towards the feasible end until the design is feasible
+                    let toward = if fa { ta - r.x } else { tb - r.x };
+                    let mut k = 1e-9;
+                    while k < 1.0 {
+                        if let Some(s) = solution(r.x + k * toward)? {
+                            near.push(s);
+                            break;
+                        }
+                        k *= 8.0;
+                    }
+                }
+            }
+            if fa && fb && ga * gb <= 0.0 {
+                let g = |t: f64| -> Result<f64> { Ok(at(t)?.map_or(f64::NAN, |(_, s)| miss(&s))) };
+                if let Ok(r) = root::brent(g, ta, tb, 1e-10, 100) {
+                    exact.extend(solution(r.x)?.filter(|s| s.distance_m <= EXACT_TOLERANCE_M));
+                }
+            }
+        }
+        if !exact.is_empty() {
+            exact.sort_by(|a, b| a.tether_length_m.total_cmp(&b.tether_length_m));
+            return Ok((Status::Exact, exact));
+        }
+        let best_sample = samples
+            .iter()
+            .filter(|s| s.2 <= limit)
+            .min_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
+        if let Some(&(t, _, _)) = best_sample {
+            near.extend(solution(t)?);
+        }
+        let best = near
+            .into_iter()
+            .min_by(|a, b| a.distance_m.total_cmp(&b.distance_m))
+            .ok_or_else(|| {
+                invalid(
+                    "constraints",
+                    limit,
+                    "met by some design on this line (no design with the given D or L keeps the tether stress under this limit [Pa]; relax --max-stress-pa / --min-safety-factor)",
+                )
+            })?;
+        let status = if best.distance_m <= EXACT_TOLERANCE_M {
+            Status::Exact
+        } else {
+            Status::Nearest
+        };
+        Ok((status, vec![best]))
+    }
+
+    /// [`Self::given_diameter`] under a stress limit: the ascent of balloon `d` sampled at 33
+    /// altitudes up to its top (L_max or the length limit).
+    fn diameter_line_limited(
+        &self,
+        q: &Query,
+        d: f64,
+        x: Option<f64>,
+        h: Option<f64>,
+    ) -> Result<(Status, Vec<Solution>)> {
+        let model = self.model(d)?;
+        let reach = ascent::reach(&model, Method::Continuous)?;
+        let (h_top, top) = line_top(&model, &reach, q)?;
+        let lo = 0.5 * d;
+        let target = x.or(h).unwrap_or(f64::NAN);
+        let miss = |s: &TetherSolution| if x.is_some() { s.drift_m } else { s.altitude_m } - target;
+        let eval = |hh: f64| -> Result<Option<(f64, TetherSolution)>> {
+            if hh >= h_top {
+                return Ok(Some((d, top.clone())));
+            }
+            Ok(self.at_altitude(d, hh)?.map(|s| (d, s)))
+        };
+        let area = self.config.tether.area_m2();
+        let mut samples = Vec::with_capacity(33);
+        for k in 0..=32 {
+            let hh = lo + (h_top - lo) * k as f64 / 32.0;
+            if let Some((_, s)) = eval(hh)? {
+                samples.push((hh, miss(&s), s.tension_max_n / area));
+            }
+        }
+        self.limited_line(q, &samples, eval, miss)
+    }
+
+    /// [`Self::given_length`] under a stress limit: the grid diameters that reach `l`, with the
+    /// value and the stress at `l` from the grid.
+    fn length_line_limited(
+        &self,
+        q: &Query,
+        l: f64,
+        x: Option<f64>,
+        h: Option<f64>,
+    ) -> Result<(Status, Vec<Solution>)> {
+        let t = self.table;
+        let (d_lo, d_hi) = self.d_range(q);
+        let target = x.or(h).unwrap_or(f64::NAN);
+        let column = t.column(if x.is_some() { "drift_m" } else { "altitude_m" });
+        let stress = t.column("stress_max_pa");
+        let samples: Vec<(f64, f64, f64)> = t
+            .diameters
+            .iter()
+            .enumerate()
+            .filter(|(_, &d)| d >= d_lo && d <= d_hi)
+            .filter_map(|(i, &d)| {
+                Some((
+                    d,
+                    self.column_at_length(column, i, l)? - target,
+                    self.column_at_length(stress, i, l)?,
+                ))
+            })
+            .collect();
+        let miss = |s: &TetherSolution| if x.is_some() { s.drift_m } else { s.altitude_m } - target;
+        let eval = |d: f64| -> Result<Option<(f64, TetherSolution)>> {
+            Ok(self.at_length_near(d, l)?.map(|s| (d, s)))
+        };
+        self.limited_line(q, &samples, eval, miss)
     }
 
     // ---- L given --------------------------------------------------------------------------
@@ -1233,6 +1407,18 @@ impl<'a> Engine<'a> {
             Status::Nearest
         };
         Ok((status, vec![best]))
+    }
+}
+
+/// The top of balloon `model`'s line in a D-given query: (H, solution) at L_max, or at the
+/// length limit of `q` if that is shorter.
+fn line_top(model: &Model, reach: &Reach, q: &Query) -> Result<(f64, TetherSolution)> {
+    match q.constraints.max_length_m {
+        Some(lm) if lm < reach.top.max_length_m => {
+            let (s, _) = ascent::at_length(model, reach, lm, 0.0, 0.0)?;
+            Ok((s.altitude_m, s))
+        }
+        _ => Ok((reach.top.max_altitude_m, reach.top_solution.clone())),
     }
 }
 

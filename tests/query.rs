@@ -382,6 +382,65 @@ fn constraints_make_designs_infeasible() {
     assert!(v["solutions"][0]["stress_max_pa"].as_f64().unwrap() <= 5e7);
 }
 
+/// A D- or L-given query whose free answer overstresses the tether: the answer moves along
+/// the line to where the stress meets the limit (nearest), stays exact where the target is
+/// reachable within it, and is an error naming the constraints where nothing on the line is.
+#[test]
+fn a_stress_limit_moves_one_dimensional_answers_along_their_line() {
+    let stress = |v: &serde_json::Value| v["solutions"][0]["stress_max_pa"].as_f64().unwrap();
+    for line in [
+        ["--d-m", "8", "--x-m", "3000"],
+        ["--l-m", "3000", "--x-m", "1500"],
+    ] {
+        let (code, free) = query_json(&line);
+        assert_eq!(code, 0);
+        let limit = 0.995 * stress(&free);
+        let mut args = line.to_vec();
+        let text = format!("{limit}");
+        args.extend(["--max-stress-pa", &text]);
+        let (code, v) = query_json(&args);
+        assert_eq!((code, v["status"].as_str()), (1, Some("nearest")), "{v}");
+        let s = &v["solutions"][0];
+        assert!(
+            stress(&v) <= limit && stress(&v) > limit * (1.0 - 1e-6),
+            "{s}"
+        );
+        // the achieved values come from the model at the reported design
+        let (x, h) = forward(
+            s["diameter_m"].as_f64().unwrap(),
+            s["tether_length_m"].as_f64().unwrap(),
+        );
+        assert!((x - s["drift_m"].as_f64().unwrap()).abs() < 0.01);
+        assert!((h - s["altitude_m"].as_f64().unwrap()).abs() < 0.01);
+        // the same limit as a safety factor gives the same design
+        let sf = free["solutions"][0]["safety_factor"].as_f64().unwrap() / 0.995;
+        let mut args = line.to_vec();
+        let text = format!("{sf}");
+        args.extend(["--min-safety-factor", &text]);
+        let (_, w) = query_json(&args);
+        assert!(
+            (w["solutions"][0]["diameter_m"].as_f64().unwrap() - s["diameter_m"].as_f64().unwrap())
+                .abs()
+                < 1e-6
+        );
+        // nothing on the line is that light
+        let mut args = line.to_vec();
+        args.extend(["--max-stress-pa", "1e5"]);
+        aerostat()
+            .arg("query")
+            .arg("--db")
+            .arg(db())
+            .args(&args)
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains("constraints = 100000 is invalid"));
+    }
+    // within the limit the target is still met exactly (D 8: stress falls as the tether pays out)
+    let (code, v) = query_json(&["--d-m", "8", "--x-m", "3500", "--max-stress-pa", "6.7e7"]);
+    assert_eq!((code, v["status"].as_str()), (0, Some("exact")));
+    assert!(stress(&v) <= 6.7e7);
+}
+
 #[test]
 fn bad_queries_and_databases_are_clear_errors() {
     let fails = |args: &[&str], msg: &str| {
