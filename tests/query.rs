@@ -8,6 +8,7 @@ use std::sync::OnceLock;
 
 use aerostat::ascent::{self, Lookup};
 use aerostat::query::{Engine, Query, Status, Target};
+use aerostat::tether::TetherSolution;
 use aerostat::{store, Config, Method, Model};
 
 fn db() -> &'static Path {
@@ -33,19 +34,33 @@ fn query_json(args: &[&str]) -> (i32, serde_json::Value) {
     (out.status.code().unwrap_or(-1), v)
 }
 
+/// The Table 1 balloon with diameter `d`.
+fn model(d: f64) -> Model {
+    Model::new(&Config::default().with_diameter_m(d)).unwrap()
+}
+
 /// Run a design forward: (X, H) at (D, L).
 fn forward(d: f64, l: f64) -> (f64, f64) {
-    let mut c = Config::default();
-    c.balloon.diameter_m = d;
-    let s = ascent::profile(
-        &Model::new(&c).unwrap(),
-        Method::Continuous,
-        l,
-        Lookup::Root,
-        0.0,
-    )
-    .unwrap();
+    let s = ascent::profile(&model(d), Method::Continuous, l, Lookup::Root, 0.0).unwrap();
     (s.drift_m, s.altitude_m)
+}
+
+/// A deterministic uniform generator on [0, 1) (a 64-bit LCG).
+fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+    move || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// The real design of balloon `d` at fraction `u` of its L_max: (L, the equilibrium there).
+fn design_at(d: f64, u: f64) -> (f64, TetherSolution) {
+    let m = model(d);
+    let r = ascent::reach(&m, Method::Continuous).unwrap();
+    let l = u * r.top.max_length_m;
+    (l, ascent::at_length(&m, &r, l, 0.0, 0.0).unwrap().0)
 }
 
 #[test]
@@ -94,18 +109,7 @@ fn a_nearest_answer_exits_1_and_is_still_printed() {
     // D stays fixed; the nearest is the top of its ascent
     let s = &v["solutions"][0];
     assert_eq!(s["diameter_m"], 8.0);
-    let top = ascent::max_altitude(
-        &Model::new(&Config {
-            balloon: aerostat::config::Balloon {
-                diameter_m: 8.0,
-                ..Default::default()
-            },
-            ..Default::default()
-        })
-        .unwrap(),
-        Method::Continuous,
-    )
-    .unwrap();
+    let top = ascent::max_altitude(&model(8.0), Method::Continuous).unwrap();
     assert!((s["tether_length_m"].as_f64().unwrap() - top.max_length_m).abs() < 1e-6);
 }
 
@@ -134,21 +138,10 @@ fn random_feasible_targets_come_back_to_their_design() {
     let table = store::load_columns(db(), &store::QUERY_COLUMNS).unwrap();
     let config = Config::default();
     let engine = Engine::new(&table, &config);
-    let mut seed = 12345u64;
-    let mut next = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = uniform(12345);
     for _ in 0..12 {
         let d = 3.2 + 5.6 * next();
-        let mut c = Config::default();
-        c.balloon.diameter_m = d;
-        let m = Model::new(&c).unwrap();
-        let r = ascent::reach(&m, Method::Continuous).unwrap();
-        let l = (0.1 + 0.8 * next()) * r.top.max_length_m;
-        let s = ascent::at_length(&m, &r, l, 0.0, 0.0).unwrap().0;
+        let (l, s) = design_at(d, 0.1 + 0.8 * next());
         let q = Query {
             target: Target {
                 drift_m: Some(s.drift_m),
@@ -202,9 +195,7 @@ fn the_nearest_design_beats_every_grid_point_and_lies_on_the_boundary() {
             "({x}, {h}): {} vs grid {best_grid}",
             s.distance_m
         );
-        let mut c = Config::default();
-        c.balloon.diameter_m = s.diameter_m;
-        let top = ascent::max_altitude(&Model::new(&c).unwrap(), Method::Continuous).unwrap();
+        let top = ascent::max_altitude(&model(s.diameter_m), Method::Continuous).unwrap();
         let on_max = (s.tether_length_m - top.max_length_m).abs() < 1e-3 * top.max_length_m;
         let on_bound = (s.diameter_m - 3.0).abs() < 1e-9 || (s.diameter_m - 9.0).abs() < 1e-9;
         assert!(
@@ -225,27 +216,16 @@ fn length_queries_come_back_to_their_design_up_to_the_edge() {
     let table = store::load_columns(db(), &store::QUERY_COLUMNS).unwrap();
     let config = Config::default();
     let engine = Engine::new(&table, &config);
-    let mut seed = 777u64;
-    let mut next = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = uniform(777);
     for k in 0..10 {
         let d = 3.3 + 5.4 * next();
-        let mut c = Config::default();
-        c.balloon.diameter_m = d;
-        let m = Model::new(&c).unwrap();
-        let r = ascent::reach(&m, Method::Continuous).unwrap();
         // half the cases within 0.2 % of L_max: below the first grid column reaching L
         let u = if k % 2 == 0 {
             0.1 + 0.8 * next()
         } else {
             0.998 + 0.0019 * next()
         };
-        let l = u * r.top.max_length_m;
-        let s = ascent::at_length(&m, &r, l, 0.0, 0.0).unwrap().0;
+        let (l, s) = design_at(d, u);
         for (x, h) in [(Some(s.drift_m), None), (None, Some(s.altitude_m))] {
             let q = Query {
                 target: Target {
@@ -286,11 +266,6 @@ fn an_unreachable_drift_at_a_given_length_is_answered_on_the_edge() {
     let a = engine.answer(&q).unwrap();
     assert_eq!(a.status, Status::Nearest);
     let s = a.solutions[0];
-    let model = |d: f64| {
-        let mut c = Config::default();
-        c.balloon.diameter_m = d;
-        Model::new(&c).unwrap()
-    };
     let top = ascent::max_altitude(&model(s.diameter_m), Method::Continuous).unwrap();
     assert!(
         (top.max_length_m - l).abs() < 0.01,
