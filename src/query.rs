@@ -1116,8 +1116,8 @@ impl<'a> Engine<'a> {
         self.limited_line(q, &samples, eval, miss)
     }
 
-    /// [`Self::given_length`] under a stress limit: the grid diameters that reach `l`, with the
-    /// value and the stress at `l` from the grid.
+    /// [`Self::given_length`] under a stress limit: the edge L_max(D) = `l` (on the model) and
+    /// the grid diameters that reach `l`, with the value and the stress at `l` from the grid.
     fn length_line_limited(
         &self,
         q: &Query,
@@ -1130,23 +1130,31 @@ impl<'a> Engine<'a> {
         let target = x.or(h).unwrap_or(f64::NAN);
         let column = t.column(if x.is_some() { "drift_m" } else { "altitude_m" });
         let stress = t.column("stress_max_pa");
-        let samples: Vec<(f64, f64, f64)> = t
+        let columns: Vec<(usize, (f64, f64, f64))> = t
             .diameters
             .iter()
             .enumerate()
             .filter(|(_, &d)| d >= d_lo && d <= d_hi)
             .filter_map(|(i, &d)| {
-                Some((
-                    d,
-                    self.column_at_length(column, i, l)? - target,
-                    self.column_at_length(stress, i, l)?,
-                ))
+                let value = self.column_at_length(column, i, l)?;
+                Some((i, (d, value - target, self.column_at_length(stress, i, l)?)))
             })
             .collect();
         let miss = |s: &TetherSolution| if x.is_some() { s.drift_m } else { s.altitude_m } - target;
         let eval = |d: f64| -> Result<Option<(f64, TetherSolution)>> {
             Ok(self.at_length_near(d, l)?.map(|s| (d, s)))
         };
+        // the line starts at the edge L_max(D) = l below the first column that reaches l
+        let mut samples = Vec::with_capacity(columns.len() + 1);
+        if let Some(&(i0, _)) = columns.first() {
+            if i0 > 0 && t.diameters[i0 - 1] >= d_lo - 1e-12 {
+                if let (Some((d, s)), _) = self.length_edge(i0, l)? {
+                    let area = self.config.tether.area_m2();
+                    samples.push((d, miss(&s), s.tension_max_n / area));
+                }
+            }
+        }
+        samples.extend(columns.into_iter().map(|(_, sample)| sample));
         self.limited_line(q, &samples, eval, miss)
     }
 

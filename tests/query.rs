@@ -410,6 +410,19 @@ fn a_stress_limit_moves_one_dimensional_answers_along_their_line() {
             .code(2)
             .stderr(predicate::str::contains("constraints = 100000 is invalid"));
     }
+    // a limit met only between the L_max edge (D ≈ 6.14 m for L 3000 m) and the first grid
+    // column that reaches L (6.25 m here)
+    let (code, v) = query_json(&[
+        "--l-m",
+        "3000",
+        "--x-m",
+        "1500",
+        "--max-stress-pa",
+        "3.44e7",
+    ]);
+    assert_eq!((code, v["status"].as_str()), (1, Some("nearest")), "{v}");
+    let d = v["solutions"][0]["diameter_m"].as_f64().unwrap();
+    assert!(d < 6.25 && (stress(&v) - 3.44e7).abs() < 10.0, "D {d}: {v}");
     // within the limit the target is still met exactly (D 8: stress falls as the tether pays out)
     let (code, v) = query_json(&["--d-m", "8", "--x-m", "3500", "--max-stress-pa", "6.7e7"]);
     assert_eq!((code, v["status"].as_str()), (0, Some("exact")));
