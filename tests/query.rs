@@ -174,7 +174,15 @@ fn the_nearest_design_beats_every_grid_point_and_lies_on_the_boundary() {
     let table = store::load(db()).unwrap();
     let config = Config::default();
     let engine = Engine::new(&table, &config);
-    for (x, h) in [(2000.0, 1500.0), (200.0, 4500.0), (6000.0, 800.0)] {
+    // three chosen targets, then random ones over [0, 8000]² m (the exact ones are skipped)
+    let mut next = uniform(4242);
+    let random = (0..40).map(|_| (8000.0 * next(), 8000.0 * next()));
+    let mut checked = 0;
+    for (k, (x, h)) in [(2000.0, 1500.0), (200.0, 4500.0), (6000.0, 800.0)]
+        .into_iter()
+        .chain(random)
+        .enumerate()
+    {
         let q = Query {
             target: Target {
                 drift_m: Some(x),
@@ -184,7 +192,11 @@ fn the_nearest_design_beats_every_grid_point_and_lies_on_the_boundary() {
             ..Default::default()
         };
         let a = engine.answer(&q).unwrap();
+        if k >= 3 && a.status == Status::Exact {
+            continue;
+        }
         assert_eq!(a.status, Status::Nearest, "({x}, {h})");
+        checked += 1;
         let s = a.solutions[0];
         let best_grid = (0..table.tether_length_m.len())
             .filter(|&k| table.ok[k])
@@ -206,6 +218,7 @@ fn the_nearest_design_beats_every_grid_point_and_lies_on_the_boundary() {
             top.max_length_m
         );
     }
+    assert!(checked >= 25, "only {checked} targets were out of reach");
 }
 
 /// Length-given queries on random designs: (L, X*) and (L, H*) both come back to the design
