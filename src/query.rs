@@ -30,14 +30,16 @@
 //! design infeasible. In the X\*/H\* case they shape the nearest-feasible search. In the 1-D
 //! cases the length and diameter limits bound the line; a stress or safety-factor limit (one
 //! stress limit: the safety factor's is the failure strength over it) that the free answer
-//! breaks is searched along the line (33 altitudes of the ascent for D, the grid diameters for
-//! L): a root between feasible samples, else the nearest of the best feasible sample and the
-//! points where the stress meets the limit. Only D and L both given, with nothing to move, make
-//! a violation an error.
+//! breaks is searched along the line (33 altitudes of the ascent for D; for L the L_max edge and
+//! the grid diameters): a root between feasible samples, else the nearest of the best feasible
+//! sample and the points where the stress meets the limit. Only D and L both given, with
+//! nothing to move, make a violation an error.
 //!
 //! Accuracy: exact answers reproduce their targets to the root tolerance (≪ 1 mm); a nearest
-//! answer on the maxima curve carries a few mm of noise, since L_max and X there inherit the
-//! H_max root's tolerance through the vertical tangent of L(H).
+//! answer on the maxima curve carries a few mm of noise, and its place along the curve about
+//! 1e-3 m in D: L_max and X there are ill-conditioned where the tether meets the ground
+//! tangentially (near touchdown h ≈ (L − s)²/2R, so an integrator error δh in height moves the
+//! touchdown by √(2R δh)), and the distance is flat along the curve.
 
 use serde::Serialize;
 
@@ -820,8 +822,8 @@ impl<'a> Engine<'a> {
                 })
             };
             // Started on the parabola through the maxima row's distances. L_max and X_max
-            // carry a few mm of noise from the H_max root (L(H) has a vertical tangent
-            // there): a tolerance of 1e-4 m in D costs < 1e-5 m of distance.
+            // carry mm of noise (the tether meets the ground tangentially, see the module
+            // doc), so a tolerance of 1e-4 m in D, which costs < 1e-5 m of distance, is enough.
             let guess = (bi > 0 && bi + 1 < t.diameters.len())
                 .then(|| {
                     let p = |i: usize| {
