@@ -1,5 +1,6 @@
 //! The design database through the binary: `aerostat build` on tiny grids, read back.
 
+mod common;
 use assert_cmd::Command;
 use predicates::prelude::*;
 use std::path::Path;
@@ -192,16 +193,7 @@ fn bad_grids_and_shards_are_usage_errors() {
 /// that CI fails rather than skips.
 #[test]
 fn pandas_pyarrow_and_polars_read_the_database() {
-    let probe = std::process::Command::new("python3")
-        .args(["-c", "import pandas, pyarrow, polars"])
-        .stderr(std::process::Stdio::null())
-        .status();
-    if !probe.is_ok_and(|s| s.success()) {
-        assert!(
-            std::env::var_os("AEROSTAT_REQUIRE_PYTHON").is_none(),
-            "python3 with pandas, pyarrow and polars is required"
-        );
-        eprintln!("skipped: python3 lacks pandas/pyarrow/polars");
+    if !common::python_dataframes() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
@@ -219,15 +211,5 @@ top = pl.read_parquet(p).filter(pl.col("length_fraction") == 1.0).sort("diameter
 assert top.height == 6 and top["altitude_m"].is_sorted()
 print("ok", len(df), top["altitude_m"][0])
 "#;
-    let out = std::process::Command::new("python3")
-        .args(["-c", script])
-        .arg(&path)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(String::from_utf8_lossy(&out.stdout).starts_with("ok 36"));
+    assert!(common::python(script, &path).starts_with("ok 36"));
 }

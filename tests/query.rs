@@ -590,6 +590,25 @@ fn a_batch_keeps_every_row_in_order_with_its_status() {
         .assert()
         .success();
     assert!(std::fs::metadata(&pq).unwrap().len() > 0);
+    // the results drop into the user's dataframes: same rows, order, statuses and messages
+    if common::python_dataframes() {
+        let script = r#"
+import sys, pandas, polars as pl
+p = sys.argv[1]
+df = pl.read_parquet(p)
+assert df["id"].to_list() == ["good", "far", "text", "negative", "three", "one", "short", "length", "diameter"], df["id"].to_list()
+assert df["status"].to_list() == ["exact", "nearest", "error", "error", "error", "error", "error", "exact", "nearest"]
+bad = df.filter(pl.col("status") == "error")
+assert bad["diameter_m"].null_count() == bad.height == 5
+assert all("row " in e for e in bad["error"].to_list())
+good = df.filter(pl.col("status") != "error")
+assert good["distance_m"].null_count() == 0 and good["n_solutions"].min() >= 1
+assert abs(good["drift_m"][0] - 4000.0) < 0.01 and abs(good["altitude_m"][0] - 4000.0) < 0.01
+assert list(pandas.read_parquet(p)["status"]) == df["status"].to_list()
+print("ok", df.height)
+"#;
+        assert_eq!(common::python(script, &pq).trim(), "ok 9");
+    }
     let out = aerostat()
         .arg("batch")
         .arg(&input)
