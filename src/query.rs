@@ -115,6 +115,17 @@ pub enum Status {
     Nearest,
 }
 
+impl Status {
+    /// Exact if a design misses its targets by at most [`EXACT_TOLERANCE_M`], else nearest.
+    fn of_miss(miss_m: f64) -> Self {
+        if miss_m.abs() <= EXACT_TOLERANCE_M {
+            Self::Exact
+        } else {
+            Self::Nearest
+        }
+    }
+}
+
 /// One design.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Solution {
@@ -314,9 +325,13 @@ impl<'a> Engine<'a> {
         (g.d_min_m, hi)
     }
 
+    /// The largest tether stress of `s` [Pa].
+    fn stress_pa(&self, s: &TetherSolution) -> f64 {
+        s.tension_max_n / self.config.tether.area_m2()
+    }
+
     fn solution(&self, d: f64, s: &TetherSolution, q: &Query, iterations: u64) -> Solution {
-        let area = self.config.tether.area_m2();
-        let stress = s.tension_max_n / area;
+        let stress = self.stress_pa(s);
         let mut sol = Solution {
             diameter_m: d,
             tether_length_m: s.released_length_m,
@@ -759,8 +774,8 @@ impl<'a> Engine<'a> {
         );
         let (stress, sf) = (t.column("stress_max_pa"), t.column("safety_factor"));
         let c = &q.constraints;
-        let metric = |xv: f64, hv: f64| distance2(x, h, xv, hv, q.metric);
         let (wx, wh) = weights(x, h, q.metric);
+        let metric = |xv: f64, hv: f64| wx * (xv - x).powi(2) + wh * (hv - h).powi(2);
         let limited =
             c.max_stress_pa.is_some() || c.min_safety_factor.is_some() || c.max_length_m.is_some();
         let mut best: Option<(usize, usize, f64)> = None;
@@ -777,7 +792,7 @@ impl<'a> Engine<'a> {
                         || (c.max_stress_pa.is_none_or(|m| stress[k] <= m)
                             && c.min_safety_factor.is_none_or(|m| sf[k] >= m)
                             && c.max_length_m.is_none_or(|m| ls[k] <= m)));
-                let dist = wx * (cx[j] - x).powi(2) + wh * (ch[j] - h).powi(2);
+                let dist = metric(cx[j], ch[j]);
                 if ok && best.is_none_or(|b| dist < b.2) {
                     best = Some((i, j, dist));
                 }
@@ -799,7 +814,9 @@ impl<'a> Engine<'a> {
         let mut chosen = cell;
         let step = self.grid_step();
         let (da, db) = ((cell_d - step).max(d_lo), (cell_d + step).min(d_hi));
-        let iterations = std::cell::Cell::new(0u64);
+        // the best cell's neighbouring rows and their altitudes
+        let (j0, j1) = (bj.saturating_sub(1), (bj + 1).min(n_u - 1));
+        let (ha, hb) = (hs[bi * n_u + j0], hs[bi * n_u + j1]);
         // Without stress, safety-factor or length limits the feasible set is the (D, L) box
         // under the maxima curve, and a smooth distance has its minimum on that boundary:
         // refine along the edge the best cell lies on (1-D Brent); otherwise in 2-D.
@@ -841,9 +858,6 @@ impl<'a> Engine<'a> {
             }
         } else if let (Some(d), false) = (d_edge, limited) {
             // On a diameter bound: minimise along H at that diameter.
-            let j0 = bj.saturating_sub(1);
-            let j1 = (bj + 1).min(n_u - 1);
-            let (ha, hb) = (hs[bi * n_u + j0], hs[bi * n_u + j1]);
             let recent = Recent::default();
             let at = |hh: f64| recent.get(hh, |hh| self.at_altitude(d, hh));
             let f = |hh: f64| -> Result<f64> {
@@ -868,9 +882,7 @@ impl<'a> Engine<'a> {
             }
         } else {
             // Elsewhere: Nelder–Mead in (D, H) over the neighbouring cells.
-            let j0 = bj.saturating_sub(1);
-            let j1 = (bj + 1).min(n_u - 1);
-            let (ha, hb) = (hs[bi * n_u + j0], hs[bi * n_u + j1]);
+            let iterations = std::cell::Cell::new(0u64);
             let map = |p: [f64; 2]| (da + p[0] * (db - da), ha + p[1] * (hb - ha));
             let eval = |p: [f64; 2]| -> Result<Option<Solution>> {
                 iterations.set(iterations.get() + 1);
@@ -931,28 +943,18 @@ impl<'a> Engine<'a> {
         let reach = ascent::reach(&model, Method::Continuous)?;
         let lo = 0.5 * d;
         let (h_top, top) = line_top(&model, &reach, q)?;
-        let value = |s: &TetherSolution| if x.is_some() { s.drift_m } else { s.altitude_m };
+        let value = |s: &TetherSolution| given_value(x, s);
         let target = x.or(h).unwrap_or(f64::NAN);
         if target >= value(&top) {
-            let exact = (target - value(&top)).abs() <= EXACT_TOLERANCE_M;
             return Ok((
-                if exact {
-                    Status::Exact
-                } else {
-                    Status::Nearest
-                },
+                Status::of_miss(target - value(&top)),
                 vec![self.solution(d, &top, q, 1)],
             ));
         }
         if h.is_some() && target <= lo {
             let s = ascent::at_length(&model, &reach, 0.0, 0.0, 0.0)?.0;
-            let exact = (target - lo).abs() <= EXACT_TOLERANCE_M;
             return Ok((
-                if exact {
-                    Status::Exact
-                } else {
-                    Status::Nearest
-                },
+                Status::of_miss(target - lo),
                 vec![self.solution(d, &s, q, 1)],
             ));
         }
@@ -965,11 +967,9 @@ impl<'a> Engine<'a> {
                 })?;
             return Ok((Status::Exact, vec![self.solution(d, &s, q, 1)]));
         }
-        let f = |hh: f64| -> Result<f64> {
-            Ok(self
-                .at_altitude(d, hh)?
-                .map_or(f64::NAN, |s| s.drift_m - target))
-        };
+        let recent = Recent::default();
+        let at = |hh: f64| recent.get(hh, |hh| self.at_altitude(d, hh));
+        let f = |hh: f64| -> Result<f64> { Ok(at(hh)?.map_or(f64::NAN, |s| s.drift_m - target)) };
         let r = root::brent(f, lo, h_top, 1e-10, 100).map_err(|e| match e {
             root::RootError::Function(inner) => inner,
             other => Error::NoConvergence {
@@ -977,12 +977,10 @@ impl<'a> Engine<'a> {
                 detail: format!("{other:?}"),
             },
         })?;
-        let s = self
-            .at_altitude(d, r.x)?
-            .ok_or_else(|| Error::NoConvergence {
-                what: "drift query".into(),
-                detail: format!("no equilibrium at H = {} m", r.x),
-            })?;
+        let s = at(r.x)?.ok_or_else(|| Error::NoConvergence {
+            what: "drift query".into(),
+            detail: format!("no equilibrium at H = {} m", r.x),
+        })?;
         Ok((
             Status::Exact,
             vec![self.solution(d, &s, q, r.iterations + 2)],
@@ -1020,7 +1018,6 @@ impl<'a> Engine<'a> {
         miss: impl Fn(&TetherSolution) -> f64,
     ) -> Result<(Status, Vec<Solution>)> {
         let limit = self.stress_limit(q).unwrap_or(f64::INFINITY);
-        let area = self.config.tether.area_m2();
         let recent = Recent::default();
         let at = |t: f64| recent.get(t, &eval);
         let solution = |t: f64| -> Result<Option<Solution>> {
@@ -1029,7 +1026,7 @@ impl<'a> Engine<'a> {
                 .filter(|s| self.feasible(s, q)))
         };
         let over = |t: f64| -> Result<f64> {
-            Ok(at(t)?.map_or(f64::NAN, |(_, s)| s.tension_max_n / area - limit))
+            Ok(at(t)?.map_or(f64::NAN, |(_, s)| self.stress_pa(&s) - limit))
         };
         let mut exact: Vec<Solution> = Vec::new();
         let mut near: Vec<Solution> = Vec::new();
@@ -1078,12 +1075,7 @@ impl<'a> Engine<'a> {
                     "met by some design on this line (no design with the given D or L keeps the tether stress under this limit [Pa]; relax --max-stress-pa / --min-safety-factor)",
                 )
             })?;
-        let status = if best.distance_m <= EXACT_TOLERANCE_M {
-            Status::Exact
-        } else {
-            Status::Nearest
-        };
-        Ok((status, vec![best]))
+        Ok((Status::of_miss(best.distance_m), vec![best]))
     }
 
     /// [`Self::given_diameter`] under a stress limit: the ascent of balloon `d` sampled at 33
@@ -1100,19 +1092,18 @@ impl<'a> Engine<'a> {
         let (h_top, top) = line_top(&model, &reach, q)?;
         let lo = 0.5 * d;
         let target = x.or(h).unwrap_or(f64::NAN);
-        let miss = |s: &TetherSolution| if x.is_some() { s.drift_m } else { s.altitude_m } - target;
+        let miss = |s: &TetherSolution| given_value(x, s) - target;
         let eval = |hh: f64| -> Result<Option<(f64, TetherSolution)>> {
             if hh >= h_top {
                 return Ok(Some((d, top.clone())));
             }
             Ok(self.at_altitude(d, hh)?.map(|s| (d, s)))
         };
-        let area = self.config.tether.area_m2();
         let mut samples = Vec::with_capacity(33);
         for k in 0..=32 {
             let hh = lo + (h_top - lo) * k as f64 / 32.0;
             if let Some((_, s)) = eval(hh)? {
-                samples.push((hh, miss(&s), s.tension_max_n / area));
+                samples.push((hh, miss(&s), self.stress_pa(&s)));
             }
         }
         self.limited_line(q, &samples, eval, miss)
@@ -1142,7 +1133,7 @@ impl<'a> Engine<'a> {
                 Some((i, (d, value - target, self.column_at_length(stress, i, l)?)))
             })
             .collect();
-        let miss = |s: &TetherSolution| if x.is_some() { s.drift_m } else { s.altitude_m } - target;
+        let miss = |s: &TetherSolution| given_value(x, s) - target;
         let eval = |d: f64| -> Result<Option<(f64, TetherSolution)>> {
             Ok(self.at_length_near(d, l)?.map(|s| (d, s)))
         };
@@ -1151,8 +1142,7 @@ impl<'a> Engine<'a> {
         if let Some(&(i0, _)) = columns.first() {
             if i0 > 0 && t.diameters[i0 - 1] >= d_lo - 1e-12 {
                 if let (Some((d, s)), _) = self.length_edge(i0, l)? {
-                    let area = self.config.tether.area_m2();
-                    samples.push((d, miss(&s), s.tension_max_n / area));
+                    samples.push((d, miss(&s), self.stress_pa(&s)));
                 }
             }
         }
@@ -1312,7 +1302,7 @@ impl<'a> Engine<'a> {
                 max_length_m: longest,
             });
         }
-        let value_of = |s: &TetherSolution| if x.is_some() { s.drift_m } else { s.altitude_m };
+        let value_of = |s: &TetherSolution| given_value(x, s);
         let recent = Recent::default();
         let eval = |d: f64| recent.get(d, |d| self.at_length_near(d, l));
         let g =
@@ -1411,12 +1401,7 @@ impl<'a> Engine<'a> {
                 what: "length query".into(),
                 detail: format!("no equilibrium at L = {l} m near D = {} m", samples[k].1),
             })?;
-        let status = if best.distance_m <= EXACT_TOLERANCE_M {
-            Status::Exact
-        } else {
-            Status::Nearest
-        };
-        Ok((status, vec![best]))
+        Ok((Status::of_miss(best.distance_m), vec![best]))
     }
 }
 
@@ -1432,7 +1417,8 @@ fn line_top(model: &Model, reach: &Reach, q: &Query) -> Result<(f64, TetherSolut
     }
 }
 
-/// The weights of the squared misses in X and H under `metric`.
+/// The weights of the squared misses in X and H under `metric` (the squared distance is
+/// w_x (X − X\*)² + w_h (H − H\*)²).
 fn weights(x: f64, h: f64, metric: Metric) -> (f64, f64) {
     match metric {
         Metric::Euclidean => (1.0, 1.0),
@@ -1440,10 +1426,13 @@ fn weights(x: f64, h: f64, metric: Metric) -> (f64, f64) {
     }
 }
 
-/// The squared distance of (`xv`, `hv`) from the targets (`x`, `h`) under `metric`.
-fn distance2(x: f64, h: f64, xv: f64, hv: f64, metric: Metric) -> f64 {
-    let (wx, wh) = weights(x, h, metric);
-    wx * (xv - x).powi(2) + wh * (hv - h).powi(2)
+/// The value a 1-D query aims at: the drift if `drift_target` is given, else the altitude.
+fn given_value(drift_target: Option<f64>, s: &TetherSolution) -> f64 {
+    if drift_target.is_some() {
+        s.drift_m
+    } else {
+        s.altitude_m
+    }
 }
 
 /// The abscissa of the vertex of the parabola through three points, if it opens upwards.
