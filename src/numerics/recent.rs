@@ -7,7 +7,7 @@ use std::cell::RefCell;
 /// How many evaluations are kept.
 const KEPT: usize = 8;
 
-/// A small most-recent-first cache keyed by the exact argument.
+/// A small cache of the latest evaluations (the oldest drops out), keyed by the exact argument.
 #[derive(Debug)]
 pub struct Recent<T> {
     entries: RefCell<Vec<(f64, T)>>,
