@@ -1,7 +1,7 @@
 # Thin wrappers over cargo and the binary. `make` = `make check` = what CI runs.
 CARGO ?= cargo
 
-.PHONY: check fmt fmt-check lint test test-unit test-cli proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc clean
+.PHONY: check fmt fmt-check lint test test-unit test-cli proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc equivalence equivalence-record clean
 
 check: fmt-check lint test
 
@@ -63,6 +63,14 @@ convergence:
 
 fem-convergence:
 	$(CARGO) run --release --example fem_convergence
+
+# Behaviour check for refactors: every output of a fixed set of runs (database rows, batches,
+# JSON reports, figures) compared by checksum with tests/equivalence/reference.sha256.
+equivalence:
+	bash tests/equivalence/run.sh
+
+equivalence-record:
+	bash tests/equivalence/run.sh record
 
 doc:
 	$(CARGO) doc --no-deps
