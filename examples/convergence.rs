@@ -25,7 +25,7 @@ fn main() -> Result<(), aerostat::Error> {
         base.wind.reference_speed_m_per_s = v;
         base.numerics.ground_tolerance_m = 0.0;
         let cont = Model::new(&base)?;
-        let top = ascent::max_altitude_root(&cont, Method::Continuous)?;
+        let top = ascent::reach(&cont, Method::Continuous, None).map(|r| r.top)?;
         for frac in [0.25, 0.6, 0.9, 1.0] {
             let mut previous: Option<[f64; 3]> = None;
             for k in [0.1, 0.05, 0.025] {
@@ -43,7 +43,7 @@ fn main() -> Result<(), aerostat::Error> {
                         format!("{l:.1} m"),
                     )
                 } else {
-                    let b = ascent::max_altitude_root(&seg, Method::Segments)?;
+                    let b = ascent::reach(&seg, Method::Segments, None).map(|r| r.top)?;
                     (
                         (b.max_altitude_m - top.max_altitude_m) / top.max_altitude_m,
                         (b.drift_at_max_length_m - top.drift_at_max_length_m)

@@ -6,16 +6,17 @@
 //! shape and tension gaps), Newton iterations and final residual; then Newton residual
 //! sequences without the force-march relaxation.
 
-use aerostat::ascent::max_altitude_root;
-use aerostat::fem::{self, FemOptions};
+use aerostat::ascent::reach;
+use aerostat::fem::FemOptions;
 use aerostat::{verify, Config, Method, Model};
 use std::time::Instant;
 
 fn main() -> Result<(), aerostat::Error> {
     let m = Model::new(&Config::default())?;
-    let l_max = max_altitude_root(&m, Method::Continuous)?
+    let l_max = reach(&m, Method::Continuous, None)?
+        .top
         .max_length_m
-        .min(max_altitude_root(&m, Method::Segments)?.max_length_m);
+        .min(reach(&m, Method::Segments, None)?.top.max_length_m);
     println!("| L [m] | elements | ΔH/H | ΔX/X | ΔT_top/T_top | shape gap [m] | tension gap [%] | Newton its | ‖R‖ [N] | time |");
     println!("|---|---|---|---|---|---|---|---|---|---|");
     for l in [1000.0, l_max] {
@@ -47,7 +48,7 @@ fn main() -> Result<(), aerostat::Error> {
     }
     println!();
     for n in [5, 40] {
-        let f = fem::solve(
+        let f = aerostat::verify::solve_fem(
             &m,
             1000.0,
             &FemOptions {

@@ -31,7 +31,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let mut c = Config::default();
                 c.balloon.diameter_m = d;
                 let m = Model::new(&c)?;
-                let r = ascent::reach(&m, Method::Continuous)?;
+                let r = ascent::reach(&m, Method::Continuous, None)?;
                 let l = (0.05 + 0.9 * rng.next()) * r.top.max_length_m;
                 let s = ascent::at_length(&m, &r, l, 0.0, 0.0)?.0;
                 println!("r{k},{:.3},{:.3},,", s.drift_m, s.altitude_m);

@@ -24,7 +24,7 @@ use crate::continuum::march_continuous;
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::numerics::recent::Recent;
-use crate::numerics::root;
+use crate::numerics::{root, SolveError};
 use crate::tether::{march_segments, Infeasible, March, Method, TetherSolution};
 
 /// One equilibrium of the ascent path (CSV/JSON row).
@@ -296,30 +296,15 @@ pub fn max_altitude(model: &Model, method: Method) -> Result<MaxAltitude> {
     check_flies(model)?;
     match method {
         Method::Segments => Ok(stepped_ascent(model)?.1),
-        Method::Continuous => Ok(top_by_root(model, method)?.0),
+        Method::Continuous => Ok(top_by_root(model, method, None)?.0),
     }
 }
 
-/// The maximum altitude as the root of φ (see the module doc) for either method: well
-/// conditioned in L_max and X_max, unlike the stepped ascent.
-///
-/// # Errors
-/// [`Error::BalloonTooSmall`], [`Error::TetherTooHeavy`], or a solver failure.
-pub fn max_altitude_root(model: &Model, method: Method) -> Result<MaxAltitude> {
-    check_flies(model)?;
-    Ok(top_by_root(model, method)?.0)
-}
-
-/// H_max as the root of φ with the grounded solution there; used by the continuous ascent and,
-/// for either method, to bound a profile's length.
-fn top_by_root(model: &Model, method: Method) -> Result<(MaxAltitude, TetherSolution)> {
-    top_by_root_near(model, method, None)
-}
-
-/// [`top_by_root`], starting from a bracket around `hint_m` (an estimate of H_max, e.g.
-/// interpolated between database columns) when given: a good hint halves the marches; a poor
-/// one only costs the few marches that find it wanting.
-fn top_by_root_near(
+/// H_max as the root of φ with the grounded solution there, for either method; started from a
+/// bracket around `hint_m` (an estimate of H_max, e.g. interpolated between database columns)
+/// when given: a good hint halves the marches; a poor one only costs the few marches that find
+/// it wanting.
+fn top_by_root(
     model: &Model,
     method: Method,
     hint_m: Option<f64>,
@@ -351,12 +336,8 @@ fn top_by_root_near(
         (hi, AscentLimit::Tropopause) // still lifting at the top of the model
     } else {
         let r = root::brent(phi, a, b, 1e-9, 200).map_err(|e| match e {
-            root::RootError::Function(inner) => inner,
-            root::RootError::NotBracketed { .. } => too_heavy(model),
-            other => Error::NoConvergence {
-                what: "maximum altitude".into(),
-                detail: format!("{other:?}"),
-            },
+            SolveError::NotBracketed { .. } => too_heavy(model),
+            other => other.into_error("maximum altitude"),
         })?;
         (r.x, AscentLimit::TetherOnGround)
     };
@@ -396,7 +377,7 @@ fn path_altitude(lo: f64, top: f64, u: f64) -> f64 {
 }
 
 fn continuous_ascent(model: &Model) -> Result<PathResult> {
-    let (top, top_solution) = top_by_root(model, Method::Continuous)?;
+    let (top, top_solution) = top_by_root(model, Method::Continuous, None)?;
     let lo = 0.5 * model.diameter_m();
     let tol = model.config.numerics.path_tolerance_m;
     let mut marches = top.marches;
@@ -479,26 +460,16 @@ pub struct Reach {
     pub reach_m: f64,
 }
 
-/// The reach of the design with `method` (checks that it flies).
+/// The reach of the design with `method` (checks that it flies): H_max as the root of φ (see
+/// the module doc) for either method — well conditioned in L_max and X_max, unlike the stepped
+/// ascent — started from `max_altitude_hint_m` when given (see the database's maxima row); the
+/// answer is the same to the root tolerance, with fewer marches for a good hint.
 ///
 /// # Errors
 /// [`Error::BalloonTooSmall`], [`Error::TetherTooHeavy`], or a solver failure.
-pub fn reach(model: &Model, method: Method) -> Result<Reach> {
-    reach_near(model, method, None)
-}
-
-/// [`reach`], with an estimate of H_max to start the root from (see the database's maxima
-/// row); the answer is the same to the root tolerance, with fewer marches for a good hint.
-///
-/// # Errors
-/// As [`reach`].
-pub fn reach_near(
-    model: &Model,
-    method: Method,
-    max_altitude_hint_m: Option<f64>,
-) -> Result<Reach> {
+pub fn reach(model: &Model, method: Method, max_altitude_hint_m: Option<f64>) -> Result<Reach> {
     check_flies(model)?;
-    let (top, top_solution) = top_by_root_near(model, method, max_altitude_hint_m)?;
+    let (top, top_solution) = top_by_root(model, method, max_altitude_hint_m)?;
     Ok(Reach {
         method,
         reach_m: top_solution.continuous_length_m,
@@ -542,13 +513,7 @@ pub fn at_length(
             })
         };
         root::brent(f, u_lo.clamp(0.0, 1.0), 1.0, 1e-13, 200)
-            .map_err(|e| match e {
-                root::RootError::Function(inner) => inner,
-                other => Error::NoConvergence {
-                    what: format!("altitude for tether_length_m = {length_m}"),
-                    detail: format!("{other:?}"),
-                },
-            })?
+            .map_err(|e| e.into_error(&format!("altitude for tether_length_m = {length_m}")))?
             .x
     };
     if u >= 1.0 && node_spacing_m <= 0.0 {
@@ -605,7 +570,7 @@ pub fn profile(
                 detail: format!("no equilibrium at H = {altitude_m} m"),
             });
     }
-    let r = reach(model, method)?;
+    let r = reach(model, method, None)?;
     Ok(at_length(model, &r, length_m, 0.0, node_spacing_m)?.0)
 }
 
@@ -641,11 +606,11 @@ mod tests {
     #[test]
     fn a_hint_changes_the_cost_of_the_maximum_not_its_value() {
         let m = Model::new(&Config::default()).unwrap();
-        let cold = reach(&m, Method::Continuous).unwrap();
+        let cold = reach(&m, Method::Continuous, None).unwrap();
         let h = cold.top.max_altitude_m;
         // a good hint (as the database gives), a poor one, and nonsense
         for (hint, fewer) in [(h + 0.003, true), (h - 40.0, false), (f64::NAN, false)] {
-            let warm = reach_near(&m, Method::Continuous, Some(hint)).unwrap();
+            let warm = reach(&m, Method::Continuous, Some(hint)).unwrap();
             assert_relative_eq!(warm.top.max_altitude_m, h, epsilon = 1e-8);
             assert_relative_eq!(warm.top.max_length_m, cold.top.max_length_m, epsilon = 0.01);
             if fewer {

@@ -30,11 +30,10 @@
 //! C_dn jumps at Re = 1, 100 and 2·10⁵; the integrator crosses those by step rejection
 //! (see [`crate::numerics::ode`]).
 
-use crate::drag;
 use crate::error::Result;
 use crate::model::Model;
 use crate::numerics::ode::{self, Termination};
-use crate::tether::{norm, tether_air, Infeasible, March, Method, Node, TetherSolution};
+use crate::tether::{norm, Infeasible, March, Method, Node, TetherSolution};
 use crate::Error;
 
 /// Integrate the tether below a balloon at centre height `altitude_m`.
@@ -57,21 +56,15 @@ pub fn march_continuous(model: &Model, altitude_m: f64, node_spacing_m: f64) -> 
     let ea = model.axial_stiffness_n;
     let w = model.tether_weight_n_per_m;
     let d = model.config.tether.diameter_m;
-    let cyl = model.options.cylinder_exponent;
-    let drag_on = model.options.tether_drag;
     let balloon_air = (b.air.density_kg_per_m3, b.air.viscosity_pa_s);
     let rhs = |_s: f64, y: &[f64; 4]| -> [f64; 4] {
         let (fx, fz, _, h) = (y[0], y[1], y[2], y[3]);
         let t = norm(fx, fz);
         let (sn, cs) = (fx / t, fz / t);
         let stretch = 1.0 + t / ea;
-        let (rho, mu) = tether_air(model, balloon_air, h);
-        let vn = model.tether_wind.speed_m_per_s(h) * cs.max(0.0);
-        let q = if drag_on {
-            drag::cylinder_normal_drag_n_per_m(rho, vn, d / stretch.sqrt(), mu, cyl) * stretch
-        } else {
-            0.0
-        };
+        // per unstretched metre: a stretched length `stretch`, diameter d/√stretch
+        let q =
+            model.tether_normal_drag_n(h, cs.max(0.0), d / stretch.sqrt(), stretch, balloon_air);
         [q * cs, -w - q * sn, stretch * sn, -stretch * cs]
     };
     let events = |_s: f64, y: &[f64; 4], g: &mut Vec<f64>| {

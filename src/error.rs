@@ -65,6 +65,12 @@ pub enum Error {
         /// Residuals, iteration counts or the solver's own message.
         detail: String,
     },
+    /// A valid question that no design answers: nothing within the constraints.
+    #[error("no feasible design: {reason}")]
+    NoFeasibleDesign {
+        /// Which constraints nothing meets, and what to relax.
+        reason: String,
+    },
     /// A configuration file that cannot be read or parsed.
     #[error("config: {0}")]
     Config(String),

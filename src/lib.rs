@@ -28,6 +28,7 @@ pub mod atmosphere;
 pub mod balloon;
 pub mod config;
 pub mod continuum;
+pub mod design;
 pub mod drag;
 pub mod error;
 pub mod fem;

@@ -5,8 +5,10 @@
 use crate::atmosphere::{AirState, Atmosphere, WindProfile};
 use crate::balloon::{self, BalloonForces};
 use crate::config::{Config, ModelOptions};
+use crate::design::Design;
 use crate::error::{Error, Result};
-use crate::numerics::root;
+use crate::numerics::{self, root};
+use crate::tether::TetherSolution;
 
 /// A validated, resolved design.
 #[derive(Debug, Clone)]
@@ -76,6 +78,65 @@ impl Model {
     /// Balloon diameter D [m].
     pub fn diameter_m(&self) -> f64 {
         self.config.balloon.diameter_m
+    }
+
+    /// Tether stress σ = T / A_tet under tension `tension_n`, A_tet the unstretched
+    /// cross-section (paper §5.1) [Pa].
+    pub fn stress_pa(&self, tension_n: f64) -> f64 {
+        tension_n / self.tether_area_m2
+    }
+
+    /// Safety factor σ_f / σ of the tether at stress `stress_pa` (σ_f the failure strength) [-].
+    pub fn safety_factor(&self, stress_pa: f64) -> f64 {
+        self.config.tether.failure_strength_pa / stress_pa
+    }
+
+    /// The design record of this balloon in the equilibrium `s`: its largest stress and safety
+    /// factor from the tether's largest tension.
+    pub fn design(&self, s: &TetherSolution) -> Design {
+        let stress = self.stress_pa(s.tension_max_n);
+        Design {
+            diameter_m: self.diameter_m(),
+            tether_length_m: s.released_length_m,
+            altitude_m: s.altitude_m,
+            drift_m: s.drift_m,
+            tension_top_n: s.tension_top_n,
+            tension_ground_n: s.tension_ground_n,
+            stress_max_pa: stress,
+            safety_factor: self.safety_factor(stress),
+            deformed_length_m: s.deformed_length_m,
+            angle_top_rad: s.angle_top_rad,
+            angle_ground_rad: s.angle_ground_rad,
+            net_lift_n: s.net_lift_n,
+            balloon_drag_n: s.balloon_drag_n,
+        }
+    }
+
+    /// Normal drag on a piece of tether of stretched length `stretched_length_m` and deformed
+    /// diameter `deformed_diameter_m` at height `height_m`, whose direction makes the wind's
+    /// normal component `normal_fraction` of the wind speed (Eqs 21–22, the air of the
+    /// profile's `tether_air` switch; zero with tether drag off) [N]. One function for the
+    /// segment march, the continuum ODE and the finite elements.
+    pub fn tether_normal_drag_n(
+        &self,
+        height_m: f64,
+        normal_fraction: f64,
+        deformed_diameter_m: f64,
+        stretched_length_m: f64,
+        balloon_air: (f64, f64),
+    ) -> f64 {
+        if !self.options.tether_drag {
+            return 0.0;
+        }
+        let (rho, mu) = crate::tether::tether_air(self, balloon_air, height_m);
+        let vn = self.tether_wind.speed_m_per_s(height_m) * normal_fraction;
+        crate::drag::cylinder_normal_drag_n_per_m(
+            rho,
+            vn,
+            deformed_diameter_m,
+            mu,
+            self.options.cylinder_exponent,
+        ) * stretched_length_m
     }
 
     /// Forces on the balloon with its centre at `centre_height_m` above ground (Eqs 7–13).
@@ -159,7 +220,7 @@ impl Model {
             .map_err(|e| Error::NoConvergence {
                 what: "no-wind maximum altitude".into(),
                 detail: match e {
-                    root::RootError::NotBracketed { .. } => {
+                    numerics::SolveError::NotBracketed { .. } => {
                         "the balloon still lifts its tether at the tropopause (11 km)".into()
                     }
                     other => format!("{other:?}"),

@@ -1,7 +1,7 @@
 //! The design database on disk: Parquet files written with arrow-rs (ZSTD), one or many shard
 //! files read back into a [`DesignTable`] grid, and atomic file writes.
 //!
-//! File layout: one row per (D, L) cell with the columns of [`crate::sweep::DesignRow`]
+//! File layout: one row per (D, L) cell with the columns of [`Column`]
 //! (SI units, unit in each name; value columns nullable, null for a failed cell), sorted by
 //! `diameter_m` then `tether_length_m`. Key-value metadata (`aerostat.*`): the full parameter
 //! set as JSON (`parameters`), the grid (`grid`), the solver method, the crate version, the
@@ -23,25 +23,13 @@ use parquet::file::properties::WriterProperties;
 use serde::{Deserialize, Serialize};
 
 use crate::config::Config;
+use crate::design::{Column, DesignRow};
 use crate::error::{Error, Result};
-use crate::sweep::{DesignRow, Shard, SweepGrid};
+use crate::query::batch::BatchRow;
+use crate::sweep::{Shard, SweepGrid};
 
 /// Version of the file layout; bumped on any column or metadata change.
 pub const SCHEMA_VERSION: u32 = 1;
-
-/// Value columns in file order (after `diameter_m, tether_length_m, length_fraction`).
-pub const VALUE_COLUMNS: [&str; 10] = [
-    "altitude_m",
-    "drift_m",
-    "tension_top_n",
-    "tension_ground_n",
-    "stress_max_pa",
-    "safety_factor",
-    "deformed_length_m",
-    "angle_top_rad",
-    "net_lift_n",
-    "balloon_drag_n",
-];
 
 /// What a database file says about itself.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -62,8 +50,36 @@ pub struct DbMetadata {
     pub build_seconds: f64,
 }
 
-/// Write `path` through a temporary sibling renamed into place: on any failure the temporary
-/// file is removed and `path` is left as it was.
+/// Write `path` through a temporary sibling renamed into place: `write` writes the temporary
+/// file by its path (it keeps `path`'s extension, for writers that choose a format by it); on
+/// any failure the temporary file is removed and `path` is left as it was.
+///
+/// # Errors
+/// [`Error::Io`] naming the path, with `write`'s message.
+pub fn write_atomically_at(
+    path: &Path,
+    write: impl FnOnce(&Path) -> std::result::Result<(), String>,
+) -> Result<()> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let ext = path
+        .extension()
+        .map(|e| format!(".{}", e.to_string_lossy()))
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.tmp-{}{ext}", std::process::id()));
+    let result = write(&tmp)
+        .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| format!("cannot write: {e}")))
+        .map_err(|e| Error::Io(format!("{}: {e}", path.display())));
+    if result.is_err() {
+        std::fs::remove_file(&tmp).ok();
+    }
+    result
+}
+
+/// [`write_atomically_at`] for a writer of an open file: `fill` writes it, then it is flushed
+/// and synced before the rename.
 ///
 /// # Errors
 /// [`Error::Io`] naming the path.
@@ -71,56 +87,31 @@ pub fn write_atomically(
     path: &Path,
     fill: impl FnOnce(&mut File) -> std::result::Result<(), String>,
 ) -> Result<()> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-    let io = |what: &str, e: &dyn std::fmt::Display| {
-        Error::Io(format!("{what} {}: {e}", path.display()))
-    };
-    let result = (|| {
-        let mut file = File::create(&tmp).map_err(|e| io("cannot create", &e))?;
-        fill(&mut file).map_err(|e| io("cannot write", &e))?;
-        file.flush().map_err(|e| io("cannot write", &e))?;
+    write_atomically_at(path, |tmp| {
+        let mut file = File::create(tmp).map_err(|e| format!("cannot create: {e}"))?;
+        fill(&mut file).map_err(|e| format!("cannot write: {e}"))?;
+        file.flush().map_err(|e| format!("cannot write: {e}"))?;
         file.sync_all().ok();
-        std::fs::rename(&tmp, path).map_err(|e| io("cannot write", &e))
-    })();
-    if result.is_err() {
-        std::fs::remove_file(&tmp).ok();
-    }
-    result
+        Ok(())
+    })
 }
 
+/// The file's schema, from [`Column`]: key columns non-null, value columns nullable, the
+/// status as text.
 fn schema() -> Schema {
-    let mut fields = vec![
-        Field::new("diameter_m", DataType::Float64, false),
-        Field::new("tether_length_m", DataType::Float64, false),
-        Field::new("length_fraction", DataType::Float64, false),
-    ];
-    fields.extend(
-        VALUE_COLUMNS
+    Schema::new(
+        Column::ALL
             .iter()
-            .map(|c| Field::new(*c, DataType::Float64, true)),
-    );
-    fields.push(Field::new("status", DataType::Utf8, false));
-    Schema::new(fields)
-}
-
-fn value(r: &DesignRow, column: &str) -> Option<f64> {
-    match column {
-        "altitude_m" => r.altitude_m,
-        "drift_m" => r.drift_m,
-        "tension_top_n" => r.tension_top_n,
-        "tension_ground_n" => r.tension_ground_n,
-        "stress_max_pa" => r.stress_max_pa,
-        "safety_factor" => r.safety_factor,
-        "deformed_length_m" => r.deformed_length_m,
-        "angle_top_rad" => r.angle_top_rad,
-        "net_lift_n" => r.net_lift_n,
-        "balloon_drag_n" => r.balloon_drag_n,
-        _ => None,
-    }
+            .map(|&c| {
+                let kind = if c.is_numeric() {
+                    DataType::Float64
+                } else {
+                    DataType::Utf8
+                };
+                Field::new(c.name(), kind, c.is_nullable())
+            })
+            .collect::<Vec<_>>(),
+    )
 }
 
 /// Write `rows` (sorted by D then L) and `meta` to `path` as Parquet (ZSTD), atomically.
@@ -129,24 +120,24 @@ fn value(r: &DesignRow, column: &str) -> Option<f64> {
 /// [`Error::Io`] when the file cannot be written.
 pub fn write(path: &Path, rows: &[DesignRow], meta: &DbMetadata) -> Result<()> {
     let schema = Arc::new(schema());
-    let col = |f: &dyn Fn(&DesignRow) -> f64| -> ArrayRef {
-        Arc::new(Float64Array::from_iter_values(rows.iter().map(f)))
-    };
-    let mut columns: Vec<ArrayRef> = vec![
-        col(&|r| r.diameter_m),
-        col(&|r| r.tether_length_m),
-        col(&|r| r.length_fraction),
-    ];
-    for c in VALUE_COLUMNS {
-        columns.push(Arc::new(
-            rows.iter().map(|r| value(r, c)).collect::<Float64Array>(),
-        ));
-    }
-    columns.push(Arc::new(
-        rows.iter()
-            .map(|r| Some(r.status.as_str()))
-            .collect::<StringArray>(),
-    ));
+    let columns: Vec<ArrayRef> = Column::ALL
+        .iter()
+        .map(|&c| -> ArrayRef {
+            if !c.is_numeric() {
+                Arc::new(
+                    rows.iter()
+                        .map(|r| Some(r.status()))
+                        .collect::<StringArray>(),
+                )
+            } else if c.is_nullable() {
+                Arc::new(rows.iter().map(|r| r.value(c)).collect::<Float64Array>())
+            } else {
+                Arc::new(Float64Array::from_iter_values(
+                    rows.iter().map(|r| r.value(c).unwrap_or(f64::NAN)),
+                ))
+            }
+        })
+        .collect();
     let batch =
         RecordBatch::try_new(schema.clone(), columns).map_err(|e| Error::Io(e.to_string()))?;
     let kv = vec![
@@ -321,8 +312,8 @@ pub struct DesignTable {
     pub fractions: Vec<f64>,
     /// Released length L [m].
     pub tether_length_m: Vec<f64>,
-    /// Value columns by name ([`VALUE_COLUMNS`]).
-    pub values: BTreeMap<&'static str, Vec<f64>>,
+    /// The value columns that were loaded ([`Column::VALUES`] or a part of them).
+    pub values: BTreeMap<Column, Vec<f64>>,
     /// Cell solved.
     pub ok: Vec<bool>,
     /// Files it was read from.
@@ -335,9 +326,25 @@ impl DesignTable {
         self.fractions.len()
     }
 
-    /// A value column.
-    pub fn column(&self, name: &str) -> &[f64] {
-        self.values.get(name).map_or(&[], |v| v.as_slice())
+    /// A value column, if it was loaded (see [`load_columns`]).
+    pub fn column(&self, column: Column) -> Option<&[f64]> {
+        self.values.get(&column).map(Vec::as_slice)
+    }
+
+    /// The value columns `wanted`, each loaded and covering the whole grid.
+    ///
+    /// # Errors
+    /// [`Error::Database`] naming the first column that was not loaded.
+    pub fn columns<const N: usize>(&self, wanted: [Column; N]) -> Result<[&[f64]; N]> {
+        let cells = self.diameters.len() * self.n_u();
+        let mut out = [&[][..]; N];
+        for (slot, c) in out.iter_mut().zip(wanted) {
+            *slot = self
+                .column(c)
+                .filter(|v| v.len() == cells)
+                .ok_or_else(|| Error::Database(format!("column {c} was not loaded")))?;
+        }
+        Ok(out)
     }
 
     /// The row of diameter `i`'s maximum (u = 1).
@@ -359,7 +366,7 @@ impl DesignTable {
 /// A file's columns by name, nullable values (the last one, `status`, is Some(1) for "ok").
 type Columns = Vec<(String, Vec<Option<f64>>)>;
 
-fn read_columns(path: &Path, values: &[&'static str]) -> Result<Columns> {
+fn read_columns(path: &Path, values: &[Column]) -> Result<Columns> {
     use arrow_array::Array;
     use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
     use parquet::arrow::ProjectionMask;
@@ -367,12 +374,15 @@ fn read_columns(path: &Path, values: &[&'static str]) -> Result<Columns> {
     let file = File::open(path).map_err(|e| bad(format!("cannot open: {e}")))?;
     let builder = ParquetRecordBatchReaderBuilder::try_new(file)
         .map_err(|e| bad(format!("not a Parquet file or truncated ({e})")))?;
-    let mut names: Vec<&str> = vec!["diameter_m", "tether_length_m", "length_fraction"];
-    names.extend(values);
+    let names: Vec<&str> = Column::KEYS
+        .iter()
+        .chain(values)
+        .map(|c| c.name())
+        .collect();
     // decode only what is asked for (and the status)
     let mask = ProjectionMask::columns(
         builder.parquet_schema(),
-        names.iter().copied().chain(["status"]),
+        names.iter().copied().chain([Column::Status.name()]),
     );
     let reader = builder
         .with_projection(mask)
@@ -394,7 +404,7 @@ fn read_columns(path: &Path, values: &[&'static str]) -> Result<Columns> {
             col.extend((0..a.len()).map(|k| a.is_valid(k).then(|| a.value(k))));
         }
         let s = batch
-            .column_by_name("status")
+            .column_by_name(Column::Status.name())
             .ok_or_else(|| bad("missing column status".into()))?;
         let s = s
             .as_any()
@@ -419,18 +429,15 @@ fn read_columns(path: &Path, values: &[&'static str]) -> Result<Columns> {
 /// [`Error::Database`] for a missing, non-Parquet, truncated or foreign file, shards built with
 /// different parameters or grids, and missing or duplicated diameters.
 pub fn load(path: &Path) -> Result<DesignTable> {
-    load_columns(path, &VALUE_COLUMNS)
+    load_columns(path, &Column::VALUES)
 }
 
-/// The value columns the query engine reads.
-pub const QUERY_COLUMNS: [&str; 4] = ["altitude_m", "drift_m", "stress_max_pa", "safety_factor"];
-
-/// As [`load`], decoding only the value columns `values` (the others stay empty): a query
-/// needs four of the ten, which halves the load time.
+/// As [`load`], decoding only the value columns `values` (the others are not loaded): a query
+/// needs four of the ten ([`Column::QUERY`]), which halves the load time.
 ///
 /// # Errors
 /// As [`load`].
-pub fn load_columns(path: &Path, values: &[&'static str]) -> Result<DesignTable> {
+pub fn load_columns(path: &Path, values: &[Column]) -> Result<DesignTable> {
     let files = database_files(path)?;
     let meta = read_metadata(&files[0])?;
     for f in &files[1..] {
@@ -499,7 +506,7 @@ pub fn load_columns(path: &Path, values: &[&'static str]) -> Result<DesignTable>
         diameters: grid.diameters(),
         fractions: grid.fractions(),
         tether_length_m: Vec::with_capacity(n_d * n_u),
-        values: VALUE_COLUMNS
+        values: values
             .iter()
             .map(|c| (*c, Vec::with_capacity(n_d * n_u)))
             .collect(),
@@ -514,9 +521,11 @@ pub fn load_columns(path: &Path, values: &[&'static str]) -> Result<DesignTable>
             let ok = cols[cols.len() - 1].1[k].is_some();
             table.ok.push(ok);
             table.tether_length_m.push(cols[1].1[k].unwrap_or(f64::NAN));
-            for (c, name) in values.iter().enumerate() {
-                let v = cols[3 + c].1[k].filter(|_| ok).unwrap_or(f64::NAN);
-                if let Some(col) = table.values.get_mut(name) {
+            for (c, column) in values.iter().enumerate() {
+                let v = cols[Column::KEYS.len() + c].1[k]
+                    .filter(|_| ok)
+                    .unwrap_or(f64::NAN);
+                if let Some(col) = table.values.get_mut(column) {
                     col.push(v);
                 }
             }
@@ -525,12 +534,17 @@ pub fn load_columns(path: &Path, values: &[&'static str]) -> Result<DesignTable>
     Ok(table)
 }
 
-/// Check that a database answers questions about `config`.
+/// Check that a database answers questions about `config` (whose own balloon diameter is
+/// ignored: the database sweeps it).
 ///
 /// # Errors
 /// [`Error::Database`] naming every differing field.
 pub fn check_matches(table: &DesignTable, config: &Config, path: &Path) -> Result<()> {
-    let diffs = parameter_differences(&table.meta.parameters, config);
+    // the diameter is swept: the configuration's own is not a parameter of the database
+    let diffs: Vec<String> = parameter_differences(&table.meta.parameters, config)
+        .into_iter()
+        .filter(|d| !d.starts_with("balloon.diameter_m "))
+        .collect();
     if diffs.is_empty() {
         Ok(())
     } else {
@@ -540,6 +554,70 @@ pub fn check_matches(table: &DesignTable, config: &Config, path: &Path) -> Resul
             diffs.join("; ")
         )))
     }
+}
+
+/// Write batch results to `path` as Parquet, atomically: one row per target row, the columns
+/// of [`BatchRow`] in order (numbers nullable where a row has no answer).
+///
+/// # Errors
+/// [`Error::Io`] when the file cannot be written.
+pub fn write_batch_parquet(path: &Path, rows: &[BatchRow]) -> Result<()> {
+    use arrow_array::UInt64Array;
+    let f = |name: &str, get: fn(&BatchRow) -> Option<f64>| -> (Field, ArrayRef) {
+        (
+            Field::new(name, DataType::Float64, true),
+            Arc::new(rows.iter().map(get).collect::<Float64Array>()),
+        )
+    };
+    let s = |name: &str, get: fn(&BatchRow) -> &str| -> (Field, ArrayRef) {
+        (
+            Field::new(name, DataType::Utf8, false),
+            Arc::new(rows.iter().map(|r| Some(get(r))).collect::<StringArray>()),
+        )
+    };
+    let columns: Vec<(Field, ArrayRef)> = vec![
+        s("id", |r| &r.id),
+        f("target_drift_m", |r| r.target_drift_m),
+        f("target_altitude_m", |r| r.target_altitude_m),
+        f("target_diameter_m", |r| r.target_diameter_m),
+        f("target_tether_length_m", |r| r.target_tether_length_m),
+        s("status", |r| &r.status),
+        f("diameter_m", |r| r.diameter_m),
+        f("tether_length_m", |r| r.tether_length_m),
+        f("drift_m", |r| r.drift_m),
+        f("altitude_m", |r| r.altitude_m),
+        f("distance_m", |r| r.distance_m),
+        f("tension_top_n", |r| r.tension_top_n),
+        f("stress_max_pa", |r| r.stress_max_pa),
+        f("safety_factor", |r| r.safety_factor),
+        (
+            Field::new("refine_iterations", DataType::UInt64, true),
+            Arc::new(
+                rows.iter()
+                    .map(|r| r.refine_iterations)
+                    .collect::<UInt64Array>(),
+            ),
+        ),
+        (
+            Field::new("n_solutions", DataType::UInt64, false),
+            Arc::new(
+                rows.iter()
+                    .map(|r| Some(r.n_solutions as u64))
+                    .collect::<UInt64Array>(),
+            ),
+        ),
+        s("error", |r| &r.error),
+    ];
+    let (fields, arrays): (Vec<Field>, Vec<ArrayRef>) = columns.into_iter().unzip();
+    let schema = Arc::new(Schema::new(fields));
+    let batch =
+        RecordBatch::try_new(schema.clone(), arrays).map_err(|e| Error::Io(e.to_string()))?;
+    write_atomically(path, |file| {
+        let mut w = ArrowWriter::try_new(file, schema, None).map_err(|e| e.to_string())?;
+        w.write(&batch).map_err(|e| e.to_string())?;
+        w.close().map_err(|e| e.to_string())?;
+        Ok(())
+    })
 }
 
 #[cfg(test)]
@@ -579,8 +657,11 @@ mod tests {
         assert_eq!(t.tether_length_m.len(), rows.len());
         for (k, r) in rows.iter().enumerate() {
             assert_eq!(t.tether_length_m[k], r.tether_length_m);
-            assert_eq!(Some(t.column("altitude_m")[k]), r.altitude_m);
-            assert_eq!(Some(t.column("balloon_drag_n")[k]), r.balloon_drag_n);
+            assert_eq!(t.ok[k], r.is_ok());
+            for c in Column::VALUES {
+                let loaded = t.column(c).unwrap()[k];
+                assert_eq!(Some(loaded), r.value(c), "row {k} column {c}");
+            }
         }
         assert_eq!(t.max_length_m(1), rows[7].tether_length_m);
     }

@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::ascent::{self, Reach};
 use crate::config::Config;
+use crate::design::DesignRow;
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::tether::TetherSolution;
@@ -154,56 +155,14 @@ impl Shard {
     }
 }
 
-/// One database row (one (D, L) cell). Value fields are `None` for a failed cell.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct DesignRow {
-    /// Balloon diameter D [m].
-    pub diameter_m: f64,
-    /// Released (unstretched) tether length L [m] (NaN-free: 0 for a failed diameter).
-    pub tether_length_m: f64,
-    /// u = L / L_max(D) [-].
-    pub length_fraction: f64,
-    /// Balloon altitude H [m above ground].
-    pub altitude_m: Option<f64>,
-    /// Drift X [m].
-    pub drift_m: Option<f64>,
-    /// Tension at the balloon [N].
-    pub tension_top_n: Option<f64>,
-    /// Tension at the anchor [N].
-    pub tension_ground_n: Option<f64>,
-    /// Largest stress along the tether [Pa].
-    pub stress_max_pa: Option<f64>,
-    /// Failure strength / largest stress [-].
-    pub safety_factor: Option<f64>,
-    /// Deformed tether length [m].
-    pub deformed_length_m: Option<f64>,
-    /// Tether angle at the balloon from the vertical [rad].
-    pub angle_top_rad: Option<f64>,
-    /// Net lift F_B − W_bal [N].
-    pub net_lift_n: Option<f64>,
-    /// Balloon drag [N].
-    pub balloon_drag_n: Option<f64>,
-    /// "ok" or why the cell failed.
-    pub status: String,
-}
-
-fn row(model: &Model, d: f64, u: f64, l: f64, s: &TetherSolution) -> DesignRow {
-    let stress = s.tension_max_n / model.tether_area_m2;
+/// The row of a solved cell: the grid's D, u and the L asked for (the solution's own L agrees
+/// to the root tolerance), and the design.
+fn row(model: &Model, u: f64, l: f64, s: &TetherSolution) -> DesignRow {
     DesignRow {
-        diameter_m: d,
+        diameter_m: model.diameter_m(),
         tether_length_m: l,
         length_fraction: u,
-        altitude_m: Some(s.altitude_m),
-        drift_m: Some(s.drift_m),
-        tension_top_n: Some(s.tension_top_n),
-        tension_ground_n: Some(s.tension_ground_n),
-        stress_max_pa: Some(stress),
-        safety_factor: Some(model.config.tether.failure_strength_pa / stress),
-        deformed_length_m: Some(s.deformed_length_m),
-        angle_top_rad: Some(s.angle_top_rad),
-        net_lift_n: Some(s.net_lift_n),
-        balloon_drag_n: Some(s.balloon_drag_n),
-        status: "ok".into(),
+        outcome: Ok(model.design(s)),
     }
 }
 
@@ -212,17 +171,7 @@ fn failed(d: f64, u: f64, l: f64, e: &Error) -> DesignRow {
         diameter_m: d,
         tether_length_m: l,
         length_fraction: u,
-        altitude_m: None,
-        drift_m: None,
-        tension_top_n: None,
-        tension_ground_n: None,
-        stress_max_pa: None,
-        safety_factor: None,
-        deformed_length_m: None,
-        angle_top_rad: None,
-        net_lift_n: None,
-        balloon_drag_n: None,
-        status: e.to_string(),
+        outcome: Err(e.to_string()),
     }
 }
 
@@ -230,7 +179,7 @@ fn failed(d: f64, u: f64, l: f64, e: &Error) -> DesignRow {
 pub fn diameter_rows(config: &Config, d: f64, fractions: &[f64]) -> Vec<DesignRow> {
     let c = config.with_diameter_m(d);
     let reach: Result<(Model, Reach)> = Model::new(&c).and_then(|m| {
-        let r = ascent::reach(&m, Method::Continuous)?;
+        let r = ascent::reach(&m, Method::Continuous, None)?;
         Ok((m, r))
     });
     let (model, reach) = match reach {
@@ -249,7 +198,7 @@ pub fn diameter_rows(config: &Config, d: f64, fractions: &[f64]) -> Vec<DesignRo
             match ascent::at_length(&model, &reach, l, u_lo, 0.0) {
                 Ok((s, up)) => {
                     u_lo = up;
-                    row(&model, d, u, l, &s)
+                    row(&model, u, l, &s)
                 }
                 Err(e) => failed(d, u, l, &e),
             }
@@ -288,6 +237,7 @@ pub fn run(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::design::Column;
 
     fn grid() -> SweepGrid {
         SweepGrid {
@@ -345,7 +295,7 @@ mod tests {
         assert_eq!(rows.len(), 15);
         let first = &rows[0];
         assert_eq!(first.tether_length_m, 0.0);
-        assert_eq!(first.altitude_m, Some(2.0)); // centre at D/2
+        assert_eq!(first.value(Column::AltitudeM), Some(2.0)); // centre at D/2
         let last = &rows[4];
         assert_eq!(last.length_fraction, 1.0);
         let top = ascent::max_altitude(
@@ -361,7 +311,7 @@ mod tests {
         )
         .unwrap();
         assert_eq!(last.tether_length_m, top.max_length_m);
-        assert!(rows.iter().all(|r| r.status == "ok"));
+        assert!(rows.iter().all(|r| r.status() == "ok"));
     }
 
     #[test]
@@ -374,7 +324,9 @@ mod tests {
         };
         let rows = run(&Config::default(), &g, None, &|| {}).unwrap();
         assert_eq!(rows.len(), 6);
-        assert!(rows[0].status.contains("net lift") && rows[0].altitude_m.is_none());
-        assert_eq!(rows[3].status, "ok");
+        assert!(
+            rows[0].status().contains("net lift") && rows[0].value(Column::AltitudeM).is_none()
+        );
+        assert_eq!(rows[3].status(), "ok");
     }
 }

@@ -27,7 +27,6 @@
 use serde::Serialize;
 
 use crate::config::{StopRule, TetherAir};
-use crate::drag;
 use crate::error::Result;
 use crate::model::Model;
 
@@ -198,9 +197,7 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
     let ea = model.axial_stiffness_n;
     let d = model.config.tether.diameter_m;
     let seg_weight = model.tether_weight_n_per_m * k;
-    let cyl = model.options.cylinder_exponent;
     let rule = model.options.stop_rule;
-    let drag_on = model.options.tether_drag;
     let balloon_air = (b.air.density_kg_per_m3, b.air.viscosity_pa_s);
     let top = altitude_m - 0.5 * model.diameter_m();
 
@@ -227,14 +224,8 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
         let (s, c) = (fx / t, fz / t);
         let ell = k * (1.0 + t / ea);
         let h_mid = z - 0.5 * ell * c;
-        let (rho, mu) = tether_air(model, balloon_air, h_mid);
-        let vn = model.tether_wind.speed_m_per_s(h_mid) * c;
         let di = d * (k / ell).sqrt();
-        let dn = if drag_on {
-            drag::cylinder_normal_drag_n_per_m(rho, vn, di, mu, cyl) * ell
-        } else {
-            0.0
-        };
+        let dn = model.tether_normal_drag_n(h_mid, c, di, ell, balloon_air);
         fx += dn * c;
         fz -= seg_weight + dn * s;
         x += ell * s;

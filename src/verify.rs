@@ -5,7 +5,7 @@
 use serde::Serialize;
 
 use crate::ascent::{self, Lookup};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::fem::{self, FemOptions, FemSolution};
 use crate::model::Model;
 use crate::tether::{Node, TetherSolution};
@@ -145,15 +145,45 @@ fn gap(probe: &[Node], reference: &[Node], length_m: f64) -> Gap {
     g
 }
 
+/// The continuous method's tether at released length `length_m` with a node at each of `n`
+/// element ends, balloon → anchor: the FE model's start shape (None beyond L_max).
+///
+/// # Errors
+/// As [`ascent::profile`], but for a length beyond L_max.
+pub fn start_shape(model: &Model, length_m: f64, n: usize) -> Result<Option<Vec<Node>>> {
+    let spacing = length_m / n as f64;
+    match ascent::profile(model, Method::Continuous, length_m, Lookup::Root, spacing) {
+        Ok(s) => Ok(Some(s.nodes)),
+        Err(Error::LengthBeyondMax { .. }) => Ok(None),
+        Err(e) => Err(e),
+    }
+}
+
+/// The FE tether at released length `length_m` ([`fem::solve`]) after checking that the
+/// balloon flies, started as `options.start` says (from [`start_shape`] for
+/// [`fem::Start::Continuous`]).
+///
+/// # Errors
+/// As [`fem::solve`], and [`Error::BalloonTooSmall`] or [`Error::TetherTooHeavy`].
+pub fn solve_fem(model: &Model, length_m: f64, options: &FemOptions) -> Result<FemSolution> {
+    fem::validate(length_m, options)?;
+    ascent::check_flies(model)?;
+    let shape = match options.start {
+        fem::Start::Continuous => start_shape(model, length_m, options.elements)?,
+        fem::Start::Vertical => None,
+    };
+    fem::solve(model, length_m, options, shape.as_deref())
+}
+
 /// Run the segment method, the continuous method and the FE model at released length
 /// `length_m` and compare them.
 ///
 /// # Errors
-/// As [`ascent::profile`] and [`fem::solve`].
+/// As [`ascent::profile`] and [`solve_fem`].
 pub fn compare(model: &Model, length_m: f64, options: &FemOptions) -> Result<Comparison> {
     let continuous = ascent::profile(model, Method::Continuous, length_m, Lookup::Root, 0.5)?;
     let segments = ascent::profile(model, Method::Segments, length_m, Lookup::Root, 0.0)?;
-    let fem = fem::solve(model, length_m, options)?;
+    let fem = solve_fem(model, length_m, options)?;
     // All node tables run balloon → anchor, ascending in arc length.
     let gaps = Gaps {
         fem_vs_continuous: gap(&fem.nodes, &continuous.nodes, length_m),

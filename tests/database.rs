@@ -6,6 +6,7 @@ use predicates::prelude::*;
 use std::path::Path;
 
 use aerostat::ascent::{self, Lookup};
+use aerostat::design::Column;
 use aerostat::{store, Config, Method, Model};
 
 /// Build D = 3.5 … 6 m in steps of 0.5 m (or `--d-step-m` from `extra`) × 6 lengths.
@@ -77,21 +78,24 @@ fn every_row_equals_a_direct_forward_solve() {
             .unwrap();
             let close = |a: f64, b: f64| (a - b).abs() <= 1e-7 * b.abs().max(1.0);
             assert!(
-                close(t.column("altitude_m")[k], s.altitude_m),
+                close(t.column(Column::AltitudeM).unwrap()[k], s.altitude_m),
                 "D {d} L {}: H",
                 t.tether_length_m[k]
             );
             assert!(
-                close(t.column("drift_m")[k], s.drift_m),
+                close(t.column(Column::DriftM).unwrap()[k], s.drift_m),
                 "D {d} L {}: X",
                 t.tether_length_m[k]
             );
             assert!(
-                close(t.column("tension_top_n")[k], s.tension_top_n),
+                close(t.column(Column::TensionTopN).unwrap()[k], s.tension_top_n),
                 "D {d}: T"
             );
             assert!(
-                close(t.column("tension_ground_n")[k], s.tension_ground_n),
+                close(
+                    t.column(Column::TensionGroundN).unwrap()[k],
+                    s.tension_ground_n
+                ),
                 "D {d}: T ground"
             );
         }

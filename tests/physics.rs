@@ -190,7 +190,9 @@ fn continuous_and_segment_methods_agree_within_0_05_percent() {
             rel(stepped.max_altitude_m, top.max_altitude_m) < 5e-4,
             "{name}: stepped H_max"
         );
-        let seg_top = ascent::max_altitude_root(&m, Method::Segments).unwrap();
+        let seg_top = ascent::reach(&m, Method::Segments, None)
+            .map(|r| r.top)
+            .unwrap();
         assert!(
             rel(seg_top.max_altitude_m, top.max_altitude_m) < 5e-4,
             "{name}: H_max"
@@ -290,16 +292,18 @@ fn segment_method_converges_at_first_order_in_k() {
 
 mod finite_elements {
     use super::*;
-    use aerostat::fem::{self, FemOptions, Start};
+    use aerostat::fem::{FemOptions, Start};
     use aerostat::verify;
 
     /// The largest length every method reaches (the segment method's L_max is up to one
     /// segment shorter).
     fn common_max_length(m: &Model) -> f64 {
-        let c = ascent::max_altitude_root(m, Method::Continuous)
+        let c = ascent::reach(m, Method::Continuous, None)
+            .map(|r| r.top)
             .unwrap()
             .max_length_m;
-        let s = ascent::max_altitude_root(m, Method::Segments)
+        let s = ascent::reach(m, Method::Segments, None)
+            .map(|r| r.top)
             .unwrap()
             .max_length_m;
         c.min(s)
@@ -352,7 +356,7 @@ mod finite_elements {
         let gaps: Vec<f64> = [10, 20, 40]
             .iter()
             .map(|&n| {
-                let f = fem::solve(
+                let f = aerostat::verify::solve_fem(
                     &m,
                     1000.0,
                     &FemOptions {
@@ -380,8 +384,8 @@ mod finite_elements {
             start,
             ..FemOptions::default()
         };
-        let a = fem::solve(&m, 1200.0, &opts(Start::Continuous)).unwrap();
-        let b = fem::solve(&m, 1200.0, &opts(Start::Vertical)).unwrap();
+        let a = aerostat::verify::solve_fem(&m, 1200.0, &opts(Start::Continuous)).unwrap();
+        let b = aerostat::verify::solve_fem(&m, 1200.0, &opts(Start::Vertical)).unwrap();
         assert_relative_eq!(a.altitude_m, b.altitude_m, max_relative = 1e-9);
         assert_relative_eq!(a.drift_m, b.drift_m, max_relative = 1e-9);
         assert_relative_eq!(a.tension_ground_n, b.tension_ground_n, max_relative = 1e-8);
@@ -392,7 +396,7 @@ mod finite_elements {
     #[test]
     fn newton_converges_quadratically_near_the_solution() {
         let m = model(|_| {});
-        let f = fem::solve(
+        let f = aerostat::verify::solve_fem(
             &m,
             1000.0,
             &FemOptions {

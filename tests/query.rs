@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use aerostat::ascent::{self, Lookup};
+use aerostat::design::Column;
 use aerostat::query::{Engine, Query, Status, Target};
 use aerostat::tether::TetherSolution;
 use aerostat::{store, Config, Method, Model};
@@ -58,7 +59,7 @@ fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
 /// The real design of balloon `d` at fraction `u` of its L_max: (L, the equilibrium there).
 fn design_at(d: f64, u: f64) -> (f64, TetherSolution) {
     let m = model(d);
-    let r = ascent::reach(&m, Method::Continuous).unwrap();
+    let r = ascent::reach(&m, Method::Continuous, None).unwrap();
     let l = u * r.top.max_length_m;
     (l, ascent::at_length(&m, &r, l, 0.0, 0.0).unwrap().0)
 }
@@ -135,9 +136,9 @@ fn one_dimensional_queries_hit_their_targets() {
 /// the targets to 0.01 m, and it is the design they came from unless another one also fits.
 #[test]
 fn random_feasible_targets_come_back_to_their_design() {
-    let table = store::load_columns(db(), &store::QUERY_COLUMNS).unwrap();
+    let table = store::load_columns(db(), &Column::QUERY).unwrap();
     let config = Config::default();
-    let engine = Engine::new(&table, &config);
+    let engine = Engine::new(&table, &config).unwrap();
     let mut next = uniform(12345);
     for _ in 0..12 {
         let d = 3.2 + 5.6 * next();
@@ -173,7 +174,7 @@ fn random_feasible_targets_come_back_to_their_design() {
 fn the_nearest_design_beats_every_grid_point_and_lies_on_the_boundary() {
     let table = store::load(db()).unwrap();
     let config = Config::default();
-    let engine = Engine::new(&table, &config);
+    let engine = Engine::new(&table, &config).unwrap();
     // three chosen targets, then random ones over [0, 8000]² m (the exact ones are skipped)
     let mut next = uniform(4242);
     let random = (0..40).map(|_| (8000.0 * next(), 8000.0 * next()));
@@ -200,7 +201,10 @@ fn the_nearest_design_beats_every_grid_point_and_lies_on_the_boundary() {
         let s = a.solutions[0];
         let best_grid = (0..table.tether_length_m.len())
             .filter(|&k| table.ok[k])
-            .map(|k| (table.column("drift_m")[k] - x).hypot(table.column("altitude_m")[k] - h))
+            .map(|k| {
+                (table.column(Column::DriftM).unwrap()[k] - x)
+                    .hypot(table.column(Column::AltitudeM).unwrap()[k] - h)
+            })
             .fold(f64::INFINITY, f64::min);
         assert!(
             s.distance_m <= best_grid + 1e-9,
@@ -226,9 +230,9 @@ fn the_nearest_design_beats_every_grid_point_and_lies_on_the_boundary() {
 /// between that edge and the first grid column that reaches L.
 #[test]
 fn length_queries_come_back_to_their_design_up_to_the_edge() {
-    let table = store::load_columns(db(), &store::QUERY_COLUMNS).unwrap();
+    let table = store::load_columns(db(), &Column::QUERY).unwrap();
     let config = Config::default();
-    let engine = Engine::new(&table, &config);
+    let engine = Engine::new(&table, &config).unwrap();
     let mut next = uniform(777);
     for k in 0..10 {
         let d = 3.3 + 5.4 * next();
@@ -264,9 +268,9 @@ fn length_queries_come_back_to_their_design_up_to_the_edge() {
 /// L (on the edge L = L_max(D), where the drift at L is largest), closer than every grid column.
 #[test]
 fn an_unreachable_drift_at_a_given_length_is_answered_on_the_edge() {
-    let table = store::load_columns(db(), &store::QUERY_COLUMNS).unwrap();
+    let table = store::load_columns(db(), &Column::QUERY).unwrap();
     let config = Config::default();
-    let engine = Engine::new(&table, &config);
+    let engine = Engine::new(&table, &config).unwrap();
     let (l, x) = (1500.0, 5000.0);
     let q = Query {
         target: Target {
@@ -290,7 +294,7 @@ fn an_unreachable_drift_at_a_given_length_is_answered_on_the_edge() {
     let miss = (s.drift_m - x).abs();
     for &d in &table.diameters {
         let m = model(d);
-        let r = ascent::reach(&m, Method::Continuous).unwrap();
+        let r = ascent::reach(&m, Method::Continuous, None).unwrap();
         if r.top.max_length_m >= l {
             let xd = ascent::at_length(&m, &r, l, 0.0, 0.0).unwrap().0.drift_m;
             assert!(
@@ -306,9 +310,9 @@ fn an_unreachable_drift_at_a_given_length_is_answered_on_the_edge() {
 /// sign; the crossings are those of the whole-grid isolines, found here by brute force.
 #[test]
 fn windowed_isoline_crossings_are_the_whole_grid_crossings() {
-    let table = store::load_columns(db(), &store::QUERY_COLUMNS).unwrap();
+    let table = store::load_columns(db(), &Column::QUERY).unwrap();
     let config = Config::default();
-    let engine = Engine::new(&table, &config);
+    let engine = Engine::new(&table, &config).unwrap();
     let cross = |p1: (f64, f64), p2: (f64, f64), q1: (f64, f64), q2: (f64, f64)| {
         let (r, s) = ((p2.0 - p1.0, p2.1 - p1.1), (q2.0 - q1.0, q2.1 - q1.1));
         let den = r.0 * s.1 - r.1 * s.0;
@@ -324,8 +328,8 @@ fn windowed_isoline_crossings_are_the_whole_grid_crossings() {
         (1500.0, 3000.0),
         (2500.0, 900.0),
     ] {
-        let xs = engine.isolines("drift_m", x).unwrap();
-        let hs = engine.isolines("altitude_m", h).unwrap();
+        let xs = engine.isolines(Column::DriftM, x).unwrap();
+        let hs = engine.isolines(Column::AltitudeM, h).unwrap();
         let mut brute = Vec::new();
         for a in xs.iter().flat_map(|l| l.windows(2)) {
             for b in hs.iter().flat_map(|l| l.windows(2)) {

@@ -5,6 +5,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
 use aerostat::config::{Config, ModelProfile};
+use aerostat::query::{Constraints, Metric};
 use aerostat::Method;
 
 /// Design tethered spherical helium balloons (Ni et al. 2025 quasi-static model).
@@ -265,6 +266,17 @@ impl DesignArgs {
         c.validate()?;
         Ok(c)
     }
+
+    /// The configuration of a command that answers from the database, which sweeps the
+    /// diameter: `--diameter-m` means nothing there and is refused, pointing to `--d-m`.
+    pub fn swept_config(&self, command: &str) -> anyhow::Result<Config> {
+        if let Some(d) = self.diameter_m {
+            anyhow::bail!(
+                "--diameter-m = {d} does not apply to `aerostat {command}`: the database sweeps the diameter; give it to the question as --d-m {d}"
+            );
+        }
+        self.config()
+    }
 }
 
 /// `aerostat ascent`.
@@ -418,6 +430,24 @@ pub struct DbArgs {
     /// Rebuild the database with this query's parameters first.
     #[arg(long)]
     pub rebuild: bool,
+}
+
+impl ConstraintArgs {
+    /// The library's constraints and metric.
+    pub fn resolve(&self) -> (Constraints, Metric) {
+        (
+            Constraints {
+                max_stress_pa: self.max_stress_pa,
+                min_safety_factor: self.min_safety_factor,
+                max_diameter_m: self.max_diameter_m,
+                max_length_m: self.max_length_m,
+            },
+            match self.metric {
+                MetricArg::Euclidean => Metric::Euclidean,
+                MetricArg::Relative => Metric::Relative,
+            },
+        )
+    }
 }
 
 /// `aerostat query`.

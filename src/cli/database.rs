@@ -82,7 +82,7 @@ pub fn build(
         build_seconds: seconds,
     };
     store::write(out, &rows, &meta)?;
-    let failed = rows.iter().filter(|r| r.status != "ok").count();
+    let failed = rows.iter().filter(|r| !r.is_ok()).count();
     Ok(format!(
         "aerostat build: {} rows ({diameters} diameters {}–{} m × {} lengths{}), {failed} failed, {seconds:.1} s → {}",
         rows.len(),
@@ -112,7 +112,7 @@ pub fn open(config: &Config, path: &Path, rebuild: bool) -> Result<DesignTable> 
         let summary = build(config, &defaults, None, None, path)?;
         eprintln!("{summary}");
     }
-    let table = store::load_columns(path, &store::QUERY_COLUMNS)?;
+    let table = store::load_columns(path, &aerostat::design::Column::QUERY)?;
     store::check_matches(&table, config, path)?;
     Ok(table)
 }

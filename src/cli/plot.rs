@@ -3,12 +3,13 @@
 //! tether models overlaid (§4). Text uses DejaVu Sans embedded from the `dejavu` crate, so no
 //! system font is needed.
 
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{anyhow, bail, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use aerostat::ascent::{self, Lookup};
+use aerostat::design::Column;
 use aerostat::query::{Engine, Polyline, Query, Status, Target};
 use aerostat::store::DesignTable;
 use aerostat::tether::Node;
@@ -42,42 +43,26 @@ macro_rules! render {
             .and_then(|e| e.to_str())
             .unwrap_or("")
             .to_ascii_lowercase();
-        let name = path
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let tmp: PathBuf = path.with_file_name(format!(".{name}.tmp-{}.{ext}", std::process::id()));
-        let result: Result<()> = match ext.as_str() {
-            "svg" => {
-                let $root = SVGBackend::new(&tmp, $size).into_drawing_area();
-                $root.fill(&WHITE).map_err(|e| anyhow!("{e:?}"))?;
-                $body?;
-                $root
-                    .present()
-                    .map_err(|e| anyhow!("cannot write {}: {e:?}", path.display()))
-            }
-            "png" => {
-                let $root = BitMapBackend::new(&tmp, $size).into_drawing_area();
-                $root.fill(&WHITE).map_err(|e| anyhow!("{e:?}"))?;
-                $body?;
-                $root
-                    .present()
-                    .map_err(|e| anyhow!("cannot write {}: {e:?}", path.display()))
-            }
-            other => Err(anyhow!(
-                "--out {}: unknown image type \"{other}\" (use .svg or .png)",
-                path.display()
-            )),
-        };
-        match result.and_then(|_| {
-            std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))
-        }) {
-            Ok(()) => Ok(()),
-            Err(e) => {
-                std::fs::remove_file(&tmp).ok();
-                Err(e)
-            }
-        }
+        aerostat::store::write_atomically_at(path, |tmp| {
+            let draw = || -> Result<()> {
+                match ext.as_str() {
+                    "svg" => {
+                        let $root = SVGBackend::new(tmp, $size).into_drawing_area();
+                        $root.fill(&WHITE).map_err(|e| anyhow!("{e:?}"))?;
+                        $body?;
+                        $root.present().map_err(|e| anyhow!("{e:?}"))
+                    }
+                    "png" => {
+                        let $root = BitMapBackend::new(tmp, $size).into_drawing_area();
+                        $root.fill(&WHITE).map_err(|e| anyhow!("{e:?}"))?;
+                        $body?;
+                        $root.present().map_err(|e| anyhow!("{e:?}"))
+                    }
+                    other => Err(anyhow!("unknown image type \"{other}\" (use .svg or .png)")),
+                }
+            };
+            draw().map_err(|e| format!("{e:#}"))
+        })
     }};
 }
 
@@ -265,8 +250,7 @@ pub fn ascent(a: PlotAscentArgs) -> Result<u8> {
             .map(|s| (l, s.nodes))
         })
         .collect::<aerostat::Result<_>>()?;
-    let area = config.tether.area_m2();
-    let stress_mpa = |n: &Node| n.tension_n / area / 1e6;
+    let stress_mpa = |n: &Node| model.stress_pa(n.tension_n) / 1e6;
     let (s_lo, s_hi) = profiles
         .iter()
         .flat_map(|(_, ns)| ns.iter().map(stress_mpa))
@@ -436,10 +420,10 @@ fn draw_map<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     table: &DesignTable,
     engine: &Engine,
-    column: &'static str,
+    column: Column,
     title: &str,
 ) -> Result<()> {
-    let v = table.column(column);
+    let [v] = table.columns([column])?;
     let (nd, nu) = (table.diameters.len(), table.n_u());
     let hi = v
         .iter()
@@ -526,9 +510,9 @@ fn draw_map<DB: DrawingBackend>(
 
 pub fn map(a: PlotMapArgs) -> Result<u8> {
     check_out(&a.out)?;
-    let config = a.design.config()?;
+    let config = a.design.swept_config("plot map")?;
     let table = database::open(&config, &a.db.db, a.db.rebuild)?;
-    let engine = Engine::new(&table, &config);
+    let engine = Engine::new(&table, &config)?;
     render!(&a.out, (1600, 620), |root| {
         let root = root
             .titled(
@@ -546,14 +530,14 @@ pub fn map(a: PlotMapArgs) -> Result<u8> {
             &panels[0],
             &table,
             &engine,
-            "drift_m",
+            Column::DriftM,
             "(a) drift X(D, L) [m]",
         )?;
         draw_map(
             &panels[1],
             &table,
             &engine,
-            "altitude_m",
+            Column::AltitudeM,
             "(b) altitude H(D, L) [m]",
         )
     })?;
@@ -563,7 +547,7 @@ pub fn map(a: PlotMapArgs) -> Result<u8> {
 
 pub fn query(a: PlotQueryArgs) -> Result<u8> {
     check_out(&a.out)?;
-    let config = a.design.config()?;
+    let config = a.design.swept_config("plot query")?;
     let q = Query {
         target: Target {
             drift_m: Some(a.x_m),
@@ -574,16 +558,19 @@ pub fn query(a: PlotQueryArgs) -> Result<u8> {
     };
     q.validate()?;
     let table = database::open(&config, &a.db.db, a.db.rebuild)?;
-    let engine = Engine::new(&table, &config);
+    let engine = Engine::new(&table, &config)?;
     let answer = engine.answer(&q)?;
-    let lines = |column: &str, level: f64| -> Result<Vec<Vec<(f64, f64)>>> {
+    let lines = |column: Column, level: f64| -> Result<Vec<Vec<(f64, f64)>>> {
         Ok(engine
             .isolines(column, level)?
             .into_iter()
             .map(|l: Polyline| smooth(&l.iter().map(|p| to_dl(&table, *p)).collect::<Vec<_>>()))
             .collect())
     };
-    let (xl, hl) = (lines("drift_m", a.x_m)?, lines("altitude_m", a.h_m)?);
+    let (xl, hl) = (
+        lines(Column::DriftM, a.x_m)?,
+        lines(Column::AltitudeM, a.h_m)?,
+    );
     let nd = table.diameters.len();
     let l_top = (0..nd)
         .map(|i| table.max_length_m(i))

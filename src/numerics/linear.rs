@@ -1,6 +1,11 @@
 //! Dense linear systems: Gaussian elimination with partial pivoting (the FE model's systems
 //! are a few hundred unknowns at most).
 
+/// Euclidean norm ‖v‖₂.
+pub fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
 /// Solve `a x = b` in place (`a` row-major n×n, destroyed; `b` becomes x).
 ///
 /// # Errors

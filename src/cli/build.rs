@@ -1,0 +1,24 @@
+//! `aerostat build`: the design database (see [`super::database`]).
+
+use anyhow::Result;
+
+use super::{args, database};
+
+pub fn run(b: args::BuildArgs) -> Result<u8> {
+    let config = b.design.config()?;
+    let shard = b
+        .shard
+        .as_deref()
+        .map(aerostat::sweep::Shard::parse)
+        .transpose()?;
+    let out = b.out.clone().unwrap_or_else(|| match shard {
+        Some(s) => std::path::PathBuf::from(format!(
+            "data/design.shard-{}-of-{}.parquet",
+            s.index, s.count
+        )),
+        None => std::path::PathBuf::from(database::DEFAULT_DB),
+    });
+    let summary = database::build(&config, &b.grid, shard, b.threads, &out)?;
+    println!("{summary}");
+    Ok(0)
+}

@@ -1,0 +1,45 @@
+//! `aerostat query`: one inverse-design question from the command line.
+
+use anyhow::{Context, Result};
+use std::io::Write;
+
+use aerostat::query::{Engine, Query, Status, Target};
+
+use super::args::QueryArgs;
+use super::{database, report};
+
+pub fn run(a: QueryArgs) -> Result<u8> {
+    let config = a.design.swept_config("query")?;
+    let (constraints, metric) = a.constraints.resolve();
+    let q = Query {
+        target: Target {
+            drift_m: a.x_m,
+            altitude_m: a.h_m,
+            diameter_m: a.d_m,
+            tether_length_m: a.l_m,
+        },
+        constraints,
+        metric,
+    };
+    q.validate()
+        .context("give exactly two of --x-m, --h-m, --d-m, --l-m")?;
+    let table = database::open(&config, &a.db.db, a.db.rebuild)?;
+    let answer = match Engine::new(&table, &config)?.answer(&q) {
+        Err(e @ aerostat::Error::NoFeasibleDesign { .. }) => {
+            eprintln!("aerostat query: {e}");
+            return Ok(1);
+        }
+        other => other?,
+    };
+    let mut out = std::io::stdout().lock();
+    if a.json {
+        serde_json::to_writer(&mut out, &answer)?;
+        writeln!(out)?;
+    } else {
+        write!(out, "{}", report::AnswerReport(&answer))?;
+    }
+    Ok(match answer.status {
+        Status::Exact => 0,
+        Status::Nearest => 1,
+    })
+}

@@ -1,0 +1,260 @@
+//! The text reports of the commands, one `Display` impl each: what `ascent`, `profile`,
+//! `verify` and `query` print on a terminal (the `--json` forms serialise the library's own
+//! types instead).
+
+use std::fmt::{self, Display, Formatter};
+use std::path::Path;
+
+use aerostat::ascent::{Ascent, AscentLimit};
+use aerostat::query::{Answer, Status};
+use aerostat::verify::{Comparison, MethodResult};
+
+use super::profile::ProfileSummary;
+
+pub fn limit_text(limit: AscentLimit) -> &'static str {
+    match limit {
+        AscentLimit::TetherOnGround => {
+            "tether meets the ground tangentially (anchor vertical force → 0)"
+        }
+        AscentLimit::Overweight => "buoyancy no longer carries balloon and tether (Eq 26)",
+        AscentLimit::Tropopause => "top of the troposphere model (11 km above sea level)",
+    }
+}
+
+/// The summary of an ascent; `written` is the CSV the path went to, if any.
+pub struct AscentReport<'a>(pub &'a Ascent, pub Option<&'a Path>);
+
+impl Display for AscentReport<'_> {
+    fn fmt(&self, out: &mut Formatter<'_>) -> fmt::Result {
+        let result = self.0;
+        let s = &result.summary;
+        writeln!(
+            out,
+            "aerostat ascent: D = {} m, model {}, method {}",
+            s.diameter_m,
+            s.model,
+            s.method.name()
+        )?;
+        writeln!(
+            out,
+            "  maximum altitude H_max       {:>12.3} m",
+            s.max_altitude_m
+        )?;
+        writeln!(
+            out,
+            "  released length L_max        {:>12.2} m",
+            s.max_length_m
+        )?;
+        writeln!(
+            out,
+            "  drift at L_max               {:>12.2} m",
+            s.drift_at_max_length_m
+        )?;
+        writeln!(
+            out,
+            "  max tension                  {:>12.2} N   (at the balloon, H = {:.2} m, L = {:.2} m)",
+            s.max_tension_n, s.max_tension_altitude_m, s.max_tension_length_m
+        )?;
+        writeln!(
+            out,
+            "  max stress                   {:>12.4} MPa",
+            s.max_stress_pa / 1e6
+        )?;
+        writeln!(
+            out,
+            "  min safety factor            {:>12.1}",
+            s.min_safety_factor
+        )?;
+        writeln!(
+            out,
+            "  no-wind maximum altitude     {:>12.3} m",
+            s.no_wind_max_altitude_m
+        )?;
+        writeln!(out, "  limit: {}", limit_text(s.limit))?;
+        writeln!(
+            out,
+            "  path: {} rows, {} marches, {} evaluations",
+            result.path.len(),
+            s.marches,
+            s.evaluations
+        )?;
+        if let Some(path) = self.1 {
+            writeln!(out, "  path written to {}", path.display())?;
+        }
+        Ok(())
+    }
+}
+
+/// The summary of a profile at released length `length_m`: its nodes' count and where they
+/// were written, if anywhere.
+pub struct ProfileReport<'a> {
+    pub summary: &'a ProfileSummary,
+    pub length_m: f64,
+    pub nodes: usize,
+    pub written: Option<&'a Path>,
+}
+
+impl Display for ProfileReport<'_> {
+    fn fmt(&self, out: &mut Formatter<'_>) -> fmt::Result {
+        let m = self.summary;
+        writeln!(
+            out,
+            "aerostat profile: D = {} m, L = {} m, model {}, method {}",
+            m.diameter_m,
+            self.length_m,
+            m.model,
+            m.method.name()
+        )?;
+        writeln!(
+            out,
+            "  released length L            {:>12.3} m",
+            m.tether_length_m
+        )?;
+        writeln!(
+            out,
+            "  altitude H                   {:>12.3} m",
+            m.altitude_m
+        )?;
+        writeln!(out, "  drift X                      {:>12.3} m", m.drift_m)?;
+        writeln!(
+            out,
+            "  tension at balloon           {:>12.3} N   ({:.2}° from vertical)",
+            m.tension_top_n,
+            m.angle_top_rad.to_degrees()
+        )?;
+        writeln!(
+            out,
+            "  tension at anchor            {:>12.3} N   ({:.2}° from vertical)",
+            m.tension_ground_n,
+            m.angle_ground_rad.to_degrees()
+        )?;
+        writeln!(
+            out,
+            "  max stress                   {:>12.4} MPa (safety factor {:.1})",
+            m.stress_max_pa / 1e6,
+            m.safety_factor
+        )?;
+        writeln!(
+            out,
+            "  deformed length              {:>12.3} m",
+            m.deformed_length_m
+        )?;
+        writeln!(
+            out,
+            "  net lift / balloon drag      {:>12.3} N / {:.3} N",
+            m.net_lift_n, m.balloon_drag_n
+        )?;
+        writeln!(out, "  nodes: {}", self.nodes)?;
+        if let Some(path) = self.written {
+            writeln!(out, "  nodes written to {}", path.display())?;
+        }
+        Ok(())
+    }
+}
+
+/// The three tether methods compared at one released length, for balloon `diameter_m`.
+pub struct VerifyReport<'a> {
+    pub comparison: &'a Comparison,
+    pub diameter_m: f64,
+    pub length_m: f64,
+    pub model: &'a str,
+}
+
+impl Display for VerifyReport<'_> {
+    fn fmt(&self, out: &mut Formatter<'_>) -> fmt::Result {
+        let c = self.comparison;
+        let r = &c.verification;
+        let m = &r.methods;
+        writeln!(
+            out,
+            "aerostat verify: D = {} m, L = {} m, model {}",
+            self.diameter_m, self.length_m, self.model
+        )?;
+        writeln!(
+            out,
+            "  {:<22}{:>14}{:>14}{:>14}",
+            "", "segments", "continuous", "fem"
+        )?;
+        let row = |out: &mut Formatter<'_>, name: &str, f: fn(&MethodResult) -> f64| {
+            writeln!(
+                out,
+                "  {:<22}{:>14.3}{:>14.3}{:>14.3}",
+                name,
+                f(&m.segments),
+                f(&m.continuous),
+                f(&m.fem)
+            )
+        };
+        row(out, "altitude [m]", |x| x.altitude_m)?;
+        row(out, "drift [m]", |x| x.drift_m)?;
+        row(out, "tension at top [N]", |x| x.tension_top_n)?;
+        row(out, "tension at ground [N]", |x| x.tension_ground_n)?;
+        row(out, "released length [m]", |x| x.tether_length_m)?;
+        writeln!(
+            out,
+            "  fem: {} elements, {} Newton iterations, residual {:.2e} N",
+            c.fem.elements, c.fem.iterations, c.fem.residual_n
+        )?;
+        let g = &r.gaps;
+        for (name, gap) in [
+            ("fem vs continuous", g.fem_vs_continuous),
+            ("fem vs segments", g.fem_vs_segments),
+            ("segments vs continuous", g.segments_vs_continuous),
+        ] {
+            writeln!(
+                out,
+                "  {name:<24} shape gap {:>8.4} m   tension gap {:>8.4} %",
+                gap.shape_m, gap.tension_percent
+            )?;
+        }
+        writeln!(
+            out,
+            "  largest: shape {:.4} m, tension {:.4} %",
+            r.max_shape_gap_m, r.max_tension_gap_percent
+        )?;
+        Ok(())
+    }
+}
+
+/// The designs answering a query.
+pub struct AnswerReport<'a>(pub &'a Answer);
+
+impl Display for AnswerReport<'_> {
+    fn fmt(&self, out: &mut Formatter<'_>) -> fmt::Result {
+        let a = self.0;
+        let t = &a.target;
+        let fmt = |v: Option<f64>| v.map_or("–".to_owned(), |v| format!("{v}"));
+        writeln!(
+            out,
+            "aerostat query: X = {} m, H = {} m, D = {} m, L = {} m → {}",
+            fmt(t.drift_m),
+            fmt(t.altitude_m),
+            fmt(t.diameter_m),
+            fmt(t.tether_length_m),
+            match a.status {
+                Status::Exact => format!("{} exact design(s)", a.solutions.len()),
+                Status::Nearest => "no exact design; nearest feasible design".to_owned(),
+            }
+        )?;
+        writeln!(
+            out,
+            "  {:>10} {:>12} {:>12} {:>12} {:>11} {:>11} {:>10} {:>8}",
+            "D [m]", "L [m]", "X [m]", "H [m]", "dist [m]", "T top [N]", "σ [MPa]", "SF"
+        )?;
+        for s in &a.solutions {
+            writeln!(
+                out,
+                "  {:>10.4} {:>12.2} {:>12.3} {:>12.3} {:>11.4} {:>11.2} {:>10.3} {:>8.1}",
+                s.diameter_m,
+                s.tether_length_m,
+                s.drift_m,
+                s.altitude_m,
+                s.distance_m,
+                s.tension_top_n,
+                s.stress_max_pa / 1e6,
+                s.safety_factor
+            )?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,303 @@
+//! The design record: every quantity of one evaluated design (D, L), and the one list of the
+//! design database's columns — name, unit and meaning — from which the Parquet schema, the
+//! readers and the row access are derived.
+//!
+//! To add a column: add a [`Column`] variant (with its name, unit and description), a field
+//! to [`Design`] filled in [`crate::Model::design`], and its arm in [`Design::value`]; the
+//! store writes and reads it from then on (bump [`crate::store::SCHEMA_VERSION`]).
+
+use serde::{Deserialize, Serialize};
+
+/// One column of the design database, in file order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Column {
+    /// Balloon diameter D [m].
+    DiameterM,
+    /// Released (unstretched) tether length L [m].
+    TetherLengthM,
+    /// u = L / L_max(D) [-].
+    LengthFraction,
+    /// Balloon centre altitude H [m above ground].
+    AltitudeM,
+    /// Drift X [m].
+    DriftM,
+    /// Tension at the balloon [N].
+    TensionTopN,
+    /// Tension at the anchor [N].
+    TensionGroundN,
+    /// Largest stress along the tether [Pa].
+    StressMaxPa,
+    /// Failure strength / largest stress [-].
+    SafetyFactor,
+    /// Deformed tether length [m].
+    DeformedLengthM,
+    /// Tether angle at the balloon from the vertical [rad].
+    AngleTopRad,
+    /// Net lift F_B − W_bal [N].
+    NetLiftN,
+    /// Balloon drag [N].
+    BalloonDragN,
+    /// "ok" or why the cell failed.
+    Status,
+}
+
+impl Column {
+    /// Every column, in file order.
+    pub const ALL: [Column; 14] = [
+        Column::DiameterM,
+        Column::TetherLengthM,
+        Column::LengthFraction,
+        Column::AltitudeM,
+        Column::DriftM,
+        Column::TensionTopN,
+        Column::TensionGroundN,
+        Column::StressMaxPa,
+        Column::SafetyFactor,
+        Column::DeformedLengthM,
+        Column::AngleTopRad,
+        Column::NetLiftN,
+        Column::BalloonDragN,
+        Column::Status,
+    ];
+
+    /// The key columns every row has (never null): the cell's place in the grid.
+    pub const KEYS: [Column; 3] = [
+        Column::DiameterM,
+        Column::TetherLengthM,
+        Column::LengthFraction,
+    ];
+
+    /// The value columns of a solved cell (null for a failed one), in file order.
+    pub const VALUES: [Column; 10] = [
+        Column::AltitudeM,
+        Column::DriftM,
+        Column::TensionTopN,
+        Column::TensionGroundN,
+        Column::StressMaxPa,
+        Column::SafetyFactor,
+        Column::DeformedLengthM,
+        Column::AngleTopRad,
+        Column::NetLiftN,
+        Column::BalloonDragN,
+    ];
+
+    /// The value columns the query engine reads.
+    pub const QUERY: [Column; 4] = [
+        Column::AltitudeM,
+        Column::DriftM,
+        Column::StressMaxPa,
+        Column::SafetyFactor,
+    ];
+
+    /// The column's name in files (SI unit suffix).
+    pub fn name(self) -> &'static str {
+        self.info().0
+    }
+
+    /// The column's unit, as written in docs (`-` for dimensionless, `text` for the status).
+    pub fn unit(self) -> &'static str {
+        self.info().1
+    }
+
+    /// What the column holds.
+    pub fn description(self) -> &'static str {
+        self.info().2
+    }
+
+    /// The column named `name`, if any.
+    pub fn from_name(name: &str) -> Option<Column> {
+        Column::ALL.into_iter().find(|c| c.name() == name)
+    }
+
+    /// Whether the column is a number (every column but the status).
+    pub fn is_numeric(self) -> bool {
+        self != Column::Status
+    }
+
+    /// Whether a failed cell leaves it null.
+    pub fn is_nullable(self) -> bool {
+        Column::VALUES.contains(&self)
+    }
+
+    fn info(self) -> (&'static str, &'static str, &'static str) {
+        match self {
+            Column::DiameterM => ("diameter_m", "m", "balloon diameter D"),
+            Column::TetherLengthM => (
+                "tether_length_m",
+                "m",
+                "released (unstretched) tether length L",
+            ),
+            Column::LengthFraction => ("length_fraction", "-", "u = L / L_max(D)"),
+            Column::AltitudeM => (
+                "altitude_m",
+                "m",
+                "balloon centre altitude H above the ground anchor",
+            ),
+            Column::DriftM => ("drift_m", "m", "downwind drift X of the balloon"),
+            Column::TensionTopN => ("tension_top_n", "N", "tether tension at the balloon"),
+            Column::TensionGroundN => ("tension_ground_n", "N", "tether tension at the anchor"),
+            Column::StressMaxPa => (
+                "stress_max_pa",
+                "Pa",
+                "largest stress along the tether, T_max / A",
+            ),
+            Column::SafetyFactor => (
+                "safety_factor",
+                "-",
+                "failure strength over the largest stress",
+            ),
+            Column::DeformedLengthM => ("deformed_length_m", "m", "stretched tether length"),
+            Column::AngleTopRad => (
+                "angle_top_rad",
+                "rad",
+                "tether angle at the balloon from the vertical",
+            ),
+            Column::NetLiftN => ("net_lift_n", "N", "net lift F_B − W_bal of the balloon"),
+            Column::BalloonDragN => ("balloon_drag_n", "N", "drag on the balloon"),
+            Column::Status => ("status", "text", "\"ok\" or why the cell failed"),
+        }
+    }
+}
+
+impl std::fmt::Display for Column {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Every quantity of one evaluated design: the balloon, its released length and the
+/// equilibrium there (built by [`crate::Model::design`] from a tether solution).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Design {
+    /// Balloon diameter D [m].
+    pub diameter_m: f64,
+    /// Released (unstretched) tether length L [m].
+    pub tether_length_m: f64,
+    /// Balloon centre altitude H [m above ground].
+    pub altitude_m: f64,
+    /// Drift X [m].
+    pub drift_m: f64,
+    /// Tension at the balloon [N].
+    pub tension_top_n: f64,
+    /// Tension at the anchor [N].
+    pub tension_ground_n: f64,
+    /// Largest stress along the tether [Pa].
+    pub stress_max_pa: f64,
+    /// Failure strength / largest stress [-].
+    pub safety_factor: f64,
+    /// Deformed tether length [m].
+    pub deformed_length_m: f64,
+    /// Tether angle at the balloon from the vertical [rad].
+    pub angle_top_rad: f64,
+    /// Tether angle at the anchor from the vertical [rad].
+    pub angle_ground_rad: f64,
+    /// Net lift F_B − W_bal [N].
+    pub net_lift_n: f64,
+    /// Balloon drag [N].
+    pub balloon_drag_n: f64,
+}
+
+impl Design {
+    /// The value of `column` (None for the grid's length fraction and the status, which a
+    /// design alone does not know).
+    pub fn value(&self, column: Column) -> Option<f64> {
+        Some(match column {
+            Column::DiameterM => self.diameter_m,
+            Column::TetherLengthM => self.tether_length_m,
+            Column::AltitudeM => self.altitude_m,
+            Column::DriftM => self.drift_m,
+            Column::TensionTopN => self.tension_top_n,
+            Column::TensionGroundN => self.tension_ground_n,
+            Column::StressMaxPa => self.stress_max_pa,
+            Column::SafetyFactor => self.safety_factor,
+            Column::DeformedLengthM => self.deformed_length_m,
+            Column::AngleTopRad => self.angle_top_rad,
+            Column::NetLiftN => self.net_lift_n,
+            Column::BalloonDragN => self.balloon_drag_n,
+            Column::LengthFraction | Column::Status => return None,
+        })
+    }
+}
+
+/// One database row (one (D, u) cell): its place in the grid and, if it was solved, the
+/// design; otherwise why not.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DesignRow {
+    /// Balloon diameter D [m].
+    pub diameter_m: f64,
+    /// Released (unstretched) tether length L [m] (NaN-free: 0 for a failed diameter).
+    pub tether_length_m: f64,
+    /// u = L / L_max(D) [-].
+    pub length_fraction: f64,
+    /// The solved design, or the reason the cell failed.
+    pub outcome: std::result::Result<Design, String>,
+}
+
+impl DesignRow {
+    /// The row's value of a numeric `column` (None where the cell failed, and for the status).
+    pub fn value(&self, column: Column) -> Option<f64> {
+        match column {
+            Column::DiameterM => Some(self.diameter_m),
+            Column::TetherLengthM => Some(self.tether_length_m),
+            Column::LengthFraction => Some(self.length_fraction),
+            Column::Status => None,
+            c => self.outcome.as_ref().ok().and_then(|d| d.value(c)),
+        }
+    }
+
+    /// "ok", or why the cell failed.
+    pub fn status(&self) -> &str {
+        match &self.outcome {
+            Ok(_) => "ok",
+            Err(why) => why,
+        }
+    }
+
+    /// Whether the cell was solved.
+    pub fn is_ok(&self) -> bool {
+        self.outcome.is_ok()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_column_has_a_unique_name_with_its_unit() {
+        for c in Column::ALL {
+            assert_eq!(Column::from_name(c.name()), Some(c));
+            let suffix = c.name().rsplit('_').next().unwrap_or("");
+            match c.unit() {
+                "m" => assert_eq!(suffix, "m", "{c}"),
+                "N" => assert_eq!(suffix, "n", "{c}"),
+                "Pa" => assert_eq!(suffix, "pa", "{c}"),
+                "rad" => assert_eq!(suffix, "rad", "{c}"),
+                _ => {}
+            }
+            assert!(!c.description().is_empty());
+        }
+        assert_eq!(Column::from_name("typo"), None);
+        let split: Vec<Column> = Column::KEYS
+            .into_iter()
+            .chain(Column::VALUES)
+            .chain([Column::Status])
+            .collect();
+        assert_eq!(split, Column::ALL);
+    }
+
+    #[test]
+    fn a_failed_row_has_keys_but_no_values() {
+        let row = DesignRow {
+            diameter_m: 3.0,
+            tether_length_m: 0.0,
+            length_fraction: 0.5,
+            outcome: Err("why".into()),
+        };
+        assert_eq!(row.value(Column::DiameterM), Some(3.0));
+        assert_eq!(row.value(Column::LengthFraction), Some(0.5));
+        assert_eq!(row.value(Column::AltitudeM), None);
+        assert_eq!(row.status(), "why");
+    }
+}
