@@ -415,7 +415,7 @@ fn a_stress_limit_moves_one_dimensional_answers_along_their_line() {
                 .abs()
                 < 1e-6
         );
-        // nothing on the line is that light
+        // nothing on the line is that light: a valid question without an answer (exit 1)
         let mut args = line.to_vec();
         args.extend(["--max-stress-pa", "1e5"]);
         aerostat()
@@ -424,8 +424,11 @@ fn a_stress_limit_moves_one_dimensional_answers_along_their_line() {
             .arg(db())
             .args(&args)
             .assert()
-            .code(2)
-            .stderr(predicate::str::contains("constraints = 100000 is invalid"));
+            .code(1)
+            .stdout(predicate::str::is_empty())
+            .stderr(predicate::str::contains(
+                "no feasible design: no design with the given D or L keeps the tether stress under 100000 Pa",
+            ));
     }
     // a limit met only between the L_max edge (D ≈ 6.14 m for L 3000 m) and the first grid
     // column that reaches L (6.25 m here)
@@ -638,4 +641,128 @@ fn an_unknown_batch_column_is_refused_before_any_work() {
         .assert()
         .code(2)
         .stderr(predicate::str::contains("unknown column \"drift\""));
+}
+
+#[test]
+fn a_question_without_a_feasible_design_exits_1_with_the_reason() {
+    let db = db().to_str().unwrap();
+    // no grid cell is that light: the X/H search has nothing to start from
+    aerostat()
+        .args(["query", "--db", db, "--x-m", "2000", "--h-m", "1500"])
+        .args(["--max-stress-pa", "1"])
+        .assert()
+        .code(1)
+        .stdout(predicate::str::is_empty())
+        .stderr(predicate::str::contains(
+            "no feasible design: no design in the database meets the constraints",
+        ));
+    // D and L given, nothing to move: the design itself breaks the limit
+    aerostat()
+        .args(["query", "--db", db, "--d-m", "6", "--l-m", "1000"])
+        .args(["--max-stress-pa", "1e6"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains(
+            "no feasible design: the given design (D = 6 m, L = 1000",
+        ));
+}
+
+#[test]
+fn the_swept_diameter_is_not_a_query_parameter() {
+    let db = db().to_str().unwrap();
+    // the flag means nothing where the database sweeps D: refused, pointing to --d-m
+    aerostat()
+        .args(["query", "--db", db, "--x-m", "1000", "--h-m", "800"])
+        .args(["--diameter-m", "6"])
+        .assert()
+        .code(2)
+        .stdout(predicate::str::is_empty())
+        .stderr(predicate::str::contains(
+            "--diameter-m = 6 does not apply to `aerostat query`: the database sweeps the diameter; give it to the question as --d-m 6",
+        ));
+    // a config file's own diameter is not a mismatch either, its other fields are
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("seven.toml");
+    std::fs::write(&file, "[balloon]\ndiameter_m = 7.0\n").unwrap();
+    let (code, v) = query_json(&[
+        "--x-m",
+        "478",
+        "--h-m",
+        "864",
+        "--config",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!((code, v["status"].as_str()), (0, Some("exact")), "{v}");
+    std::fs::write(
+        &file,
+        "[balloon]\ndiameter_m = 7.0\npayload_mass_kg = 6.0\n",
+    )
+    .unwrap();
+    aerostat()
+        .args([
+            "query", "--db", db, "--x-m", "1000", "--h-m", "800", "--config",
+        ])
+        .arg(&file)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "balloon.payload_mass_kg = 5.0 (database) vs 6.0 (query)",
+        ))
+        .stderr(predicate::str::contains("diameter_m").not());
+}
+
+#[test]
+fn the_library_batch_answers_each_row_as_a_single_query_would() {
+    use aerostat::query::batch::{self, Targets};
+    use aerostat::query::{Constraints, Metric};
+    let table = store::load_columns(db(), &Column::QUERY).unwrap();
+    let config = Config::default();
+    let engine = Engine::new(&table, &config).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("targets.csv");
+    std::fs::write(
+        &file,
+        "id,drift_m,altitude_m,diameter_m,tether_length_m,max_stress_pa\n\
+         a,478,864,,,\n\
+         b,,900,6,,\n\
+         c,2000,1500,,,1\n\
+         d,oops,800,,,\n\
+         e,,,6,1000,\n",
+    )
+    .unwrap();
+    let targets = Targets::read(&file).unwrap();
+    assert_eq!(targets.len(), 5);
+    let rows = batch::run(&engine, &targets, Constraints::default(), Metric::Euclidean);
+    let ids: Vec<&str> = rows.iter().map(|r| r.id.as_str()).collect();
+    assert_eq!(ids, ["a", "b", "c", "d", "e"]);
+    let statuses: Vec<&str> = rows.iter().map(|r| r.status.as_str()).collect();
+    assert_eq!(statuses, ["exact", "exact", "infeasible", "error", "exact"]);
+    assert!(
+        rows[2].error.starts_with("row 3: no feasible design"),
+        "{}",
+        rows[2].error
+    );
+    assert_eq!(
+        rows[3].error,
+        "row 4: drift_m = \"oops\" is not a finite number"
+    );
+    // each answered row is what one query gives
+    let single = engine
+        .answer(&Query {
+            target: Target {
+                drift_m: Some(478.0),
+                altitude_m: Some(864.0),
+                ..Default::default()
+            },
+            ..Default::default()
+        })
+        .unwrap();
+    let s = single.solutions[0];
+    assert_eq!(rows[0].diameter_m, Some(s.diameter_m));
+    assert_eq!(rows[0].tether_length_m, Some(s.tether_length_m));
+    assert_eq!(rows[0].n_solutions, single.solutions.len());
+    // a header the batch does not know is refused before any work
+    std::fs::write(&file, "id,drift\n1,2\n").unwrap();
+    let e = Targets::read(&file).unwrap_err().to_string();
+    assert!(e.contains("unknown column \"drift\""), "{e}");
 }

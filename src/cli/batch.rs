@@ -21,10 +21,10 @@ pub fn run(a: BatchArgs) -> Result<u8> {
     let answered_s = started.elapsed().as_secs_f64();
     match &a.out {
         Some(path) if path.extension().is_some_and(|e| e == "parquet") => {
-            aerostat::store::write_batch_parquet(path, &rows)?
+            aerostat::output::write_batch_parquet(path, &rows)?
         }
         Some(path) if path.extension().is_some_and(|e| e == "json") => {
-            aerostat::store::write_atomically(path, |f| {
+            aerostat::output::write_atomically(path, |f| {
                 serde_json::to_writer(f, &rows).map_err(|e| e.to_string())
             })?
         }

@@ -5,10 +5,9 @@ use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::Path;
-use std::time::Instant;
 
 use aerostat::config::Config;
-use aerostat::store::{self, DbMetadata, DesignTable};
+use aerostat::store::{self, DesignTable};
 use aerostat::sweep::{self, Shard, SweepGrid};
 
 use super::args::GridArgs;
@@ -59,7 +58,6 @@ pub fn build(
     } else {
         ProgressBar::hidden()
     };
-    let start = Instant::now();
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = threads {
         anyhow::ensure!(
@@ -69,23 +67,12 @@ pub fn build(
         pool = pool.num_threads(n);
     }
     let pool = pool.build().context("cannot start the worker threads")?;
-    let rows = pool.install(|| sweep::run(config, &grid, shard, &|| bar.inc(1)))?;
+    let built = pool.install(|| store::build(config, &grid, shard, out, &|| bar.inc(1)))?;
     bar.finish_and_clear();
-    let seconds = start.elapsed().as_secs_f64();
-    let meta = DbMetadata {
-        parameters: config.clone(),
-        grid: grid.clone(),
-        method: "continuous".into(),
-        crate_version: env!("CARGO_PKG_VERSION").into(),
-        schema_version: store::SCHEMA_VERSION,
-        shard,
-        build_seconds: seconds,
-    };
-    store::write(out, &rows, &meta)?;
-    let failed = rows.iter().filter(|r| !r.is_ok()).count();
+    let (seconds, failed) = (built.meta.build_seconds, built.failed);
     Ok(format!(
         "aerostat build: {} rows ({diameters} diameters {}–{} m × {} lengths{}), {failed} failed, {seconds:.1} s → {}",
-        rows.len(),
+        built.rows,
         grid.d_min_m,
         grid.d_max_m,
         grid.length_samples,

@@ -7,7 +7,7 @@ use std::path::Path;
 
 /// Write `rows` as CSV (header from the field names) to `path`, atomically.
 pub fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> Result<()> {
-    aerostat::store::write_atomically(path, |file| {
+    aerostat::output::write_atomically(path, |file| {
         let mut w = csv::Writer::from_writer(file);
         for r in rows {
             w.serialize(r).map_err(|e| e.to_string())?;

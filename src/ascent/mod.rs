@@ -18,13 +18,18 @@
 //!   (which makes L smooth at u = 1) and bisected until the midpoint of every interval is
 //!   within `path_tolerance_m` of the linear interpolation in each of L, H and X.
 
+mod path;
+mod top;
+
+use path::{continuous_ascent, path_altitude, stepped_ascent};
+use top::top_by_root;
+
 use serde::Serialize;
 
 use crate::continuum::march_continuous;
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::numerics::recent::Recent;
-use crate::numerics::{root, SolveError};
+use crate::numerics::root;
 use crate::tether::{march_segments, Infeasible, March, Method, TetherSolution};
 
 /// One equilibrium of the ascent path (CSV/JSON row).
@@ -216,77 +221,6 @@ fn limit_of(i: &Infeasible) -> AscentLimit {
     }
 }
 
-type PathResult = (Vec<PathPoint>, MaxAltitude, usize, usize);
-
-/// HATASIM's stepped ascent (Algorithm 1 with its step control).
-fn stepped_ascent(model: &Model) -> Result<PathResult> {
-    let n = &model.config.numerics;
-    let ceiling = ceiling_m(model);
-    let mut h = 0.5 * model.diameter_m();
-    let mut step = n.initial_step_m;
-    let mut path = Vec::new();
-    let mut last: Option<TetherSolution> = None;
-    let mut limit = AscentLimit::TetherOnGround;
-    let (mut marches, mut evaluations) = (0, 0);
-    while step >= n.min_step_m {
-        let trial = h + step;
-        let outcome = if trial > ceiling {
-            limit = AscentLimit::Tropopause;
-            None
-        } else {
-            marches += 1;
-            match march_segments(model, trial, false)? {
-                March::Grounded(s) => Some(s),
-                March::Infeasible(i) => {
-                    limit = limit_of(&i);
-                    None
-                }
-            }
-        };
-        match outcome {
-            Some(s) => {
-                evaluations += s.evaluations;
-                path.push(path_point(model, &s));
-                h = trial;
-                last = Some(s);
-            }
-            None => step *= n.step_factor,
-        }
-    }
-    let Some(top) = last else {
-        return Err(too_heavy(model));
-    };
-    let max = MaxAltitude {
-        max_altitude_m: top.altitude_m,
-        max_length_m: top.released_length_m,
-        drift_at_max_length_m: top.drift_m,
-        limit,
-        marches,
-    };
-    Ok((path, max, marches, evaluations))
-}
-
-/// Signed squared anchor force φ(H) (see the module doc) with the march it came from.
-fn anchor_force_signed(model: &Model, method: Method, altitude_m: f64) -> Result<(f64, March)> {
-    let m = march(model, method, altitude_m, false, 0.0)?;
-    let phi = match &m {
-        March::Grounded(s) => s.vertical_force_ground_n * s.vertical_force_ground_n,
-        March::Infeasible(Infeasible::TetherOnGround {
-            height_m,
-            horizontal_force_n,
-            ..
-        }) => {
-            // The catenary hanging from the point where F_z vanished would need the length ΔL
-            // to climb height_m: (wΔL)² = (w h)² + 2 w h T_h; −(wΔL)² continues F_z² smoothly.
-            let wh = model.tether_weight_n_per_m * height_m;
-            -(wh * wh + 2.0 * wh * horizontal_force_n)
-        }
-        March::Infeasible(Infeasible::Overweight { margin_n }) => -margin_n * margin_n,
-        March::Infeasible(Infeasible::NoNetLift { net_lift_n }) => -net_lift_n * net_lift_n,
-    };
-    Ok((phi, m))
-}
-
 /// The maximum altitude with `method` (the segment method steps as HATASIM; the continuous
 /// method finds the root of φ).
 ///
@@ -297,141 +231,6 @@ pub fn max_altitude(model: &Model, method: Method) -> Result<MaxAltitude> {
     match method {
         Method::Segments => Ok(stepped_ascent(model)?.1),
         Method::Continuous => Ok(top_by_root(model, method, None)?.0),
-    }
-}
-
-/// H_max as the root of φ with the grounded solution there, for either method; started from a
-/// bracket around `hint_m` (an estimate of H_max, e.g. interpolated between database columns)
-/// when given: a good hint halves the marches; a poor one only costs the few marches that find
-/// it wanting.
-fn top_by_root(
-    model: &Model,
-    method: Method,
-    hint_m: Option<f64>,
-) -> Result<(MaxAltitude, TetherSolution)> {
-    let lo = 0.5 * model.diameter_m();
-    let ceiling = ceiling_m(model);
-    // With wind the anchor force is smaller than without, so the no-wind root (inextensible)
-    // bounds H_max from above once the stretch is allowed for.
-    let no_wind = model.no_wind_max_altitude_m().unwrap_or(ceiling);
-    let strain = model.ground_net_lift_n()? / model.axial_stiffness_n;
-    let hi = (no_wind + (no_wind - lo) * 2.0 * strain + 1.0).min(ceiling);
-    // shared by the bracket search, Brent's own end evaluations and the final check
-    let seen = Recent::default();
-    let at = |h: f64| seen.get(h, |h| anchor_force_signed(model, method, h));
-    let phi = |h: f64| -> Result<f64> { Ok(at(h)?.0) };
-    let (mut a, mut b) = (lo + 1e-9, hi);
-    if let Some(g) = hint_m.filter(|g| g.is_finite() && *g > lo && *g < hi) {
-        let mut half = 0.05;
-        while half < 50.0 {
-            let (ta, tb) = ((g - half).max(lo + 1e-9), (g + half).min(hi));
-            if phi(ta)? > 0.0 && (tb >= hi || phi(tb)? <= 0.0) {
-                (a, b) = (ta, tb);
-                break;
-            }
-            half *= 20.0;
-        }
-    }
-    let (root_m, limit) = if b >= hi && phi(hi)? > 0.0 {
-        (hi, AscentLimit::Tropopause) // still lifting at the top of the model
-    } else {
-        let r = root::brent(phi, a, b, 1e-9, 200).map_err(|e| match e {
-            SolveError::NotBracketed { .. } => too_heavy(model),
-            other => other.into_error("maximum altitude"),
-        })?;
-        (r.x, AscentLimit::TetherOnGround)
-    };
-    // The root is known to ~1e-9 m and may sit just beyond ground contact: take the highest
-    // feasible altitude next to it, so that every altitude below H_max has an equilibrium.
-    let mut h = root_m;
-    let mut backoff = 1e-9;
-    let top = loop {
-        match at(h)?.1 {
-            March::Grounded(s) => break s,
-            March::Infeasible(i) if backoff > 1e-3 => {
-                return Err(Error::NoConvergence {
-                    what: "maximum altitude".into(),
-                    detail: format!(
-                        "no equilibrium within 1 mm below the root H = {root_m} m: {i:?}"
-                    ),
-                })
-            }
-            March::Infeasible(_) => {
-                h = root_m - backoff;
-                backoff *= 4.0;
-            }
-        }
-    };
-    let max = MaxAltitude {
-        max_altitude_m: top.altitude_m,
-        max_length_m: top.released_length_m,
-        drift_at_max_length_m: top.drift_m,
-        limit,
-        marches: seen.evaluations() as usize,
-    };
-    Ok((max, top))
-}
-
-fn path_altitude(lo: f64, top: f64, u: f64) -> f64 {
-    lo + (top - lo) * (1.0 - (1.0 - u) * (1.0 - u))
-}
-
-fn continuous_ascent(model: &Model) -> Result<PathResult> {
-    let (top, top_solution) = top_by_root(model, Method::Continuous, None)?;
-    let lo = 0.5 * model.diameter_m();
-    let tol = model.config.numerics.path_tolerance_m;
-    let mut marches = top.marches;
-    let mut evaluations = 0;
-    let top_point = path_point(model, &top_solution);
-    let mut eval = |u: f64| -> Result<PathPoint> {
-        if u >= 1.0 {
-            return Ok(top_point);
-        }
-        let h = path_altitude(lo, top.max_altitude_m, u);
-        marches += 1;
-        match march_continuous(model, h, 0.0)? {
-            March::Grounded(s) => {
-                evaluations += s.evaluations;
-                Ok(path_point(model, &s))
-            }
-            March::Infeasible(i) => Err(infeasible_on_path(h, &i)),
-        }
-    };
-    const START: usize = 16;
-    let mut samples: Vec<(f64, PathPoint)> = Vec::new();
-    for i in 0..=START {
-        let u = i as f64 / START as f64;
-        samples.push((u, eval(u)?));
-    }
-    // Bisect until every interval's midpoint is within tolerance of linear interpolation.
-    let mut i = 0;
-    while i + 1 < samples.len() {
-        let (ua, a) = samples[i];
-        let (ub, b) = samples[i + 1];
-        if ub - ua < 1e-7 {
-            i += 1;
-            continue;
-        }
-        let um = 0.5 * (ua + ub);
-        let m = eval(um)?;
-        let off = |f: fn(&PathPoint) -> f64| (f(&m) - 0.5 * (f(&a) + f(&b))).abs();
-        let worst = off(|p| p.tether_length_m)
-            .max(off(|p| p.altitude_m))
-            .max(off(|p| p.drift_m));
-        samples.insert(i + 1, (um, m));
-        if worst <= tol {
-            // Accept both halves; the inserted midpoint stays as a sample.
-            i += 2;
-        }
-    }
-    let path = samples.into_iter().map(|(_, p)| p).collect();
-    Ok((path, top, marches, evaluations))
-}
-
-fn infeasible_on_path(h: f64, i: &Infeasible) -> Error {
-    Error::NoConvergence {
-        what: "continuous ascent path".into(),
-        detail: format!("no equilibrium at H = {h} m below the maximum altitude: {i:?}"),
     }
 }
 

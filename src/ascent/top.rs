@@ -1,0 +1,104 @@
+//! The maximum altitude as a root: φ(H) = F_z,ground² while the tether reaches the ground and
+//! −((w h)² + 2 w h T_h) beyond (h the height where F_z vanished), linear in H across the root,
+//! found by Brent from a bracket that a hint of H_max narrows.
+
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::numerics::recent::Recent;
+use crate::numerics::{root, SolveError};
+use crate::tether::{Infeasible, March, Method, TetherSolution};
+
+use super::{ceiling_m, march, too_heavy, AscentLimit, MaxAltitude};
+
+/// Signed squared anchor force φ(H) (see the module doc) with the march it came from.
+fn anchor_force_signed(model: &Model, method: Method, altitude_m: f64) -> Result<(f64, March)> {
+    let m = march(model, method, altitude_m, false, 0.0)?;
+    let phi = match &m {
+        March::Grounded(s) => s.vertical_force_ground_n * s.vertical_force_ground_n,
+        March::Infeasible(Infeasible::TetherOnGround {
+            height_m,
+            horizontal_force_n,
+            ..
+        }) => {
+            // The catenary hanging from the point where F_z vanished would need the length ΔL
+            // to climb height_m: (wΔL)² = (w h)² + 2 w h T_h; −(wΔL)² continues F_z² smoothly.
+            let wh = model.tether_weight_n_per_m * height_m;
+            -(wh * wh + 2.0 * wh * horizontal_force_n)
+        }
+        March::Infeasible(Infeasible::Overweight { margin_n }) => -margin_n * margin_n,
+        March::Infeasible(Infeasible::NoNetLift { net_lift_n }) => -net_lift_n * net_lift_n,
+    };
+    Ok((phi, m))
+}
+
+/// H_max as the root of φ with the grounded solution there, for either method; started from a
+/// bracket around `hint_m` (an estimate of H_max, e.g. interpolated between database columns)
+/// when given: a good hint halves the marches; a poor one only costs the few marches that find
+/// it wanting.
+pub(super) fn top_by_root(
+    model: &Model,
+    method: Method,
+    hint_m: Option<f64>,
+) -> Result<(MaxAltitude, TetherSolution)> {
+    let lo = 0.5 * model.diameter_m();
+    let ceiling = ceiling_m(model);
+    // With wind the anchor force is smaller than without, so the no-wind root (inextensible)
+    // bounds H_max from above once the stretch is allowed for.
+    let no_wind = model.no_wind_max_altitude_m().unwrap_or(ceiling);
+    let strain = model.ground_net_lift_n()? / model.axial_stiffness_n;
+    let hi = (no_wind + (no_wind - lo) * 2.0 * strain + 1.0).min(ceiling);
+    // shared by the bracket search, Brent's own end evaluations and the final check
+    let seen = Recent::default();
+    let at = |h: f64| seen.get(h, |h| anchor_force_signed(model, method, h));
+    let phi = |h: f64| -> Result<f64> { Ok(at(h)?.0) };
+    let (mut a, mut b) = (lo + 1e-9, hi);
+    if let Some(g) = hint_m.filter(|g| g.is_finite() && *g > lo && *g < hi) {
+        let mut half = 0.05;
+        while half < 50.0 {
+            let (ta, tb) = ((g - half).max(lo + 1e-9), (g + half).min(hi));
+            if phi(ta)? > 0.0 && (tb >= hi || phi(tb)? <= 0.0) {
+                (a, b) = (ta, tb);
+                break;
+            }
+            half *= 20.0;
+        }
+    }
+    let (root_m, limit) = if b >= hi && phi(hi)? > 0.0 {
+        (hi, AscentLimit::Tropopause) // still lifting at the top of the model
+    } else {
+        let r = root::brent(phi, a, b, 1e-9, 200).map_err(|e| match e {
+            SolveError::NotBracketed { .. } => too_heavy(model),
+            other => other.into_error("maximum altitude"),
+        })?;
+        (r.x, AscentLimit::TetherOnGround)
+    };
+    // The root is known to ~1e-9 m and may sit just beyond ground contact: take the highest
+    // feasible altitude next to it, so that every altitude below H_max has an equilibrium.
+    let mut h = root_m;
+    let mut backoff = 1e-9;
+    let top = loop {
+        match at(h)?.1 {
+            March::Grounded(s) => break s,
+            March::Infeasible(i) if backoff > 1e-3 => {
+                return Err(Error::NoConvergence {
+                    what: "maximum altitude".into(),
+                    detail: format!(
+                        "no equilibrium within 1 mm below the root H = {root_m} m: {i:?}"
+                    ),
+                })
+            }
+            March::Infeasible(_) => {
+                h = root_m - backoff;
+                backoff *= 4.0;
+            }
+        }
+    };
+    let max = MaxAltitude {
+        max_altitude_m: top.altitude_m,
+        max_length_m: top.released_length_m,
+        drift_at_max_length_m: top.drift_m,
+        limit,
+        marches: seen.evaluations() as usize,
+    };
+    Ok((max, top))
+}

@@ -1,0 +1,214 @@
+//! `aerostat plot`: the paper's figures as SVG or PNG (by the file extension): the ascent
+//! (Fig 8), the design maps (Fig 9), a query's isolines and answer (Fig 14), and the three
+//! tether models overlaid (§4). Text uses DejaVu Sans embedded from the `dejavu` crate, so no
+//! system font is needed.
+
+use anyhow::{anyhow, bail, Result};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+
+const FONT: &str = "sans-serif";
+
+fn register_font() -> Result<()> {
+    static ONCE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    let ok = *ONCE.get_or_init(|| {
+        plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular()).is_ok()
+    });
+    if ok {
+        Ok(())
+    } else {
+        bail!("the embedded font could not be loaded")
+    }
+}
+
+/// Draw with an SVG or PNG backend by `path`'s extension, into a temporary sibling renamed
+/// into place.
+macro_rules! render {
+    ($path:expr, $size:expr, |$root:ident| $body:expr) => {{
+        $crate::cli::plot::register_font()?;
+        let path: &std::path::Path = $path;
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("")
+            .to_ascii_lowercase();
+        aerostat::output::write_atomically_at(path, |tmp| {
+            let draw = || -> Result<()> {
+                match ext.as_str() {
+                    "svg" => {
+                        let $root = SVGBackend::new(tmp, $size).into_drawing_area();
+                        $root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e:?}"))?;
+                        $body?;
+                        $root.present().map_err(|e| anyhow::anyhow!("{e:?}"))
+                    }
+                    "png" => {
+                        let $root = BitMapBackend::new(tmp, $size).into_drawing_area();
+                        $root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e:?}"))?;
+                        $body?;
+                        $root.present().map_err(|e| anyhow::anyhow!("{e:?}"))
+                    }
+                    other => Err(anyhow::anyhow!(
+                        "unknown image type \"{other}\" (use .svg or .png)"
+                    )),
+                }
+            };
+            draw().map_err(|e| format!("{e:#}"))
+        })
+    }};
+}
+
+mod ascent;
+mod map;
+mod verify;
+
+pub use ascent::ascent;
+pub use map::{map, query};
+pub use verify::verify;
+
+fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+    anyhow!("drawing failed: {e:?}")
+}
+
+fn check_out(path: &Path) -> Result<()> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    if ext != "svg" && ext != "png" {
+        bail!(
+            "--out {}: unknown image type \"{ext}\" (use .svg or .png)",
+            path.display()
+        );
+    }
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        if !dir.is_dir() {
+            bail!(
+                "--out {}: no such directory {}",
+                path.display(),
+                dir.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Viridis-like colour for t ∈ [0, 1].
+fn colour(t: f64) -> RGBColor {
+    const STOPS: [(f64, f64, f64); 5] = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (253.0, 231.0, 37.0),
+    ];
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    } * (STOPS.len() - 1) as f64;
+    let k = (t.floor() as usize).min(STOPS.len() - 2);
+    let w = t - k as f64;
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    let mix = |p: f64, q: f64| (p + (q - p) * w).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+fn style(size: u32) -> TextStyle<'static> {
+    (FONT, size).into_font().into()
+}
+
+/// Margin, caption size and y-label width of a panel.
+struct Frame {
+    margin: u32,
+    caption_size: u32,
+    y_label_area: u32,
+}
+
+type Chart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// A captioned chart on `area` with f64 axes over the ranges and labelled axes: the layout
+/// every panel shares.
+fn chart<'a, DB: DrawingBackend + 'a, S: AsRef<str>>(
+    area: &'a DrawingArea<DB, Shift>,
+    frame: Frame,
+    caption: S,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    x_desc: &str,
+    y_desc: &str,
+) -> Result<Chart<'a, DB>> {
+    let mut c = ChartBuilder::on(area)
+        .margin(frame.margin)
+        .caption(caption.as_ref(), style(frame.caption_size))
+        .x_label_area_size(45)
+        .y_label_area_size(frame.y_label_area)
+        .build_cartesian_2d(x, y)
+        .map_err(err)?;
+    c.configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style(style(14))
+        .axis_desc_style(style(15))
+        .draw()
+        .map_err(err)?;
+    Ok(c)
+}
+
+/// The series legend of `c` in a framed box at `position`.
+fn legend<'a, DB: DrawingBackend + 'a>(
+    c: &mut Chart<'a, DB>,
+    position: SeriesLabelPosition,
+) -> Result<()> {
+    c.configure_series_labels()
+        .position(position)
+        .border_style(BLACK)
+        .background_style(WHITE)
+        .label_font(style(14))
+        .draw()
+        .map_err(err)
+}
+
+/// A vertical colour bar in `area` from `lo` to `hi` with a label.
+fn colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    lo: f64,
+    hi: f64,
+    label: &str,
+) -> Result<()> {
+    let mut chart = ChartBuilder::on(area)
+        .margin(10)
+        .margin_top(40)
+        .x_label_area_size(10)
+        .y_label_area_size(60)
+        .caption(label, style(16))
+        .build_cartesian_2d(0.0..1.0, lo..hi)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .disable_y_mesh()
+        .disable_x_axis()
+        .label_style(style(14))
+        .draw()
+        .map_err(err)?;
+    let n = 100;
+    chart
+        .draw_series((0..n).map(|k| {
+            let (a, b) = (
+                lo + (hi - lo) * k as f64 / n as f64,
+                lo + (hi - lo) * (k + 1) as f64 / n as f64,
+            );
+            Rectangle::new(
+                [(0.0, a), (1.0, b)],
+                colour(k as f64 / (n - 1) as f64).filled(),
+            )
+        }))
+        .map_err(err)?;
+    Ok(())
+}
