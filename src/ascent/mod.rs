@@ -145,7 +145,7 @@ fn path_point(model: &Model, s: &TetherSolution) -> PathPoint {
         drift_m: s.drift_m,
         tension_top_n: s.tension_top_n,
         tension_ground_n: s.tension_ground_n,
-        stress_max_pa: s.tension_max_n / model.tether_area_m2,
+        stress_max_pa: model.stress_pa(s.tension_max_n),
         deformed_length_m: s.deformed_length_m,
     }
 }
@@ -182,7 +182,7 @@ pub fn ascent(model: &Model, method: Method) -> Result<Ascent> {
             max_tension_altitude_m: first_max.altitude_m,
             max_tension_length_m: first_max.tether_length_m,
             max_stress_pa: max_stress,
-            min_safety_factor: model.config.tether.failure_strength_pa / max_stress,
+            min_safety_factor: model.safety_factor(max_stress),
             no_wind_max_altitude_m: model.no_wind_max_altitude_m()?,
             limit: top.limit,
             method,
