@@ -186,22 +186,24 @@ pub fn diameter_rows(config: &Config, d: f64, fractions: &[f64]) -> Vec<DesignRo
         Ok(x) => x,
         Err(e) => return fractions.iter().map(|&u| failed(d, u, 0.0, &e)).collect(),
     };
-    let mut u_lo = 0.0;
-    fractions
+    let lengths: Vec<f64> = fractions
         .iter()
         .map(|&u| {
-            let l = if u >= 1.0 {
+            if u >= 1.0 {
                 reach.top.max_length_m
             } else {
                 u * reach.top.max_length_m
-            };
-            match ascent::at_length(&model, &reach, l, u_lo, 0.0) {
-                Ok((s, up)) => {
-                    u_lo = up;
-                    row(&model, u, l, &s)
-                }
-                Err(e) => failed(d, u, l, &e),
             }
+        })
+        .collect();
+    let solutions = ascent::at_lengths(&model, &reach, &lengths);
+    fractions
+        .iter()
+        .zip(&lengths)
+        .zip(solutions)
+        .map(|((&u, &l), s)| match s {
+            Ok(s) => row(&model, u, l, &s),
+            Err(e) => failed(d, u, l, &e),
         })
         .collect()
 }

@@ -18,8 +18,11 @@
 //!   (which makes L smooth at u = 1) and bisected until the midpoint of every interval is
 //!   within `path_tolerance_m` of the linear interpolation in each of L, H and X.
 
+mod lengths;
 mod path;
 mod top;
+
+pub use lengths::at_lengths;
 
 use path::{continuous_ascent, path_altitude, stepped_ascent};
 use top::top_by_root;

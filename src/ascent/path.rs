@@ -88,16 +88,27 @@ pub(super) fn continuous_ascent(model: &Model) -> Result<PathResult> {
         }
     };
     const START: usize = 16;
-    let mut samples: Vec<(f64, PathPoint)> = Vec::new();
+    // the predicted offsets are kept within 80 % of the tolerance: the ratio is measured one
+    // level up, and a 9 m balloon at 8 m/s came out 0.4 % over with no margin
+    const PREDICTION_MARGIN: f64 = 0.8;
+    // samples (u, row, offset of the chord that the interval to the next sample halves; ∞ for
+    // the starting intervals)
+    let mut samples: Vec<(f64, PathPoint, f64)> = Vec::new();
     for i in 0..=START {
         let u = i as f64 / START as f64;
-        samples.push((u, eval(u)?));
+        samples.push((u, eval(u)?, f64::INFINITY));
     }
-    // Bisect until every interval's midpoint is within tolerance of linear interpolation.
+    // Bisect until the rows are within tolerance of the path between them. The midpoint's
+    // offset e from its interval's chord, against the offset the parent interval had, shows
+    // how fast the offsets shrink as the spacing halves: by 4 where the path is smooth, by 2
+    // at a kink (a drag-curve jump along a short tether). Both halves are accepted, their
+    // midpoint inserted, once their own offsets, predicted as e times that ratio, are within
+    // tolerance (with a margin); the ratio is taken as 1 for a starting interval and never
+    // below 1/4.
     let mut i = 0;
     while i + 1 < samples.len() {
-        let (ua, a) = samples[i];
-        let (ub, b) = samples[i + 1];
+        let (ua, a, parent) = samples[i];
+        let (ub, b, _) = samples[i + 1];
         if ub - ua < 1e-7 {
             i += 1;
             continue;
@@ -105,16 +116,21 @@ pub(super) fn continuous_ascent(model: &Model) -> Result<PathResult> {
         let um = 0.5 * (ua + ub);
         let m = eval(um)?;
         let off = |f: fn(&PathPoint) -> f64| (f(&m) - 0.5 * (f(&a) + f(&b))).abs();
-        let worst = off(|p| p.tether_length_m)
+        let e = off(|p| p.tether_length_m)
             .max(off(|p| p.altitude_m))
             .max(off(|p| p.drift_m));
-        samples.insert(i + 1, (um, m));
-        if worst <= tol {
-            // Accept both halves; the inserted midpoint stays as a sample.
+        let ratio = if parent.is_finite() && parent > 0.0 {
+            (e / parent).clamp(0.25, 1.0)
+        } else {
+            1.0
+        };
+        samples[i].2 = e;
+        samples.insert(i + 1, (um, m, e));
+        if e * ratio <= PREDICTION_MARGIN * tol {
             i += 2;
         }
     }
-    let path = samples.into_iter().map(|(_, p)| p).collect();
+    let path = samples.into_iter().map(|(_, p, _)| p).collect();
     Ok((path, top, marches, evaluations))
 }
 
@@ -122,5 +138,52 @@ fn infeasible_on_path(h: f64, i: &Infeasible) -> Error {
     Error::NoConvergence {
         what: "continuous ascent path".into(),
         detail: format!("no equilibrium at H = {h} m below the maximum altitude: {i:?}"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+
+    /// The largest offset of the ascent's rows from the model between them: each pair of
+    /// consecutive rows against a march at their midpoint in u (the path parameter).
+    fn largest_gap(c: &Config) -> (f64, usize) {
+        let model = Model::new(c).unwrap();
+        let (path, top, _, _) = continuous_ascent(&model).unwrap();
+        let lo = 0.5 * model.diameter_m();
+        let u_of = |h: f64| 1.0 - (1.0 - (h - lo) / (top.max_altitude_m - lo)).max(0.0).sqrt();
+        let mut worst: f64 = 0.0;
+        for w in path.windows(2) {
+            let um = 0.5 * (u_of(w[0].altitude_m) + u_of(w[1].altitude_m));
+            let h = path_altitude(lo, top.max_altitude_m, um);
+            let Ok(March::Grounded(s)) = march_continuous(&model, h, 0.0) else {
+                continue;
+            };
+            let p = path_point(&model, &s);
+            let off = |f: fn(&PathPoint) -> f64| (f(&p) - 0.5 * (f(&w[0]) + f(&w[1]))).abs();
+            worst = worst
+                .max(off(|p| p.tether_length_m))
+                .max(off(|p| p.altitude_m))
+                .max(off(|p| p.drift_m));
+        }
+        (worst, path.len())
+    }
+
+    #[test]
+    fn rows_are_within_the_path_tolerance_of_the_model_between_them() {
+        // Balloons whose ascent crosses no jump of the drag curves (a 3 m balloon at 1 m/s
+        // rises through the sphere's drag crisis, Re = 2·10⁵, where the drift itself jumps and
+        // no spacing of rows can follow it).
+        for (d, v) in [(5.0, 3.0), (3.5, 2.0), (9.0, 8.0), (7.0, 5.0)] {
+            let mut c = Config::default().with_diameter_m(d);
+            c.wind.reference_speed_m_per_s = v;
+            let tol = c.numerics.path_tolerance_m;
+            let (gap, rows) = largest_gap(&c);
+            assert!(
+                gap <= tol,
+                "D {d} m, {v} m/s: {gap} m between rows > {tol} m ({rows} rows)"
+            );
+        }
     }
 }

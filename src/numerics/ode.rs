@@ -308,13 +308,16 @@ where
         }
         let mut step = DenseStep { t0: t, t1, h, r };
         events(t1, &y1, &mut g_new);
-        let locate = |k: usize, lo: f64, hi: f64| -> f64 {
-            let g = |s: f64| -> Result<f64, ()> {
-                let mut v = Vec::new();
-                events(s, &step.at(s), &mut v);
-                Ok(v[k])
+        // Event k located on the dense output between lo and hi (Brent–Dekker; the ends are
+        // evaluated on the dense output too, where it may differ from y1 in the last bit).
+        let mut scratch = Vec::with_capacity(g_old.len());
+        let mut locate = |k: usize, lo: f64, hi: f64| -> f64 {
+            let mut g = |s: f64| {
+                events(s, &step.at(s), &mut scratch);
+                scratch[k]
             };
-            root::brent(g, lo, hi, options.event_tol, 200).map_or(hi, |r| r.x)
+            let (g_lo, g_hi) = (g(lo), g(hi));
+            root::zero(g, lo, hi, g_lo, g_hi, options.event_tol, 200).map_or(hi, |r| r.0)
         };
         // First event (in t) whose sign changed over the step.
         let mut hit: Option<(usize, f64)> = None;
