@@ -199,7 +199,8 @@ mod tests {
     #[test]
     fn zero_is_argmins_brent_to_the_last_bit() {
         // the same iteration as `brent` (argmin's BrentRoot): identical roots, not just close
-        let cases: [(fn(f64) -> f64, f64, f64, f64); 4] = [
+        type Case = (fn(f64) -> f64, f64, f64, f64);
+        let cases: [Case; 4] = [
             (|x| x * x - 2.0, 0.0, 2.0, 1e-13),
             (|x| x.exp() - 3.0, -1.0, 4.0, 1e-9),
             (|x| (x - 0.25).powi(3), 0.0, 1.0, 1e-12),
