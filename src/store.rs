@@ -114,10 +114,18 @@ pub fn write(path: &Path, rows: &[DesignRow], meta: &DbMetadata) -> Result<()> {
             "SI; heights above the ground anchor; see column names".to_owned(),
         ),
     ];
-    let props = WriterProperties::builder()
-        .set_compression(Compression::ZSTD(ZstdLevel::default()))
-        .set_key_value_metadata(Some(kv))
-        .build();
+    // Numbers plain and uncompressed: 74,538 distinct doubles per column neither dictionary-
+    // encode nor compress (ZSTD saved 10 % of the file), and decoding them was most of a
+    // query's start-up; the status text is dictionary-encoded and ZSTD-compressed.
+    let mut props = WriterProperties::builder()
+        .set_compression(Compression::UNCOMPRESSED)
+        .set_dictionary_enabled(false)
+        .set_key_value_metadata(Some(kv));
+    let status = parquet::schema::types::ColumnPath::from(Column::Status.name());
+    props = props
+        .set_column_compression(status.clone(), Compression::ZSTD(ZstdLevel::default()))
+        .set_column_dictionary_enabled(status, true);
+    let props = props.build();
     crate::output::write_atomically(path, |file| {
         let mut w = ArrowWriter::try_new(file, schema, Some(props)).map_err(|e| e.to_string())?;
         w.write(&batch).map_err(|e| e.to_string())?;
@@ -358,10 +366,16 @@ impl DesignTable {
     }
 }
 
-/// A file's columns by name, nullable values (the last one, `status`, is Some(1) for "ok").
-type Columns = Vec<(String, Vec<Option<f64>>)>;
+/// One file's columns: the diameter and length of each row, whether its cell was solved, and
+/// the value columns asked for (NaN where null), in file order.
+struct FileColumns {
+    diameter_m: Vec<f64>,
+    tether_length_m: Vec<f64>,
+    ok: Vec<bool>,
+    values: Vec<Vec<f64>>,
+}
 
-fn read_columns(path: &Path, values: &[Column]) -> Result<Columns> {
+fn read_columns(path: &Path, values: &[Column]) -> Result<FileColumns> {
     use arrow_array::Array;
     use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
     use parquet::arrow::ProjectionMask;
@@ -369,34 +383,41 @@ fn read_columns(path: &Path, values: &[Column]) -> Result<Columns> {
     let file = File::open(path).map_err(|e| bad(format!("cannot open: {e}")))?;
     let builder = ParquetRecordBatchReaderBuilder::try_new(file)
         .map_err(|e| bad(format!("not a Parquet file or truncated ({e})")))?;
-    let names: Vec<&str> = Column::KEYS
-        .iter()
-        .chain(values)
-        .map(|c| c.name())
+    let rows = usize::try_from(builder.metadata().file_metadata().num_rows()).unwrap_or(0);
+    let numeric: Vec<Column> = [Column::DiameterM, Column::TetherLengthM]
+        .into_iter()
+        .chain(values.iter().copied())
         .collect();
-    // decode only what is asked for (and the status)
+    // decode only what is asked for (and the status), in batches as large as the file
     let mask = ProjectionMask::columns(
         builder.parquet_schema(),
-        names.iter().copied().chain([Column::Status.name()]),
+        numeric
+            .iter()
+            .map(|c| c.name())
+            .chain([Column::Status.name()]),
     );
     let reader = builder
         .with_projection(mask)
+        .with_batch_size(rows.clamp(1, 1 << 20))
         .build()
         .map_err(|e| bad(e.to_string()))?;
-    let mut out: Vec<(String, Vec<Option<f64>>)> =
-        names.iter().map(|n| (n.to_string(), Vec::new())).collect();
-    let mut status = Vec::new();
+    let mut cols: Vec<Vec<f64>> = numeric.iter().map(|_| Vec::with_capacity(rows)).collect();
+    let mut ok = Vec::with_capacity(rows);
     for batch in reader {
         let batch = batch.map_err(|e| bad(format!("corrupt data ({e})")))?;
-        for (name, col) in out.iter_mut() {
+        for (c, col) in numeric.iter().zip(cols.iter_mut()) {
             let a = batch
-                .column_by_name(name)
-                .ok_or_else(|| bad(format!("missing column {name}")))?;
+                .column_by_name(c.name())
+                .ok_or_else(|| bad(format!("missing column {c}")))?;
             let a = a
                 .as_any()
                 .downcast_ref::<Float64Array>()
-                .ok_or_else(|| bad(format!("column {name} is not Float64")))?;
-            col.extend((0..a.len()).map(|k| a.is_valid(k).then(|| a.value(k))));
+                .ok_or_else(|| bad(format!("column {c} is not Float64")))?;
+            if a.null_count() == 0 {
+                col.extend_from_slice(a.values());
+            } else {
+                col.extend((0..a.len()).map(|k| if a.is_valid(k) { a.value(k) } else { f64::NAN }));
+            }
         }
         let s = batch
             .column_by_name(Column::Status.name())
@@ -405,16 +426,19 @@ fn read_columns(path: &Path, values: &[Column]) -> Result<Columns> {
             .as_any()
             .downcast_ref::<StringArray>()
             .ok_or_else(|| bad("column status is not text".into()))?;
-        status.extend((0..s.len()).map(|k| {
-            if s.is_valid(k) && s.value(k) == "ok" {
-                Some(1.0)
-            } else {
-                None
-            }
-        }));
+        ok.extend((0..s.len()).map(|k| s.is_valid(k) && s.value(k) == "ok"));
     }
-    out.push(("status".into(), status));
-    Ok(out)
+    let mut cols = cols.into_iter();
+    let (diameter_m, tether_length_m) = (
+        cols.next().unwrap_or_default(),
+        cols.next().unwrap_or_default(),
+    );
+    Ok(FileColumns {
+        diameter_m,
+        tether_length_m,
+        ok,
+        values: cols.collect(),
+    })
 }
 
 /// Load a database — one file or a directory of shard files — into a [`DesignTable`], every
@@ -453,11 +477,11 @@ pub fn load_columns(path: &Path, values: &[Column]) -> Result<DesignTable> {
     }
     let grid = &meta.grid;
     let (n_d, n_u) = (grid.diameter_count(), grid.length_samples);
-    let mut cells: Vec<Columns> = Vec::new();
+    let mut cells: Vec<FileColumns> = Vec::new();
     let mut by_diameter: Vec<Option<(usize, usize)>> = vec![None; n_d]; // (file, first row)
     for (fi, f) in files.iter().enumerate() {
         let cols = read_columns(f, values)?;
-        let d = &cols[0].1;
+        let d = &cols.diameter_m;
         if d.len() % n_u != 0 {
             return Err(Error::Database(format!(
                 "{}: {} rows is not a whole number of diameters × {n_u} lengths",
@@ -466,7 +490,7 @@ pub fn load_columns(path: &Path, values: &[Column]) -> Result<DesignTable> {
             )));
         }
         for start in (0..d.len()).step_by(n_u) {
-            let dm = d[start].unwrap_or(f64::NAN);
+            let dm = d[start];
             let i = ((dm - grid.d_min_m) / grid.d_step_m).round();
             if !(i >= 0.0 && (i as usize) < n_d && (grid.diameter(i as usize) - dm).abs() < 1e-6) {
                 return Err(Error::Database(format!(
@@ -496,37 +520,58 @@ pub fn load_columns(path: &Path, values: &[Column]) -> Result<DesignTable> {
             missing[0]
         )));
     }
-    let mut table = DesignTable {
-        meta: meta.clone(),
-        diameters: grid.diameters(),
-        fractions: grid.fractions(),
-        tether_length_m: Vec::with_capacity(n_d * n_u),
-        values: values
-            .iter()
-            .map(|c| (*c, Vec::with_capacity(n_d * n_u)))
-            .collect(),
-        ok: Vec::with_capacity(n_d * n_u),
-        files: files.clone(),
-    };
-    for slot in by_diameter.iter().take(n_d) {
-        let (fi, start) = slot.ok_or_else(|| Error::Database("internal: diameter slot".into()))?;
-        let cols = &cells[fi];
-        for j in 0..n_u {
-            let k = start + j;
-            let ok = cols[cols.len() - 1].1[k].is_some();
-            table.ok.push(ok);
-            table.tether_length_m.push(cols[1].1[k].unwrap_or(f64::NAN));
-            for (c, column) in values.iter().enumerate() {
-                let v = cols[Column::KEYS.len() + c].1[k]
-                    .filter(|_| ok)
-                    .unwrap_or(f64::NAN);
-                if let Some(col) = table.values.get_mut(column) {
-                    col.push(v);
+    // a failed cell's values are NaN whatever the file holds
+    let clean = |cols: &mut FileColumns| {
+        for v in cols.values.iter_mut() {
+            for (x, &ok) in v.iter_mut().zip(&cols.ok) {
+                if !ok {
+                    *x = f64::NAN;
                 }
             }
         }
-    }
-    Ok(table)
+    };
+    let in_order = cells.len() == 1
+        && by_diameter
+            .iter()
+            .enumerate()
+            .all(|(i, s)| *s == Some((0, i * n_u)));
+    let (tether_length_m, ok, columns) = if in_order {
+        // one file in grid order (what `build` writes): its columns are the table's
+        let mut cols = cells.remove(0);
+        clean(&mut cols);
+        (cols.tether_length_m, cols.ok, cols.values)
+    } else {
+        for cols in cells.iter_mut() {
+            clean(cols);
+        }
+        let mut lengths = Vec::with_capacity(n_d * n_u);
+        let mut ok = Vec::with_capacity(n_d * n_u);
+        let mut columns: Vec<Vec<f64>> = values
+            .iter()
+            .map(|_| Vec::with_capacity(n_d * n_u))
+            .collect();
+        for slot in &by_diameter {
+            let (fi, start) =
+                slot.ok_or_else(|| Error::Database("internal: diameter slot".into()))?;
+            let cols = &cells[fi];
+            let rows = start..start + n_u;
+            lengths.extend_from_slice(&cols.tether_length_m[rows.clone()]);
+            ok.extend_from_slice(&cols.ok[rows.clone()]);
+            for (out, v) in columns.iter_mut().zip(&cols.values) {
+                out.extend_from_slice(&v[rows.clone()]);
+            }
+        }
+        (lengths, ok, columns)
+    };
+    Ok(DesignTable {
+        meta: meta.clone(),
+        diameters: grid.diameters(),
+        fractions: grid.fractions(),
+        tether_length_m,
+        values: values.iter().copied().zip(columns).collect(),
+        ok,
+        files: files.clone(),
+    })
 }
 
 /// Check that a database answers questions about `config` (whose own balloon diameter is

@@ -766,3 +766,109 @@ fn the_library_batch_answers_each_row_as_a_single_query_would() {
     let e = Targets::read(&file).unwrap_err().to_string();
     assert!(e.contains("unknown column \"drift\""), "{e}");
 }
+
+/// A fixture CSV of the tests/fixtures folder as rows of named cells (comment lines skipped).
+fn fixture(name: &str) -> Vec<std::collections::HashMap<String, String>> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures")
+        .join(name);
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    lines
+        .map(|l| {
+            let mut r = csv::ReaderBuilder::new()
+                .has_headers(false)
+                .from_reader(l.as_bytes());
+            let rec = r.records().next().unwrap().unwrap();
+            header
+                .iter()
+                .cloned()
+                .zip(rec.iter().map(str::to_owned))
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn the_small_database_and_its_batch_match_those_built_before_the_performance_work() {
+    // rows: every value within 1e-9 relative of the build before (same cells, same L)
+    let before = fixture("small-db-before.csv");
+    let table = store::load(db()).unwrap();
+    assert_eq!(table.tether_length_m.len(), before.len());
+    for (k, row) in before.iter().enumerate() {
+        let was = |c: &str| row[c].parse::<f64>().ok();
+        assert_eq!(
+            Some(table.tether_length_m[k]),
+            was("tether_length_m"),
+            "row {k}"
+        );
+        assert_eq!(table.ok[k], row["status"] == "ok", "row {k}");
+        for c in Column::VALUES {
+            let (now, then) = (table.column(c).unwrap()[k], was(c.name()));
+            match then {
+                Some(then) => {
+                    let rel = (now - then).abs() / now.abs().max(then.abs()).max(1e-12);
+                    assert!(rel <= 1e-9, "row {k} {c}: {now} vs {then} before");
+                }
+                None => assert!(now.is_nan(), "row {k} {c}: {now}, null before"),
+            }
+        }
+    }
+    // batch: the same statuses and solution counts; exact answers still exact and the same
+    // design, nearest ones within 1 cm of the distance they had (the maxima curve's noise)
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r.csv");
+    let example = Path::new(env!("CARGO_MANIFEST_DIR")).join("queries/example.csv");
+    aerostat()
+        .arg("batch")
+        .arg(&example)
+        .arg("--db")
+        .arg(db())
+        .arg("-o")
+        .arg(&out)
+        .assert()
+        .success();
+    let now = {
+        let mut r = csv::Reader::from_path(&out).unwrap();
+        let header: Vec<String> = r.headers().unwrap().iter().map(str::to_owned).collect();
+        r.records()
+            .map(|rec| {
+                let rec = rec.unwrap();
+                header
+                    .iter()
+                    .cloned()
+                    .zip(rec.iter().map(str::to_owned))
+                    .collect::<std::collections::HashMap<_, _>>()
+            })
+            .collect::<Vec<_>>()
+    };
+    let then = fixture("example-small-before.csv");
+    assert_eq!(now.len(), then.len());
+    for (k, (a, b)) in now.iter().zip(&then).enumerate() {
+        assert_eq!(
+            (&a["id"], &a["status"], &a["n_solutions"]),
+            (&b["id"], &b["status"], &b["n_solutions"]),
+            "row {k}"
+        );
+        let num = |r: &std::collections::HashMap<String, String>, c: &str| {
+            r[c].parse::<f64>().unwrap_or(f64::NAN)
+        };
+        let (da, db) = (num(a, "distance_m"), num(b, "distance_m"));
+        if a["status"] == "exact" {
+            assert!(da <= aerostat::query::EXACT_TOLERANCE_M, "row {k}: {da}");
+            let rel = (num(a, "diameter_m") - num(b, "diameter_m")).abs() / num(b, "diameter_m");
+            assert!(rel <= 1e-6, "row {k}: D moved by {rel} relative");
+        } else if a["status"] == "nearest" {
+            assert!(
+                (da - db).abs() <= 0.01,
+                "row {k}: {da} m now, {db} m before"
+            );
+        }
+    }
+}

@@ -25,7 +25,6 @@ pub fn at_lengths(model: &Model, reach: &Reach, lengths_m: &[f64]) -> Vec<Result
     let top = &reach.top;
     // solved (l, u) pairs so far, for the prediction; L(0) = 0 and L(1) = L_max bound it
     let mut solved: Vec<(f64, f64)> = vec![(0.0, 0.0)];
-    let mut last_error = 1e-3;
     lengths_m
         .iter()
         .map(|&l| {
@@ -50,10 +49,8 @@ pub fn at_lengths(model: &Model, reach: &Reach, lengths_m: &[f64]) -> Vec<Result
             let (u, s) = if l == 0.0 {
                 (0.0, at(0.0)?.1)
             } else {
-                let guess = predict(&solved, l, top.max_length_m).clamp(u_lo, 1.0);
-                let (u, s) = solve(&at, l, guess, u_lo, last_error)?;
-                last_error = (u - guess).abs().max(1e-12);
-                (u, s)
+                let (guess, slope) = predict(&solved, l, top.max_length_m);
+                solve(&at, l, guess.clamp(u_lo, 1.0), slope, u_lo)?
             };
             solved.push((l, u));
             s.ok_or_else(|| Error::NoConvergence {
@@ -67,44 +64,52 @@ pub fn at_lengths(model: &Model, reach: &Reach, lengths_m: &[f64]) -> Vec<Result
         .collect()
 }
 
-/// u at length `l` by inverse interpolation through the last three solved (l, u) pairs (the
-/// last two and (L_max, 1) at first).
-fn predict(solved: &[(f64, f64)], l: f64, max_length_m: f64) -> f64 {
+/// u at length `l` and du/dl there, by inverse interpolation through the last three solved
+/// (l, u) pairs (the last two and (L_max, 1) at first).
+fn predict(solved: &[(f64, f64)], l: f64, max_length_m: f64) -> (f64, f64) {
     let n = solved.len();
-    let pts: Vec<(f64, f64)> = if n >= 3 {
-        solved[n - 3..].to_vec()
-    } else {
-        let mut p = solved.to_vec();
-        p.push((max_length_m, 1.0));
-        p
-    };
-    // Lagrange in l through the points (distinct, ascending lengths)
-    let mut u = 0.0;
-    for (i, &(li, ui)) in pts.iter().enumerate() {
-        let mut w = 1.0;
-        for (j, &(lj, _)) in pts.iter().enumerate() {
-            if i != j {
-                w *= (l - lj) / (li - lj);
-            }
-        }
-        u += w * ui;
+    let mut pts: Vec<(f64, f64)> = solved[n.saturating_sub(3)..].to_vec();
+    if pts.len() < 3 {
+        pts.push((max_length_m, 1.0));
     }
-    if u.is_finite() {
+    // Lagrange in l through the points (distinct lengths), and its derivative
+    let lagrange = |x: f64| {
+        let mut u = 0.0;
+        for (i, &(li, ui)) in pts.iter().enumerate() {
+            let mut w = 1.0;
+            for (j, &(lj, _)) in pts.iter().enumerate() {
+                if i != j {
+                    w *= (x - lj) / (li - lj);
+                }
+            }
+            u += w * ui;
+        }
         u
+    };
+    let dl = 1e-6 * max_length_m.max(1.0);
+    let (u, slope) = (
+        lagrange(l),
+        (lagrange(l + dl) - lagrange(l - dl)) / (2.0 * dl),
+    );
+    if u.is_finite() && slope.is_finite() && slope > 0.0 {
+        (u, slope)
     } else {
-        l / max_length_m
+        (l / max_length_m, 1.0 / max_length_m)
     }
 }
 
-/// The root of `at` (residual L(u) − l and the march) from `guess`: a bracket widened from the
-/// expected error `scale` until the residual changes sign (within [u_lo, 1]), then
-/// Brent–Dekker with both ends known; the march at the root is the one evaluated there.
+/// The root of `at` (residual L(u) − l and the march) from `guess`: secant steps, the first
+/// along the predicted slope du/dl, until the residual is below 1e-11 of the length (the
+/// sweep's rows then agree with a bracketed Brent search to ~1e-11); a step that leaves the
+/// bracket [u_lo, 1] or a residual that will not shrink (the march's own noise) hands over to
+/// Brent–Dekker on the bracket of evaluated points, to the tolerance of
+/// [`super::at_length`]. The march at the root is the one evaluated there.
 fn solve(
     at: &impl Fn(f64) -> Result<(f64, Option<TetherSolution>)>,
     l: f64,
     guess: f64,
+    slope: f64,
     u_lo: f64,
-    scale: f64,
 ) -> Result<(f64, Option<TetherSolution>)> {
     let kept: RefCell<Vec<(f64, f64, Option<TetherSolution>)>> =
         RefCell::new(Vec::with_capacity(8));
@@ -124,46 +129,115 @@ fn solve(
             }
         }
     };
-    let failed = || failure.borrow().is_some();
-    let r0 = eval(guess);
-    if r0 == 0.0 && !failed() {
-        let s = kept.borrow_mut().pop().and_then(|k| k.2);
-        return Ok((guess, s));
-    }
-    // walk away from the guess on the side the residual points to
-    let (mut a, mut ra) = (guess, r0);
-    let mut step = 4.0 * scale.max(1e-10);
-    let (b, rb) = loop {
-        let b = if ra < 0.0 {
-            (a + step).min(1.0)
-        } else {
-            (a - step).max(u_lo)
-        };
-        let rb = eval(b);
-        if failed() || !rb.is_finite() || rb == 0.0 || (rb > 0.0) != (ra > 0.0) {
-            break (b, rb);
-        }
-        if b <= u_lo || b >= 1.0 {
-            break (b, rb); // the bracket's own end: zero() reports the best point
-        }
-        (a, ra) = (b, rb);
-        step *= 4.0;
+    let solution = |u: f64| {
+        kept.borrow()
+            .iter()
+            .find(|k| k.0.to_bits() == u.to_bits())
+            .and_then(|k| k.2.clone())
     };
-    if let Some(e) = failure.borrow_mut().take() {
+    let fail = || failure.borrow_mut().take();
+    let close_enough = 1e-11 * l.max(1.0);
+    // the bracket: u_lo lies below the root (a shorter length's root), 1 at or above it
+    let (mut below, mut above) = ((u_lo, f64::NAN), (1.0, f64::NAN));
+    let (mut u0, mut r0) = (guess, eval(guess));
+    let mut u1 = guess - r0 * slope;
+    for _ in 0..8 {
+        if let Some(e) = fail() {
+            return Err(e);
+        }
+        if r0.abs() <= close_enough {
+            return Ok((u0, solution(u0)));
+        }
+        if r0 < 0.0 {
+            below = (u0, r0);
+        } else {
+            above = (u0, r0);
+        }
+        if !(u1.is_finite() && u1 > below.0 && u1 < above.0) {
+            break;
+        }
+        let r1 = eval(u1);
+        if !r1.is_finite() || r1.abs() >= r0.abs() {
+            if r1.is_finite() {
+                if r1 < 0.0 {
+                    below = (u1, r1)
+                } else {
+                    above = (u1, r1)
+                }
+            }
+            break;
+        }
+        let u2 = u1 - r1 * (u1 - u0) / (r1 - r0);
+        (u0, r0, u1) = (u1, r1, u2);
+    }
+    if let Some(e) = fail() {
         return Err(e);
     }
-    let (u, _) =
+    if r0.abs() <= close_enough {
+        return Ok((u0, solution(u0)));
+    }
+    // Brent–Dekker on the bracket, its ends evaluated if they were not
+    let (a, b) = (below.0, above.0);
+    let (ra, rb) = (
+        if below.1.is_nan() { eval(a) } else { below.1 },
+        if above.1.is_nan() { eval(b) } else { above.1 },
+    );
+    if let Some(e) = fail() {
+        return Err(e);
+    }
+    let (u, _, _) =
         root::zero(eval, a, b, ra, rb, U_TOLERANCE, 200).ok_or_else(|| Error::NoConvergence {
             what: format!("altitude for tether_length_m = {l}"),
             detail: format!("no root of L(u) = l between u = {a} and {b}"),
         })?;
-    if let Some(e) = failure.borrow_mut().take() {
+    if let Some(e) = fail() {
         return Err(e);
     }
-    let s = kept
-        .borrow()
-        .iter()
-        .find(|k| k.0.to_bits() == u.to_bits())
-        .and_then(|k| k.2.clone());
-    Ok((u, s))
+    Ok((u, solution(u)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+    use crate::Method;
+
+    #[test]
+    fn lengths_solved_together_equal_each_solved_alone() {
+        // the sweep's walk against the bracketed Brent search of `at_length`, cell by cell
+        for d in [2.7, 5.0, 9.3] {
+            let m = Model::new(&Config::default().with_diameter_m(d)).unwrap();
+            let reach = super::super::reach(&m, Method::Continuous, None).unwrap();
+            let lengths: Vec<f64> = (0..=20)
+                .map(|j| reach.top.max_length_m * j as f64 / 20.0)
+                .collect();
+            let together = at_lengths(&m, &reach, &lengths);
+            let mut u_lo = 0.0;
+            for (k, (&l, s)) in lengths.iter().zip(together).enumerate() {
+                let s = s.unwrap();
+                let (alone, u) = super::super::at_length(&m, &reach, l, u_lo, 0.0).unwrap();
+                u_lo = u;
+                let rel = |a: f64, b: f64| (a - b).abs() / a.abs().max(b.abs()).max(1e-300);
+                for (name, a, b) in [
+                    ("altitude", s.altitude_m, alone.altitude_m),
+                    ("drift", s.drift_m, alone.drift_m),
+                    ("tension", s.tension_top_n, alone.tension_top_n),
+                    ("length", s.released_length_m, alone.released_length_m),
+                ] {
+                    let close = rel(a, b) <= 1e-9 || (a - b).abs() <= 1e-12;
+                    assert!(close, "D {d} m, cell {k}: {name} {a} vs {b}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_length_beyond_the_reach_is_an_error_for_that_length_only() {
+        let m = Model::new(&Config::default()).unwrap();
+        let reach = super::super::reach(&m, Method::Continuous, None).unwrap();
+        let out = at_lengths(&m, &reach, &[100.0, reach.top.max_length_m + 1.0, -1.0]);
+        assert!(out[0].is_ok());
+        assert!(matches!(out[1], Err(Error::LengthBeyondMax { .. })));
+        assert!(matches!(out[2], Err(Error::InvalidParameter { .. })));
+    }
 }

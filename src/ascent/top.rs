@@ -53,8 +53,8 @@ pub(super) fn top_by_root(
     let phi = |h: f64| -> Result<f64> { Ok(at(h)?.0) };
     let (mut a, mut b) = (lo + 1e-9, hi);
     if let Some(g) = hint_m.filter(|g| g.is_finite() && *g > lo && *g < hi) {
-        let mut half = 0.05;
-        while half < 50.0 {
+        let mut half = 0.005;
+        while half < 5.0 {
             let (ta, tb) = ((g - half).max(lo + 1e-9), (g + half).min(hi));
             if phi(ta)? > 0.0 && (tb >= hi || phi(tb)? <= 0.0) {
                 (a, b) = (ta, tb);

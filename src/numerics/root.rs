@@ -1,12 +1,15 @@
-//! Bracketing scalar root finding through argmin's `BrentRoot`.
+//! Bracketing scalar root finding: Brent–Dekker, written here step for step as argmin's
+//! `BrentRoot` (a test checks the two agree to the last bit and in iteration count), because
+//! the root searches sit in the innermost loops — the tether's ground event, every cell of the
+//! design sweep, every evaluation of a query — where argmin's per-call set-up (its executor,
+//! state and counters) cost a tenth of a database build. argmin keeps the minimisers
+//! ([`super::minimise`]).
 //!
 //! The function may fail (return `Err`); the first failure aborts the search and is returned
 //! unchanged, so a physics error inside a root search surfaces with its own message.
 
-use argmin::core::{Executor, State, TerminationReason, TerminationStatus};
 use std::cell::RefCell;
 
-use super::problem::Cost;
 use super::SolveError;
 
 /// A converged root.
@@ -20,56 +23,74 @@ pub struct Root {
     pub iterations: u64,
 }
 
-/// Root of `f` in `[lo, hi]` to absolute tolerance `tol` in x (argmin `BrentRoot`; its
-/// effective tolerance is 2ε|x| + tol/2).
+/// Root of `f` in `[lo, hi]` to absolute tolerance `tol` in x, by Brent–Dekker ([`zero`]:
+/// the iteration of argmin's `BrentRoot`, to the last bit, without its per-call set-up; its
+/// effective tolerance is 2ε|x| + tol/2). The root is the evaluated point with the smallest
+/// |f|.
 ///
 /// # Errors
-/// [`SolveError::NotBracketed`] without a sign change, [`SolveError::Function`] when `f` fails,
-/// [`SolveError::NotConverged`] after `max_iters`.
+/// [`SolveError::NotBracketed`] without a sign change (or with a non-finite end),
+/// [`SolveError::Function`] when `f` fails, [`SolveError::NotConverged`] for a non-finite value
+/// inside or after `max_iters`.
 pub fn brent<F, E>(f: F, lo: f64, hi: f64, tol: f64, max_iters: u64) -> Result<Root, SolveError<E>>
 where
     F: Fn(f64) -> Result<f64, E>,
 {
-    let failure = RefCell::new(None);
-    let problem = Cost::new(|x: &f64| f(*x), &failure);
-    let solver = argmin::solver::brent::BrentRoot::new(lo, hi, tol);
-    let run = Executor::new(problem, solver)
-        .configure(|s| s.max_iters(max_iters))
-        .run();
-    let result = match run {
-        Ok(r) => r,
+    brent_to(f, lo, hi, tol, 0.0, max_iters)
+}
+
+/// [`brent`] that also stops at the first iterate with |f| ≤ `ftol`, where the caller knows
+/// how small a residual is small enough (a drift or a length to 1e-7 m, say): that saves the
+/// last iterations, which only shrink the bracket to `tol`. `ftol` = 0 is [`brent`].
+///
+/// # Errors
+/// As [`brent`].
+pub fn brent_to<F, E>(
+    f: F,
+    lo: f64,
+    hi: f64,
+    tol: f64,
+    ftol: f64,
+    max_iters: u64,
+) -> Result<Root, SolveError<E>>
+where
+    F: Fn(f64) -> Result<f64, E>,
+{
+    let (f_lo, f_hi) = (
+        f(lo).map_err(SolveError::Function)?,
+        f(hi).map_err(SolveError::Function)?,
+    );
+    if !(f_lo.is_finite() && f_hi.is_finite()) || f_lo * f_hi > 0.0 {
+        return Err(SolveError::NotBracketed { f_lo, f_hi });
+    }
+    let failure: RefCell<Option<E>> = RefCell::new(None);
+    let non_finite: std::cell::Cell<Option<(f64, f64)>> = std::cell::Cell::new(None);
+    let g = |x: f64| match f(x) {
+        Ok(v) if v.is_finite() => v,
+        Ok(v) => {
+            non_finite.set(Some((x, v)));
+            f64::NAN
+        }
         Err(e) => {
-            if let Some(inner) = failure.into_inner() {
-                return Err(SolveError::Function(inner));
-            }
-            // argmin evaluates the ends itself; only a failed search pays for them again, to
-            // tell a missing bracket (with its values) from another failure.
-            let f_lo = f(lo).map_err(SolveError::Function)?;
-            let f_hi = f(hi).map_err(SolveError::Function)?;
-            if !(f_lo.is_finite() && f_hi.is_finite())
-                || (f_lo.signum() == f_hi.signum() && f_lo != 0.0 && f_hi != 0.0)
-            {
-                return Err(SolveError::NotBracketed { f_lo, f_hi });
-            }
-            return Err(SolveError::NotConverged(e.to_string()));
+            failure.borrow_mut().get_or_insert(e);
+            f64::NAN
         }
     };
-    let state = result.state();
-    match state.get_termination_status() {
-        TerminationStatus::Terminated(TerminationReason::SolverConverged) => {
-            match state.get_best_param().or(state.get_param()) {
-                Some(&x) => Ok(Root {
-                    x,
-                    residual: state.get_best_cost(),
-                    iterations: state.get_iter(),
-                }),
-                None => Err(SolveError::NotConverged("no parameter".into())),
-            }
-        }
-        other => Err(SolveError::NotConverged(format!(
-            "{other:?} after {} iterations",
-            state.get_iter()
-        ))),
+    let iters = usize::try_from(max_iters).unwrap_or(usize::MAX);
+    match zero_to(g, lo, hi, f_lo, f_hi, tol, ftol, iters) {
+        // the converging iteration evaluates nothing: argmin counts it
+        Some((x, residual, evaluations)) => Ok(Root {
+            x,
+            residual,
+            iterations: evaluations as u64 + 1,
+        }),
+        None => Err(if let Some(e) = failure.into_inner() {
+            SolveError::Function(e)
+        } else if let Some((x, v)) = non_finite.get() {
+            SolveError::NotConverged(format!("f({x}) = {v}"))
+        } else {
+            SolveError::NotConverged(format!("MaxItersReached after {max_iters} iterations"))
+        }),
     }
 }
 
@@ -81,17 +102,32 @@ where
 /// [`brent`] runs), and so is the answer — the iterate with the smallest |f| (the first of
 /// equals), b counted from the start — so the two agree to the last bit.
 ///
-/// Returns the root and the evaluations spent, or None when f(a) and f(b) have the same sign
-/// or `max_iters` iterations do not converge.
+/// Returns the root, |f| there and the evaluations spent, or None when f(a) and f(b) have the
+/// same sign, f is not finite at an iterate, or `max_iters` iterations do not converge.
 pub fn zero(
-    mut f: impl FnMut(f64) -> f64,
+    f: impl FnMut(f64) -> f64,
     a: f64,
     b: f64,
     fa: f64,
     fb: f64,
     tol: f64,
     max_iters: usize,
-) -> Option<(f64, usize)> {
+) -> Option<(f64, f64, usize)> {
+    zero_to(f, a, b, fa, fb, tol, 0.0, max_iters)
+}
+
+/// [`zero`] that also stops at an iterate with |f| ≤ `ftol` (see [`brent_to`]).
+#[allow(clippy::too_many_arguments)]
+pub fn zero_to(
+    mut f: impl FnMut(f64) -> f64,
+    a: f64,
+    b: f64,
+    fa: f64,
+    fb: f64,
+    tol: f64,
+    ftol: f64,
+    max_iters: usize,
+) -> Option<(f64, f64, usize)> {
     if fa * fb > 0.0 {
         return None;
     }
@@ -112,11 +148,11 @@ pub fn zero(
         }
         let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * tol;
         let m = 0.5 * (c - b);
-        if m.abs() <= tol1 || fb == 0.0 {
+        if m.abs() <= tol1 || fb.abs() <= ftol {
             if fb.abs() < best.1 {
                 best = (b, fb.abs());
             }
-            return Some((best.0, it));
+            return Some((best.0, best.1, it));
         }
         if e.abs() >= tol1 && fa.abs() > fb.abs() {
             let s = fb / fa;
@@ -179,12 +215,12 @@ mod tests {
             calls.set(calls.get() + 1);
             x * x - 2.0
         };
-        let (x, n) = zero(f, 0.0, 2.0, -2.0, 2.0, 1e-14, 100).unwrap();
+        let (x, _, n) = zero(f, 0.0, 2.0, -2.0, 2.0, 1e-14, 100).unwrap();
         assert_relative_eq!(x, 2f64.sqrt(), max_relative = 1e-14);
         assert_eq!(n, calls.get());
         assert!(n < 12, "{n} evaluations");
         // either bracket order, a root at an end, no sign change, a kink (bisection keeps it safe)
-        let (y, _) = zero(|x| x * x - 2.0, 2.0, 0.0, 2.0, -2.0, 1e-14, 100).unwrap();
+        let (y, _, _) = zero(|x| x * x - 2.0, 2.0, 0.0, 2.0, -2.0, 1e-14, 100).unwrap();
         assert_relative_eq!(y, x, max_relative = 1e-14);
         assert_eq!(
             zero(|x| x, 0.0, 1.0, 0.0, 1.0, 1e-12, 10).map(|r| r.0),
@@ -192,13 +228,22 @@ mod tests {
         );
         assert_eq!(zero(|x| x * x + 1.0, -1.0, 1.0, 2.0, 2.0, 1e-12, 10), None);
         let kink = |x: f64| (x - 0.3).abs().sqrt().copysign(x - 0.3);
-        let (k, _) = zero(kink, 0.0, 1.0, kink(0.0), kink(1.0), 1e-12, 200).unwrap();
+        let (k, _, _) = zero(kink, 0.0, 1.0, kink(0.0), kink(1.0), 1e-12, 200).unwrap();
         assert!((k - 0.3).abs() < 1e-11, "{k}");
     }
 
     #[test]
     fn zero_is_argmins_brent_to_the_last_bit() {
-        // the same iteration as `brent` (argmin's BrentRoot): identical roots, not just close
+        // the same iteration as argmin's BrentRoot: identical roots and iteration counts
+        use argmin::core::{CostFunction, Executor, State};
+        struct P(fn(f64) -> f64);
+        impl CostFunction for P {
+            type Param = f64;
+            type Output = f64;
+            fn cost(&self, x: &f64) -> Result<f64, argmin::core::Error> {
+                Ok((self.0)(*x))
+            }
+        }
         type Case = (fn(f64) -> f64, f64, f64, f64);
         let cases: [Case; 4] = [
             (|x| x * x - 2.0, 0.0, 2.0, 1e-13),
@@ -207,13 +252,20 @@ mod tests {
             (|x| x.cos() - x, 0.0, 1.5, 1e-10),
         ];
         for (k, (f, lo, hi, tol)) in cases.into_iter().enumerate() {
-            let ours = zero(f, lo, hi, f(lo), f(hi), tol, 200).unwrap().0;
-            let theirs = brent(ok(f), lo, hi, tol, 200).unwrap().x;
+            let ours = brent(ok(f), lo, hi, tol, 200).unwrap();
+            let run = Executor::new(P(f), argmin::solver::brent::BrentRoot::new(lo, hi, tol))
+                .configure(|s| s.max_iters(200))
+                .run()
+                .unwrap();
+            let theirs = *run.state().get_best_param().unwrap();
             assert_eq!(
-                ours.to_bits(),
+                ours.x.to_bits(),
                 theirs.to_bits(),
-                "case {k}: {ours} vs {theirs}"
+                "case {k}: {} vs {theirs}",
+                ours.x
             );
+            assert_eq!(ours.iterations, run.state().get_iter(), "case {k}");
+            assert_eq!(ours.residual, run.state().get_best_cost(), "case {k}");
         }
     }
 

@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::numerics::root;
 use crate::tether::{March, TetherSolution};
 
-use super::evaluate::{Line, NO_DESIGN_RESIDUAL};
+use super::evaluate::{Line, DRIFT_RESIDUAL_M, NO_DESIGN_RESIDUAL};
 use super::{Engine, Found, Query, Solution, Status, EXACT_TOLERANCE_M};
 
 impl<'a> Engine<'a> {
@@ -95,8 +95,13 @@ impl<'a> Engine<'a> {
             .collect()
     }
 
-    /// Refine each seed diameter by a Brent root in D of X(D, H*) − X*, adding the exact
-    /// designs to `found` (once each).
+    /// Refine the seed diameters (ascending) into Brent roots in D of X(D, H*) − X*, adding
+    /// the exact designs to `found` (once each). Where the isolines cross at a shallow angle
+    /// their polylines cross several times around one real crossing, so the drift miss is
+    /// first evaluated at every seed: consecutive seeds where it changes sign bracket a root
+    /// directly (one Brent search for the cluster); a seed without such a neighbour gets its
+    /// own bracket, widened from a quarter cell around it, unless its miss merely shrinks
+    /// towards a neighbour's (the flank of a root already bracketed).
     fn refine_seeds(
         &self,
         q: &Query,
@@ -105,17 +110,45 @@ impl<'a> Engine<'a> {
         seeds: &[f64],
         found: &mut Vec<Solution>,
     ) -> Result<()> {
-        for &dc in seeds {
-            let line = Line::new(|d| self.at_altitude(d, h));
-            let g = |d: f64| line.value(d, f64::NAN, |s| s.drift_m - x);
-            let Some((a, b)) = self.drift_bracket(dc, &g)? else {
-                continue;
-            };
-            let r = root::brent(
+        let line = Line::new(|d| self.at_altitude(d, h));
+        let g = |d: f64| line.value(d, f64::NAN, |s| s.drift_m - x);
+        let misses: Vec<f64> = if seeds.len() > 1 {
+            seeds.iter().map(|&d| g(d)).collect::<Result<_>>()?
+        } else {
+            vec![f64::NAN; seeds.len()]
+        };
+        let mut explained = vec![false; seeds.len()];
+        let mut brackets: Vec<(f64, f64)> = Vec::new();
+        for k in 1..seeds.len() {
+            let (ga, gb) = (misses[k - 1], misses[k]);
+            if ga.is_finite() && gb.is_finite() && ga * gb <= 0.0 {
+                brackets.push((seeds[k - 1], seeds[k]));
+                explained[k - 1] = true;
+                explained[k] = true;
+            }
+        }
+        // A seed outside those brackets whose miss shrinks towards a neighbour lies on the
+        // flank of that neighbour's root; one whose miss is smaller than its neighbours' (or
+        // whose miss is unknown) may mark a root the seeds do not bracket.
+        let flank = |k: usize| {
+            let m = misses[k].abs();
+            let smaller = |j: usize| misses[j].is_finite() && misses[j].abs() < m;
+            m.is_finite() && ((k > 0 && smaller(k - 1)) || (k + 1 < seeds.len() && smaller(k + 1)))
+        };
+        for (k, &dc) in seeds.iter().enumerate() {
+            if !explained[k] && !(brackets.len() + found.len() > 0 && flank(k)) {
+                if let Some(ab) = self.drift_bracket(dc, &g)? {
+                    brackets.push(ab);
+                }
+            }
+        }
+        for (a, b) in brackets {
+            let r = root::brent_to(
                 |d| g(d).map(|v| if v.is_finite() { v } else { NO_DESIGN_RESIDUAL }),
                 a,
                 b,
                 1e-10,
+                DRIFT_RESIDUAL_M,
                 100,
             )
             .map_err(|e| e.into_error("drift root in D"))?;

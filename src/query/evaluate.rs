@@ -13,6 +13,19 @@ pub(super) const NO_DESIGN_COST: f64 = 1e30;
 /// feasibility edge from inside: far on the side of the edge, and finite, so Brent keeps it.
 pub(super) const NO_DESIGN_RESIDUAL: f64 = 1e12;
 
+/// A refinement's root is close enough once the design misses its drift, altitude or length
+/// target by this [m]: five orders below [`super::EXACT_TOLERANCE_M`], and the bracket need
+/// not shrink further.
+pub(super) const DRIFT_RESIDUAL_M: f64 = 1e-7;
+
+/// An equilibrium at a released length is found once its length is within this of the
+/// target [m] (it defines the drift the outer root in D sees, to ~1e-9 m).
+pub(super) const LENGTH_RESIDUAL_M: f64 = 1e-9;
+
+/// The edge L_max(D) = L is found once L_max is within this of L [m]: the order of L_max's
+/// own noise where the tether meets the ground tangentially.
+pub(super) const EDGE_RESIDUAL_M: f64 = 1e-3;
+
 /// A line of designs `t ↦ solve(t)`, the latest evaluations kept (see [`Recent`]).
 pub(super) struct Line<T, F> {
     recent: Recent<Option<T>>,

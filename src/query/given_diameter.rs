@@ -9,7 +9,7 @@ use crate::numerics::root;
 use crate::tether::TetherSolution;
 use crate::Method;
 
-use super::evaluate::Line;
+use super::evaluate::{Line, DRIFT_RESIDUAL_M};
 use super::{invalid, Engine, Found, Given, Query, Status};
 
 impl<'a> Engine<'a> {
@@ -48,8 +48,8 @@ impl<'a> Engine<'a> {
         }
         let line = Line::new(|hh| self.at_altitude(d, hh));
         let f = |hh: f64| line.value(hh, f64::NAN, |s| s.drift_m - target);
-        let r =
-            root::brent(f, lo, h_top, 1e-10, 100).map_err(|e| e.into_error("drift root in H"))?;
+        let r = root::brent_to(f, lo, h_top, 1e-10, DRIFT_RESIDUAL_M, 100)
+            .map_err(|e| e.into_error("drift root in H"))?;
         let s = line.at(r.x)?.ok_or_else(|| Error::NoConvergence {
             what: "drift query".into(),
             detail: format!("no equilibrium at H = {} m", r.x),

@@ -10,7 +10,9 @@ use crate::error::{Error, Result};
 use crate::numerics::{minimise, root, SolveError};
 use crate::tether::TetherSolution;
 
-use super::evaluate::{Line, NO_DESIGN_COST, NO_DESIGN_RESIDUAL};
+use super::evaluate::{
+    Line, DRIFT_RESIDUAL_M, EDGE_RESIDUAL_M, LENGTH_RESIDUAL_M, NO_DESIGN_COST, NO_DESIGN_RESIDUAL,
+};
 use super::{invalid, Engine, Found, Given, Query, Solution, Status, EXACT_TOLERANCE_M};
 
 /// A grid diameter that reaches the given length: (index, D [m], grid value at L − target).
@@ -30,7 +32,7 @@ impl<'a> Engine<'a> {
                 let (a, b) = ((h0 - half).max(floor), h0 + half);
                 let (ra, rb) = (r(a)?, r(b)?);
                 if ra <= 0.0 && rb >= 0.0 {
-                    match root::brent(r, a, b, 1e-10, 100) {
+                    match root::brent_to(r, a, b, 1e-10, LENGTH_RESIDUAL_M, 100) {
                         Ok(root) => return line.at(root.x),
                         Err(SolveError::Function(e)) => return Err(e),
                         Err(_) => break,
@@ -53,27 +55,45 @@ impl<'a> Engine<'a> {
     }
 
     /// The diameter between grid columns `i − 1` (short of `l`) and `i` (reaching it) whose
-    /// L_max is `l`, with its top solution: Brent on L_max(D) − l, started from the maxima
-    /// row's inverse interpolation. Also returns the evaluations it took.
+    /// L_max is `l`, with its top solution: Brent on L_max(D) − l, started from a tight bracket
+    /// around the root of the cubic through the maxima row, and stopped once L_max is within
+    /// [`EDGE_RESIDUAL_M`] of `l` (L_max itself carries mm of noise); then stepped to the side
+    /// that reaches `l`. Also returns the evaluations it took.
     fn length_edge(&self, i: usize, l: f64) -> Result<(Option<(f64, TetherSolution)>, u64)> {
         let t = self.grid.table;
         let (da, db) = (t.diameters[i - 1], t.diameters[i]);
         let top = Line::new(|d| Ok(self.reach(&self.model(d)?)));
         let f = |d: f64| top.value(d, -l, |r| r.top.max_length_m - l);
         let (la, lb) = (t.max_length_m(i - 1), t.max_length_m(i));
-        let guess = if la.is_finite() && lb > la {
+        let linear = if la.is_finite() && lb > la {
             da + (db - da) * ((l - la) / (lb - la)).clamp(0.0, 1.0)
         } else {
             0.5 * (da + db)
         };
-        let eps = 0.01 * (db - da);
+        // the cubic's root by a few secant steps from the linear estimate (no marches)
+        let cubic = |d: f64| self.grid.top_at(d).map(|(_, _, lm)| lm - l);
+        let mut guess = linear;
+        let (mut d0, mut r0) = (da, la - l);
+        for _ in 0..6 {
+            let Some(r) = cubic(guess) else { break };
+            if r == r0 || !r.is_finite() {
+                break;
+            }
+            let next = guess - r * (guess - d0) / (r - r0);
+            (d0, r0) = (guess, r);
+            if !(next > da && next < db) {
+                break;
+            }
+            guess = next;
+        }
+        let eps = 1e-3 * (db - da);
         let (a, b) = ((guess - eps).max(da), (guess + eps).min(db));
         let (a, b) = if f(a)? <= 0.0 && f(b)? >= 0.0 {
             (a, b)
         } else {
             (da, db)
         };
-        let Ok(r) = root::brent(f, a, b, 1e-9, 100) else {
+        let Ok(r) = root::brent_to(f, a, b, 1e-9, EDGE_RESIDUAL_M, 100) else {
             return Ok((None, top.evaluations()));
         };
         // the side of the root that reaches l (L_max carries mm of noise: step out until it does)
@@ -176,7 +196,7 @@ impl<'a> Engine<'a> {
         let r = if let Some(hh) = given.altitude() {
             let at = Line::new(|d| self.at_altitude(d, hh));
             let f = |d: f64| at.value(d, NO_DESIGN_RESIDUAL, |s| s.released_length_m - l);
-            root::brent(f, a, b, 1e-10, 100)
+            root::brent_to(f, a, b, 1e-10, DRIFT_RESIDUAL_M, 100)
         } else {
             let g = |d: f64| {
                 eval.value(d, f64::NAN, |s| given.miss(s)).map(|v| {
@@ -187,7 +207,7 @@ impl<'a> Engine<'a> {
                     }
                 })
             };
-            root::brent(g, a, b, 1e-10, 100)
+            root::brent_to(g, a, b, 1e-10, DRIFT_RESIDUAL_M, 100)
         };
         match r {
             Ok(r) => Ok(eval

@@ -24,6 +24,9 @@ pub(super) struct Grid<'a> {
     /// Per diameter: X and H finite and non-decreasing in u (true of every design the model
     /// produces; a column where it fails is scanned cell by cell instead).
     pub rising: Vec<bool>,
+    /// Per diameter: the box of its finite (X, H) samples, [X_min, X_max, H_min, H_max] (an
+    /// empty box, min > max, for a column without any).
+    pub bounds: Vec<[f64; 4]>,
 }
 
 impl<'a> Grid<'a> {
@@ -57,6 +60,27 @@ impl<'a> Grid<'a> {
                 })
             })
             .collect();
+        let bounds = (0..nx)
+            .map(|i| {
+                let mut b = [
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                ];
+                for k in i * ny..(i + 1) * ny {
+                    if xs[k].is_finite() && hs[k].is_finite() {
+                        b = [
+                            b[0].min(xs[k]),
+                            b[1].max(xs[k]),
+                            b[2].min(hs[k]),
+                            b[3].max(hs[k]),
+                        ];
+                    }
+                }
+                b
+            })
+            .collect();
         Ok(Self {
             table,
             xs,
@@ -65,6 +89,7 @@ impl<'a> Grid<'a> {
             sf,
             contour: [transpose(xs), transpose(hs)],
             rising,
+            bounds,
         })
     }
 
@@ -111,6 +136,40 @@ impl<'a> Grid<'a> {
         let (a, b, c) = (top(i - 1)?, top(i)?, top(i + 1)?);
         let s = p - i as f64;
         Some(b + 0.5 * s * (c - a) + 0.5 * s * s * (c - 2.0 * b + a))
+    }
+
+    /// (X_max, H_max, L_max) at diameter `d` from the database's maxima row (u = 1): Lagrange cubic
+    /// through the four nearest columns (the row is smooth in D, so the interpolant is good to
+    /// far below the millimetre noise of X_max itself); None outside the grid or next to a
+    /// failed column.
+    pub fn top_at(&self, d: f64) -> Option<(f64, f64, f64)> {
+        let t = self.table;
+        let nx = self.n_d();
+        if nx < 4 {
+            return None;
+        }
+        let p = (d - t.diameters[0]) / self.step();
+        if !(0.0..=(nx - 1) as f64).contains(&p) {
+            return None;
+        }
+        let i0 = (p.floor() as usize).saturating_sub(1).min(nx - 4);
+        let (mut x, mut h, mut l) = (0.0, 0.0, 0.0);
+        for a in 0..4 {
+            let k = t.top_index(i0 + a);
+            if !t.ok[k] {
+                return None;
+            }
+            let mut w = 1.0;
+            for b in 0..4 {
+                if a != b {
+                    w *= (p - (i0 + b) as f64) / (a as f64 - b as f64);
+                }
+            }
+            x += w * self.xs[k];
+            h += w * self.hs[k];
+            l += w * t.tether_length_m[k];
+        }
+        Some((x, h, l))
     }
 
     /// `values` (a table column) of grid diameter `k` at released length `l`, linear in u; None

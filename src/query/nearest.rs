@@ -39,7 +39,7 @@ impl<'a> Engine<'a> {
         let c = &q.constraints;
         let limited =
             c.max_stress_pa.is_some() || c.min_safety_factor.is_some() || c.max_length_m.is_some();
-        let cell = self.best_cell(q, &metric, limited)?;
+        let cell = self.best_cell(q, (x, h, wx, wh), limited)?;
         let n_u = self.grid.n_u();
         // The grid cell itself, on the model (grid values are model values).
         let chosen = self
@@ -76,13 +76,12 @@ impl<'a> Engine<'a> {
     }
 
     /// The grid cell closest by `metric` among those in the question's diameter range (and,
-    /// when `limited`, within its stress, safety-factor and length limits).
-    fn best_cell(
-        &self,
-        q: &Query,
-        metric: &impl Fn(f64, f64) -> f64,
-        limited: bool,
-    ) -> Result<Cell> {
+    /// when `limited`, within its stress, safety-factor and length limits): the whole grid's
+    /// minimum, first cell on ties. Columns whose (X, H) box lies farther than a bound (the
+    /// best cell of the column whose box is nearest) cannot hold it and are skipped.
+    fn best_cell(&self, q: &Query, target: (f64, f64, f64, f64), limited: bool) -> Result<Cell> {
+        let (x, h, wx, wh) = target;
+        let metric = |xv: f64, hv: f64| wx * (xv - x).powi(2) + wh * (hv - h).powi(2);
         let g = &self.grid;
         let t = g.table;
         let n_u = g.n_u();
@@ -90,13 +89,12 @@ impl<'a> Engine<'a> {
         let (xs, hs, ls) = (g.xs, g.hs, &t.tether_length_m);
         let (stress, sf) = (g.stress, g.sf);
         let c = &q.constraints;
-        let mut best: Option<(usize, usize, f64)> = None;
-        for (i, &d) in t.diameters.iter().enumerate() {
-            if d > d_hi + 1e-12 || d < d_lo - 1e-12 {
-                continue;
-            }
+        let in_range = |d: f64| d <= d_hi + 1e-12 && d >= d_lo - 1e-12;
+        // the column's best feasible cell (j, distance)
+        let column_best = |i: usize| -> Option<(usize, f64)> {
             let column = i * n_u..(i + 1) * n_u;
             let (cx, ch, cok) = (&xs[column.clone()], &hs[column.clone()], &t.ok[column]);
+            let mut best: Option<(usize, f64)> = None;
             for j in 0..n_u {
                 let k = i * n_u + j;
                 let ok = cok[j]
@@ -105,7 +103,41 @@ impl<'a> Engine<'a> {
                             && c.min_safety_factor.is_none_or(|m| sf[k] >= m)
                             && c.max_length_m.is_none_or(|m| ls[k] <= m)));
                 let dist = metric(cx[j], ch[j]);
-                if ok && best.is_none_or(|b| dist < b.2) {
+                if ok && best.is_none_or(|b| dist < b.1) {
+                    best = Some((j, dist));
+                }
+            }
+            best
+        };
+        // a lower bound of the metric over column i: the distance to its box
+        let box_distance = |i: usize| {
+            let [x0, x1, h0, h1] = g.bounds[i];
+            if x0 > x1 {
+                return f64::INFINITY;
+            }
+            let (dx, dh) = (x - x.clamp(x0, x1), h - h.clamp(h0, h1));
+            wx * dx * dx + wh * dh * dh
+        };
+        let lower: Vec<f64> = (0..g.n_d())
+            .map(|i| {
+                if in_range(t.diameters[i]) {
+                    box_distance(i)
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .collect();
+        let bound = (0..g.n_d())
+            .min_by(|&a, &b| lower[a].total_cmp(&lower[b]))
+            .and_then(column_best)
+            .map_or(f64::INFINITY, |(_, d)| d);
+        let mut best: Option<(usize, usize, f64)> = None;
+        for i in 0..g.n_d() {
+            if !in_range(t.diameters[i]) || lower[i] > bound {
+                continue;
+            }
+            if let Some((j, dist)) = column_best(i) {
+                if best.is_none_or(|b| dist < b.2) {
                     best = Some((i, j, dist));
                 }
             }
@@ -126,8 +158,11 @@ impl<'a> Engine<'a> {
         })
     }
 
-    /// On the maxima curve: minimise along D with L = L_max(D), each H_max root started from
-    /// the database's maxima row.
+    /// On the maxima curve: minimise along D with L = L_max(D). The curve between grid
+    /// columns is the cubic through the database's maxima row ([`super::grid::Grid::top_at`];
+    /// each column is a model solve), so the minimisation costs no march; the design at the
+    /// minimiser is then solved on the model (its H_max root started from the row). Where the
+    /// row cannot be interpolated, each evaluation is a model solve instead.
     fn along_maxima(
         &self,
         q: &Query,
@@ -137,10 +172,16 @@ impl<'a> Engine<'a> {
         let g = &self.grid;
         let t = g.table;
         let top = Line::new(|d| Ok(self.reach(&self.model(d)?)));
-        let f = |d: f64| {
-            top.value(d, NO_DESIGN_COST, |r| {
-                metric(r.top_solution.drift_m, r.top_solution.altitude_m)
-            })
+        let (da, db) = cell.d_span;
+        let interpolated = [da, cell.d, db].iter().all(|&d| g.top_at(d).is_some());
+        let f = |d: f64| -> Result<f64> {
+            if interpolated {
+                Ok(g.top_at(d).map_or(NO_DESIGN_COST, |(x, h, _)| metric(x, h)))
+            } else {
+                top.value(d, NO_DESIGN_COST, |r| {
+                    metric(r.top_solution.drift_m, r.top_solution.altitude_m)
+                })
+            }
         };
         // Started on the parabola through the maxima row's distances. L_max and X_max carry
         // mm of noise (the tether meets the ground tangentially, see the module doc), so a
@@ -155,7 +196,6 @@ impl<'a> Engine<'a> {
                 parabola_vertex([p(bi - 1), p(bi), p(bi + 1)])
             })
             .flatten();
-        let (da, db) = cell.d_span;
         match minimise::brent_near(f, da, db, guess, 0.3 * g.step(), 1e-4, 100) {
             Ok(mn) => Ok(top
                 .at(mn.x)?
