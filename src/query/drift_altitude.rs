@@ -136,7 +136,8 @@ impl<'a> Engine<'a> {
             m.is_finite() && ((k > 0 && smaller(k - 1)) || (k + 1 < seeds.len() && smaller(k + 1)))
         };
         for (k, &dc) in seeds.iter().enumerate() {
-            if !explained[k] && !(brackets.len() + found.len() > 0 && flank(k)) {
+            let on_a_flank = !(brackets.is_empty() && found.is_empty()) && flank(k);
+            if !explained[k] && !on_a_flank {
                 if let Some(ab) = self.drift_bracket(dc, &g)? {
                     brackets.push(ab);
                 }

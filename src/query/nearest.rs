@@ -132,8 +132,8 @@ impl<'a> Engine<'a> {
             .and_then(column_best)
             .map_or(f64::INFINITY, |(_, d)| d);
         let mut best: Option<(usize, usize, f64)> = None;
-        for i in 0..g.n_d() {
-            if !in_range(t.diameters[i]) || lower[i] > bound {
+        for (i, &lower_i) in lower.iter().enumerate() {
+            if !in_range(t.diameters[i]) || lower_i > bound {
                 continue;
             }
             if let Some((j, dist)) = column_best(i) {
