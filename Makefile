@@ -1,7 +1,7 @@
 # Thin wrappers over cargo and the binary. `make` = `make check` = what CI runs.
 CARGO ?= cargo
 
-.PHONY: check fmt fmt-check lint test test-unit test-cli proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc equivalence equivalence-record clean
+.PHONY: check fmt fmt-check lint test test-unit test-cli proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc equivalence equivalence-record bench-db bench-query clean
 
 check: fmt-check lint test
 
@@ -52,11 +52,17 @@ figures: db
 bench:
 	$(CARGO) bench --bench forward
 
-# 10,000 random targets (seed 11) against the default database (built if missing); the batch
-# prints its own timing.
+# Scaling tables (BENCHMARKS.md): database build time against cells and threads; batch time
+# against rows (1k, 10k, 100k of examples/targets, seed 11) and per kind of target; one query
+# in a fresh process; each with its peak RSS.
+bench-db:
+	bash benches/scaling.sh db
+
 bench-batch:
-	$(CARGO) run --release --example targets -- 10000 11 > target/targets-10k.csv
-	$(CARGO) run --release -- batch target/targets-10k.csv -o target/targets-10k-results.csv
+	bash benches/scaling.sh batch
+
+bench-query:
+	bash benches/scaling.sh query
 
 convergence:
 	$(CARGO) run --release --example convergence

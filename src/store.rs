@@ -231,7 +231,8 @@ pub fn read_metadata(path: &Path) -> Result<DbMetadata> {
     })
 }
 
-/// The Parquet files of a database: `path` itself, or every `*.parquet` in it if a directory.
+/// The Parquet files of a database: `path` itself, or every `*.parquet` in it if a directory
+/// (hidden files, such as the temporary file of a shard being written, excluded).
 ///
 /// # Errors
 /// [`Error::Database`] when the path is missing or the directory holds none.
@@ -241,6 +242,11 @@ pub fn database_files(path: &Path) -> Result<Vec<PathBuf>> {
             .map_err(|e| Error::Database(format!("{}: {e}", path.display())))?
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| p.extension().is_some_and(|x| x == "parquet"))
+            // not the temporary files of a write in progress (or killed): `.name.tmp-…`
+            .filter(|p| {
+                !p.file_name()
+                    .is_some_and(|n| n.to_string_lossy().starts_with('.'))
+            })
             .collect();
         files.sort();
         if files.is_empty() {

@@ -217,3 +217,69 @@ print("ok", len(df), top["altitude_m"][0])
 "#;
     assert!(common::python(script, &path).starts_with("ok 36"));
 }
+
+#[test]
+fn the_local_shard_script_runs_shards_in_parallel_and_queries_match_the_one_file_build() {
+    // deploy/local/build-shards.sh: the same commands a Slurm array or a Kubernetes Indexed
+    // Job runs, as N processes at once into one directory
+    let dir = tempfile::tempdir().unwrap();
+    let grid = [
+        "--d-min-m",
+        "4",
+        "--d-max-m",
+        "7",
+        "--d-step-m",
+        "0.1",
+        "--length-samples",
+        "11",
+    ];
+    let one = dir.path().join("one.parquet");
+    Command::cargo_bin("aerostat")
+        .unwrap()
+        .arg("build")
+        .args(grid)
+        .arg("-o")
+        .arg(&one)
+        .assert()
+        .success();
+    let shards = dir.path().join("shards");
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("deploy/local/build-shards.sh");
+    let status = std::process::Command::new("bash")
+        .arg(&script)
+        .arg("4")
+        .arg(&shards)
+        .args(grid)
+        .env("AEROSTAT", env!("CARGO_BIN_EXE_aerostat"))
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let files = std::fs::read_dir(&shards).unwrap().count();
+    assert_eq!(files, 4, "one file per shard, no temporary file left");
+    let (a, b) = (store::load(&one).unwrap(), store::load(&shards).unwrap());
+    assert_eq!((a.tether_length_m, a.values), (b.tether_length_m, b.values));
+    // a stray temporary file of a write in progress is not part of the database
+    std::fs::write(
+        shards.join(".shard-1-of-4.parquet.tmp-1.parquet"),
+        b"partial",
+    )
+    .unwrap();
+    for target in [
+        ["--x-m", "900", "--h-m", "1000"],
+        ["--l-m", "1500", "--x-m", "700"],
+    ] {
+        let answer = |db: &Path| {
+            Command::cargo_bin("aerostat")
+                .unwrap()
+                .args(["query", "--json"])
+                .args(target)
+                .arg("--db")
+                .arg(db)
+                .output()
+                .unwrap()
+        };
+        let (x, y) = (answer(&one), answer(&shards));
+        assert_eq!(x.status.code(), y.status.code());
+        assert!(!x.stdout.is_empty());
+        assert_eq!(x.stdout, y.stdout, "{target:?}");
+    }
+}
