@@ -82,7 +82,16 @@ PY
 query)
   db="$work/default.parquet"
   [ -f "$db" ] || "$bin" build -o "$db" > /dev/null
-  read -r t m < <(measure 30 "$bin" query --x-m 4000 --h-m 4000 --db "$db")
+  # process start-up is a large part of a query: hyperfine (Debian's package) times it
+  # without a wrapper process; without it, the wrapper's own cost is in the figure
+  if command -v hyperfine > /dev/null; then
+    hyperfine -N -w 3 -r 30 --export-json "$work/query.json" \
+      "$bin query --x-m 4000 --h-m 4000 --db $db" > /dev/null 2>&1 || true
+    t=$(python3 -c "import json; print(json.load(open('$work/query.json'))['results'][0]['median'])")
+  else
+    read -r t _ < <(measure 30 "$bin" query --x-m 4000 --h-m 4000 --db "$db")
+  fi
+  read -r _ m < <(measure 3 "$bin" query --x-m 4000 --h-m 4000 --db "$db")
   echo "| one query in a fresh process (X = H = 4000 m) | median $(awk -v t="$t" 'BEGIN {printf "%.1f", t * 1000}') ms | peak RSS $m MB |"
   ;;
 esac

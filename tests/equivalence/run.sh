@@ -1,7 +1,14 @@
 #!/usr/bin/env bash
 # Behaviour-equivalence check: runs the release binary on fixed inputs and compares a checksum
-# of every output with tests/equivalence/reference.sha256 (recorded from the main before a
-# refactor). `make equivalence` runs it; `make equivalence-record` rewrites the reference.
+# of every output with tests/equivalence/reference.sha256. `make equivalence` runs it; `make
+# equivalence-record` rewrites the reference (after a change of output that is intended).
+#
+#   tests/equivalence/run.sh [check|record|outputs]
+#
+# `outputs` only writes the outputs, for tests/equivalence/compare.py, which compares two runs
+# by value (for changes meant to move numbers within their tolerances). AEROSTAT_BIN (default
+# target/release/aerostat) and EQUIVALENCE_OUT (default target/equivalence) pick another
+# binary, e.g. one built from an older commit, and another output folder.
 #
 # Outputs: the default database's rows and metadata (without the build time), the paper and
 # example batches, a 10,000-target batch (examples/targets, seed 11) in CSV and Parquet,
@@ -9,8 +16,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 mode=${1:-check}
-out=target/equivalence
-bin=target/release/aerostat
+out=${EQUIVALENCE_OUT:-target/equivalence}
+bin=${AEROSTAT_BIN:-target/release/aerostat}
 rm -rf "$out"
 mkdir -p "$out"
 cargo build --release --quiet --bins --examples
@@ -53,7 +60,9 @@ done
 "$bin" plot verify --length-m 1000 -o "$out/verify.png"
 rm "$db"
 (cd "$out" && sha256sum -- * | LC_ALL=C sort -k2) > "$out/../equivalence.sha256" && mv "$out/../equivalence.sha256" "$out/sha256"
-if [ "$mode" = record ]; then
+if [ "$mode" = outputs ]; then
+  echo "equivalence: $(wc -l < "$out/sha256") outputs in $out"
+elif [ "$mode" = record ]; then
   cp "$out/sha256" tests/equivalence/reference.sha256
   echo "equivalence: reference recorded ($(wc -l < "$out/sha256") outputs)"
 elif diff -u tests/equivalence/reference.sha256 "$out/sha256"; then
