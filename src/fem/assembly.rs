@@ -27,6 +27,20 @@ pub(super) struct State {
 }
 
 impl Problem {
+    /// The mesh of `n` equal elements of the design's tether, `length_m` long, with
+    /// `gauss_points` Gauss–Legendre points per element for the drag loads.
+    pub(super) fn new(model: &Model, length_m: f64, n: usize, gauss_points: usize) -> Self {
+        Self {
+            element: Element {
+                length_m: length_m / n as f64,
+                axial_stiffness_n: model.axial_stiffness_n,
+                weight_n_per_m: model.tether_weight_n_per_m,
+            },
+            n,
+            gauss: crate::numerics::quadrature::gauss_legendre(gauss_points.max(1)),
+        }
+    }
+
     pub(super) fn position(&self, u: &[f64], node: usize) -> (f64, f64) {
         if node == 0 {
             (0.0, 0.0)
@@ -294,22 +308,12 @@ impl System for Loaded<'_> {
 mod jacobian_check {
     use super::*;
     use crate::config::Config;
-    use crate::numerics::quadrature::gauss_legendre;
 
     #[test]
     fn assembled_jacobian_matches_finite_differences_of_the_residual() {
         let model = Model::new(&Config::default()).unwrap();
         let (n, length_m) = (20, 1000.0);
-        let element = Element {
-            length_m: length_m / n as f64,
-            axial_stiffness_n: model.axial_stiffness_n,
-            weight_n_per_m: model.tether_weight_n_per_m,
-        };
-        let p = Problem {
-            element,
-            n,
-            gauss: gauss_legendre(8),
-        };
+        let p = Problem::new(&model, length_m, n, 8);
         let u = super::super::test_start(&model, length_m, n);
         let forces = p.solve_elements(&u, &[]).unwrap();
         let st = State {

@@ -54,8 +54,8 @@ use serde::Serialize;
 
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::numerics::linear;
 use crate::numerics::newton::{self, NewtonOptions, NewtonOutcome};
-use crate::numerics::{linear, quadrature};
 use crate::tether::{norm, Node};
 
 use assembly::{Loaded, Problem, State};
@@ -156,16 +156,8 @@ pub fn solve(
 ) -> Result<FemSolution> {
     validate(length_m, options)?;
     let n = options.elements;
-    let element = Element {
-        length_m: length_m / n as f64,
-        axial_stiffness_n: model.axial_stiffness_n,
-        weight_n_per_m: model.tether_weight_n_per_m,
-    };
-    let problem = Problem {
-        element,
-        n,
-        gauss: quadrature::gauss_legendre(options.gauss_points.max(1)),
-    };
+    let problem = Problem::new(model, length_m, n, options.gauss_points);
+    let element = problem.element;
     // Start, relax by force marches (cheap, robust), then Newton to quadratic convergence.
     let start = match options.start {
         Start::Continuous => start_shape.and_then(|nodes| element_ends(nodes, n)),
