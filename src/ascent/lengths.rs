@@ -1,10 +1,10 @@
 //! Many released lengths of one balloon at once, as the design sweep needs them: each length's
 //! path parameter u (L(u) = l, H = D/2 + (H_max − D/2)(1 − (1 − u)²)) is predicted from the
-//! lengths solved before it (quadratic inverse interpolation), bracketed tightly around the
-//! prediction and finished by Brent–Dekker ([`crate::numerics::root::zero`]) to the same
-//! tolerance as [`super::at_length`]; the march at the root is kept, not redone. A smooth
-//! L(u) makes the prediction good to a small part of the spacing, so a length costs 3–5
-//! marches instead of the ~11 of a cold Brent search on [u_prev, 1].
+//! lengths solved before it (cubic inverse interpolation) and finished by secant steps along
+//! the predicted slope, Brent–Dekker ([`crate::numerics::root::zero`]) on the bracket where
+//! they stall; the march at the root is kept, not redone. A smooth L(u) makes the prediction
+//! good to a small part of the spacing, so a length costs about 2 marches instead of the ~11
+//! of a cold Brent search on [u_prev, 1].
 
 use std::cell::RefCell;
 
@@ -64,12 +64,12 @@ pub fn at_lengths(model: &Model, reach: &Reach, lengths_m: &[f64]) -> Vec<Result
         .collect()
 }
 
-/// u at length `l` and du/dl there, by inverse interpolation through the last three solved
-/// (l, u) pairs (the last two and (L_max, 1) at first).
+/// u at length `l` and du/dl there, by inverse interpolation (cubic) through the last four
+/// solved (l, u) pairs (fewer and (L_max, 1) at first).
 fn predict(solved: &[(f64, f64)], l: f64, max_length_m: f64) -> (f64, f64) {
     let n = solved.len();
-    let mut pts: Vec<(f64, f64)> = solved[n.saturating_sub(3)..].to_vec();
-    if pts.len() < 3 {
+    let mut pts: Vec<(f64, f64)> = solved[n.saturating_sub(4)..].to_vec();
+    if pts.len() < 4 {
         pts.push((max_length_m, 1.0));
     }
     // Lagrange in l through the points (distinct lengths), and its derivative
@@ -99,8 +99,8 @@ fn predict(solved: &[(f64, f64)], l: f64, max_length_m: f64) -> (f64, f64) {
 }
 
 /// The root of `at` (residual L(u) − l and the march) from `guess`: secant steps, the first
-/// along the predicted slope du/dl, until the residual is below 1e-11 of the length (the
-/// sweep's rows then agree with a bracketed Brent search to ~1e-11); a step that leaves the
+/// along the predicted slope du/dl, until the residual is below 1e-10 of the length (the
+/// sweep's rows then agree with a bracketed Brent search to ~5e-10, tested); a step that leaves the
 /// bracket [u_lo, 1] or a residual that will not shrink (the march's own noise) hands over to
 /// Brent–Dekker on the bracket of evaluated points, to the tolerance of
 /// [`super::at_length`]. The march at the root is the one evaluated there.
@@ -136,7 +136,7 @@ fn solve(
             .and_then(|k| k.2.clone())
     };
     let fail = || failure.borrow_mut().take();
-    let close_enough = 1e-11 * l.max(1.0);
+    let close_enough = 1e-10 * l.max(1.0);
     // the bracket: u_lo lies below the root (a shorter length's root), 1 at or above it
     let (mut below, mut above) = ((u_lo, f64::NAN), (1.0, f64::NAN));
     let (mut u0, mut r0) = (guess, eval(guess));
