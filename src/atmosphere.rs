@@ -99,9 +99,52 @@ pub fn sutherland_viscosity_pa_s(temperature_k: f64) -> f64 {
         / (temperature_k + SUTHERLAND_CONSTANT_K)
 }
 
-/// Power-law boundary-layer wind v(h) = v_ref (max(h, h_floor)/h_ref)^α (paper Eq 6; the floor
-/// is HATASIM's, 0.1 m, or 0 for the `paper` profile).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A measured wind profile: speeds at heights above ground, linear in height between points,
+/// the first point's speed below it and the last point's above it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WindTable {
+    heights_m: Vec<f64>,
+    speeds_m_per_s: Vec<f64>,
+}
+
+impl WindTable {
+    /// The profile through `heights_m` (strictly increasing, ≥ 0) and `speeds_m_per_s` (as
+    /// many, finite, ≥ 0); [`crate::config::Config::validate`] checks both.
+    pub fn new(heights_m: &[f64], speeds_m_per_s: &[f64]) -> Self {
+        Self {
+            heights_m: heights_m.to_vec(),
+            speeds_m_per_s: speeds_m_per_s.to_vec(),
+        }
+    }
+
+    /// Wind speed at `height_m` above ground [m/s].
+    pub fn speed_m_per_s(&self, height_m: f64) -> f64 {
+        let (h, v) = (&self.heights_m, &self.speeds_m_per_s);
+        let n = h.len();
+        if n == 0 {
+            return 0.0;
+        }
+        if height_m <= h[0] {
+            return v[0];
+        }
+        if height_m >= h[n - 1] {
+            return v[n - 1];
+        }
+        let k = h.partition_point(|&x| x <= height_m); // h[k-1] ≤ height < h[k]
+        let w = (height_m - h[k - 1]) / (h[k] - h[k - 1]);
+        v[k - 1] + w * (v[k] - v[k - 1])
+    }
+
+    /// The highest point of the profile [m above ground]: above it the wind is its speed there.
+    pub fn top_m(&self) -> f64 {
+        self.heights_m.last().copied().unwrap_or(0.0)
+    }
+}
+
+/// The wind at a height: the power-law boundary layer v(h) = v_ref (max(h, h_floor)/h_ref)^α
+/// (paper Eq 6; the floor is HATASIM's, 0.1 m, or 0 for the `paper` profile), or a measured
+/// table ([`WindTable`], with the same floor).
+#[derive(Debug, Clone, PartialEq)]
 pub struct WindProfile {
     /// v_ref [m/s].
     pub reference_speed_m_per_s: f64,
@@ -111,12 +154,18 @@ pub struct WindProfile {
     pub shear_exponent: f64,
     /// Heights below this are taken at this height [m above ground].
     pub floor_m: f64,
+    /// A measured profile used instead of the power law, if any.
+    pub table: Option<std::sync::Arc<WindTable>>,
 }
 
 impl WindProfile {
-    /// Wind speed at `height_m` above ground [m/s]; 0 at or below the ground when the floor is 0.
+    /// Wind speed at `height_m` above ground [m/s]; for the power law, 0 at or below the
+    /// ground when the floor is 0.
     pub fn speed_m_per_s(&self, height_m: f64) -> f64 {
         let h = height_m.max(self.floor_m);
+        if let Some(t) = &self.table {
+            return t.speed_m_per_s(h);
+        }
         if h <= 0.0 || self.reference_speed_m_per_s == 0.0 {
             return 0.0;
         }
@@ -187,6 +236,7 @@ mod tests {
             reference_height_m: 10.0,
             shear_exponent: 0.2,
             floor_m: 0.1,
+            table: None,
         };
         assert_eq!(w.speed_m_per_s(10.0), 3.0);
         assert_relative_eq!(
@@ -197,5 +247,30 @@ mod tests {
         assert_eq!(w.speed_m_per_s(-1.0), w.speed_m_per_s(0.1));
         let bare = WindProfile { floor_m: 0.0, ..w };
         assert_eq!(bare.speed_m_per_s(0.0), 0.0);
+    }
+
+    #[test]
+    fn a_table_is_linear_between_its_points_and_flat_beyond_its_ends() {
+        let t = WindTable::new(&[10.0, 100.0, 1000.0], &[2.0, 5.0, 8.0]);
+        assert_eq!(t.speed_m_per_s(0.0), 2.0);
+        assert_eq!(t.speed_m_per_s(10.0), 2.0);
+        assert_relative_eq!(t.speed_m_per_s(55.0), 3.5, max_relative = 1e-15);
+        assert_eq!(t.speed_m_per_s(100.0), 5.0);
+        assert_relative_eq!(t.speed_m_per_s(550.0), 6.5, max_relative = 1e-15);
+        assert_eq!(t.speed_m_per_s(5000.0), 8.0);
+        assert_eq!(t.top_m(), 1000.0);
+        // through a profile the floor still applies
+        let w = WindProfile {
+            reference_speed_m_per_s: 3.0,
+            reference_height_m: 10.0,
+            shear_exponent: 0.2,
+            floor_m: 0.1,
+            table: Some(std::sync::Arc::new(WindTable::new(
+                &[0.0, 1.0],
+                &[0.0, 1.0],
+            ))),
+        };
+        assert_relative_eq!(w.speed_m_per_s(0.0), 0.1, max_relative = 1e-15);
+        assert_relative_eq!(w.speed_m_per_s(0.5), 0.5, max_relative = 1e-15);
     }
 }

@@ -75,6 +75,7 @@ mod tests {
             reference_height_m: 10.0,
             shear_exponent: 0.2,
             floor_m: 0.1,
+            table: None,
         }
     }
 

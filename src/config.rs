@@ -78,7 +78,25 @@ impl Tether {
     }
 }
 
-/// The power-law wind profile (paper Eq 6).
+/// Which wind profile a design flies in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WindProfileKind {
+    /// The power law of paper Eq 6 (default).
+    #[default]
+    Power,
+    /// A measured profile: `heights_m`/`speeds_m_per_s`, or read from `profile_file`.
+    Table,
+}
+
+impl WindProfileKind {
+    /// Whether this is the default power law (left out of serialised configs).
+    pub fn is_power(&self) -> bool {
+        *self == WindProfileKind::Power
+    }
+}
+
+/// The wind: the power-law profile (paper Eq 6), or a measured table.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Wind {
@@ -88,6 +106,21 @@ pub struct Wind {
     pub reference_height_m: f64,
     /// Shear exponent α [-]. Default 0.2.
     pub shear_exponent: f64,
+    /// `power` (default) or `table`.
+    #[serde(skip_serializing_if = "WindProfileKind::is_power")]
+    pub profile: WindProfileKind,
+    /// A measured profile's CSV file (columns `height_m,speed_m_per_s`, heights above ground),
+    /// relative to the config file; read into `heights_m` and `speeds_m_per_s`, which then
+    /// record it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub profile_file: Option<std::path::PathBuf>,
+    /// A measured profile's heights, strictly increasing and ≥ 0 [m above ground]. Linear in
+    /// height between points; below the first point its speed, above the last the last speed.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub heights_m: Vec<f64>,
+    /// The speeds at `heights_m`, finite and ≥ 0 [m/s].
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub speeds_m_per_s: Vec<f64>,
 }
 
 impl Default for Wind {
@@ -96,7 +129,112 @@ impl Default for Wind {
             reference_speed_m_per_s: 3.0,
             reference_height_m: 10.0,
             shear_exponent: 0.2,
+            profile: WindProfileKind::Power,
+            profile_file: None,
+            heights_m: Vec::new(),
+            speeds_m_per_s: Vec::new(),
         }
+    }
+}
+
+impl Wind {
+    /// The measured profile, for a `table` wind.
+    pub fn table(&self) -> Option<crate::atmosphere::WindTable> {
+        (self.profile == WindProfileKind::Table)
+            .then(|| crate::atmosphere::WindTable::new(&self.heights_m, &self.speeds_m_per_s))
+    }
+
+    /// Use the measured profile in the CSV file `path` (columns `height_m,speed_m_per_s`).
+    ///
+    /// # Errors
+    /// [`Error::Config`] for a file that cannot be read, lacks a column or has a cell that is
+    /// not a number, naming the file and the row.
+    pub fn load_profile_file(&mut self, path: &Path) -> Result<()> {
+        let bad = |why: String| Error::Config(format!("wind profile {}: {why}", path.display()));
+        let mut reader = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .from_path(path)
+            .map_err(|e| bad(format!("cannot read ({e})")))?;
+        let header = reader
+            .headers()
+            .map_err(|e| bad(format!("no header ({e})")))?
+            .clone();
+        let column = |name: &str| {
+            header.iter().position(|h| h == name).ok_or_else(|| {
+                bad(format!(
+                    "no column {name} (the columns are height_m,speed_m_per_s)"
+                ))
+            })
+        };
+        let (hc, vc) = (column("height_m")?, column("speed_m_per_s")?);
+        let (mut heights, mut speeds) = (Vec::new(), Vec::new());
+        for (k, record) in reader.records().enumerate() {
+            let row = k + 1;
+            let record = record.map_err(|e| bad(format!("row {row}: {e}")))?;
+            let cell = |c: usize, name: &str| -> Result<f64> {
+                let text = record.get(c).unwrap_or("");
+                text.parse::<f64>()
+                    .map_err(|_| bad(format!("row {row}: {name} = \"{text}\" is not a number")))
+            };
+            heights.push(cell(hc, "height_m")?);
+            speeds.push(cell(vc, "speed_m_per_s")?);
+        }
+        self.profile = WindProfileKind::Table;
+        self.profile_file = Some(path.to_path_buf());
+        self.heights_m = heights;
+        self.speeds_m_per_s = speeds;
+        Ok(())
+    }
+
+    /// Check a measured profile: at least two points, as many speeds as heights, heights
+    /// finite, ≥ 0 and strictly increasing, speeds finite and ≥ 0; and that a power-law wind
+    /// has no points.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the row (`wind.heights_m[k]`, 0-based).
+    fn validate_profile(&self) -> Result<()> {
+        let invalid = |field: String, value: f64, expected: String| Error::InvalidParameter {
+            field,
+            value,
+            expected,
+        };
+        if self.profile == WindProfileKind::Power {
+            if !self.heights_m.is_empty() || !self.speeds_m_per_s.is_empty() {
+                return Err(invalid(
+                    "wind.profile".into(),
+                    f64::NAN,
+                    "\"table\" when heights_m / speeds_m_per_s are given".into(),
+                ));
+            }
+            return Ok(());
+        }
+        let (h, v) = (&self.heights_m, &self.speeds_m_per_s);
+        if h.len() != v.len() || h.len() < 2 {
+            return Err(invalid(
+                "wind.heights_m".into(),
+                h.len() as f64,
+                format!(
+                    "at least two points, with as many speeds ({} given) as heights (that many given)",
+                    v.len()
+                ),
+            ));
+        }
+        for (k, (&hk, &vk)) in h.iter().zip(v).enumerate() {
+            non_negative(&format!("wind.heights_m[{k}]"), hk)?;
+            non_negative(&format!("wind.speeds_m_per_s[{k}]"), vk)?;
+            if k > 0 && hk <= h[k - 1] {
+                return Err(invalid(
+                    format!("wind.heights_m[{k}]"),
+                    hk,
+                    format!(
+                        "strictly increasing: > {} (profile row {})",
+                        h[k - 1],
+                        k + 1
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 }
 
@@ -321,7 +459,21 @@ impl Config {
     pub fn from_toml_file(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| Error::Config(format!("cannot read {}: {e}", path.display())))?;
-        toml::from_str(&text).map_err(|e| Error::Config(format!("{}: {e}", path.display())))
+        let mut config: Config =
+            toml::from_str(&text).map_err(|e| Error::Config(format!("{}: {e}", path.display())))?;
+        if let Some(file) = config.wind.profile_file.clone() {
+            if !config.wind.heights_m.is_empty() || !config.wind.speeds_m_per_s.is_empty() {
+                return Err(Error::Config(format!(
+                    "{}: [wind] gives both profile_file and heights_m/speeds_m_per_s: give one",
+                    path.display()
+                )));
+            }
+            // relative to the config file
+            let resolved = path.parent().map_or(file.clone(), |dir| dir.join(&file));
+            config.wind.load_profile_file(&resolved)?;
+            config.wind.profile_file = Some(file);
+        }
+        Ok(config)
     }
 
     /// Check every parameter's range (not yet whether the balloon flies: that is physics).
@@ -342,6 +494,7 @@ impl Config {
         non_negative("wind.reference_speed_m_per_s", w.reference_speed_m_per_s)?;
         positive("wind.reference_height_m", w.reference_height_m)?;
         within("wind.shear_exponent", w.shear_exponent, 0.0, 1.0)?;
+        w.validate_profile()?;
         within(
             "site.ground_altitude_m",
             self.site.ground_altitude_m,

@@ -55,6 +55,7 @@ impl Model {
             reference_height_m: w.reference_height_m,
             shear_exponent: w.shear_exponent,
             floor_m: 0.0,
+            table: w.table().map(std::sync::Arc::new),
         };
         Ok(Self {
             atmosphere: Atmosphere::new(
@@ -62,11 +63,11 @@ impl Model {
                 options.atmosphere_exponents,
                 g,
             ),
-            balloon_wind,
             tether_wind: WindProfile {
                 floor_m: options.wind_floor_m,
-                ..balloon_wind
+                ..balloon_wind.clone()
             },
+            balloon_wind,
             tether_weight_n_per_m: config.tether.weight_per_length_n_per_m(g),
             axial_stiffness_n: config.tether.axial_stiffness_n(),
             tether_area_m2: config.tether.area_m2(),

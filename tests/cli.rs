@@ -408,3 +408,184 @@ mod verify {
             .stderr(predicate::str::contains("L_max for this balloon is"));
     }
 }
+
+mod wind_profile {
+    use super::*;
+
+    fn file(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+
+    fn fails(args: &[&str], message: &str) {
+        aerostat()
+            .args(args)
+            .assert()
+            .code(2)
+            .stdout(predicate::str::is_empty())
+            .stderr(predicate::str::contains(message));
+    }
+
+    #[test]
+    fn a_measured_profile_from_a_file_or_a_config_flies_and_is_said_when_outflown() {
+        let dir = tempfile::tempdir().unwrap();
+        let csv = file(
+            dir.path(),
+            "site.csv",
+            "height_m,speed_m_per_s\n0,2\n100,4\n500,6\n",
+        );
+        let out = aerostat()
+            .args(["ascent", "--wind-profile"])
+            .arg(&csv)
+            .assert()
+            .success();
+        let text = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+        assert!(
+            text.contains("above the profile's last point (500 m)"),
+            "{text}"
+        );
+        // the same profile from a config file, the CSV relative to it, and inline
+        let toml = file(
+            dir.path(),
+            "site.toml",
+            "[wind]\nprofile = \"table\"\nprofile_file = \"site.csv\"\n",
+        );
+        let inline = file(
+            dir.path(),
+            "inline.toml",
+            "[wind]\nprofile = \"table\"\nheights_m = [0, 100, 500]\nspeeds_m_per_s = [2, 4, 6]\n",
+        );
+        let json = |args: &[&str], path: &Path| {
+            let o = aerostat()
+                .args(args)
+                .arg(path)
+                .arg("--json")
+                .output()
+                .unwrap();
+            assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+            let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+            v["summary"]["max_altitude_m"].as_f64().unwrap()
+        };
+        let a = json(&["ascent", "--wind-profile"], &csv);
+        assert_eq!(a, json(&["ascent", "--config"], &toml));
+        assert_eq!(a, json(&["ascent", "--config"], &inline));
+        assert_ne!(
+            a,
+            json(&["ascent", "--config"], &file(dir.path(), "p.toml", ""))
+        );
+        // `config` records the profile's points and file
+        aerostat()
+            .args(["config", "--config"])
+            .arg(&toml)
+            .assert()
+            .success()
+            .stdout(predicate::str::contains("profile = \"table\""))
+            .stdout(predicate::str::contains("heights_m = [0.0, 100.0, 500.0]"))
+            .stdout(predicate::str::contains("profile_file = \"site.csv\""));
+    }
+
+    #[test]
+    fn bad_profiles_are_errors_naming_the_row() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let flag = |name: &str, text: &str| file(d, name, text).to_str().unwrap().to_owned();
+        let cases = [
+            (
+                flag("down.csv", "height_m,speed_m_per_s\n0,2\n100,4\n90,5\n"),
+                "wind.heights_m[2] = 90 is invalid: must be strictly increasing: > 100 (profile row 3)",
+            ),
+            (
+                flag("neg.csv", "height_m,speed_m_per_s\n0,2\n100,-4\n"),
+                "wind.speeds_m_per_s[1] = -4 is invalid: must be finite and ≥ 0",
+            ),
+            (
+                flag("nan.csv", "height_m,speed_m_per_s\n0,NaN\n100,4\n"),
+                "wind.speeds_m_per_s[0] = NaN is invalid",
+            ),
+            (
+                flag("text.csv", "height_m,speed_m_per_s\n0,2\n100,x\n"),
+                "row 2: speed_m_per_s = \"x\" is not a number",
+            ),
+            (
+                flag("one.csv", "height_m,speed_m_per_s\n0,2\n"),
+                "wind.heights_m = 1 is invalid: must be at least two points",
+            ),
+            (
+                flag("cols.csv", "h,v\n0,2\n1,3\n"),
+                "no column height_m (the columns are height_m,speed_m_per_s)",
+            ),
+        ];
+        for (path, message) in &cases {
+            fails(&["ascent", "--wind-profile", path], message);
+        }
+        fails(
+            &[
+                "ascent",
+                "--wind-profile",
+                &d.join("none.csv").to_string_lossy(),
+            ],
+            "cannot read",
+        );
+        let both = flag(
+            "both.toml",
+            "[wind]\nprofile = \"table\"\nprofile_file = \"neg.csv\"\nheights_m = [0, 1]\nspeeds_m_per_s = [1, 1]\n",
+        );
+        fails(
+            &["ascent", "--config", &both],
+            "gives both profile_file and heights_m",
+        );
+        let power = flag(
+            "power.toml",
+            "[wind]\nheights_m = [0, 1]\nspeeds_m_per_s = [1, 1]\n",
+        );
+        fails(&["ascent", "--config", &power], "wind.profile");
+    }
+}
+
+#[test]
+fn a_database_built_in_a_measured_wind_answers_questions_in_that_wind_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("site.csv");
+    std::fs::write(&csv, "height_m,speed_m_per_s\n0,2\n100,4\n3000,9\n").unwrap();
+    let db = dir.path().join("db.parquet");
+    aerostat()
+        .args([
+            "build",
+            "--d-min-m",
+            "5",
+            "--d-max-m",
+            "7",
+            "--d-step-m",
+            "0.5",
+        ])
+        .args(["--length-samples", "11", "--wind-profile"])
+        .arg(&csv)
+        .arg("-o")
+        .arg(&db)
+        .assert()
+        .success();
+    // the same points through a config file that names the CSV relative to itself
+    let toml = dir.path().join("site.toml");
+    std::fs::write(
+        &toml,
+        "[wind]\nprofile = \"table\"\nprofile_file = \"site.csv\"\n",
+    )
+    .unwrap();
+    aerostat()
+        .args(["query", "--d-m", "6", "--l-m", "1000", "--db"])
+        .arg(&db)
+        .arg("--config")
+        .arg(&toml)
+        .assert()
+        .success();
+    // the power law is another wind: refused, naming the profile
+    aerostat()
+        .args(["query", "--d-m", "6", "--l-m", "1000", "--db"])
+        .arg(&db)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "wind.profile = \"table\" (database) vs – (query)",
+        ));
+}

@@ -422,3 +422,62 @@ mod finite_elements {
         );
     }
 }
+
+mod measured_wind {
+    use super::*;
+    use aerostat::config::WindProfileKind;
+
+    /// (H_max, L_max, X at L_max) and (H, X) at L = 1000 m of the Table 1 balloon.
+    fn answers(c: &Config) -> [f64; 5] {
+        let m = Model::new(c).unwrap();
+        let r = ascent::reach(&m, Method::Continuous, None).unwrap();
+        let p = ascent::profile(&m, Method::Continuous, 1000.0, Lookup::Root, 0.0).unwrap();
+        [
+            r.top.max_altitude_m,
+            r.top.max_length_m,
+            r.top.drift_at_max_length_m,
+            p.altitude_m,
+            p.drift_m,
+        ]
+    }
+
+    #[test]
+    fn a_table_sampling_the_power_law_every_metre_gives_the_power_laws_answers() {
+        let base = Config::default();
+        let w = &base.wind;
+        let mut c = base.clone();
+        c.wind.profile = WindProfileKind::Table;
+        c.wind.heights_m = (0..=3000).map(f64::from).collect();
+        c.wind.speeds_m_per_s = c
+            .wind
+            .heights_m
+            .iter()
+            .map(|&h| w.reference_speed_m_per_s * (h / w.reference_height_m).powf(w.shear_exponent))
+            .collect();
+        let (p, t) = (answers(&base), answers(&c));
+        for (k, (a, b)) in p.iter().zip(&t).enumerate() {
+            // linear between metres: the chord of h^0.2 is off by < 1e-4 relative above ~2 m
+            assert_relative_eq!(*a, *b, max_relative = 1e-4);
+            assert!(
+                a != b || k == 0,
+                "answer {k}: identical, the table cannot be in use"
+            );
+        }
+    }
+
+    #[test]
+    fn a_uniform_two_point_table_is_the_power_law_without_shear() {
+        let mut flat = Config::default();
+        flat.wind.shear_exponent = 0.0;
+        let mut table = Config::default();
+        table.wind.profile = WindProfileKind::Table;
+        table.wind.heights_m = vec![0.0, 100.0];
+        table.wind.speeds_m_per_s = vec![3.0, 3.0];
+        let (a, b) = (answers(&flat), answers(&table));
+        for (x, y) in a.iter().zip(&b) {
+            assert_relative_eq!(*x, *y, max_relative = 1e-12);
+        }
+        // and a table is not the power law: the sheared wind drifts the balloon farther
+        assert!(answers(&Config::default())[4] > a[4]);
+    }
+}

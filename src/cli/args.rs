@@ -195,6 +195,10 @@ pub struct DesignArgs {
     /// Wind shear exponent α [-] (Table 1: 0.2).
     #[arg(long, value_name = "ALPHA", allow_negative_numbers = true)]
     pub shear_exponent: Option<f64>,
+    /// A measured wind profile: CSV with columns height_m,speed_m_per_s (heights above
+    /// ground); linear between points, the end speeds beyond them. Replaces the power law.
+    #[arg(long, value_name = "FILE.csv")]
+    pub wind_profile: Option<PathBuf>,
     /// Ground altitude above sea level [m] (Table 1: 0).
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub ground_altitude_m: Option<f64>,
@@ -252,6 +256,9 @@ impl DesignArgs {
         set(&mut c.wind.reference_speed_m_per_s, self.wind_speed_m_per_s);
         set(&mut c.wind.reference_height_m, self.reference_height_m);
         set(&mut c.wind.shear_exponent, self.shear_exponent);
+        if let Some(path) = &self.wind_profile {
+            c.wind.load_profile_file(path)?;
+        }
         set(&mut c.site.ground_altitude_m, self.ground_altitude_m);
         set(&mut c.numerics.segment_length_m, self.segment_length_m);
         set(&mut c.numerics.initial_step_m, self.initial_step_m);

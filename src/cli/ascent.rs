@@ -22,6 +22,11 @@ pub fn run(a: args::AscentArgs) -> Result<u8> {
         writeln!(out)?;
         return Ok(0);
     }
-    write!(out, "{}", report::AscentReport(&result, a.out.as_deref()))?;
+    let wind_top = config.wind.table().map(|t| t.top_m());
+    write!(
+        out,
+        "{}",
+        report::AscentReport(&result, a.out.as_deref(), wind_top)
+    )?;
     Ok(0)
 }

@@ -115,6 +115,7 @@ pub fn run(p: args::ProfileArgs) -> Result<u8> {
             length_m: p.length_m,
             nodes: rows.len(),
             written: p.out.as_deref(),
+            wind_top: config.wind.table().map(|t| t.top_m()),
         }
     )?;
     Ok(0)

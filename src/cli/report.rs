@@ -21,8 +21,20 @@ pub fn limit_text(limit: AscentLimit) -> &'static str {
     }
 }
 
-/// The summary of an ascent; `written` is the CSV the path went to, if any.
-pub struct AscentReport<'a>(pub &'a Ascent, pub Option<&'a Path>);
+/// The summary of an ascent; `written` is the CSV the path went to, if any, and `wind_top` the
+/// highest point of a measured wind profile.
+pub struct AscentReport<'a>(pub &'a Ascent, pub Option<&'a Path>, pub Option<f64>);
+
+/// The line saying that the balloon flies above a measured profile's last point, if it does.
+fn above_profile(out: &mut Formatter<'_>, altitude_m: f64, wind_top: Option<f64>) -> fmt::Result {
+    match wind_top {
+        Some(top) if altitude_m > top => writeln!(
+            out,
+            "  wind: above the profile's last point ({top} m) the wind is taken as its speed there"
+        ),
+        _ => Ok(()),
+    }
+}
 
 impl Display for AscentReport<'_> {
     fn fmt(&self, out: &mut Formatter<'_>) -> fmt::Result {
@@ -78,6 +90,7 @@ impl Display for AscentReport<'_> {
             s.marches,
             s.evaluations
         )?;
+        above_profile(out, s.max_altitude_m, self.2)?;
         if let Some(path) = self.1 {
             writeln!(out, "  path written to {}", path.display())?;
         }
@@ -92,6 +105,7 @@ pub struct ProfileReport<'a> {
     pub length_m: f64,
     pub nodes: usize,
     pub written: Option<&'a Path>,
+    pub wind_top: Option<f64>,
 }
 
 impl Display for ProfileReport<'_> {
@@ -145,6 +159,7 @@ impl Display for ProfileReport<'_> {
             m.net_lift_n, m.balloon_drag_n
         )?;
         writeln!(out, "  nodes: {}", self.nodes)?;
+        above_profile(out, m.altitude_m, self.wind_top)?;
         if let Some(path) = self.written {
             writeln!(out, "  nodes written to {}", path.display())?;
         }

@@ -322,6 +322,8 @@ pub fn check_matches(table: &DesignTable, config: &Config, path: &Path) -> Resul
     let diffs: Vec<String> = parameter_differences(&table.meta.parameters, config)
         .into_iter()
         .filter(|d| !d.starts_with("balloon.diameter_m "))
+        // a measured wind is its points: the file they came from may be named another way
+        .filter(|d| !d.starts_with("wind.profile_file "))
         .collect();
     if diffs.is_empty() {
         Ok(())
