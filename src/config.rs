@@ -137,7 +137,31 @@ impl Default for Wind {
     }
 }
 
+/// What an output records of a measured wind: its points and the file they came from.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WindRecord {
+    /// `table`.
+    pub profile: WindProfileKind,
+    /// The CSV file the points were read from, if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub profile_file: Option<std::path::PathBuf>,
+    /// Heights [m above ground].
+    pub heights_m: Vec<f64>,
+    /// Speeds [m/s].
+    pub speeds_m_per_s: Vec<f64>,
+}
+
 impl Wind {
+    /// The record of a measured wind for an output (None for the power law).
+    pub fn record(&self) -> Option<WindRecord> {
+        (self.profile == WindProfileKind::Table).then(|| WindRecord {
+            profile: self.profile,
+            profile_file: self.profile_file.clone(),
+            heights_m: self.heights_m.clone(),
+            speeds_m_per_s: self.speeds_m_per_s.clone(),
+        })
+    }
+
     /// The measured profile, for a `table` wind.
     pub fn table(&self) -> Option<crate::atmosphere::WindTable> {
         (self.profile == WindProfileKind::Table)

@@ -57,6 +57,9 @@ pub struct Verification {
     pub max_shape_gap_m: f64,
     /// Largest tension gap of all pairs [%].
     pub max_tension_gap_percent: f64,
+    /// A measured wind's points (absent for the power law).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_profile: Option<crate::config::WindRecord>,
 }
 
 /// Per-method results.
@@ -214,6 +217,7 @@ pub fn compare(model: &Model, length_m: f64, options: &FemOptions) -> Result<Com
         gaps,
         max_shape_gap_m: all.iter().map(|g| g.shape_m).fold(0.0, f64::max),
         max_tension_gap_percent: all.iter().map(|g| g.tension_percent).fold(0.0, f64::max),
+        wind_profile: model.config.wind.record(),
     };
     Ok(Comparison {
         verification,

@@ -486,6 +486,56 @@ mod wind_profile {
     }
 
     #[test]
+    fn json_outputs_record_a_measured_wind_and_say_nothing_of_the_power_law() {
+        let dir = tempfile::tempdir().unwrap();
+        let csv = file(
+            dir.path(),
+            "site.csv",
+            "height_m,speed_m_per_s\n0,2\n100,4\n3000,9\n",
+        );
+        let json = |args: &[&str], table: bool| -> serde_json::Value {
+            let mut cmd = aerostat();
+            cmd.args(args).arg("--json");
+            if table {
+                cmd.arg("--wind-profile").arg(&csv);
+            }
+            let o = cmd.output().unwrap();
+            assert!(
+                o.status.code().is_some_and(|c| c <= 1),
+                "{}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+            serde_json::from_slice(&o.stdout).unwrap()
+        };
+        for (args, at) in [
+            (&["ascent"][..], "summary"),
+            (&["profile", "--length-m", "500"][..], "summary"),
+            (&["verify", "--length-m", "500", "--elements", "10"][..], ""),
+        ] {
+            let pick = |v: serde_json::Value| if at.is_empty() { v } else { v[at].clone() };
+            let w = pick(json(args, true))["wind_profile"].clone();
+            assert_eq!(w["profile"], "table", "{args:?}: {w}");
+            assert_eq!(
+                w["heights_m"],
+                serde_json::json!([0.0, 100.0, 3000.0]),
+                "{args:?}"
+            );
+            assert_eq!(
+                w["speeds_m_per_s"],
+                serde_json::json!([2.0, 4.0, 9.0]),
+                "{args:?}"
+            );
+            assert!(w["profile_file"]
+                .as_str()
+                .is_some_and(|f| f.ends_with("site.csv")));
+            assert!(
+                pick(json(args, false)).get("wind_profile").is_none(),
+                "{args:?}"
+            );
+        }
+    }
+
+    #[test]
     fn bad_profiles_are_errors_naming_the_row() {
         let dir = tempfile::tempdir().unwrap();
         let d = dir.path();

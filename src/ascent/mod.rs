@@ -114,6 +114,9 @@ pub struct AscentSummary {
     pub marches: usize,
     /// Segment or right-hand-side evaluations.
     pub evaluations: usize,
+    /// A measured wind's points (absent for the power law).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_profile: Option<crate::config::WindRecord>,
 }
 
 /// An ascent: summary and path (sorted by released length).
@@ -192,6 +195,7 @@ pub fn ascent(model: &Model, method: Method) -> Result<Ascent> {
             model: model.options.profile.name(),
             marches,
             evaluations,
+            wind_profile: model.config.wind.record(),
         },
         path,
     })

@@ -27,6 +27,8 @@ pub struct ProfileSummary {
     pub balloon_drag_n: f64,
     pub method: Method,
     pub model: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_profile: Option<aerostat::config::WindRecord>,
 }
 
 pub fn run(p: args::ProfileArgs) -> Result<u8> {
@@ -65,6 +67,7 @@ pub fn run(p: args::ProfileArgs) -> Result<u8> {
         balloon_drag_n: d.balloon_drag_n,
         method,
         model: model.options.profile.name(),
+        wind_profile: config.wind.record(),
     };
     #[derive(Serialize)]
     struct NodeRow {

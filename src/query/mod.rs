@@ -209,6 +209,7 @@ impl<'a> Engine<'a> {
             status,
             solutions,
             target: q.target,
+            wind_profile: self.config.wind.record(),
         })
     }
 }

@@ -278,6 +278,9 @@ pub struct Answer {
     pub solutions: Vec<Solution>,
     /// The question.
     pub target: Target,
+    /// A measured wind's points (absent for the power law).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_profile: Option<crate::config::WindRecord>,
 }
 
 pub(super) fn invalid(field: &str, value: f64, expected: &str) -> Error {
