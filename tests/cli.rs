@@ -8,6 +8,16 @@ fn aerostat() -> Command {
     Command::cargo_bin("aerostat").expect("binary built")
 }
 
+/// The command fails with exit 2, nothing on stdout, and `message` on stderr.
+fn fails_with(args: &[&str], message: &str) {
+    aerostat()
+        .args(args)
+        .assert()
+        .code(2)
+        .stdout(predicate::str::is_empty())
+        .stderr(predicate::str::contains(message));
+}
+
 fn json(args: &[&str]) -> serde_json::Value {
     let out = aerostat().args(args).output().unwrap();
     assert!(
@@ -227,15 +237,6 @@ mod profile {
 mod bad_input {
     use super::*;
 
-    fn fails_with(args: &[&str], message: &str) {
-        aerostat()
-            .args(args)
-            .assert()
-            .code(2)
-            .stdout(predicate::str::is_empty())
-            .stderr(predicate::str::contains(message));
-    }
-
     #[test]
     fn negative_zero_nan_and_infinite_values_name_the_field() {
         fails_with(
@@ -418,15 +419,6 @@ mod wind_profile {
         p
     }
 
-    fn fails(args: &[&str], message: &str) {
-        aerostat()
-            .args(args)
-            .assert()
-            .code(2)
-            .stdout(predicate::str::is_empty())
-            .stderr(predicate::str::contains(message));
-    }
-
     #[test]
     fn a_measured_profile_from_a_file_or_a_config_flies_and_is_said_when_outflown() {
         let dir = tempfile::tempdir().unwrap();
@@ -567,9 +559,9 @@ mod wind_profile {
             ),
         ];
         for (path, message) in &cases {
-            fails(&["ascent", "--wind-profile", path], message);
+            fails_with(&["ascent", "--wind-profile", path], message);
         }
-        fails(
+        fails_with(
             &[
                 "ascent",
                 "--wind-profile",
@@ -581,7 +573,7 @@ mod wind_profile {
             "both.toml",
             "[wind]\nprofile = \"table\"\nprofile_file = \"neg.csv\"\nheights_m = [0, 1]\nspeeds_m_per_s = [1, 1]\n",
         );
-        fails(
+        fails_with(
             &["ascent", "--config", &both],
             "gives both profile_file and heights_m",
         );
@@ -589,7 +581,7 @@ mod wind_profile {
             "power.toml",
             "[wind]\nheights_m = [0, 1]\nspeeds_m_per_s = [1, 1]\n",
         );
-        fails(&["ascent", "--config", &power], "wind.profile");
+        fails_with(&["ascent", "--config", &power], "wind.profile");
     }
 }
 
