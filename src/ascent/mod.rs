@@ -339,6 +339,48 @@ pub fn at_length(
     Ok((s, u))
 }
 
+/// The state of a balloon on more tether than it can lift (L > L_max): the **grounded**
+/// state. The balloon stands at H_max; the free part is the L_max configuration, meeting the
+/// ground tangentially; the other L − L_max of tether lies straight on the ground downwind of
+/// the anchor under the horizontal tension at touchdown, T_h (friction neglected), stretched
+/// by T_h/(E A). So the drift is X(L_max) + (L − L_max)(1 + T_h/(E A)), continuous at
+/// L = L_max, and the released length adds up to L. With no horizontal tension (no wind)
+/// the ground part lies slack at the anchor and the drift stays X(L_max). Tensions, stress
+/// and angles at the balloon are those at L_max; the tension at the anchor is T_h.
+///
+/// The nodes (when the top solution has them) are the free part's, moved downwind by the
+/// ground part, then the anchor.
+pub fn grounded_at(model: &Model, reach: &Reach, length_m: f64) -> TetherSolution {
+    let top = &reach.top_solution;
+    let ground_m = (length_m - top.released_length_m).max(0.0);
+    let horizontal_n = (top.tension_ground_n * top.angle_ground_rad.sin()).abs();
+    let laid_m = if horizontal_n > 0.0 {
+        ground_m * (1.0 + horizontal_n / model.axial_stiffness_n)
+    } else {
+        0.0
+    };
+    let mut s = top.clone();
+    s.released_length_m = top.released_length_m + ground_m;
+    s.deformed_length_m = top.deformed_length_m + laid_m;
+    s.drift_m = top.drift_m + laid_m;
+    s.tension_ground_n = horizontal_n;
+    s.angle_ground_rad = std::f64::consts::FRAC_PI_2;
+    s.vertical_force_ground_n = 0.0;
+    if !s.nodes.is_empty() {
+        for n in &mut s.nodes {
+            n.drift_m += laid_m;
+        }
+        s.nodes.push(crate::tether::Node {
+            arc_length_m: s.released_length_m,
+            drift_m: 0.0,
+            altitude_m: 0.0,
+            tension_n: horizontal_n,
+            angle_rad: std::f64::consts::FRAC_PI_2,
+        });
+    }
+    s
+}
+
 /// The equilibrium at released length `length_m`, with the tether nodes.
 ///
 /// # Errors

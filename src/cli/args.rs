@@ -44,6 +44,19 @@ pub enum Command {
     ///
     /// Example: aerostat batch queries/paper.csv -o results.csv
     Batch(BatchArgs),
+    /// One design (D, L) across a range of wind speeds: altitude, drift, tension, grounding.
+    ///
+    /// Example: aerostat envelope --d-m 8.4164 --l-m 6027.86 --wind-m-per-s 1:8
+    Envelope(super::envelope::EnvelopeArgs),
+    /// Robust inverse design: the smallest balloon (or shortest tether) meeting every
+    /// requirement at every wind speed of a range.
+    ///
+    /// Example: aerostat design --wind-m-per-s 2:5 --min-altitude-m 3000 --max-stress-pa 90e6
+    Design(super::design::DesignCommandArgs),
+    /// Robust designs for every row of a CSV of requirement sets.
+    ///
+    /// Example: aerostat design-batch queries/robust.csv -o robust-results.csv
+    DesignBatch(super::design::DesignBatchArgs),
     /// Figures (SVG or PNG by the extension of --out).
     #[command(subcommand)]
     Plot(PlotCommand),
@@ -397,6 +410,13 @@ pub struct BuildArgs {
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
+    /// A wind axis: the reference wind speeds [m/s] to build at, A:B (--wind-samples evenly
+    /// spaced) or a list 1,2,5,8 — every (D, L) row at each (column wind_speed_m_per_s).
+    #[arg(long, value_name = "SPEC", allow_negative_numbers = true)]
+    pub wind_m_per_s: Option<String>,
+    /// Speeds of an A:B wind axis.
+    #[arg(long, value_name = "N", default_value_t = 8)]
+    pub wind_samples: usize,
 }
 
 /// Metric flag.

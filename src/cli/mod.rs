@@ -7,6 +7,8 @@ mod ascent;
 mod batch;
 mod build;
 mod database;
+mod design;
+mod envelope;
 mod output;
 mod plot;
 mod profile;
@@ -30,6 +32,9 @@ pub fn run() -> Result<u8> {
         Command::Build(b) => build::run(b),
         Command::Query(q) => query::run(q),
         Command::Batch(b) => batch::run(b),
+        Command::Envelope(e) => envelope::run(e),
+        Command::Design(d) => design::run(d),
+        Command::DesignBatch(d) => design::batch(d),
         Command::Plot(p) => match p {
             args::PlotCommand::Ascent(a) => plot::ascent(a),
             args::PlotCommand::Map(a) => plot::map(a),

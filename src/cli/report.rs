@@ -273,3 +273,164 @@ impl Display for AnswerReport<'_> {
         Ok(())
     }
 }
+
+/// A wind envelope: one line per speed, then the worst case.
+pub struct EnvelopeReport<'a> {
+    pub design: &'a super::envelope::EnvelopeDesign,
+    pub rows: &'a [aerostat::envelope::EnvelopeRow],
+    pub worst: Option<&'a aerostat::envelope::Worst>,
+    pub written: Option<&'a Path>,
+}
+
+impl Display for EnvelopeReport<'_> {
+    fn fmt(&self, out: &mut Formatter<'_>) -> fmt::Result {
+        let d = self.design;
+        writeln!(
+            out,
+            "aerostat envelope: D = {} m, L = {} m, model {}, wind speeds at {} m{}",
+            d.diameter_m,
+            d.tether_length_m,
+            d.model,
+            d.reference_height_m,
+            if d.wind_profile.is_some() {
+                " (the measured profile scaled to each)"
+            } else {
+                ""
+            }
+        )?;
+        writeln!(
+            out,
+            "  {:>7} {:>9} {:>10} {:>10} {:>10} {:>10} {:>8} {:>7} {:>10} {:>10}",
+            "v m/s",
+            "status",
+            "H m",
+            "X m",
+            "T_top N",
+            "T_gnd N",
+            "σ MPa",
+            "SF",
+            "L_max m",
+            "H_max m"
+        )?;
+        let cell = |v: Option<f64>, scale: f64, digits: usize, width: usize| match v {
+            Some(v) => format!("{:>width$.digits$}", v / scale),
+            None => format!("{:>width$}", "-"),
+        };
+        for r in self.rows {
+            let status = if r.status.len() > 9 {
+                "failed"
+            } else {
+                &r.status
+            };
+            writeln!(
+                out,
+                "  {:>7.3} {:>9} {} {} {} {} {} {} {} {}",
+                r.wind_speed_m_per_s,
+                status,
+                cell(r.altitude_m, 1.0, 2, 10),
+                cell(r.drift_m, 1.0, 2, 10),
+                cell(r.tension_top_n, 1.0, 1, 10),
+                cell(r.tension_ground_n, 1.0, 1, 10),
+                cell(r.stress_max_pa, 1e6, 2, 8),
+                cell(r.safety_factor, 1.0, 2, 7),
+                cell(r.max_length_m, 1.0, 1, 10),
+                cell(r.max_altitude_m, 1.0, 1, 10),
+            )?;
+        }
+        for r in self.rows.iter().filter(|r| r.status.len() > 9) {
+            writeln!(out, "  at {} m/s: {}", r.wind_speed_m_per_s, r.status)?;
+        }
+        match self.worst {
+            Some(w) => {
+                let line = |out: &mut Formatter<'_>,
+                            what: &str,
+                            e: &aerostat::envelope::Extreme,
+                            unit: &str,
+                            scale: f64| {
+                    writeln!(
+                        out,
+                        "  {what:<22} {:>12.3} {unit} at {} m/s",
+                        e.value / scale,
+                        e.wind_speed_m_per_s
+                    )
+                };
+                writeln!(out, "worst case over the speeds:")?;
+                line(out, "lowest altitude", &w.min_altitude_m, "m", 1.0)?;
+                line(out, "highest altitude", &w.max_altitude_m, "m", 1.0)?;
+                line(out, "smallest drift", &w.min_drift_m, "m", 1.0)?;
+                line(out, "largest drift", &w.max_drift_m, "m", 1.0)?;
+                line(out, "largest tension", &w.max_tension_top_n, "N", 1.0)?;
+                line(out, "largest stress", &w.max_stress_pa, "MPa", 1e6)?;
+                line(out, "smallest safety factor", &w.min_safety_factor, "", 1.0)?;
+                if w.grounded_at_m_per_s.is_empty() {
+                    writeln!(out, "  the tether hangs free at every speed")?;
+                } else {
+                    writeln!(
+                        out,
+                        "  GROUNDED (L > L_max: balloon at H_max, the rest of the tether on the ground) at {:?} m/s",
+                        w.grounded_at_m_per_s
+                    )?;
+                }
+            }
+            None => writeln!(out, "no speed could be solved")?,
+        }
+        if let Some(p) = self.written {
+            writeln!(out, "rows written to {}", p.display())?;
+        }
+        Ok(())
+    }
+}
+
+/// A robust design: the answer, what binds, the worst case of every requirement.
+pub struct DesignReport<'a>(pub &'a super::design::DesignDoc<'a>);
+
+impl Display for DesignReport<'_> {
+    fn fmt(&self, out: &mut Formatter<'_>) -> fmt::Result {
+        let d = self.0;
+        let feasible = d.status == aerostat::robust::search::Feasibility::Feasible;
+        writeln!(
+            out,
+            "aerostat design: {} over {} wind speeds held ({}–{} m/s)",
+            if feasible {
+                "every requirement met at every wind"
+            } else {
+                "NO design meets every requirement; the least-violating one"
+            },
+            d.winds_m_per_s.len(),
+            d.winds_m_per_s.first().copied().unwrap_or(f64::NAN),
+            d.winds_m_per_s.last().copied().unwrap_or(f64::NAN),
+        )?;
+        writeln!(
+            out,
+            "  D = {:.4} m, L = {:.2} m",
+            d.design.diameter_m, d.design.tether_length_m
+        )?;
+        writeln!(
+            out,
+            "  {:<18} {:>14} {:>14} {:>10} {:>11}",
+            "requirement", "worst value", "limit", "at m/s", "margin"
+        )?;
+        for b in d.worst {
+            let binds = if b.margin < 0.0 {
+                "  MISSED"
+            } else if b.margin <= aerostat::robust::search::BINDING_MARGIN {
+                "  binds"
+            } else {
+                ""
+            };
+            writeln!(
+                out,
+                "  {:<18} {:>14.6} {:>14.6} {:>10.4} {:>10.3}%{binds}",
+                b.requirement.name(),
+                b.value,
+                b.limit,
+                b.wind_speed_m_per_s,
+                100.0 * b.margin
+            )?;
+        }
+        if d.worst.is_empty() {
+            writeln!(out, "  (no requirements: the smallest balloon that flies)")?;
+        }
+        Ok(())
+    }
+}

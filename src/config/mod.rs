@@ -18,7 +18,7 @@ use crate::units;
 
 mod wind;
 
-pub use wind::{Wind, WindProfileKind, WindRecord};
+pub use wind::{parse_wind_speeds, Wind, WindProfileKind, WindRecord, MAX_WIND_SPEEDS};
 
 /// The spherical balloon (paper section 3.1, Table 1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -376,6 +376,17 @@ impl Config {
         let mut c = self.clone();
         c.balloon.diameter_m = diameter_m;
         c
+    }
+
+    /// The same design in the wind of reference speed `speed_m_per_s` (a point of a wind
+    /// axis: see [`Wind::at_reference_speed`]).
+    ///
+    /// # Errors
+    /// As [`Wind::at_reference_speed`].
+    pub fn at_wind_speed(&self, speed_m_per_s: f64) -> Result<Self> {
+        let mut c = self.clone();
+        c.wind = self.wind.at_reference_speed(speed_m_per_s)?;
+        Ok(c)
     }
 
     /// Total balloon mass without helium, m_env + m_load [kg].

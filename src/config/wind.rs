@@ -189,3 +189,158 @@ impl Wind {
         Ok(())
     }
 }
+
+impl Wind {
+    /// The speed at the reference height of this wind as given [m/s]: v_ref for the power
+    /// law, the table's speed at `reference_height_m` for a measured profile.
+    pub fn speed_at_reference_m_per_s(&self) -> f64 {
+        match self.table() {
+            Some(t) => t.speed_m_per_s(self.reference_height_m),
+            None => self.reference_speed_m_per_s,
+        }
+    }
+
+    /// This wind with reference speed `speed_m_per_s` at `reference_height_m` (a point of a
+    /// wind axis): the power law's v_ref, or the measured profile scaled by one factor so that
+    /// its speed at the reference height is `speed_m_per_s` (its shape kept).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a speed that is negative or not finite, or a table
+    /// whose speed at the reference height is zero (it cannot be scaled).
+    pub fn at_reference_speed(&self, speed_m_per_s: f64) -> Result<Wind> {
+        non_negative("wind_speed_m_per_s", speed_m_per_s)?;
+        let mut wind = self.clone();
+        wind.reference_speed_m_per_s = speed_m_per_s;
+        if self.profile == WindProfileKind::Table {
+            let at_reference = self.speed_at_reference_m_per_s();
+            if at_reference <= 0.0 || at_reference.is_nan() {
+                return Err(Error::InvalidParameter {
+                    field: "wind.speeds_m_per_s".into(),
+                    value: at_reference,
+                    expected: format!(
+                        "a speed > 0 at the reference height {} m, so that the profile can be \
+                         scaled to a wind axis",
+                        self.reference_height_m
+                    ),
+                });
+            }
+            let scale = speed_m_per_s / at_reference;
+            for v in &mut wind.speeds_m_per_s {
+                *v *= scale;
+            }
+        }
+        Ok(wind)
+    }
+}
+
+/// Most speeds a wind axis may hold.
+pub const MAX_WIND_SPEEDS: usize = 10_000;
+
+/// The reference wind speeds of a wind axis [m/s], from `A:B` (`samples` evenly spaced speeds,
+/// both ends included) or a list `1,2,5,8` (sorted ascending).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `field` for a speed that is not a finite number ≥ 0, a
+/// range whose end is not above its start, fewer than 2 or more than [`MAX_WIND_SPEEDS`]
+/// samples, an empty list or a speed listed twice.
+pub fn parse_wind_speeds(field: &str, spec: &str, samples: usize) -> Result<Vec<f64>> {
+    let number = |text: &str| -> Result<f64> {
+        let v = text
+            .trim()
+            .parse::<f64>()
+            .map_err(|_| Error::InvalidParameter {
+                field: format!("{field} \"{spec}\""),
+                value: f64::NAN,
+                expected: "A:B (a range) or a list such as 1,2,5,8, of speeds in m/s".into(),
+            })?;
+        non_negative(field, v)?;
+        Ok(v)
+    };
+    if let Some((a, b)) = spec.split_once(':') {
+        let (a, b) = (number(a)?, number(b)?);
+        if b <= a {
+            return Err(Error::InvalidParameter {
+                field: format!("{field} \"{spec}\""),
+                value: b,
+                expected: format!("a range A:B with B > A = {a}"),
+            });
+        }
+        if !(2..=MAX_WIND_SPEEDS).contains(&samples) {
+            return Err(Error::InvalidParameter {
+                field: "samples".into(),
+                value: samples as f64,
+                expected: format!("an integer within [2, {MAX_WIND_SPEEDS}]"),
+            });
+        }
+        let step = (b - a) / (samples - 1) as f64;
+        return Ok((0..samples)
+            .map(|k| {
+                if k + 1 == samples {
+                    b
+                } else {
+                    a + k as f64 * step
+                }
+            })
+            .collect());
+    }
+    let mut speeds = spec
+        .split(',')
+        .filter(|t| !t.trim().is_empty())
+        .map(number)
+        .collect::<Result<Vec<f64>>>()?;
+    if speeds.is_empty() || speeds.len() > MAX_WIND_SPEEDS {
+        return Err(Error::InvalidParameter {
+            field: format!("{field} \"{spec}\""),
+            value: speeds.len() as f64,
+            expected: format!("1 to {MAX_WIND_SPEEDS} speeds"),
+        });
+    }
+    speeds.sort_by(f64::total_cmp);
+    if let Some(w) = speeds.windows(2).find(|w| w[0] == w[1]) {
+        return Err(Error::InvalidParameter {
+            field: format!("{field} \"{spec}\""),
+            value: w[0],
+            expected: "each speed once".into(),
+        });
+    }
+    Ok(speeds)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_wind_axis_is_a_range_or_a_list() {
+        let r = parse_wind_speeds("wind_m_per_s", "1:8", 8).unwrap();
+        assert_eq!(r, vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]);
+        let l = parse_wind_speeds("wind_m_per_s", "5, 1,2,8", 21).unwrap();
+        assert_eq!(l, vec![1.0, 2.0, 5.0, 8.0]);
+        for bad in ["8:1", "3:3", "", "1,x", "-1:2", "1,1", "nan:2", "1:inf"] {
+            let e = parse_wind_speeds("wind_m_per_s", bad, 21).unwrap_err();
+            assert!(e.to_string().contains("wind_m_per_s"), "{bad}: {e}");
+        }
+        assert!(parse_wind_speeds("wind_m_per_s", "1:2", 1).is_err());
+    }
+
+    #[test]
+    fn a_table_is_scaled_to_the_reference_speed_keeping_its_shape() {
+        let w = Wind {
+            profile: WindProfileKind::Table,
+            heights_m: vec![0.0, 10.0, 1000.0],
+            speeds_m_per_s: vec![1.0, 2.0, 6.0],
+            ..Wind::default()
+        };
+        assert_eq!(w.speed_at_reference_m_per_s(), 2.0);
+        let s = w.at_reference_speed(5.0).unwrap();
+        assert_eq!(s.speeds_m_per_s, vec![2.5, 5.0, 15.0]);
+        assert_eq!(s.speed_at_reference_m_per_s(), 5.0);
+        let p = Wind::default().at_reference_speed(7.0).unwrap();
+        assert_eq!(p.reference_speed_m_per_s, 7.0);
+        let calm = Wind {
+            speeds_m_per_s: vec![0.0, 0.0, 1.0],
+            ..w
+        };
+        assert!(calm.at_reference_speed(3.0).is_err());
+    }
+}

@@ -1,0 +1,114 @@
+//! `aerostat envelope`: one design (D, L) across a range of wind speeds.
+
+use anyhow::{bail, Result};
+use clap::Args;
+use serde::Serialize;
+use std::io::Write;
+use std::path::PathBuf;
+
+use aerostat::config::{parse_wind_speeds, Config, WindRecord};
+use aerostat::envelope::{self, Envelope, EnvelopeRow, Worst};
+
+use super::{args::DesignArgs, output, report};
+
+/// `aerostat envelope`.
+#[derive(Debug, Args)]
+pub struct EnvelopeArgs {
+    /// Balloon diameter D [m] (default: the config's, Table 1: 5).
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub d_m: Option<f64>,
+    /// Released tether length L [m].
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub l_m: f64,
+    /// Reference wind speeds [m/s] at the wind's reference height: A:B (--samples evenly
+    /// spaced speeds) or a list such as 1,2,5,8.
+    #[arg(long, value_name = "SPEC", allow_negative_numbers = true)]
+    pub wind_m_per_s: String,
+    /// Speeds in an A:B range.
+    #[arg(long, value_name = "N", default_value_t = 21)]
+    pub samples: usize,
+    /// Write the rows as CSV to this file.
+    #[arg(long, short = 'o', value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Print JSON ({"design", "rows", "worst"}) instead of the report.
+    #[arg(long)]
+    pub json: bool,
+    /// The design (its wind sets the profile's shape; the speeds replace its reference speed).
+    #[command(flatten)]
+    pub design: DesignArgs,
+}
+
+/// The design of an envelope (JSON `design`).
+#[derive(Debug, Serialize)]
+pub struct EnvelopeDesign {
+    pub diameter_m: f64,
+    pub tether_length_m: f64,
+    pub reference_height_m: f64,
+    pub model: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_profile: Option<WindRecord>,
+}
+
+/// The design's config: `--d-m` or the config's diameter (not both ways at once).
+pub fn config_with_diameter(design: &DesignArgs, d_m: Option<f64>) -> Result<Config> {
+    if let (Some(a), Some(b)) = (d_m, design.diameter_m) {
+        bail!("--d-m = {a} and --diameter-m = {b}: give the diameter once");
+    }
+    let config = design.config()?;
+    Ok(match d_m {
+        Some(d) => {
+            let c = config.with_diameter_m(d);
+            c.validate()?;
+            c
+        }
+        None => config,
+    })
+}
+
+pub fn run(a: EnvelopeArgs) -> Result<u8> {
+    let config = config_with_diameter(&a.design, a.d_m)?;
+    let speeds = parse_wind_speeds("--wind-m-per-s", &a.wind_m_per_s, a.samples)?;
+    let e: Envelope = envelope::envelope(&config, a.l_m, &speeds, 0.0)?;
+    let rows = e.rows();
+    let worst = e.worst();
+    if let Some(path) = &a.out {
+        output::write_csv(path, &rows)?;
+    }
+    let design = EnvelopeDesign {
+        diameter_m: e.diameter_m,
+        tether_length_m: e.tether_length_m,
+        reference_height_m: config.wind.reference_height_m,
+        model: config.model.profile.name(),
+        wind_profile: config.wind.record(),
+    };
+    let mut out = std::io::stdout().lock();
+    if a.json {
+        #[derive(Serialize)]
+        struct Doc<'a> {
+            design: &'a EnvelopeDesign,
+            rows: &'a [EnvelopeRow],
+            worst: &'a Option<Worst>,
+        }
+        serde_json::to_writer(
+            &mut out,
+            &Doc {
+                design: &design,
+                rows: &rows,
+                worst: &worst,
+            },
+        )?;
+        writeln!(out)?;
+    } else {
+        write!(
+            out,
+            "{}",
+            report::EnvelopeReport {
+                design: &design,
+                rows: &rows,
+                worst: worst.as_ref(),
+                written: a.out.as_deref(),
+            }
+        )?;
+    }
+    Ok(if worst.is_some() { 0 } else { 2 })
+}
