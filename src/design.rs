@@ -40,6 +40,14 @@ pub enum Column {
     BalloonDragN,
     /// "ok" or why the cell failed.
     Status,
+    /// Reference wind speed of the row [m/s] (wind-axis databases only).
+    WindSpeedMPerS,
+    /// L_max of the row's balloon at the row's wind [m] (wind-axis databases only).
+    MaxLengthM,
+    /// H_max of the row's balloon at the row's wind [m] (wind-axis databases only).
+    MaxAltitudeM,
+    /// Drift at L_max of the row's balloon at the row's wind [m] (wind-axis databases only).
+    MaxDriftM,
 }
 
 impl Column {
@@ -82,6 +90,15 @@ impl Column {
         Column::BalloonDragN,
     ];
 
+    /// The columns a database with a wind axis adds after [`Column::ALL`] (never null): the
+    /// row's wind speed and its balloon's reach in that wind.
+    pub const WIND_AXIS: [Column; 4] = [
+        Column::WindSpeedMPerS,
+        Column::MaxLengthM,
+        Column::MaxAltitudeM,
+        Column::MaxDriftM,
+    ];
+
     /// The value columns the query engine reads.
     pub const QUERY: [Column; 4] = [
         Column::AltitudeM,
@@ -107,7 +124,10 @@ impl Column {
 
     /// The column named `name`, if any.
     pub fn from_name(name: &str) -> Option<Column> {
-        Column::ALL.into_iter().find(|c| c.name() == name)
+        Column::ALL
+            .into_iter()
+            .chain(Column::WIND_AXIS)
+            .find(|c| c.name() == name)
     }
 
     /// Whether the column is a number (every column but the status).
@@ -115,9 +135,14 @@ impl Column {
         self != Column::Status
     }
 
-    /// Whether a failed cell leaves it null.
+    /// Whether a failed cell leaves it null (the values, and a wind-axis row's reach when
+    /// the balloon has none in that wind).
     pub fn is_nullable(self) -> bool {
         Column::VALUES.contains(&self)
+            || matches!(
+                self,
+                Column::MaxLengthM | Column::MaxAltitudeM | Column::MaxDriftM
+            )
     }
 
     fn info(self) -> (&'static str, &'static str, &'static str) {
@@ -155,7 +180,31 @@ impl Column {
             ),
             Column::NetLiftN => ("net_lift_n", "N", "net lift F_B − W_bal of the balloon"),
             Column::BalloonDragN => ("balloon_drag_n", "N", "drag on the balloon"),
-            Column::Status => ("status", "text", "\"ok\" or why the cell failed"),
+            Column::Status => (
+                "status",
+                "text",
+                "\"ok\", \"grounded\" (wind-axis databases: L > L_max in that wind) or why the cell failed",
+            ),
+            Column::WindSpeedMPerS => (
+                "wind_speed_m_per_s",
+                "m/s",
+                "reference wind speed at the wind's reference height",
+            ),
+            Column::MaxLengthM => (
+                "max_length_m",
+                "m",
+                "L_max of this balloon in this wind",
+            ),
+            Column::MaxAltitudeM => (
+                "max_altitude_m",
+                "m",
+                "H_max of this balloon in this wind",
+            ),
+            Column::MaxDriftM => (
+                "max_drift_m",
+                "m",
+                "drift at L_max of this balloon in this wind",
+            ),
         }
     }
 }
@@ -215,7 +264,12 @@ impl Design {
             Column::AngleTopRad => self.angle_top_rad,
             Column::NetLiftN => self.net_lift_n,
             Column::BalloonDragN => self.balloon_drag_n,
-            Column::LengthFraction | Column::Status => return None,
+            Column::LengthFraction
+            | Column::Status
+            | Column::WindSpeedMPerS
+            | Column::MaxLengthM
+            | Column::MaxAltitudeM
+            | Column::MaxDriftM => return None,
         })
     }
 }
@@ -232,6 +286,23 @@ pub struct DesignRow {
     pub length_fraction: f64,
     /// The solved design, or the reason the cell failed.
     pub outcome: std::result::Result<Design, String>,
+    /// In a database with a wind axis: the row's wind and how the tether hangs there.
+    pub wind: Option<WindCell>,
+}
+
+/// The wind part of a row of a wind-axis database.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WindCell {
+    /// Reference wind speed [m/s].
+    pub wind_speed_m_per_s: f64,
+    /// L_max of the balloon in this wind [m].
+    pub max_length_m: f64,
+    /// H_max of the balloon in this wind [m above ground].
+    pub max_altitude_m: f64,
+    /// Drift at L_max in this wind [m].
+    pub max_drift_m: f64,
+    /// Whether L > L_max here (the design is the modelled grounded state).
+    pub grounded: bool,
 }
 
 impl DesignRow {
@@ -242,13 +313,18 @@ impl DesignRow {
             Column::TetherLengthM => Some(self.tether_length_m),
             Column::LengthFraction => Some(self.length_fraction),
             Column::Status => None,
+            Column::WindSpeedMPerS => self.wind.map(|w| w.wind_speed_m_per_s),
+            Column::MaxLengthM => self.wind.map(|w| w.max_length_m),
+            Column::MaxAltitudeM => self.wind.map(|w| w.max_altitude_m),
+            Column::MaxDriftM => self.wind.map(|w| w.max_drift_m),
             c => self.outcome.as_ref().ok().and_then(|d| d.value(c)),
         }
     }
 
-    /// "ok", or why the cell failed.
+    /// "ok", "grounded", or why the cell failed.
     pub fn status(&self) -> &str {
         match &self.outcome {
+            Ok(_) if self.wind.is_some_and(|w| w.grounded) => "grounded",
             Ok(_) => "ok",
             Err(why) => why,
         }
@@ -294,6 +370,7 @@ mod tests {
             tether_length_m: 0.0,
             length_fraction: 0.5,
             outcome: Err("why".into()),
+            wind: None,
         };
         assert_eq!(row.value(Column::DiameterM), Some(3.0));
         assert_eq!(row.value(Column::LengthFraction), Some(0.5));

@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::ascent::{self, Reach};
 use crate::config::Config;
-use crate::design::DesignRow;
+use crate::design::{DesignRow, WindCell};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::tether::TetherSolution;
@@ -163,6 +163,7 @@ fn row(model: &Model, u: f64, l: f64, s: &TetherSolution) -> DesignRow {
         tether_length_m: l,
         length_fraction: u,
         outcome: Ok(model.design(s)),
+        wind: None,
     }
 }
 
@@ -172,6 +173,7 @@ fn failed(d: f64, u: f64, l: f64, e: &Error) -> DesignRow {
         tether_length_m: l,
         length_fraction: u,
         outcome: Err(e.to_string()),
+        wind: None,
     }
 }
 
@@ -206,6 +208,153 @@ pub fn diameter_rows(config: &Config, d: f64, fractions: &[f64]) -> Vec<DesignRo
             Err(e) => failed(d, u, l, &e),
         })
         .collect()
+}
+
+/// The rows of one diameter at each wind speed of a wind axis (`None` for the winds `wanted`
+/// leaves out). The lengths are common to every wind: u_j · L*, with L* the largest L_max of
+/// this balloon over all the speeds, so that each (D, L) has a row at every wind; where L
+/// exceeds that wind's L_max the row is the grounded state ([`ascent::grounded_at`], status
+/// `grounded`).
+pub fn diameter_rows_in_winds(
+    config: &Config,
+    d: f64,
+    fractions: &[f64],
+    speeds_m_per_s: &[f64],
+    wanted: &dyn Fn(usize) -> bool,
+) -> Vec<Option<Vec<DesignRow>>> {
+    let reaches: Vec<Result<(Model, Reach)>> = speeds_m_per_s
+        .iter()
+        .map(|&v| {
+            let m = Model::new(&config.with_diameter_m(d).at_wind_speed(v)?)?;
+            let r = ascent::reach(&m, Method::Continuous, None)?;
+            Ok((m, r))
+        })
+        .collect();
+    let longest = reaches
+        .iter()
+        .filter_map(|r| r.as_ref().ok())
+        .map(|(_, r)| r.top.max_length_m)
+        .fold(f64::NAN, f64::max);
+    let longest = if longest.is_nan() { 0.0 } else { longest };
+    let lengths: Vec<f64> = fractions
+        .iter()
+        .map(|&u| if u >= 1.0 { longest } else { u * longest })
+        .collect();
+    reaches
+        .iter()
+        .zip(speeds_m_per_s)
+        .enumerate()
+        .map(|(w, (reach, &v))| {
+            if !wanted(w) {
+                return None;
+            }
+            let (model, reach) = match reach {
+                Ok(x) => x,
+                Err(e) => {
+                    return Some(
+                        fractions
+                            .iter()
+                            .zip(&lengths)
+                            .map(|(&u, &l)| DesignRow {
+                                wind: Some(WindCell {
+                                    wind_speed_m_per_s: v,
+                                    max_length_m: f64::NAN,
+                                    max_altitude_m: f64::NAN,
+                                    max_drift_m: f64::NAN,
+                                    grounded: false,
+                                }),
+                                ..failed(d, u, l, e)
+                            })
+                            .collect(),
+                    )
+                }
+            };
+            let top = &reach.top;
+            let free = lengths.partition_point(|&l| l <= top.max_length_m);
+            let solutions = ascent::at_lengths(model, reach, &lengths[..free]);
+            let cell = |grounded: bool| WindCell {
+                wind_speed_m_per_s: v,
+                max_length_m: top.max_length_m,
+                max_altitude_m: top.max_altitude_m,
+                max_drift_m: top.drift_at_max_length_m,
+                grounded,
+            };
+            let mut rows: Vec<DesignRow> = fractions[..free]
+                .iter()
+                .zip(&lengths)
+                .zip(solutions)
+                .map(|((&u, &l), s)| DesignRow {
+                    wind: Some(cell(false)),
+                    ..match s {
+                        Ok(s) => row(model, u, l, &s),
+                        Err(e) => failed(d, u, l, &e),
+                    }
+                })
+                .collect();
+            rows.extend(
+                fractions[free..]
+                    .iter()
+                    .zip(&lengths[free..])
+                    .map(|(&u, &l)| DesignRow {
+                        wind: Some(cell(true)),
+                        ..row(model, u, l, &ascent::grounded_at(model, reach, l))
+                    }),
+            );
+            Some(rows)
+        })
+        .collect()
+}
+
+/// The sweep of a database with a wind axis: every diameter of `grid` at every reference
+/// wind speed of `speeds_m_per_s` (see [`diameter_rows_in_winds`]), in parallel over
+/// diameters. Rows come back sorted by wind, then D, then L. A shard takes the (wind,
+/// diameter block) pairs k = w · n_blocks + b with k ≡ I − 1 (mod N).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for a bad grid, config or speed.
+pub fn run_in_winds(
+    config: &Config,
+    grid: &SweepGrid,
+    speeds_m_per_s: &[f64],
+    shard: Option<Shard>,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<DesignRow>> {
+    config.validate()?;
+    grid.validate()?;
+    for &v in speeds_m_per_s {
+        config.at_wind_speed(v)?;
+    }
+    let fractions = grid.fractions();
+    let blocks = grid.diameter_count().div_ceil(SHARD_BLOCK);
+    let holds = |w: usize, i: usize| {
+        shard.is_none_or(|s| (w * blocks + i / SHARD_BLOCK) % s.count == s.index - 1)
+    };
+    let indices: Vec<usize> = (0..grid.diameter_count())
+        .filter(|&i| (0..speeds_m_per_s.len()).any(|w| holds(w, i)))
+        .collect();
+    let per_diameter: Vec<Vec<Option<Vec<DesignRow>>>> = indices
+        .par_iter()
+        .map(|&i| {
+            let rows = diameter_rows_in_winds(
+                config,
+                grid.diameter(i),
+                &fractions,
+                speeds_m_per_s,
+                &|w| holds(w, i),
+            );
+            progress();
+            rows
+        })
+        .collect();
+    let mut out = Vec::new();
+    for w in 0..speeds_m_per_s.len() {
+        for rows in &per_diameter {
+            if let Some(r) = &rows[w] {
+                out.extend(r.iter().cloned());
+            }
+        }
+    }
+    Ok(out)
 }
 
 /// Run the sweep (or one shard of it) on the current rayon pool; `progress` is called once per

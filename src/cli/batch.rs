@@ -14,7 +14,8 @@ pub fn run(a: BatchArgs) -> Result<u8> {
     let config = a.design.swept_config("batch")?;
     let (defaults, metric) = a.constraints.resolve();
     let targets = Targets::read(&a.targets)?;
-    let table = database::open(&config, &a.db.db, a.db.rebuild)?;
+    let (config, table) =
+        database::open_in_wind(&config, &a.db.db, a.db.rebuild, a.design.wind_speed_m_per_s)?;
     let engine = Engine::new(&table, &config)?;
     let started = std::time::Instant::now();
     let rows = batch::run(&engine, &targets, defaults, metric);

@@ -18,7 +18,12 @@ pub fn run(b: args::BuildArgs) -> Result<u8> {
         )),
         None => std::path::PathBuf::from(database::DEFAULT_DB),
     });
-    let summary = database::build(&config, &b.grid, shard, b.threads, &out)?;
+    let winds = b
+        .wind_m_per_s
+        .as_deref()
+        .map(|spec| aerostat::config::parse_wind_speeds("--wind-m-per-s", spec, b.wind_samples))
+        .transpose()?;
+    let summary = database::build(&config, &b.grid, winds.as_deref(), shard, b.threads, &out)?;
     println!("{summary}");
     Ok(0)
 }

@@ -35,6 +35,7 @@ pub fn grid(config: &Config, g: &GridArgs) -> Result<SweepGrid> {
 pub fn build(
     config: &Config,
     g: &GridArgs,
+    winds: Option<&[f64]>,
     shard: Option<Shard>,
     threads: Option<usize>,
     out: &Path,
@@ -43,9 +44,13 @@ pub fn build(
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
-    let diameters = (0..grid.diameter_count())
-        .filter(|&i| shard.is_none_or(|s| s.holds(i)))
-        .count();
+    let diameters = match winds {
+        // a wind-axis shard computes every diameter that has one of its (wind, block) pairs
+        Some(_) => grid.diameter_count(),
+        None => (0..grid.diameter_count())
+            .filter(|&i| shard.is_none_or(|s| s.holds(i)))
+            .count(),
+    };
     let bar = if std::io::stderr().is_terminal() {
         let b = ProgressBar::new(diameters as u64);
         b.set_style(
@@ -67,15 +72,23 @@ pub fn build(
         pool = pool.num_threads(n);
     }
     let pool = pool.build().context("cannot start the worker threads")?;
-    let built = pool.install(|| store::build(config, &grid, shard, out, &|| bar.inc(1)))?;
+    let built =
+        pool.install(|| store::build_in_winds(config, &grid, winds, shard, out, &|| bar.inc(1)))?;
     bar.finish_and_clear();
     let (seconds, failed) = (built.meta.build_seconds, built.failed);
     Ok(format!(
-        "aerostat build: {} rows ({diameters} diameters {}–{} m × {} lengths{}), {failed} failed, {seconds:.1} s → {}",
+        "aerostat build: {} rows ({diameters} diameters {}–{} m × {} lengths{}{}), {failed} failed, {seconds:.1} s → {}",
         built.rows,
         grid.d_min_m,
         grid.d_max_m,
         grid.length_samples,
+        winds.map_or(String::new(), |w| format!(
+            " × {} wind speeds {}–{} m/s, {} rows grounded",
+            w.len(),
+            w[0],
+            w[w.len() - 1],
+            built.grounded
+        )),
         shard.map_or(String::new(), |s| format!(", shard {}/{}", s.index, s.count)),
         out.display()
     ))
@@ -96,10 +109,47 @@ pub fn open(config: &Config, path: &Path, rebuild: bool) -> Result<DesignTable> 
             "aerostat: building the design database {} (once; a few seconds)…",
             path.display()
         );
-        let summary = build(config, &defaults, None, None, path)?;
+        let summary = build(config, &defaults, None, None, None, path)?;
         eprintln!("{summary}");
     }
     let table = store::load_columns(path, &aerostat::design::Column::QUERY)?;
     store::check_matches(&table, config, path)?;
     Ok(table)
+}
+
+/// Open the database at `path` for `config`, at reference wind speed `wind_speed_m_per_s`
+/// when it has a wind axis (then the config's wind is taken at that speed, the one the
+/// engine must refine in; the speed must be one of the axis's). Without a wind axis this is
+/// [`open`].
+pub fn open_in_wind(
+    config: &Config,
+    path: &Path,
+    rebuild: bool,
+    wind_speed_m_per_s: Option<f64>,
+) -> Result<(Config, DesignTable)> {
+    let axis = match store::database_files(path)
+        .ok()
+        .and_then(|f| f.first().cloned())
+        .filter(|_| !rebuild)
+    {
+        Some(first) => store::read_metadata(&first)?.wind_axis_m_per_s,
+        None => None,
+    };
+    let Some(axis) = axis else {
+        return Ok((config.clone(), open(config, path, rebuild)?));
+    };
+    let Some(v) = wind_speed_m_per_s else {
+        anyhow::bail!(
+            "{} has a wind axis ({} m/s): choose one with --wind-speed-m-per-s",
+            path.display(),
+            axis.iter()
+                .map(|v| v.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    };
+    let config = config.at_wind_speed(v)?;
+    let table = store::load_at_wind(path, &aerostat::design::Column::QUERY, v)?;
+    store::check_matches(&table, &config, path)?;
+    Ok((config, table))
 }

@@ -23,7 +23,8 @@ pub fn run(a: QueryArgs) -> Result<u8> {
     };
     q.validate()
         .context("give exactly two of --x-m, --h-m, --d-m, --l-m")?;
-    let table = database::open(&config, &a.db.db, a.db.rebuild)?;
+    let (config, table) =
+        database::open_in_wind(&config, &a.db.db, a.db.rebuild, a.design.wind_speed_m_per_s)?;
     let answer = match Engine::new(&table, &config)?.answer(&q) {
         Err(e @ aerostat::Error::NoFeasibleDesign { .. }) => {
             eprintln!("aerostat query: {e}");

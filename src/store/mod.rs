@@ -27,8 +27,10 @@ use crate::error::{Error, Result};
 use crate::sweep::{Shard, SweepGrid};
 
 mod table;
+mod wind;
 
 pub use table::{load, load_columns, DesignTable};
+pub use wind::{load_at_wind, load_axis, wind_index, AxisTable};
 
 /// Version of the file layout; bumped on any column or metadata change.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -50,13 +52,28 @@ pub struct DbMetadata {
     pub shard: Option<Shard>,
     /// Wall time of the build [s].
     pub build_seconds: f64,
+    /// The reference wind speeds of a database with a wind axis, ascending [m/s] (None: a
+    /// single-wind database, in the wind of `parameters`). Metadata `aerostat.wind_axis`.
+    pub wind_axis_m_per_s: Option<Vec<f64>>,
+}
+
+impl DbMetadata {
+    /// The columns of this database's files: [`Column::ALL`], then [`Column::WIND_AXIS`] for
+    /// a database with a wind axis.
+    pub fn columns(&self) -> Vec<Column> {
+        let mut c = Column::ALL.to_vec();
+        if self.wind_axis_m_per_s.is_some() {
+            c.extend(Column::WIND_AXIS);
+        }
+        c
+    }
 }
 
 /// The file's schema, from [`Column`]: key columns non-null, value columns nullable, the
 /// status as text.
-fn schema() -> Schema {
+fn schema(columns: &[Column]) -> Schema {
     Schema::new(
-        Column::ALL
+        columns
             .iter()
             .map(|&c| {
                 let kind = if c.is_numeric() {
@@ -75,8 +92,9 @@ fn schema() -> Schema {
 /// # Errors
 /// [`Error::Io`] when the file cannot be written.
 pub fn write(path: &Path, rows: &[DesignRow], meta: &DbMetadata) -> Result<()> {
-    let schema = Arc::new(schema());
-    let columns: Vec<ArrayRef> = Column::ALL
+    let names = meta.columns();
+    let schema = Arc::new(schema(&names));
+    let columns: Vec<ArrayRef> = names
         .iter()
         .map(|&c| -> ArrayRef {
             if !c.is_numeric() {
@@ -86,7 +104,11 @@ pub fn write(path: &Path, rows: &[DesignRow], meta: &DbMetadata) -> Result<()> {
                         .collect::<StringArray>(),
                 )
             } else if c.is_nullable() {
-                Arc::new(rows.iter().map(|r| r.value(c)).collect::<Float64Array>())
+                Arc::new(
+                    rows.iter()
+                        .map(|r| r.value(c).filter(|x| x.is_finite()))
+                        .collect::<Float64Array>(),
+                )
             } else {
                 Arc::new(Float64Array::from_iter_values(
                     rows.iter().map(|r| r.value(c).unwrap_or(f64::NAN)),
@@ -96,7 +118,7 @@ pub fn write(path: &Path, rows: &[DesignRow], meta: &DbMetadata) -> Result<()> {
         .collect();
     let batch =
         RecordBatch::try_new(schema.clone(), columns).map_err(|e| Error::Io(e.to_string()))?;
-    let kv = vec![
+    let mut kv = vec![
         KeyValue::new("aerostat.parameters".to_owned(), to_json(&meta.parameters)),
         KeyValue::new("aerostat.grid".to_owned(), to_json(&meta.grid)),
         KeyValue::new("aerostat.method".to_owned(), meta.method.clone()),
@@ -118,6 +140,12 @@ pub fn write(path: &Path, rows: &[DesignRow], meta: &DbMetadata) -> Result<()> {
             "SI; heights above the ground anchor; see column names".to_owned(),
         ),
     ];
+    if let Some(axis) = &meta.wind_axis_m_per_s {
+        kv.push(KeyValue::new(
+            "aerostat.wind_axis".to_owned(),
+            to_json(axis),
+        ));
+    }
     // Numbers plain and uncompressed: 74,538 distinct doubles per column neither dictionary-
     // encode nor compress (ZSTD saved 10 % of the file), and decoding them was most of a
     // query's start-up; the status text is dictionary-encoded and ZSTD-compressed.
@@ -147,6 +175,8 @@ pub struct Built {
     pub rows: usize,
     /// Rows whose cell failed.
     pub failed: usize,
+    /// Rows in the grounded state (wind-axis databases).
+    pub grounded: usize,
 }
 
 /// Run the sweep of `grid` (or one `shard` of it) on the current rayon pool and write the
@@ -162,8 +192,28 @@ pub fn build(
     path: &Path,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Built> {
+    build_in_winds(config, grid, None, shard, path, progress)
+}
+
+/// [`build`], or with `wind_axis_m_per_s` a database with a wind axis: every (D, L) cell at
+/// each of those reference wind speeds ([`crate::sweep::run_in_winds`]), one dataset with the
+/// [`Column::WIND_AXIS`] columns and the speeds in its metadata.
+///
+/// # Errors
+/// As [`build`], and [`Error::InvalidParameter`] for a bad speed.
+pub fn build_in_winds(
+    config: &Config,
+    grid: &SweepGrid,
+    wind_axis_m_per_s: Option<&[f64]>,
+    shard: Option<Shard>,
+    path: &Path,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Built> {
     let start = std::time::Instant::now();
-    let rows = crate::sweep::run(config, grid, shard, progress)?;
+    let rows = match wind_axis_m_per_s {
+        Some(speeds) => crate::sweep::run_in_winds(config, grid, speeds, shard, progress)?,
+        None => crate::sweep::run(config, grid, shard, progress)?,
+    };
     let meta = DbMetadata {
         parameters: config.clone(),
         grid: grid.clone(),
@@ -172,12 +222,14 @@ pub fn build(
         schema_version: SCHEMA_VERSION,
         shard,
         build_seconds: start.elapsed().as_secs_f64(),
+        wind_axis_m_per_s: wind_axis_m_per_s.map(<[f64]>::to_vec),
     };
     write(path, &rows, &meta)?;
     Ok(Built {
         meta,
         rows: rows.len(),
         failed: rows.iter().filter(|r| !r.is_ok()).count(),
+        grounded: rows.iter().filter(|r| r.status() == "grounded").count(),
     })
 }
 
@@ -232,6 +284,11 @@ pub fn read_metadata(path: &Path) -> Result<DbMetadata> {
         shard: serde_json::from_value(parse("aerostat.shard")?)
             .map_err(|e| bad(format!("shard: {e}")))?,
         build_seconds: get("aerostat.build_seconds")?.parse().unwrap_or(f64::NAN),
+        wind_axis_m_per_s: match kv.get("aerostat.wind_axis") {
+            None => None,
+            Some(_) => serde_json::from_value(parse("aerostat.wind_axis")?)
+                .map_err(|e| bad(format!("wind axis: {e}")))?,
+        },
     })
 }
 
@@ -358,6 +415,7 @@ mod tests {
             schema_version: SCHEMA_VERSION,
             shard: None,
             build_seconds: 0.1,
+            wind_axis_m_per_s: None,
         };
         (rows, meta)
     }

@@ -78,14 +78,16 @@ impl DesignTable {
 
 /// One file's columns: the diameter and length of each row, whether its cell was solved, and
 /// the value columns asked for (NaN where null), in file order.
-struct FileColumns {
-    diameter_m: Vec<f64>,
-    tether_length_m: Vec<f64>,
-    ok: Vec<bool>,
-    values: Vec<Vec<f64>>,
+pub(super) struct FileColumns {
+    pub(super) diameter_m: Vec<f64>,
+    pub(super) tether_length_m: Vec<f64>,
+    pub(super) ok: Vec<bool>,
+    /// Rows whose status is `grounded` (wind-axis databases).
+    pub(super) grounded: Vec<bool>,
+    pub(super) values: Vec<Vec<f64>>,
 }
 
-fn read_columns(path: &Path, values: &[Column]) -> Result<FileColumns> {
+pub(super) fn read_columns(path: &Path, values: &[Column]) -> Result<FileColumns> {
     use arrow_array::Array;
     use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
     use parquet::arrow::ProjectionMask;
@@ -113,6 +115,7 @@ fn read_columns(path: &Path, values: &[Column]) -> Result<FileColumns> {
         .map_err(|e| bad(e.to_string()))?;
     let mut cols: Vec<Vec<f64>> = numeric.iter().map(|_| Vec::with_capacity(rows)).collect();
     let mut ok = Vec::with_capacity(rows);
+    let mut grounded = Vec::with_capacity(rows);
     for batch in reader {
         let batch = batch.map_err(|e| bad(format!("corrupt data ({e})")))?;
         for (c, col) in numeric.iter().zip(cols.iter_mut()) {
@@ -137,6 +140,7 @@ fn read_columns(path: &Path, values: &[Column]) -> Result<FileColumns> {
             .downcast_ref::<StringArray>()
             .ok_or_else(|| bad("column status is not text".into()))?;
         ok.extend((0..s.len()).map(|k| s.is_valid(k) && s.value(k) == "ok"));
+        grounded.extend((0..s.len()).map(|k| s.is_valid(k) && s.value(k) == "grounded"));
     }
     let mut cols = cols.into_iter();
     let (diameter_m, tether_length_m) = (
@@ -147,6 +151,7 @@ fn read_columns(path: &Path, values: &[Column]) -> Result<FileColumns> {
         diameter_m,
         tether_length_m,
         ok,
+        grounded,
         values: cols.collect(),
     })
 }
@@ -155,18 +160,22 @@ fn read_columns(path: &Path, values: &[Column]) -> Result<FileColumns> {
 ///
 /// # Errors
 /// [`Error::Database`] naming two files that disagree and how.
-fn shared_metadata(files: &[PathBuf]) -> Result<DbMetadata> {
+pub(super) fn shared_metadata(files: &[PathBuf]) -> Result<DbMetadata> {
     let meta = read_metadata(&files[0])?;
     for f in &files[1..] {
         let m = read_metadata(f)?;
         let diffs = parameter_differences(&meta.parameters, &m.parameters);
-        if !diffs.is_empty() || m.grid != meta.grid || m.method != meta.method {
+        if !diffs.is_empty()
+            || m.grid != meta.grid
+            || m.method != meta.method
+            || m.wind_axis_m_per_s != meta.wind_axis_m_per_s
+        {
             return Err(Error::Database(format!(
                 "shards disagree: {} and {} were built with different parameters or grids ({})",
                 files[0].display(),
                 f.display(),
                 if diffs.is_empty() {
-                    "grid or method".to_owned()
+                    "grid, method or wind axis".to_owned()
                 } else {
                     diffs.join("; ")
                 }
@@ -194,6 +203,13 @@ pub fn load(path: &Path) -> Result<DesignTable> {
 pub fn load_columns(path: &Path, values: &[Column]) -> Result<DesignTable> {
     let files = database_files(path)?;
     let meta = shared_metadata(&files)?;
+    if let Some(axis) = &meta.wind_axis_m_per_s {
+        return Err(Error::Database(format!(
+            "{} has a wind axis ({} m/s): choose one of its speeds (--wind-speed-m-per-s)",
+            path.display(),
+            super::wind::list(axis)
+        )));
+    }
     let grid = &meta.grid;
     let (n_d, n_u) = (grid.diameter_count(), grid.length_samples);
     let mut cells: Vec<FileColumns> = Vec::new();
