@@ -1,0 +1,379 @@
+//! `aerostat design` and `aerostat design-batch`: robust inverse design over a wind range,
+//! seeded by a wind-axis database (built once per range and cached in `data/`).
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use serde::Serialize;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use aerostat::config::{parse_wind_speeds, Config};
+use aerostat::envelope::{self, EnvelopeRow};
+use aerostat::robust::{self, Binding, Objective, Requirements, RobustDesign, Seeds};
+use aerostat::store;
+
+use super::args::{DesignArgs, GridArgs};
+use super::{database, output, report};
+
+/// What to minimise.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum ObjectiveArg {
+    /// The smallest balloon, then the shortest tether.
+    Diameter,
+    /// The shortest tether, then the smallest balloon.
+    Length,
+}
+
+/// The requirements of a robust design.
+#[derive(Debug, Args, Clone)]
+pub struct RequirementArgs {
+    /// Lowest allowed altitude [m above ground], at every wind.
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub min_altitude_m: Option<f64>,
+    /// Highest allowed altitude [m above ground].
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub max_altitude_m: Option<f64>,
+    /// Smallest allowed drift [m].
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub min_drift_m: Option<f64>,
+    /// Largest allowed drift [m].
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub max_drift_m: Option<f64>,
+    /// Largest allowed tether stress [Pa].
+    #[arg(long, value_name = "PA", allow_negative_numbers = true)]
+    pub max_stress_pa: Option<f64>,
+    /// Smallest allowed safety factor [-].
+    #[arg(long, value_name = "SF", allow_negative_numbers = true)]
+    pub min_safety_factor: Option<f64>,
+    /// Largest balloon [m].
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub max_diameter_m: Option<f64>,
+    /// Longest tether [m].
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub max_length_m: Option<f64>,
+    /// Accept a design whose tether grounds (L > L_max) at some wind of the range.
+    #[arg(long)]
+    pub allow_grounded: bool,
+    /// What to minimise.
+    #[arg(long, value_enum, default_value = "diameter")]
+    pub objective: ObjectiveArg,
+}
+
+/// `aerostat design`.
+#[derive(Debug, Args)]
+pub struct DesignCommandArgs {
+    /// The reference wind range [m/s], A:B: every requirement must hold at every speed in it.
+    #[arg(long, value_name = "A:B", allow_negative_numbers = true)]
+    pub wind_m_per_s: String,
+    /// The requirements.
+    #[command(flatten)]
+    pub requirements: RequirementArgs,
+    /// Seed database with a wind axis over exactly A:B (default: data/design-wind-A-B.parquet,
+    /// built once if missing).
+    #[arg(long, value_name = "PATH")]
+    pub db: Option<PathBuf>,
+    /// Print JSON instead of the report.
+    #[arg(long)]
+    pub json: bool,
+    /// The design parameters (all but the diameter, which is the answer).
+    #[command(flatten)]
+    pub design: DesignArgs,
+}
+
+/// `aerostat design-batch`.
+#[derive(Debug, Args)]
+pub struct DesignBatchArgs {
+    /// CSV of requirement sets: wind_min_m_per_s, wind_max_m_per_s, any of the requirement
+    /// flags' names (min_altitude_m, …, allow_grounded, objective), optional id.
+    pub requirements: PathBuf,
+    /// Output (.csv, .parquet or .json by extension).
+    #[arg(long, short = 'o', value_name = "FILE")]
+    pub out: PathBuf,
+    /// The design parameters (all but the diameter).
+    #[command(flatten)]
+    pub design: DesignArgs,
+}
+
+/// Speeds of a seed database's wind axis.
+pub const SEED_WINDS: usize = 9;
+
+/// The default seed database of a wind range.
+fn seed_path(a: f64, b: f64) -> PathBuf {
+    PathBuf::from(format!("data/design-wind-{a}-{b}.parquet"))
+}
+
+/// The seeds for range [a, b]: the given database, or the cached default one (built when
+/// missing or made with other parameters, said on stderr).
+pub fn seeds(config: &Config, db: Option<&Path>, a: f64, b: f64) -> Result<Seeds> {
+    let matches = |p: &Path| -> Result<Seeds> {
+        let t = store::load_axis(p)?;
+        let axis = t.meta.wind_axis_m_per_s.clone().unwrap_or_default();
+        if axis.first() != Some(&a) || axis.last() != Some(&b) {
+            bail!(
+                "{}: its wind axis runs {:?} m/s, not over the range {a}:{b}",
+                p.display(),
+                axis
+            );
+        }
+        let base = t.meta.parameters.at_wind_speed(a)?;
+        let here = config.at_wind_speed(a)?;
+        let view = store::DesignTable {
+            meta: store::DbMetadata {
+                parameters: base,
+                ..t.meta.clone()
+            },
+            diameters: Vec::new(),
+            fractions: Vec::new(),
+            tether_length_m: Vec::new(),
+            values: Default::default(),
+            ok: Vec::new(),
+            files: Vec::new(),
+        };
+        store::check_matches(&view, &here, p)?;
+        Ok(Seeds::from_axis(&t))
+    };
+    if let Some(p) = db {
+        return matches(p);
+    }
+    let path = seed_path(a, b);
+    if path.exists() {
+        match matches(&path) {
+            Ok(s) => return Ok(s),
+            Err(e) => eprintln!("aerostat: {e}; rebuilding it"),
+        }
+    }
+    eprintln!(
+        "aerostat: building the seed database {} ({SEED_WINDS} wind speeds {a}–{b} m/s; once)…",
+        path.display()
+    );
+    let grid = GridArgs {
+        d_min_m: None,
+        d_max_m: 15.0,
+        d_step_m: 0.05,
+        length_samples: 41,
+    };
+    let speeds = parse_wind_speeds("--wind-m-per-s", &format!("{a}:{b}"), SEED_WINDS)?;
+    let summary = database::build(config, &grid, Some(&speeds), None, None, &path)?;
+    eprintln!("{summary}");
+    matches(&path)
+}
+
+impl RequirementArgs {
+    /// The library's requirements over [a, b].
+    pub fn resolve(&self, a: f64, b: f64) -> Requirements {
+        Requirements {
+            wind_min_m_per_s: a,
+            wind_max_m_per_s: b,
+            min_altitude_m: self.min_altitude_m,
+            max_altitude_m: self.max_altitude_m,
+            min_drift_m: self.min_drift_m,
+            max_drift_m: self.max_drift_m,
+            max_stress_pa: self.max_stress_pa,
+            min_safety_factor: self.min_safety_factor,
+            max_diameter_m: self.max_diameter_m,
+            max_length_m: self.max_length_m,
+            allow_grounded: self.allow_grounded,
+            objective: match self.objective {
+                ObjectiveArg::Diameter => Objective::Diameter,
+                ObjectiveArg::Length => Objective::Length,
+            },
+        }
+    }
+}
+
+/// The wind range A:B of a flag.
+pub fn wind_range(spec: &str) -> Result<(f64, f64)> {
+    if !spec.contains(':') {
+        bail!("--wind-m-per-s \"{spec}\": give a range A:B (every speed in it must be met)");
+    }
+    let s = parse_wind_speeds("--wind-m-per-s", spec, 2)?;
+    Ok((s[0], s[1]))
+}
+
+/// The JSON of a robust design.
+#[derive(Debug, Serialize)]
+pub struct DesignDoc<'a> {
+    pub status: robust::search::Feasibility,
+    pub design: DesignPoint,
+    pub binding: Vec<Binding>,
+    pub worst: &'a [Binding],
+    pub envelope: Vec<EnvelopeRow>,
+    pub winds_m_per_s: &'a [f64],
+}
+
+/// D and L of an answer.
+#[derive(Debug, Serialize)]
+pub struct DesignPoint {
+    pub diameter_m: f64,
+    pub tether_length_m: f64,
+}
+
+pub fn run(a: DesignCommandArgs) -> Result<u8> {
+    let config = a.design.swept_config("design")?;
+    let (lo, hi) = wind_range(&a.wind_m_per_s)?;
+    let req = a.requirements.resolve(lo, hi);
+    req.validate()?;
+    let seeds = seeds(&config, a.db.as_deref(), lo, hi)?;
+    let answer: RobustDesign = robust::design(&config, &req, &seeds)?;
+    let speeds = parse_wind_speeds("--wind-m-per-s", &a.wind_m_per_s, 21)?;
+    let rows = envelope::envelope(
+        &config.with_diameter_m(answer.diameter_m),
+        answer.tether_length_m,
+        &speeds,
+        0.0,
+    )
+    .map(|e| e.rows())
+    .unwrap_or_default();
+    let doc = DesignDoc {
+        status: answer.status,
+        design: DesignPoint {
+            diameter_m: answer.diameter_m,
+            tether_length_m: answer.tether_length_m,
+        },
+        binding: answer.binding(),
+        worst: &answer.requirements,
+        envelope: rows,
+        winds_m_per_s: &answer.winds_m_per_s,
+    };
+    let mut out = std::io::stdout().lock();
+    if a.json {
+        serde_json::to_writer(&mut out, &doc)?;
+        writeln!(out)?;
+    } else {
+        write!(out, "{}", report::DesignReport(&doc))?;
+    }
+    Ok(match answer.status {
+        robust::search::Feasibility::Feasible => 0,
+        robust::search::Feasibility::Infeasible => 1,
+    })
+}
+
+/// One row of a design batch's output.
+#[derive(Debug, Serialize)]
+struct BatchRow {
+    id: String,
+    wind_min_m_per_s: Option<f64>,
+    wind_max_m_per_s: Option<f64>,
+    status: String,
+    diameter_m: Option<f64>,
+    tether_length_m: Option<f64>,
+    binding: String,
+    worst_margin: Option<f64>,
+}
+
+pub fn batch(a: DesignBatchArgs) -> Result<u8> {
+    let config = a.design.swept_config("design-batch")?;
+    let sets = robust::batch::read(&a.requirements)?;
+    let mut ranges: Vec<(f64, f64)> = sets
+        .iter()
+        .filter_map(|s| s.requirements.as_ref().ok())
+        .map(|r| (r.wind_min_m_per_s, r.wind_max_m_per_s))
+        .collect();
+    ranges.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.total_cmp(&y.1)));
+    ranges.dedup();
+    let mut seeds_by_range = Vec::new();
+    for &(lo, hi) in &ranges {
+        seeds_by_range.push(((lo, hi), seeds(&config, None, lo, hi)));
+    }
+    let answers = robust::batch::run(&config, &sets, &|lo, hi| {
+        seeds_by_range
+            .iter()
+            .find(|(r, _)| *r == (lo, hi))
+            .and_then(|(_, s)| s.as_ref().ok())
+    });
+    let rows: Vec<BatchRow> = sets
+        .iter()
+        .zip(&answers)
+        .map(|(set, answer)| {
+            let range = set.requirements.as_ref().ok();
+            let base = BatchRow {
+                id: set.id.clone(),
+                wind_min_m_per_s: range.map(|r| r.wind_min_m_per_s),
+                wind_max_m_per_s: range.map(|r| r.wind_max_m_per_s),
+                status: String::new(),
+                diameter_m: None,
+                tether_length_m: None,
+                binding: String::new(),
+                worst_margin: None,
+            };
+            match answer {
+                Ok(d) => BatchRow {
+                    status: format!("{:?}", d.status).to_lowercase(),
+                    diameter_m: Some(d.diameter_m),
+                    tether_length_m: Some(d.tether_length_m),
+                    binding: d
+                        .binding()
+                        .iter()
+                        .map(|b| format!("{}@{}", b.requirement.name(), b.wind_speed_m_per_s))
+                        .collect::<Vec<_>>()
+                        .join(";"),
+                    worst_margin: d.requirements.first().map(|b| b.margin),
+                    ..base
+                },
+                Err(e) => BatchRow {
+                    status: format!("error: {e}"),
+                    ..base
+                },
+            }
+        })
+        .collect();
+    match a.out.extension().and_then(|e| e.to_str()) {
+        Some("json") => aerostat::output::write_atomically(&a.out, |f| {
+            serde_json::to_writer(f, &rows).map_err(|e| e.to_string())
+        })?,
+        Some("csv") => output::write_csv(&a.out, &rows)?,
+        Some("parquet") => write_parquet(&a.out, &rows)
+            .with_context(|| format!("cannot write {}", a.out.display()))?,
+        _ => bail!(
+            "-o {}: the extension must be .csv, .parquet or .json",
+            a.out.display()
+        ),
+    }
+    let bad = rows
+        .iter()
+        .filter(|r| r.status.starts_with("error"))
+        .count();
+    let infeasible = rows.iter().filter(|r| r.status == "infeasible").count();
+    eprintln!(
+        "aerostat design-batch: {} rows, {} feasible, {infeasible} infeasible, {bad} errors → {}",
+        rows.len(),
+        rows.len() - bad - infeasible,
+        a.out.display()
+    );
+    Ok(if bad > 0 {
+        2
+    } else if infeasible > 0 {
+        1
+    } else {
+        0
+    })
+}
+
+/// The batch rows as Parquet (text and nullable Float64 columns, named as in the CSV).
+fn write_parquet(path: &Path, rows: &[BatchRow]) -> Result<()> {
+    use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray};
+    use std::sync::Arc;
+    let text = |f: fn(&BatchRow) -> &str| -> ArrayRef {
+        Arc::new(rows.iter().map(|r| Some(f(r))).collect::<StringArray>())
+    };
+    let number = |f: fn(&BatchRow) -> Option<f64>| -> ArrayRef {
+        Arc::new(rows.iter().map(f).collect::<Float64Array>())
+    };
+    let batch = RecordBatch::try_from_iter([
+        ("id", text(|r| &r.id)),
+        ("wind_min_m_per_s", number(|r| r.wind_min_m_per_s)),
+        ("wind_max_m_per_s", number(|r| r.wind_max_m_per_s)),
+        ("status", text(|r| &r.status)),
+        ("diameter_m", number(|r| r.diameter_m)),
+        ("tether_length_m", number(|r| r.tether_length_m)),
+        ("binding", text(|r| &r.binding)),
+        ("worst_margin", number(|r| r.worst_margin)),
+    ])?;
+    aerostat::output::write_atomically(path, |file| {
+        let mut w = parquet::arrow::ArrowWriter::try_new(file, batch.schema(), None)
+            .map_err(|e| e.to_string())?;
+        w.write(&batch).map_err(|e| e.to_string())?;
+        w.close().map(|_| ()).map_err(|e| e.to_string())
+    })?;
+    Ok(())
+}

@@ -1,0 +1,397 @@
+//! Robust inverse design: the balloon (D) and tether (L) that meet every requirement at
+//! **every** reference wind speed of an interval [A, B], with the smallest balloon (then the
+//! shortest tether), or the shortest tether (then the smallest balloon).
+//!
+//! Each requirement is a margin, positive when met, relative to its limit: (value − limit) /
+//! |limit| for a lower limit, (limit − value) / |limit| for an upper one, and for "free" (no
+//! grounding) (L_max(v) − L) / L. A design's margin at a wind is the smallest of its
+//! requirements'; its robust margin the smallest over the winds.
+//!
+//! Method (a semi-infinite program solved by exchange):
+//! 1. Winds: the seed database's speeds (a wind-axis database over exactly [A, B]).
+//! 2. Seeds: each database cell's margin over those winds; the first diameter column (or
+//!    length) with a feasible cell brackets the answer with the column before it.
+//! 3. On the model: best(D) = max over L of the margin at D (a scan and Brent), and D* the
+//!    smallest D with best(D) ≥ 0 by bisection to 1e-5 m; then the shortest L at D* that
+//!    meets every requirement (a Brent root). The balloon's reach in each wind is computed
+//!    once per D and shared by every L.
+//! 4. Between the winds: at the answer each quantity's worst case over [A, B] is found on the
+//!    model — the sampled extreme brackets it and a 1-D Brent search refines it (monotone or
+//!    not). A requirement missed between the samples adds that wind to the set and step 3
+//!    runs again.
+//!
+//! No design meets the requirements: the answer is the least-violating design (the largest
+//! robust margin), with each requirement's shortfall.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::ascent::{self, Reach};
+use crate::config::Config;
+use crate::envelope::{self, Hang};
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::numerics::minimise;
+use crate::tether::Method;
+
+pub mod batch;
+pub mod search;
+mod seeds;
+
+pub use seeds::Seeds;
+
+/// What the design must achieve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Objective {
+    /// The smallest balloon, then the shortest tether (default).
+    #[default]
+    Diameter,
+    /// The shortest tether, then the smallest balloon.
+    Length,
+}
+
+/// A set of requirements over a wind range.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Requirements {
+    /// Lowest reference wind speed of the range [m/s].
+    pub wind_min_m_per_s: f64,
+    /// Highest reference wind speed of the range [m/s].
+    pub wind_max_m_per_s: f64,
+    /// Lowest allowed balloon altitude [m above ground].
+    pub min_altitude_m: Option<f64>,
+    /// Highest allowed balloon altitude [m above ground].
+    pub max_altitude_m: Option<f64>,
+    /// Smallest allowed drift [m].
+    pub min_drift_m: Option<f64>,
+    /// Largest allowed drift [m].
+    pub max_drift_m: Option<f64>,
+    /// Largest allowed tether stress [Pa].
+    pub max_stress_pa: Option<f64>,
+    /// Smallest allowed safety factor [-].
+    pub min_safety_factor: Option<f64>,
+    /// Largest balloon [m].
+    pub max_diameter_m: Option<f64>,
+    /// Longest tether [m].
+    pub max_length_m: Option<f64>,
+    /// Whether the tether may ground at some wind of the range.
+    pub allow_grounded: bool,
+    /// What to minimise.
+    pub objective: Objective,
+}
+
+/// One requirement.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Requirement {
+    /// altitude ≥ limit.
+    MinAltitudeM,
+    /// altitude ≤ limit.
+    MaxAltitudeM,
+    /// drift ≥ limit.
+    MinDriftM,
+    /// drift ≤ limit.
+    MaxDriftM,
+    /// stress ≤ limit.
+    MaxStressPa,
+    /// safety factor ≥ limit.
+    MinSafetyFactor,
+    /// L ≤ L_max at every wind (unless grounding is allowed).
+    Free,
+}
+
+impl Requirement {
+    /// The flag-like name (`max_stress_pa`, …; `free` for the grounding requirement).
+    pub fn name(self) -> &'static str {
+        match self {
+            Requirement::MinAltitudeM => "min_altitude_m",
+            Requirement::MaxAltitudeM => "max_altitude_m",
+            Requirement::MinDriftM => "min_drift_m",
+            Requirement::MaxDriftM => "max_drift_m",
+            Requirement::MaxStressPa => "max_stress_pa",
+            Requirement::MinSafetyFactor => "min_safety_factor",
+            Requirement::Free => "free",
+        }
+    }
+}
+
+/// The quantities of one design at one wind that requirements look at.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Quantities {
+    /// Altitude [m].
+    pub altitude_m: f64,
+    /// Drift [m].
+    pub drift_m: f64,
+    /// Largest stress [Pa].
+    pub stress_max_pa: f64,
+    /// Safety factor [-].
+    pub safety_factor: f64,
+    /// L_max in this wind [m].
+    pub max_length_m: f64,
+    /// The released length [m].
+    pub tether_length_m: f64,
+}
+
+impl Quantities {
+    /// The value a requirement compares with its limit (L_max for `free`).
+    pub fn value(&self, r: Requirement) -> f64 {
+        match r {
+            Requirement::MinAltitudeM | Requirement::MaxAltitudeM => self.altitude_m,
+            Requirement::MinDriftM | Requirement::MaxDriftM => self.drift_m,
+            Requirement::MaxStressPa => self.stress_max_pa,
+            Requirement::MinSafetyFactor => self.safety_factor,
+            Requirement::Free => self.max_length_m,
+        }
+    }
+}
+
+impl Requirements {
+    /// Check the ranges: a wind range with B ≥ A ≥ 0, limits finite (stress and safety
+    /// factor > 0, lengths and diameters > 0), lower limits below upper ones.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the requirement.
+    pub fn validate(&self) -> Result<()> {
+        use crate::error::{non_negative, positive};
+        non_negative("wind_min_m_per_s", self.wind_min_m_per_s)?;
+        non_negative("wind_max_m_per_s", self.wind_max_m_per_s)?;
+        if self.wind_max_m_per_s < self.wind_min_m_per_s {
+            return Err(Error::InvalidParameter {
+                field: "wind_max_m_per_s".into(),
+                value: self.wind_max_m_per_s,
+                expected: format!("≥ wind_min_m_per_s = {}", self.wind_min_m_per_s),
+            });
+        }
+        let check = |name: &str, v: Option<f64>, strictly: bool| -> Result<()> {
+            match v {
+                Some(v) if strictly => positive(name, v),
+                Some(v) => non_negative(name, v),
+                None => Ok(()),
+            }
+        };
+        check("min_altitude_m", self.min_altitude_m, false)?;
+        check("max_altitude_m", self.max_altitude_m, true)?;
+        check("min_drift_m", self.min_drift_m, false)?;
+        check("max_drift_m", self.max_drift_m, true)?;
+        check("max_stress_pa", self.max_stress_pa, true)?;
+        check("min_safety_factor", self.min_safety_factor, true)?;
+        check("max_diameter_m", self.max_diameter_m, true)?;
+        check("max_length_m", self.max_length_m, true)?;
+        for (lo, hi, name) in [
+            (self.min_altitude_m, self.max_altitude_m, "max_altitude_m"),
+            (self.min_drift_m, self.max_drift_m, "max_drift_m"),
+        ] {
+            if let (Some(lo), Some(hi)) = (lo, hi) {
+                if hi < lo {
+                    return Err(Error::InvalidParameter {
+                        field: name.into(),
+                        value: hi,
+                        expected: format!("≥ the lower limit {lo}"),
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The requirements that apply, with their limits (`free`'s limit is the length L).
+    pub fn active(&self) -> Vec<(Requirement, f64)> {
+        let mut out: Vec<(Requirement, f64)> = [
+            (Requirement::MinAltitudeM, self.min_altitude_m),
+            (Requirement::MaxAltitudeM, self.max_altitude_m),
+            (Requirement::MinDriftM, self.min_drift_m),
+            (Requirement::MaxDriftM, self.max_drift_m),
+            (Requirement::MaxStressPa, self.max_stress_pa),
+            (Requirement::MinSafetyFactor, self.min_safety_factor),
+        ]
+        .into_iter()
+        .filter_map(|(r, l)| l.map(|l| (r, l)))
+        .collect();
+        if !self.allow_grounded {
+            out.push((Requirement::Free, f64::NAN));
+        }
+        out
+    }
+
+    /// The margin of requirement `r` (limit `limit`) for quantities `q` (see the module doc).
+    pub fn margin(r: Requirement, limit: f64, q: &Quantities) -> f64 {
+        let scale = |l: f64| l.abs().max(1e-300);
+        match r {
+            Requirement::MinAltitudeM | Requirement::MinDriftM | Requirement::MinSafetyFactor => {
+                (q.value(r) - limit) / scale(limit)
+            }
+            Requirement::MaxAltitudeM | Requirement::MaxDriftM | Requirement::MaxStressPa => {
+                (limit - q.value(r)) / scale(limit)
+            }
+            Requirement::Free => (q.max_length_m - q.tether_length_m) / q.tether_length_m.max(1.0),
+        }
+    }
+
+    /// The smallest margin of all requirements for `q` (+∞ without requirements).
+    pub fn min_margin(&self, active: &[(Requirement, f64)], q: &Quantities) -> f64 {
+        active
+            .iter()
+            .map(|&(r, l)| Self::margin(r, l, q))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// The margin given to a wind where the design cannot be solved (it fails every requirement).
+pub const UNSOLVED_MARGIN: f64 = -1e6;
+
+/// One balloon's reach in each wind of a set: computed once per diameter, shared by every
+/// length the search tries.
+pub struct Balloon {
+    /// D [m].
+    pub diameter_m: f64,
+    /// The winds [m/s].
+    pub winds_m_per_s: Vec<f64>,
+    reaches: Vec<Option<(Model, Reach)>>,
+}
+
+impl Balloon {
+    /// The balloon of diameter `d` in each of `winds` (a wind where it has no reach is kept
+    /// as unsolved).
+    pub fn new(config: &Config, d: f64, winds: &[f64]) -> Self {
+        let reaches = winds
+            .par_iter()
+            .map(|&v| {
+                let m = Model::new(&config.with_diameter_m(d).at_wind_speed(v).ok()?).ok()?;
+                let r = ascent::reach(&m, Method::Continuous, None).ok()?;
+                Some((m, r))
+            })
+            .collect();
+        Self {
+            diameter_m: d,
+            winds_m_per_s: winds.to_vec(),
+            reaches,
+        }
+    }
+
+    /// The largest L_max over the winds [m] (0 when it flies in none).
+    pub fn longest_m(&self) -> f64 {
+        self.reaches
+            .iter()
+            .flatten()
+            .map(|(_, r)| r.top.max_length_m)
+            .fold(0.0, f64::max)
+    }
+
+    /// The quantities at length `l` in each wind (None where unsolved).
+    pub fn at(&self, l: f64) -> Vec<Option<Quantities>> {
+        self.reaches
+            .par_iter()
+            .map(|r| {
+                let (m, reach) = r.as_ref()?;
+                let (_, s) = envelope::state_within(m, reach, l, 0.0).ok()?;
+                Some(quantities(m, &s, reach.top.max_length_m))
+            })
+            .collect()
+    }
+
+    /// The robust margin at length `l` over this balloon's winds.
+    pub fn margin(&self, req: &Requirements, active: &[(Requirement, f64)], l: f64) -> f64 {
+        self.at(l)
+            .iter()
+            .map(|q| q.map_or(UNSOLVED_MARGIN, |q| req.min_margin(active, &q)))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+fn quantities(model: &Model, s: &crate::TetherSolution, max_length_m: f64) -> Quantities {
+    let d = model.design(s);
+    Quantities {
+        altitude_m: d.altitude_m,
+        drift_m: d.drift_m,
+        stress_max_pa: d.stress_max_pa,
+        safety_factor: d.safety_factor,
+        max_length_m,
+        tether_length_m: s.released_length_m,
+    }
+}
+
+/// The quantities of design (D, L) at reference wind speed `v` (None when unsolved).
+pub fn quantities_at(config: &Config, d: f64, l: f64, v: f64) -> Option<Quantities> {
+    let s = envelope::state(&config.with_diameter_m(d), l, v, 0.0).ok()?;
+    let mut q = quantities(
+        &Model::new(&config.with_diameter_m(d).at_wind_speed(v).ok()?).ok()?,
+        &s.solution,
+        s.max_length_m,
+    );
+    if s.hang == Hang::Grounded {
+        q.max_length_m = s.max_length_m;
+    }
+    Some(q)
+}
+
+/// The worst case of one requirement over the whole wind range.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Binding {
+    /// Which requirement.
+    pub requirement: Requirement,
+    /// The wind where its margin is smallest [m/s].
+    pub wind_speed_m_per_s: f64,
+    /// The quantity there (L_max for `free`).
+    pub value: f64,
+    /// Its limit (the length L for `free`).
+    pub limit: f64,
+    /// The relative margin (negative: missed by that fraction of the limit).
+    pub margin: f64,
+}
+
+/// The worst case of each requirement of design (D, L) over [A, B]: the sampled minimum of
+/// its margin brackets it and Brent refines it between the neighbouring samples (ends
+/// included), so an extreme between two winds is found whether or not the quantity is
+/// monotone in the wind.
+pub fn worst_over_range(
+    config: &Config,
+    req: &Requirements,
+    d: f64,
+    l: f64,
+    samples: &[f64],
+) -> Vec<Binding> {
+    let active = req.active();
+    let at: Vec<Option<Quantities>> = samples
+        .par_iter()
+        .map(|&v| quantities_at(config, d, l, v))
+        .collect();
+    active
+        .par_iter()
+        .map(|&(r, limit)| {
+            let limit = if r == Requirement::Free { l } else { limit };
+            let margin_at = |q: &Option<Quantities>| {
+                q.map_or(UNSOLVED_MARGIN, |q| Requirements::margin(r, limit, &q))
+            };
+            let (k, _) = at
+                .iter()
+                .map(margin_at)
+                .enumerate()
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .unwrap_or((0, f64::INFINITY));
+            let (lo, hi) = (
+                samples[k.saturating_sub(1)],
+                samples[(k + 1).min(samples.len() - 1)],
+            );
+            let mut best = (samples[k], at[k]);
+            if hi > lo {
+                let f = |v: f64| -> std::result::Result<f64, std::convert::Infallible> {
+                    Ok(margin_at(&quantities_at(config, d, l, v)))
+                };
+                if let Ok(m) = minimise::brent(f, lo, hi, 1e-6 * (hi - lo).max(1e-3), 60) {
+                    if m.value < margin_at(&best.1) {
+                        best = (m.x, quantities_at(config, d, l, m.x));
+                    }
+                }
+            }
+            Binding {
+                requirement: r,
+                wind_speed_m_per_s: best.0,
+                value: best.1.map_or(f64::NAN, |q| q.value(r)),
+                limit,
+                margin: margin_at(&best.1),
+            }
+        })
+        .collect()
+}
+
+pub use search::{design, RobustDesign};

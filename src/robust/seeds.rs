@@ -1,0 +1,68 @@
+//! The seeds of a robust design: a wind-axis database's cells as the quantities the
+//! requirements look at, at each of its winds.
+
+use crate::design::Column;
+use crate::store::AxisTable;
+
+use super::{Quantities, Requirement, Requirements, UNSOLVED_MARGIN};
+
+/// A wind-axis database's common grid, as requirement quantities.
+#[derive(Debug, Clone)]
+pub struct Seeds {
+    /// The diameters [m].
+    pub diameters: Vec<f64>,
+    /// Lengths per diameter.
+    pub n_u: usize,
+    /// L_j(D_i), `i * n_u + j` [m].
+    pub lengths: Vec<f64>,
+    /// The winds [m/s].
+    pub winds_m_per_s: Vec<f64>,
+    /// `cells[w][i * n_u + j]` (None where the cell failed).
+    pub cells: Vec<Vec<Option<Quantities>>>,
+}
+
+impl Seeds {
+    /// The seeds of a wind-axis table.
+    pub fn from_axis(t: &AxisTable) -> Self {
+        let at = |c: Column| AxisTable::column_index(c).unwrap_or(0);
+        let cells = t
+            .values
+            .iter()
+            .map(|per_wind| {
+                per_wind
+                    .iter()
+                    .zip(&t.tether_length_m)
+                    .map(|(v, &l)| {
+                        v.as_ref().map(|v| Quantities {
+                            altitude_m: v[at(Column::AltitudeM)],
+                            drift_m: v[at(Column::DriftM)],
+                            stress_max_pa: v[at(Column::StressMaxPa)],
+                            safety_factor: v[at(Column::SafetyFactor)],
+                            max_length_m: v[at(Column::MaxLengthM)],
+                            tether_length_m: l,
+                        })
+                    })
+                    .collect()
+            })
+            .collect();
+        Self {
+            diameters: t.diameters.clone(),
+            n_u: t.fractions.len(),
+            lengths: t.tether_length_m.clone(),
+            winds_m_per_s: t.meta.wind_axis_m_per_s.clone().unwrap_or_default(),
+            cells,
+        }
+    }
+
+    /// Each cell's robust margin over the seed winds.
+    pub fn margins(&self, req: &Requirements, active: &[(Requirement, f64)]) -> Vec<f64> {
+        (0..self.lengths.len())
+            .map(|k| {
+                self.cells
+                    .iter()
+                    .map(|w| w[k].map_or(UNSOLVED_MARGIN, |q| req.min_margin(active, &q)))
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .collect()
+    }
+}
