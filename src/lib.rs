@@ -14,7 +14,9 @@
 //! - model: [`model`] (one resolved design, its stresses and [`design`] record), [`ascent`]
 //!   (ascent path, maximum altitude, profile at a given released length), [`verify`] (the
 //!   three tether models compared);
-//! - drivers: [`sweep`] (the D × L grid, in parallel), [`query`] (inverse design, batches);
+//! - drivers: [`sweep`] (the D × L grid, in parallel, at one wind or at each of a wind axis),
+//!   [`query`] (inverse design, batches), [`envelope`] (one design across wind speeds),
+//!   [`robust`] (the design that holds over a range of winds);
 //! - edges: [`store`] (the Parquet database), [`output`] (atomic writes), and the `aerostat`
 //!   binary, which alone prints.
 //!

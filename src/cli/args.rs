@@ -412,7 +412,7 @@ pub struct BuildArgs {
     pub threads: Option<usize>,
     /// A wind axis: the reference wind speeds [m/s] to build at, A:B (--wind-samples evenly
     /// spaced) or a list 1,2,5,8 — every (D, L) row at each (column wind_speed_m_per_s).
-    #[arg(long, value_name = "SPEC", allow_negative_numbers = true)]
+    #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
     pub wind_m_per_s: Option<String>,
     /// Speeds of an A:B wind axis.
     #[arg(long, value_name = "N", default_value_t = 8)]

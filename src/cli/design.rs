@@ -63,7 +63,7 @@ pub struct RequirementArgs {
 #[derive(Debug, Args)]
 pub struct DesignCommandArgs {
     /// The reference wind range [m/s], A:B: every requirement must hold at every speed in it.
-    #[arg(long, value_name = "A:B", allow_negative_numbers = true)]
+    #[arg(long, value_name = "A:B", allow_hyphen_values = true)]
     pub wind_m_per_s: String,
     /// The requirements.
     #[command(flatten)]

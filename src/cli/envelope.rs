@@ -22,7 +22,7 @@ pub struct EnvelopeArgs {
     pub l_m: f64,
     /// Reference wind speeds [m/s] at the wind's reference height: A:B (--samples evenly
     /// spaced speeds) or a list such as 1,2,5,8.
-    #[arg(long, value_name = "SPEC", allow_negative_numbers = true)]
+    #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
     pub wind_m_per_s: String,
     /// Speeds in an A:B range.
     #[arg(long, value_name = "N", default_value_t = 21)]

@@ -5,12 +5,12 @@ use serde::Serialize;
 
 use crate::config::Config;
 use crate::error::{Error, Result};
-use crate::numerics::minimise;
+use crate::numerics::{minimise, root};
 
 use super::{worst_over_range, Balloon, Binding, Objective, Requirements, Seeds};
 
-/// Tolerance of the primary variable: D to 1e-5 m, L to 1e-3 m.
-const DIAMETER_TOL_M: f64 = 1e-5;
+/// Tolerance of the primary variable: D to 2e-5 m, L to 1e-3 m.
+const DIAMETER_TOL_M: f64 = 2e-5;
 const LENGTH_TOL_M: f64 = 1e-3;
 /// A requirement whose worst margin is at most this binds the answer.
 pub const BINDING_MARGIN: f64 = 1e-3;
@@ -125,7 +125,15 @@ pub fn design(config: &Config, req: &Requirements, seeds: &Seeds) -> Result<Robu
             .map(|m| m.x)
             .unwrap_or(seeds.diameters[i]);
         let l = best_length(config, req, &winds, d, l_cap, None).secondary;
-        return Ok(answer(config, req, Feasibility::Infeasible, d, l, winds));
+        return Ok(answer(
+            config,
+            req,
+            Feasibility::Infeasible,
+            d,
+            l,
+            winds,
+            None,
+        ));
     };
     let mut hi = primary(req, seeds, cell);
     let mut lo = match req.objective {
@@ -144,6 +152,7 @@ pub fn design(config: &Config, req: &Requirements, seeds: &Seeds) -> Result<Robu
     };
     let (mut p, mut s);
     let mut rounds = 0;
+    let mut last_worst;
     loop {
         // hi feasible, lo not (widen either end until so)
         let mut at_hi = best(hi, &winds);
@@ -167,14 +176,44 @@ pub fn design(config: &Config, req: &Requirements, seeds: &Seeds) -> Result<Robu
             } else {
                 hi
             };
-            return Ok(answer(config, req, Feasibility::Infeasible, d, l, winds));
+            return Ok(answer(
+                config,
+                req,
+                Feasibility::Infeasible,
+                d,
+                l,
+                winds,
+                None,
+            ));
         }
         while lo > 0.0 && best(lo, &winds).margin >= 0.0 {
             let width = hi - lo;
             hi = lo;
             lo = (lo - 2.0 * width).max(0.0);
         }
+        // best(p) is continuous in p: Brent–Dekker on its sign change (superlinear, a handful
+        // of evaluations), then bisection keeps the feasible side to `tol`
         let mut keep = at_hi.secondary;
+        let at_lo = best(lo, &winds).margin;
+        let f = |x: f64| -> std::result::Result<f64, std::convert::Infallible> {
+            Ok(best(x, &winds).margin)
+        };
+        if at_lo < 0.0 {
+            if let Ok(r) = root::brent_to(f, lo, hi, tol, 0.0, 40) {
+                for x in [r.x, r.x + 0.5 * tol, r.x + tol] {
+                    if x >= hi {
+                        break;
+                    }
+                    let b = best(x, &winds);
+                    if b.margin >= 0.0 {
+                        hi = x;
+                        keep = b.secondary;
+                        break;
+                    }
+                    lo = x;
+                }
+            }
+        }
         while hi - lo > tol {
             let mid = 0.5 * (lo + hi);
             let b = best(mid, &winds);
@@ -193,6 +232,7 @@ pub fn design(config: &Config, req: &Requirements, seeds: &Seeds) -> Result<Robu
         };
         rounds += 1;
         let worst = worst_over_range(config, req, d, l, &winds);
+        last_worst = Some(worst.clone());
         let missed: Vec<f64> = worst
             .iter()
             .filter(|b| b.margin < MISS_MARGIN)
@@ -209,7 +249,15 @@ pub fn design(config: &Config, req: &Requirements, seeds: &Seeds) -> Result<Robu
         Objective::Diameter => (p, s),
         Objective::Length => (s, p),
     };
-    Ok(answer(config, req, Feasibility::Feasible, d, l, winds))
+    Ok(answer(
+        config,
+        req,
+        Feasibility::Feasible,
+        d,
+        l,
+        winds,
+        last_worst,
+    ))
 }
 
 /// The primary variable of seed cell `k`.
@@ -227,8 +275,9 @@ fn answer(
     d: f64,
     l: f64,
     winds: Vec<f64>,
+    worst: Option<Vec<Binding>>,
 ) -> RobustDesign {
-    let mut requirements = worst_over_range(config, req, d, l, &winds);
+    let mut requirements = worst.unwrap_or_else(|| worst_over_range(config, req, d, l, &winds));
     requirements.sort_by(|a, b| a.margin.total_cmp(&b.margin));
     let status = if requirements.iter().any(|b| b.margin < MISS_MARGIN) {
         Feasibility::Infeasible

@@ -1,0 +1,427 @@
+//! Designing for a range of winds: the envelope, the wind-axis database and robust design,
+//! through the real binary and the library.
+
+mod common;
+
+use assert_cmd::Command;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+use aerostat::config::Config;
+use aerostat::robust::{self, search::Feasibility, Objective, Requirements};
+use aerostat::{ascent, store, Method, Model};
+
+fn aerostat() -> Command {
+    Command::cargo_bin("aerostat").unwrap()
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = aerostat().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+const GRID: [&str; 8] = [
+    "--d-min-m",
+    "6",
+    "--d-max-m",
+    "9",
+    "--d-step-m",
+    "0.25",
+    "--length-samples",
+    "21",
+];
+
+/// A small wind-axis database at 2, 3.5 and 5 m/s.
+fn wind_db(name: &str) -> PathBuf {
+    let out = scratch(name).join("wind.parquet");
+    aerostat()
+        .arg("build")
+        .args(GRID)
+        .args(["--wind-m-per-s", "2:5", "--wind-samples", "3", "-o"])
+        .arg(&out)
+        .assert()
+        .success();
+    out
+}
+
+#[test]
+fn the_envelope_at_the_default_wind_is_the_single_wind_profile() {
+    let e = json(&[
+        "envelope",
+        "--l-m",
+        "1000",
+        "--wind-m-per-s",
+        "1,3,6",
+        "--json",
+    ]);
+    let p = json(&["profile", "--length-m", "1000", "--json"]);
+    let row = &e["rows"][1];
+    assert_eq!(row["wind_speed_m_per_s"], 3.0);
+    assert_eq!(row["status"], "free");
+    for key in ["altitude_m", "drift_m", "tension_top_n", "stress_max_pa"] {
+        assert_eq!(row[key], p["summary"][key], "{key}");
+    }
+    assert_eq!(e["worst"]["min_altitude_m"]["wind_speed_m_per_s"], 6.0);
+    assert_eq!(e["design"]["diameter_m"], 5.0);
+}
+
+#[test]
+fn a_tether_longer_than_a_winds_reach_grounds_there_and_is_flagged() {
+    // Table 1's balloon reaches 1657.8 m of tether at 3 m/s; 1700 m grounds at 3 m/s
+    let e = json(&["envelope", "--l-m", "1700", "--wind-m-per-s", "3", "--json"]);
+    let row = &e["rows"][0];
+    assert_eq!(row["status"], "grounded");
+    assert_eq!(row["altitude_m"], row["max_altitude_m"]);
+    assert_eq!(e["worst"]["grounded_at_m_per_s"][0], 3.0);
+    let text = aerostat()
+        .args(["envelope", "--l-m", "1700", "--wind-m-per-s", "3"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&text.stdout).contains("GROUNDED"));
+}
+
+#[test]
+fn wind_axis_rows_are_the_model_at_each_speed_and_the_same_lengths_at_every_speed() {
+    let path = wind_db("axis-rows");
+    let t = store::load_axis(&path).unwrap();
+    assert_eq!(t.meta.wind_axis_m_per_s, Some(vec![2.0, 3.5, 5.0]));
+    let n_u = t.fractions.len();
+    let at = |c| store::AxisTable::column_index(c).unwrap();
+    for (w, &v) in [2.0, 3.5, 5.0].iter().enumerate() {
+        for i in [0, 6, 12] {
+            let d = t.diameters[i];
+            let m = Model::new(
+                &Config::default()
+                    .with_diameter_m(d)
+                    .at_wind_speed(v)
+                    .unwrap(),
+            )
+            .unwrap();
+            let reach = ascent::reach(&m, Method::Continuous, None).unwrap();
+            for j in [5, 13, 20] {
+                let k = i * n_u + j;
+                let l = t.tether_length_m[k];
+                let row = t.values[w][k].as_ref().unwrap();
+                let expect = aerostat::envelope::state_within(&m, &reach, l, 0.0)
+                    .unwrap()
+                    .1;
+                let rel = (row[at(aerostat::Column::AltitudeM)] - expect.altitude_m).abs()
+                    / expect.altitude_m;
+                assert!(rel < 1e-6, "D {d} L {l} v {v}: {rel}");
+                assert_eq!(t.grounded[w][k], l > reach.top.max_length_m);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_query_in_one_wind_of_the_axis_answers_as_a_database_built_in_that_wind() {
+    let axis = wind_db("axis-query");
+    let single = scratch("axis-query").join("single.parquet");
+    aerostat()
+        .arg("build")
+        .args(GRID)
+        .args(["--wind-speed-m-per-s", "3.5", "-o"])
+        .arg(&single)
+        .assert()
+        .success();
+    let ask = |db: &Path| {
+        let out = aerostat()
+            .args(["query", "--x-m", "3000", "--h-m", "3500", "--json"])
+            .args(["--wind-speed-m-per-s", "3.5", "--db"])
+            .arg(db)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+        let s = &v["solutions"][0];
+        (
+            v["status"].as_str().unwrap().to_owned(),
+            s["diameter_m"].as_f64().unwrap(),
+            s["tether_length_m"].as_f64().unwrap(),
+        )
+    };
+    let (a, b) = (ask(&axis), ask(&single));
+    assert_eq!(a.0, b.0);
+    assert!(
+        (a.1 - b.1).abs() < 1e-4 && (a.2 - b.2).abs() < 0.05,
+        "{a:?} vs {b:?}"
+    );
+    // a speed that is not on the axis, and none at all: errors listing the speeds
+    for extra in [&["--wind-speed-m-per-s", "3"][..], &[][..]] {
+        let out = aerostat()
+            .args(["query", "--x-m", "3000", "--h-m", "3500"])
+            .args(extra)
+            .arg("--db")
+            .arg(&axis)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&out.stderr).contains("2, 3.5, 5"));
+    }
+}
+
+#[test]
+fn python_polars_groups_the_wind_axis_by_design() {
+    if !common::python_dataframes() {
+        return;
+    }
+    let path = wind_db("axis-polars");
+    let script = "import sys, polars as pl
+df = pl.read_parquet(sys.argv[1])
+g = df.group_by(['diameter_m', 'tether_length_m']).agg(
+    pl.len().alias('n'), pl.col('altitude_m').min().alias('worst_altitude_m'),
+    (pl.col('status') == 'grounded').any().alias('grounds'))
+print(len(g), g['n'].min(), g['n'].max(), int(g['grounds'].sum()), df['wind_speed_m_per_s'].n_unique())";
+    let out = common::python(script, &path);
+    let f: Vec<&str> = out.split_whitespace().collect();
+    assert_eq!(f[0], (13 * 21).to_string(), "{out}");
+    assert_eq!((f[1], f[2], f[4]), ("3", "3", "3"), "{out}");
+    assert!(
+        f[3].parse::<usize>().unwrap() > 0,
+        "some designs ground in some wind: {out}"
+    );
+}
+
+fn requirements() -> Requirements {
+    Requirements {
+        wind_min_m_per_s: 2.0,
+        wind_max_m_per_s: 5.0,
+        min_altitude_m: Some(2000.0),
+        max_altitude_m: None,
+        min_drift_m: None,
+        max_drift_m: Some(3000.0),
+        max_stress_pa: Some(120e6),
+        min_safety_factor: None,
+        max_diameter_m: None,
+        max_length_m: None,
+        allow_grounded: false,
+        objective: Objective::Diameter,
+    }
+}
+
+#[test]
+fn a_robust_design_holds_at_41_winds_and_a_smaller_balloon_fails() {
+    let path = scratch("robust").join("seeds.parquet");
+    aerostat()
+        .arg("build")
+        .args(["--d-min-m", "5", "--d-max-m", "10", "--d-step-m", "0.1"])
+        .args([
+            "--length-samples",
+            "31",
+            "--wind-m-per-s",
+            "2:5",
+            "--wind-samples",
+            "7",
+            "-o",
+        ])
+        .arg(&path)
+        .assert()
+        .success();
+    let config = Config::default();
+    let seeds = robust::Seeds::from_axis(&store::load_axis(&path).unwrap());
+    let req = requirements();
+    let a = robust::design(&config, &req, &seeds).unwrap();
+    assert_eq!(a.status, Feasibility::Feasible);
+    let (d, l) = (a.diameter_m, a.tether_length_m);
+    let active = req.active();
+    let worst_at = |d: f64, l: f64| {
+        (0..=40)
+            .map(|k| {
+                let v = 2.0 + 3.0 * k as f64 / 40.0;
+                let q = robust::quantities_at(&config, d, l, v).unwrap();
+                req.min_margin(&active, &q)
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    assert!(worst_at(d, l) >= -1e-6, "{}", worst_at(d, l));
+    let binding = a.binding();
+    assert!(!binding.is_empty());
+    assert!(binding
+        .iter()
+        .all(|b| (2.0..=5.0).contains(&b.wind_speed_m_per_s)));
+    // a balloon 1 mm smaller meets the requirements with no tether length
+    let smaller = robust::Balloon::new(&config, d - 1e-3, &a.winds_m_per_s);
+    let best = (0..=200)
+        .map(|k| smaller.margin(&req, &active, l * (0.9 + 0.2 * k as f64 / 200.0)))
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(best < 0.0, "{best}");
+    // impossible: 6 km up at 5 m/s under 60 MPa
+    let hard = Requirements {
+        min_altitude_m: Some(6000.0),
+        max_stress_pa: Some(60e6),
+        ..req
+    };
+    let b = robust::design(&config, &hard, &seeds).unwrap();
+    assert_eq!(b.status, Feasibility::Infeasible);
+    assert!(b.requirements.iter().any(|r| r.margin < 0.0));
+}
+
+#[test]
+fn design_from_the_command_line_answers_and_reports_what_binds() {
+    let dir = scratch("design-cli");
+    let db = dir.join("seeds.parquet");
+    aerostat()
+        .arg("build")
+        .args(["--d-min-m", "5", "--d-max-m", "10", "--d-step-m", "0.1"])
+        .args([
+            "--length-samples",
+            "31",
+            "--wind-m-per-s",
+            "2:5",
+            "--wind-samples",
+            "7",
+            "-o",
+        ])
+        .arg(&db)
+        .assert()
+        .success();
+    let out = aerostat()
+        .args([
+            "design",
+            "--wind-m-per-s",
+            "2:5",
+            "--min-altitude-m",
+            "2000",
+        ])
+        .args(["--max-drift-m", "3000", "--json", "--db"])
+        .arg(&db)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "feasible");
+    assert!(v["design"]["diameter_m"].as_f64().unwrap() > 5.0);
+    assert_eq!(v["envelope"].as_array().unwrap().len(), 21);
+    assert!(v["binding"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|b| b["requirement"] == "min_altitude_m"));
+    let impossible = aerostat()
+        .args([
+            "design",
+            "--wind-m-per-s",
+            "2:5",
+            "--min-altitude-m",
+            "6000",
+        ])
+        .args(["--max-stress-pa", "60e6", "--db"])
+        .arg(&db)
+        .output()
+        .unwrap();
+    assert_eq!(impossible.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&impossible.stdout).contains("MISSED"));
+    // a batch: one good row, one reversed range, one bad number, in place
+    let csv = dir.join("req.csv");
+    std::fs::write(
+        &csv,
+        "id,wind_min_m_per_s,wind_max_m_per_s,min_altitude_m,max_drift_m\n\
+         a,2,5,2000,3000\nb,5,2,2000,\nc,2,5,lots,\n",
+    )
+    .unwrap();
+    let res = dir.join("out.csv");
+    // the seeds of 2:5 from the command line's default cache would be built in data/; point
+    // the batch at a folder of its own
+    let batch = aerostat()
+        .current_dir(&dir)
+        .args(["design-batch"])
+        .arg(&csv)
+        .arg("-o")
+        .arg(&res)
+        .output()
+        .unwrap();
+    assert_eq!(
+        batch.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&batch.stderr)
+    );
+    let text = std::fs::read_to_string(&res).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 4, "{text}");
+    assert!(lines[1].starts_with("a,2.0,5.0,feasible"), "{text}");
+    assert!(
+        lines[2].contains("error") && lines[2].contains("wind_max_m_per_s"),
+        "{text}"
+    );
+    assert!(
+        lines[3].contains("min_altitude_m") && lines[3].contains("lots"),
+        "{text}"
+    );
+}
+
+#[test]
+fn bad_wind_ranges_and_requirement_files_are_clear_errors() {
+    let dir = scratch("design-bad");
+    for (args, says) in [
+        (
+            &["envelope", "--l-m", "1000", "--wind-m-per-s", "5:2"][..],
+            "B > A",
+        ),
+        (
+            &["envelope", "--l-m", "1000", "--wind-m-per-s", ""][..],
+            "wind-m-per-s",
+        ),
+        (
+            &["envelope", "--l-m", "1000", "--wind-m-per-s", "1,nan"][..],
+            "wind-m-per-s",
+        ),
+        (
+            &["envelope", "--l-m", "1000", "--wind-m-per-s", "-1,2"][..],
+            "finite and ≥ 0",
+        ),
+        (
+            &["design", "--wind-m-per-s", "4", "--min-altitude-m", "100"][..],
+            "A:B",
+        ),
+        (
+            &["design", "--wind-m-per-s", "5:2", "--min-altitude-m", "100"][..],
+            "B > A",
+        ),
+        (
+            &["build", "--wind-m-per-s", "3:1", "-o", "x.parquet"][..],
+            "B > A",
+        ),
+    ] {
+        let out = aerostat().current_dir(&dir).args(args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+    let csv = dir.join("unknown.csv");
+    std::fs::write(
+        &csv,
+        "wind_min_m_per_s,wind_max_m_per_s,max_height\n1,2,3\n",
+    )
+    .unwrap();
+    let out = aerostat()
+        .current_dir(&dir)
+        .arg("design-batch")
+        .arg(&csv)
+        .args(["-o", "r.csv"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown column \"max_height\""));
+}
