@@ -296,6 +296,57 @@ impl Balloon {
             .map(|q| q.map_or(UNSOLVED_MARGIN, |q| req.min_margin(active, &q)))
             .fold(f64::INFINITY, f64::min)
     }
+
+    /// The margin of every (wind, requirement) pair at length `l`, wind-major (a wind where
+    /// the design is unsolved gives [`UNSOLVED_MARGIN`] for each requirement).
+    pub fn parts(&self, active: &[(Requirement, f64)], l: f64) -> Vec<f64> {
+        self.at(l)
+            .iter()
+            .flat_map(|q| parts_of(active, q.as_ref()))
+            .collect()
+    }
+
+    /// [`Balloon::parts`] at many ascending lengths, each wind's free lengths solved together
+    /// ([`ascent::at_lengths`], about 2 marches a length instead of ~10 one by one).
+    pub fn parts_at(&self, active: &[(Requirement, f64)], ls: &[f64]) -> Vec<Vec<f64>> {
+        let per_wind: Vec<Vec<Vec<f64>>> = self
+            .reaches
+            .par_iter()
+            .map(|r| {
+                let Some((m, reach)) = r.as_ref() else {
+                    return vec![parts_of(active, None); ls.len()];
+                };
+                let top = reach.top.max_length_m;
+                let free = ls.partition_point(|&l| l <= top);
+                let mut out: Vec<Vec<f64>> = ascent::at_lengths(m, reach, &ls[..free])
+                    .into_iter()
+                    .map(|s| parts_of(active, s.ok().map(|s| quantities(m, &s, top)).as_ref()))
+                    .collect();
+                out.extend(ls[free..].iter().map(|&l| {
+                    let s = ascent::grounded_at(m, reach, l);
+                    parts_of(active, Some(&quantities(m, &s, top)))
+                }));
+                out
+            })
+            .collect();
+        (0..ls.len())
+            .map(|k| per_wind.iter().flat_map(|w| w[k].iter().copied()).collect())
+            .collect()
+    }
+}
+
+/// The margins of the active requirements for quantities `q` (unsolved: all
+/// [`UNSOLVED_MARGIN`]).
+fn parts_of(active: &[(Requirement, f64)], q: Option<&Quantities>) -> Vec<f64> {
+    active
+        .iter()
+        .map(|&(r, l)| q.map_or(UNSOLVED_MARGIN, |q| Requirements::margin(r, l, q)))
+        .collect()
+}
+
+/// The smallest of some margins (+∞ for none).
+pub fn smallest(parts: &[f64]) -> f64 {
+    parts.iter().copied().fold(f64::INFINITY, f64::min)
 }
 
 fn quantities(model: &Model, s: &crate::TetherSolution, max_length_m: f64) -> Quantities {
@@ -377,7 +428,7 @@ pub fn worst_over_range(
                 let f = |v: f64| -> std::result::Result<f64, std::convert::Infallible> {
                     Ok(margin_at(&quantities_at(config, d, l, v)))
                 };
-                if let Ok(m) = minimise::brent(f, lo, hi, 1e-6 * (hi - lo).max(1e-3), 60) {
+                if let Ok(m) = minimise::brent(f, lo, hi, 1e-4 * (hi - lo).max(1e-3), 60) {
                     if m.value < margin_at(&best.1) {
                         best = (m.x, quantities_at(config, d, l, m.x));
                     }

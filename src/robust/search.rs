@@ -7,7 +7,7 @@ use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::numerics::{minimise, root};
 
-use super::{worst_over_range, Balloon, Binding, Objective, Requirements, Seeds};
+use super::{smallest, worst_over_range, Balloon, Binding, Objective, Requirements, Seeds};
 
 /// Tolerance of the primary variable: D to 2e-5 m, L to 1e-3 m.
 const DIAMETER_TOL_M: f64 = 2e-5;
@@ -293,8 +293,10 @@ fn answer(
     }
 }
 
-/// The best robust margin of balloon `d` over L ∈ [0, min(L*, cap)] (a scan of 24 lengths,
-/// then Brent around the best), and where.
+/// The best robust margin of balloon `d` over L ∈ [0, min(L*, cap)], and where: a scan of
+/// 24 lengths, then, where the two requirements smallest on either side of the best scan point
+/// differ (the maximum of a minimum is their crossing, a kink), a Brent–Dekker root of their
+/// difference; else Brent's minimiser on the bracket.
 fn best_length(
     config: &Config,
     req: &Requirements,
@@ -306,35 +308,69 @@ fn best_length(
     let balloon = Balloon::new(config, d, winds);
     let active = req.active();
     let top = balloon.longest_m().min(l_cap);
-    if top <= 0.0 {
+    if top <= 0.0 || active.is_empty() {
         return Best {
-            margin: super::UNSOLVED_MARGIN,
+            margin: if top <= 0.0 {
+                super::UNSOLVED_MARGIN
+            } else {
+                f64::INFINITY
+            },
             secondary: 0.0,
         };
     }
     let n = 24;
-    let scan: Vec<(f64, f64)> = (0..=n)
-        .map(|k| {
-            let l = top * k as f64 / n as f64;
-            (l, balloon.margin(req, &active, l))
-        })
-        .collect();
-    let k = (0..scan.len())
-        .max_by(|&a, &b| scan[a].1.total_cmp(&scan[b].1))
+    let ls: Vec<f64> = (0..=n).map(|k| top * k as f64 / n as f64).collect();
+    let parts = balloon.parts_at(&active, &ls);
+    let margins: Vec<f64> = parts.iter().map(|p| smallest(p)).collect();
+    let k = (0..=n)
+        .max_by(|&a, &b| margins[a].total_cmp(&margins[b]))
         .unwrap_or(0);
-    let (lo, hi) = (scan[k.saturating_sub(1)].0, scan[(k + 1).min(n)].0);
-    let f = |l: f64| -> std::result::Result<f64, std::convert::Infallible> {
-        Ok(-balloon.margin(req, &active, l))
+    let scanned = Best {
+        margin: margins[k],
+        secondary: ls[k],
     };
-    match minimise::brent(f, lo, hi, 1e-3, 80) {
-        Ok(m) if -m.value > scan[k].1 => Best {
+    let lowest = |p: &[f64]| {
+        (0..p.len())
+            .min_by(|&a, &b| p[a].total_cmp(&p[b]))
+            .unwrap_or(0)
+    };
+    let keep_better = |b: Best| {
+        if b.margin > scanned.margin {
+            b
+        } else {
+            Best { ..scanned }
+        }
+    };
+    // the crossing on whichever side of the best point the smallest requirement changes
+    for (a, b) in [(k.saturating_sub(1), k), (k, (k + 1).min(n))] {
+        let (ia, ib) = (lowest(&parts[a]), lowest(&parts[b]));
+        if a == b || ia == ib {
+            continue;
+        }
+        let g = |l: f64| -> std::result::Result<f64, std::convert::Infallible> {
+            let p = balloon.parts(&active, l);
+            Ok(p[ia] - p[ib])
+        };
+        if let Ok(r) = root::brent_to(g, ls[a], ls[b], 1e-3, 0.0, 60) {
+            let m = smallest(&balloon.parts(&active, r.x));
+            if m > scanned.margin {
+                return Best {
+                    margin: m,
+                    secondary: r.x,
+                };
+            }
+        }
+    }
+    let (lo, hi) = (ls[k.saturating_sub(1)], ls[(k + 1).min(n)]);
+    let f = |l: f64| -> std::result::Result<f64, std::convert::Infallible> {
+        Ok(-smallest(&balloon.parts(&active, l)))
+    };
+    match minimise::brent(f, lo, hi, 1e-2, 80) {
+        Ok(m) => keep_better(Best {
             margin: -m.value,
             secondary: m.x,
-        },
-        _ => Best {
-            margin: scan[k].1,
-            secondary: scan[k].0,
-        },
+        }),
+        Err(_) => scanned,
     }
 }
 
@@ -387,9 +423,33 @@ fn shortest_secondary(
     let active = req.active();
     match req.objective {
         Objective::Diameter => {
+            // the margin is continuous in L: a Brent–Dekker root where it turns positive, then
+            // bisection keeps the feasible side
             let balloon = Balloon::new(config, p, winds);
-            let ok = |l: f64| balloon.margin(req, &active, l) >= 0.0;
-            bisect_down(ok, 0.0, feasible, 1e-6)
+            let margin = |l: f64| balloon.margin(req, &active, l);
+            if margin(0.0) >= 0.0 {
+                return 0.0;
+            }
+            let f =
+                |l: f64| -> std::result::Result<f64, std::convert::Infallible> { Ok(margin(l)) };
+            let lo = match root::brent_to(f, 0.0, feasible, 1e-6, 0.0, 60) {
+                Ok(r) if r.x < feasible && margin(r.x) < 0.0 => r.x,
+                Ok(r) if r.x <= feasible => {
+                    // feasible already: step down to the first infeasible point below it
+                    let mut x = (r.x - 1e-6).max(0.0);
+                    let mut step = 1e-6;
+                    while x > 0.0 && margin(x) >= 0.0 {
+                        step *= 4.0;
+                        x = (x - step).max(0.0);
+                    }
+                    if margin(x) >= 0.0 {
+                        return x;
+                    }
+                    return bisect_down(|l| margin(l) >= 0.0, x, r.x, 1e-6);
+                }
+                _ => 0.0,
+            };
+            bisect_down(|l| margin(l) >= 0.0, lo, feasible, 1e-6)
         }
         Objective::Length => {
             let ok = |d: f64| Balloon::new(config, d, winds).margin(req, &active, p) >= 0.0;
