@@ -48,6 +48,8 @@ figures: db
 	$(CARGO) run --release -- plot query --x-m 4000 --h-m 4000 -o docs/query.png
 	-$(CARGO) run --release -- plot query --x-m 2000 --h-m 1500 -o docs/query-nearest.png
 	$(CARGO) run --release -- plot verify --length-m 1000 -o docs/verify.png
+	$(CARGO) run --release -- plot envelope --d-m 8.4164 --l-m 6027.86 --wind-m-per-s 1:8 -o docs/envelope.png
+	$(CARGO) run --release -- plot design --wind-m-per-s 2:4 --min-altitude-m 3000 --max-drift-m 4500 --max-stress-pa 90e6 -o docs/design.png
 
 bench:
 	$(CARGO) bench --bench forward

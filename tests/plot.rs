@@ -103,3 +103,64 @@ fn a_bad_output_path_is_a_clear_error() {
         ));
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }
+
+#[test]
+fn the_wind_figures_are_valid_svg_and_png() {
+    let dir = tempfile::tempdir().unwrap();
+    let seeds = dir.path().join("seeds.parquet");
+    Command::cargo_bin("aerostat")
+        .unwrap()
+        .args([
+            "build",
+            "--d-min-m",
+            "6",
+            "--d-max-m",
+            "9",
+            "--d-step-m",
+            "0.25",
+        ])
+        .args([
+            "--length-samples",
+            "21",
+            "--wind-m-per-s",
+            "2:4",
+            "--wind-samples",
+            "3",
+            "-o",
+        ])
+        .arg(&seeds)
+        .assert()
+        .success();
+    let seeds = seeds.to_string_lossy().into_owned();
+    let envelope: &[&str] = &[
+        "--d-m",
+        "8",
+        "--l-m",
+        "5000",
+        "--wind-m-per-s",
+        "1:6",
+        "--samples",
+        "11",
+    ];
+    let design: &[&str] = &[
+        "--wind-m-per-s",
+        "2:4",
+        "--min-altitude-m",
+        "2500",
+        "--db",
+        &seeds,
+    ];
+    for (kind, extra, size) in [
+        ("envelope", envelope, (1200, 900)),
+        ("design", design, (1000, 760)),
+    ] {
+        let svg = dir.path().join(format!("{kind}.svg"));
+        plot(kind, &svg, extra);
+        check_svg(&svg);
+        let png = dir.path().join(format!("{kind}.png"));
+        plot(kind, &png, extra);
+        check_png(&png, size);
+    }
+    let text = std::fs::read_to_string(dir.path().join("design.svg")).unwrap();
+    assert!(text.contains("min_altitude_m boundary") && text.contains("the answer"));
+}

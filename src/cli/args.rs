@@ -75,6 +75,11 @@ pub enum PlotCommand {
     Query(PlotQueryArgs),
     /// Segment, continuous and finite-element tether shapes overlaid.
     Verify(PlotVerifyArgs),
+    /// One design across wind speeds: altitude, drift, tension, and the tether at four speeds.
+    Envelope(super::plot::PlotEnvelopeArgs),
+    /// A robust design in the (D, L) plane: each requirement's boundary at its worst wind, the
+    /// feasible region, the answer.
+    Design(super::plot::PlotDesignArgs),
 }
 
 /// `aerostat plot ascent`.

@@ -40,6 +40,8 @@ pub fn run() -> Result<u8> {
             args::PlotCommand::Map(a) => plot::map(a),
             args::PlotCommand::Query(a) => plot::query(a),
             args::PlotCommand::Verify(a) => plot::verify(a),
+            args::PlotCommand::Envelope(a) => plot::envelope(a),
+            args::PlotCommand::Design(a) => plot::design(a),
         },
         Command::Config(d) => {
             let c = d.config()?;

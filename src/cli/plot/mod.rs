@@ -61,10 +61,12 @@ macro_rules! render {
 mod ascent;
 mod map;
 mod verify;
+mod wind;
 
 pub use ascent::ascent;
 pub use map::{map, query};
 pub use verify::verify;
+pub use wind::{design, envelope, PlotDesignArgs, PlotEnvelopeArgs};
 
 fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("drawing failed: {e:?}")
