@@ -425,3 +425,31 @@ fn bad_wind_ranges_and_requirement_files_are_clear_errors() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("unknown column \"max_height\""));
 }
+
+#[test]
+fn wind_axis_shards_split_winds_and_diameters_and_read_back_as_one() {
+    let dir = scratch("axis-shards");
+    let one = wind_db("axis-shards-one");
+    let shards = dir.join("shards");
+    std::fs::create_dir_all(&shards).unwrap();
+    for i in 1..=3 {
+        aerostat()
+            .arg("build")
+            .args(GRID)
+            .args(["--wind-m-per-s", "2:5", "--wind-samples", "3"])
+            .args(["--shard", &format!("{i}/3"), "-o"])
+            .arg(shards.join(format!("shard-{i}-of-3.parquet")))
+            .assert()
+            .success();
+    }
+    let (a, b) = (
+        store::load_axis(&one).unwrap(),
+        store::load_axis(&shards).unwrap(),
+    );
+    assert_eq!(a.tether_length_m, b.tether_length_m);
+    assert_eq!(a.values, b.values);
+    assert_eq!(a.grounded, b.grounded);
+    // one shard alone is an incomplete database
+    let err = store::load_axis(&shards.join("shard-2-of-3.parquet")).unwrap_err();
+    assert!(err.to_string().contains("a shard is missing"), "{err}");
+}
