@@ -198,6 +198,27 @@ print(len(g), g['n'].min(), g['n'].max(), int(g['grounds'].sum()), df['wind_spee
     );
 }
 
+/// Seeds for the robust tests: D 5–10 m every 0.1 m × 31 lengths at 7 speeds over 2:5.
+fn seed_db(name: &str) -> PathBuf {
+    let path = scratch(name).join("seeds.parquet");
+    aerostat()
+        .arg("build")
+        .args(["--d-min-m", "5", "--d-max-m", "10", "--d-step-m", "0.1"])
+        .args([
+            "--length-samples",
+            "31",
+            "--wind-m-per-s",
+            "2:5",
+            "--wind-samples",
+            "7",
+            "-o",
+        ])
+        .arg(&path)
+        .assert()
+        .success();
+    path
+}
+
 fn requirements() -> Requirements {
     Requirements {
         wind_min_m_per_s: 2.0,
@@ -217,22 +238,7 @@ fn requirements() -> Requirements {
 
 #[test]
 fn a_robust_design_holds_at_41_winds_and_a_smaller_balloon_fails() {
-    let path = scratch("robust").join("seeds.parquet");
-    aerostat()
-        .arg("build")
-        .args(["--d-min-m", "5", "--d-max-m", "10", "--d-step-m", "0.1"])
-        .args([
-            "--length-samples",
-            "31",
-            "--wind-m-per-s",
-            "2:5",
-            "--wind-samples",
-            "7",
-            "-o",
-        ])
-        .arg(&path)
-        .assert()
-        .success();
+    let path = seed_db("robust");
     let config = Config::default();
     let seeds = robust::Seeds::from_axis(&store::load_axis(&path).unwrap());
     let req = requirements();
@@ -275,22 +281,7 @@ fn a_robust_design_holds_at_41_winds_and_a_smaller_balloon_fails() {
 #[test]
 fn design_from_the_command_line_answers_and_reports_what_binds() {
     let dir = scratch("design-cli");
-    let db = dir.join("seeds.parquet");
-    aerostat()
-        .arg("build")
-        .args(["--d-min-m", "5", "--d-max-m", "10", "--d-step-m", "0.1"])
-        .args([
-            "--length-samples",
-            "31",
-            "--wind-m-per-s",
-            "2:5",
-            "--wind-samples",
-            "7",
-            "-o",
-        ])
-        .arg(&db)
-        .assert()
-        .success();
+    let db = seed_db("design-cli");
     let out = aerostat()
         .args([
             "design",

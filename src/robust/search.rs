@@ -119,12 +119,12 @@ pub fn design(config: &Config, req: &Requirements, seeds: &Seeds) -> Result<Robu
             (seeds.diameters[i] + d_step).min(d_max),
         );
         let f = |d: f64| -> std::result::Result<f64, std::convert::Infallible> {
-            Ok(-best_length(config, req, &winds, d, l_cap, None).margin)
+            Ok(-best_length(config, req, &winds, d, l_cap).margin)
         };
         let d = minimise::brent(f, lo, hi, 1e-4, 60)
             .map(|m| m.x)
             .unwrap_or(seeds.diameters[i]);
-        let l = best_length(config, req, &winds, d, l_cap, None).secondary;
+        let l = best_length(config, req, &winds, d, l_cap).secondary;
         return Ok(answer(
             config,
             req,
@@ -142,7 +142,7 @@ pub fn design(config: &Config, req: &Requirements, seeds: &Seeds) -> Result<Robu
     };
     let best = |p: f64, winds: &[f64]| -> Best {
         match req.objective {
-            Objective::Diameter => best_length(config, req, winds, p, l_cap, None),
+            Objective::Diameter => best_length(config, req, winds, p, l_cap),
             Objective::Length => best_diameter(config, req, winds, p, d_min, d_max, d_step),
         }
     };
@@ -166,16 +166,7 @@ pub fn design(config: &Config, req: &Requirements, seeds: &Seeds) -> Result<Robu
             at_hi = best(hi, &winds);
         }
         if at_hi.margin < 0.0 {
-            let d = if req.objective == Objective::Diameter {
-                hi
-            } else {
-                at_hi.secondary
-            };
-            let l = if req.objective == Objective::Diameter {
-                at_hi.secondary
-            } else {
-                hi
-            };
+            let (d, l) = point(req, hi, at_hi.secondary);
             return Ok(answer(
                 config,
                 req,
@@ -226,10 +217,7 @@ pub fn design(config: &Config, req: &Requirements, seeds: &Seeds) -> Result<Robu
         }
         p = hi;
         s = shortest_secondary(config, req, &winds, p, keep);
-        let (d, l) = match req.objective {
-            Objective::Diameter => (p, s),
-            Objective::Length => (s, p),
-        };
+        let (d, l) = point(req, p, s);
         rounds += 1;
         let worst = worst_over_range(config, req, d, l, &winds);
         last_worst = Some(worst.clone());
@@ -245,10 +233,7 @@ pub fn design(config: &Config, req: &Requirements, seeds: &Seeds) -> Result<Robu
         winds.extend(missed);
         winds.sort_by(f64::total_cmp);
     }
-    let (d, l) = match req.objective {
-        Objective::Diameter => (p, s),
-        Objective::Length => (s, p),
-    };
+    let (d, l) = point(req, p, s);
     Ok(answer(
         config,
         req,
@@ -258,6 +243,14 @@ pub fn design(config: &Config, req: &Requirements, seeds: &Seeds) -> Result<Robu
         winds,
         last_worst,
     ))
+}
+
+/// (D, L) from the primary and secondary variables of the objective.
+fn point(req: &Requirements, primary: f64, secondary: f64) -> (f64, f64) {
+    match req.objective {
+        Objective::Diameter => (primary, secondary),
+        Objective::Length => (secondary, primary),
+    }
 }
 
 /// The primary variable of seed cell `k`.
@@ -297,14 +290,7 @@ fn answer(
 /// 24 lengths, then, where the two requirements smallest on either side of the best scan point
 /// differ (the maximum of a minimum is their crossing, a kink), a Brent–Dekker root of their
 /// difference; else Brent's minimiser on the bracket.
-fn best_length(
-    config: &Config,
-    req: &Requirements,
-    winds: &[f64],
-    d: f64,
-    l_cap: f64,
-    _guess: Option<f64>,
-) -> Best {
+fn best_length(config: &Config, req: &Requirements, winds: &[f64], d: f64, l_cap: f64) -> Best {
     let balloon = Balloon::new(config, d, winds);
     let active = req.active();
     let top = balloon.longest_m().min(l_cap);
