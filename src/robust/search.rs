@@ -191,17 +191,24 @@ pub fn design(config: &Config, req: &Requirements, seeds: &Seeds) -> Result<Robu
         };
         if at_lo < 0.0 {
             if let Ok(r) = root::brent_to(f, lo, hi, tol, 0.0, 40) {
-                for x in [r.x, r.x + 0.5 * tol, r.x + tol] {
-                    if x >= hi {
-                        break;
-                    }
-                    let b = best(x, &winds);
+                // the root to within `tol` on either side: close the bracket around it
+                let at = best(r.x, &winds);
+                let (inner, outer) = if at.margin >= 0.0 {
+                    hi = r.x;
+                    keep = at.secondary;
+                    (r.x - tol, lo)
+                } else {
+                    lo = r.x;
+                    (r.x + tol, hi)
+                };
+                if (inner - outer).abs() < (r.x - outer).abs() {
+                    let b = best(inner, &winds);
                     if b.margin >= 0.0 {
-                        hi = x;
+                        hi = inner;
                         keep = b.secondary;
-                        break;
+                    } else {
+                        lo = inner;
                     }
-                    lo = x;
                 }
             }
         }
