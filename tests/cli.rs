@@ -420,6 +420,62 @@ mod wind_profile {
     }
 
     #[test]
+    fn csv_outputs_record_a_measured_profile_in_a_last_column() {
+        let dir = tempfile::tempdir().unwrap();
+        let site = file(
+            dir.path(),
+            "site.csv",
+            "height_m,speed_m_per_s\n0,2\n100,4\n500,6\n",
+        );
+        let other = file(
+            dir.path(),
+            "other.csv",
+            "height_m,speed_m_per_s\n0,2\n100,4\n500,7\n",
+        );
+        let label = |profile: &Path, out: &str| {
+            let path = dir.path().join(out);
+            aerostat()
+                .args([
+                    "envelope",
+                    "--l-m",
+                    "800",
+                    "--wind-m-per-s",
+                    "2,3",
+                    "--wind-profile",
+                ])
+                .arg(profile)
+                .arg("-o")
+                .arg(&path)
+                .assert()
+                .success();
+            let text = std::fs::read_to_string(&path).unwrap();
+            let mut lines = text.lines();
+            assert!(lines.next().unwrap().ends_with(",wind_profile"));
+            let rows: Vec<String> = lines
+                .map(|l| l.rsplit(',').next().unwrap().to_owned())
+                .collect();
+            assert_eq!(rows.len(), 2);
+            assert_eq!(rows[0], rows[1]);
+            rows[0].clone()
+        };
+        let a = label(&site, "a.csv");
+        assert!(
+            a.starts_with("table ") && a.contains("3 points fnv1a64="),
+            "{a}"
+        );
+        assert_ne!(a, label(&other, "b.csv"), "another profile, another label");
+        // the power law adds no column
+        let plain = dir.path().join("plain.csv");
+        aerostat()
+            .args(["ascent", "-o"])
+            .arg(&plain)
+            .assert()
+            .success();
+        let text = std::fs::read_to_string(&plain).unwrap();
+        assert!(!text.lines().next().unwrap().contains("wind_profile"));
+    }
+
+    #[test]
     fn a_measured_profile_from_a_file_or_a_config_flies_and_is_said_when_outflown() {
         let dir = tempfile::tempdir().unwrap();
         let csv = file(

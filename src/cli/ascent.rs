@@ -14,7 +14,7 @@ pub fn run(a: args::AscentArgs) -> Result<u8> {
     let method: Method = a.method.into();
     let result = ascent::ascent(&model, method)?;
     if let Some(path) = &a.out {
-        output::write_csv(path, &result.path)?;
+        output::write_csv(path, &result.path, &config.wind)?;
     }
     let mut out = std::io::stdout().lock();
     if a.json {

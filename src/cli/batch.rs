@@ -29,7 +29,7 @@ pub fn run(a: BatchArgs) -> Result<u8> {
                 serde_json::to_writer(f, &rows).map_err(|e| e.to_string())
             })?
         }
-        Some(path) => output::write_csv(path, &rows)?,
+        Some(path) => output::write_csv(path, &rows, &config.wind)?,
         None if a.json => {
             let mut out = std::io::stdout().lock();
             serde_json::to_writer(&mut out, &rows)?;

@@ -199,6 +199,8 @@ pub struct DesignDoc<'a> {
     pub worst: &'a [Binding],
     pub envelope: Vec<EnvelopeRow>,
     pub winds_m_per_s: &'a [f64],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_profile: Option<aerostat::config::WindRecord>,
 }
 
 /// D and L of an answer.
@@ -234,6 +236,7 @@ pub fn run(a: DesignCommandArgs) -> Result<u8> {
         worst: &answer.requirements,
         envelope: rows,
         winds_m_per_s: &answer.winds_m_per_s,
+        wind_profile: config.wind.record(),
     };
     let mut out = std::io::stdout().lock();
     if a.json {
@@ -321,7 +324,7 @@ pub fn batch(a: DesignBatchArgs) -> Result<u8> {
         Some("json") => aerostat::output::write_atomically(&a.out, |f| {
             serde_json::to_writer(f, &rows).map_err(|e| e.to_string())
         })?,
-        Some("csv") => output::write_csv(&a.out, &rows)?,
+        Some("csv") => output::write_csv(&a.out, &rows, &config.wind)?,
         Some("parquet") => write_parquet(&a.out, &rows)
             .with_context(|| format!("cannot write {}", a.out.display()))?,
         _ => bail!(

@@ -72,7 +72,7 @@ pub fn run(a: EnvelopeArgs) -> Result<u8> {
     let rows = e.rows();
     let worst = e.worst();
     if let Some(path) = &a.out {
-        output::write_csv(path, &rows)?;
+        output::write_csv(path, &rows, &config.wind)?;
     }
     let design = EnvelopeDesign {
         diameter_m: e.diameter_m,

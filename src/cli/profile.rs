@@ -91,7 +91,7 @@ pub fn run(p: args::ProfileArgs) -> Result<u8> {
         })
         .collect();
     if let Some(path) = &p.out {
-        output::write_csv(path, &rows)?;
+        output::write_csv(path, &rows, &config.wind)?;
     }
     let mut out = std::io::stdout().lock();
     if p.json {

@@ -79,6 +79,27 @@ pub struct WindRecord {
     pub speeds_m_per_s: Vec<f64>,
 }
 
+impl WindRecord {
+    /// A one-line label of the profile for outputs that carry no structure (a CSV column):
+    /// `table <file> <n> points fnv1a64=<hex>`, the checksum over the points' bits, so two
+    /// outputs can be told to come from the same profile.
+    pub fn label(&self) -> String {
+        let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+        for v in self.heights_m.iter().chain(&self.speeds_m_per_s) {
+            for b in v.to_bits().to_le_bytes() {
+                hash = (hash ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+            }
+        }
+        format!(
+            "table {}{} points fnv1a64={hash:016x}",
+            self.profile_file
+                .as_ref()
+                .map_or(String::new(), |f| format!("{} ", f.display())),
+            self.heights_m.len()
+        )
+    }
+}
+
 impl Wind {
     /// The record of a measured wind for an output (None for the power law).
     pub fn record(&self) -> Option<WindRecord> {
