@@ -17,7 +17,8 @@ use crate::query::batch::BatchRow;
 
 /// Write `path` through a temporary sibling renamed into place: `write` writes the temporary
 /// file by its path (it keeps `path`'s extension, for writers that choose a format by it); on
-/// any failure the temporary file is removed and `path` is left as it was.
+/// any failure the temporary file is removed and `path` is left as it was. A `path` that is
+/// not a regular file (a device such as /dev/null, a FIFO) is written directly.
 ///
 /// # Errors
 /// [`Error::Io`] naming the path, with `write`'s message.
@@ -25,6 +26,11 @@ pub fn write_atomically_at(
     path: &Path,
     write: impl FnOnce(&Path) -> std::result::Result<(), String>,
 ) -> Result<()> {
+    // A device, FIFO or socket (`-o /dev/null`, `-o /dev/stdout`) is written in place: a rename
+    // would replace it with a regular file (as root, /dev/null itself).
+    if std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
+        return write(path).map_err(|e| Error::Io(format!("{}: {e}", path.display())));
+    }
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
@@ -123,4 +129,32 @@ pub fn write_batch_parquet(path: &Path, rows: &[BatchRow]) -> Result<()> {
         w.close().map_err(|e| e.to_string())?;
         Ok(())
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[cfg(unix)]
+    #[test]
+    fn a_device_is_written_in_place_not_replaced() {
+        use std::os::unix::fs::FileTypeExt;
+        let null = Path::new("/dev/null");
+        let is_device = || std::fs::metadata(null).is_ok_and(|m| m.file_type().is_char_device());
+        if !is_device() {
+            eprintln!("skipped: /dev/null is not a device on this machine");
+            return;
+        }
+        write_atomically(null, |f| {
+            f.write_all(b"discarded").map_err(|e| e.to_string())
+        })
+        .unwrap();
+        assert!(is_device(), "/dev/null was replaced by the rename");
+        let dir = std::env::temp_dir().join(format!("aerostat-output-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("x.csv");
+        write_atomically(&file, |f| f.write_all(b"a\n").map_err(|e| e.to_string())).unwrap();
+        assert_eq!(std::fs::read(&file).unwrap(), b"a\n");
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }
