@@ -1,7 +1,7 @@
 # Thin wrappers over cargo and the binary. `make` = `make check` = what CI runs.
 CARGO ?= cargo
 
-.PHONY: check fmt fmt-check lint test test-unit test-cli proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc equivalence equivalence-record bench-db bench-query clean
+.PHONY: check fmt fmt-check lint test test-unit test-cli fuzz proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc equivalence equivalence-record bench-db bench-query clean
 
 check: fmt-check lint test
 
@@ -22,6 +22,10 @@ test-unit:
 
 test-cli:
 	$(CARGO) test --test cli
+
+# Mutated input to every reader, 10,000 cases each (CI runs 300): counts and times printed.
+fuzz:
+	AEROSTAT_FUZZ_CASES=10000 $(CARGO) test --release --test fuzz -- --nocapture --test-threads 1
 
 proptest-long:
 	PROPTEST_CASES=2000 $(CARGO) test --release --test invariants

@@ -1,0 +1,211 @@
+//! Mutated input to every reader (issue 15, part 1): the design database, target lists,
+//! TOML configs and wind profiles. Properties: no panic, an `Err` with a message or an answer,
+//! and a database that passes the reader's checks holds finite values in every solved cell.
+//!
+//! The mutations are deterministic (a fixed-seed generator), so a failure reproduces; the
+//! count per reader is `AEROSTAT_FUZZ_CASES` (default 300 here; `make fuzz` runs 10,000).
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+
+use aerostat::config::{Config, Wind};
+use aerostat::{store, SweepGrid, Targets};
+
+/// Cases per reader.
+fn cases() -> usize {
+    std::env::var("AEROSTAT_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(300)
+}
+
+/// A small deterministic generator (SplitMix64).
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n.max(1) as u64) as usize
+    }
+}
+
+/// One mutation of `base`: bytes flipped, a slice cut out or repeated, truncation, or text
+/// spliced in (numbers at the edges of f64, quotes, separators, a BOM, CRLF, a long line).
+fn mutate(base: &[u8], rng: &mut Rng) -> Vec<u8> {
+    const SPLICES: [&str; 14] = [
+        "1e308",
+        "-1e308",
+        "1e-320",
+        "-0",
+        "NaN",
+        "inf",
+        "-inf",
+        "\"",
+        ",,,",
+        "\r\n",
+        "\u{feff}",
+        "\0",
+        "999999999999999999999999",
+        "é",
+    ];
+    let mut v = base.to_vec();
+    for _ in 0..1 + rng.below(3) {
+        let at = rng.below(v.len() + 1);
+        match rng.below(6) {
+            0 if !v.is_empty() => {
+                let k = at.min(v.len() - 1);
+                v[k] ^= 1 << rng.below(8);
+            }
+            1 => v.truncate(at),
+            2 => {
+                let end = (at + rng.below(64)).min(v.len());
+                v.drain(at..end);
+            }
+            3 => {
+                let end = (at + rng.below(64)).min(v.len());
+                let piece = v[at..end].to_vec();
+                v.splice(at..at, piece);
+            }
+            4 => {
+                let s = SPLICES[rng.below(SPLICES.len())].as_bytes();
+                v.splice(at..at, s.iter().copied());
+            }
+            _ => {
+                let long = "9".repeat(1 + rng.below(100_000));
+                v.splice(at..at, long.bytes());
+            }
+        }
+    }
+    v
+}
+
+/// Run `read` on `cases()` mutations of `base` written to `path`; panics name the case.
+/// `read` says whether the input was accepted; the counts are printed (`--nocapture`).
+fn fuzz(name: &str, base: &[u8], path: &Path, seed: u64, read: impl Fn(&Path) -> bool) {
+    let mut rng = Rng(seed);
+    let (start, mut accepted) = (std::time::Instant::now(), 0);
+    for case in 0..cases() {
+        let bytes = mutate(base, &mut rng);
+        std::fs::write(path, &bytes).unwrap();
+        match catch_unwind(AssertUnwindSafe(|| read(path))) {
+            Ok(ok) => accepted += usize::from(ok),
+            Err(_) => {
+                let keep = path.with_extension(format!("crash-{case}"));
+                std::fs::copy(path, &keep).ok();
+                panic!(
+                    "{name}: case {case} panicked (input kept in {})",
+                    keep.display()
+                );
+            }
+        }
+    }
+    eprintln!(
+        "fuzz {name}: {} cases, {accepted} accepted, the rest refused with an error, none panicked, {:.2} s",
+        cases(),
+        start.elapsed().as_secs_f64()
+    );
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn the_database_reader_survives_mutated_files() {
+    let dir = scratch("fuzz-db");
+    let good = dir.join("good.parquet");
+    let grid = SweepGrid {
+        d_min_m: 4.0,
+        d_max_m: 5.0,
+        d_step_m: 0.5,
+        length_samples: 6,
+    };
+    aerostat::build_database(&Config::default(), &grid, None, &good, &|| {}).unwrap();
+    let base = std::fs::read(&good).unwrap();
+    let path = dir.join("mutated.parquet");
+    fuzz("database", &base, &path, 1, |p| match store::load(p) {
+        Ok(t) => {
+            for (c, v) in &t.values {
+                for (k, x) in v.iter().enumerate() {
+                    assert!(
+                        !t.ok[k] || x.is_finite(),
+                        "{c} row {k} = {x} in a solved cell"
+                    );
+                }
+            }
+            true
+        }
+        Err(e) => {
+            assert!(!e.to_string().is_empty());
+            false
+        }
+    });
+}
+
+#[test]
+fn the_target_reader_survives_mutated_lists() {
+    let dir = scratch("fuzz-targets");
+    let base =
+        std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("queries/example.csv")).unwrap();
+    let base = &base[..base.len().min(4000)];
+    fuzz("targets", base, &dir.join("t.csv"), 2, |p| {
+        Targets::read(p).is_ok()
+    });
+}
+
+#[test]
+fn the_config_reader_survives_mutated_toml() {
+    let dir = scratch("fuzz-toml");
+    let base = toml::to_string(&Config::default()).unwrap();
+    fuzz(
+        "config",
+        base.as_bytes(),
+        &dir.join("c.toml"),
+        3,
+        |p| match Config::from_toml_file(p) {
+            Ok(c) => c.validate().is_ok() && aerostat::Model::new(&c).is_ok(),
+            Err(_) => false,
+        },
+    );
+}
+
+#[test]
+fn the_wind_profile_reader_survives_mutated_tables() {
+    let dir = scratch("fuzz-wind");
+    let base = "height_m,speed_m_per_s\n0,2\n10,3\n100,4.5\n1000,7\n5000,9.5\n";
+    fuzz(
+        "wind profile",
+        base.as_bytes(),
+        &dir.join("w.csv"),
+        4,
+        |p| {
+            let mut w = Wind::default();
+            if w.load_profile_file(p).is_err() {
+                return false;
+            }
+            let c = Config {
+                wind: w,
+                ..Config::default()
+            };
+            if c.validate().is_err() {
+                return false;
+            }
+            let m = aerostat::Model::new(&c).unwrap();
+            match aerostat::ascent::max_altitude(&m, aerostat::Method::Continuous) {
+                Ok(top) => {
+                    assert!(top.max_altitude_m.is_finite() && top.max_length_m.is_finite());
+                    true
+                }
+                Err(_) => false,
+            }
+        },
+    );
+}
