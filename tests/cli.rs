@@ -687,3 +687,66 @@ fn a_database_built_in_a_measured_wind_answers_questions_in_that_wind_only() {
             "wind.profile = \"table\" (database) vs – (query)",
         ));
 }
+
+mod concurrency {
+    use super::*;
+
+    fn query(dir: &Path) -> std::process::Child {
+        std::process::Command::new(env!("CARGO_BIN_EXE_aerostat"))
+            .current_dir(dir)
+            .args(["query", "--x-m", "4000", "--h-m", "4000", "--json"])
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap()
+    }
+
+    #[test]
+    fn two_queries_on_a_fresh_clone_run_one_build_and_both_answer() {
+        let dir = tempfile::tempdir().unwrap();
+        let (a, b) = (query(dir.path()), query(dir.path()));
+        let (a, b) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
+        assert!(a.status.success() && b.status.success());
+        assert_eq!(a.stdout, b.stdout, "the same answer from the one database");
+        let said = |o: &std::process::Output, what: &str| {
+            String::from_utf8_lossy(&o.stderr).matches(what).count()
+        };
+        assert_eq!(
+            said(&a, "building the design database") + said(&b, "building the design database"),
+            1
+        );
+        assert_eq!(
+            said(&a, "waiting for process") + said(&b, "waiting for process"),
+            1
+        );
+        let left: Vec<String> = std::fs::read_dir(dir.path().join("data"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(
+            left,
+            vec!["design.parquet".to_owned()],
+            "no lock or temporary file left"
+        );
+    }
+
+    #[test]
+    fn a_stale_lock_of_a_killed_build_is_taken_over() {
+        let dir = tempfile::tempdir().unwrap();
+        let data = dir.path().join("data");
+        std::fs::create_dir_all(&data).unwrap();
+        // a process id that is not running: a child that has exited
+        let mut gone = std::process::Command::new("true").spawn().unwrap();
+        let pid = gone.id();
+        gone.wait().unwrap();
+        std::fs::write(data.join(".design.parquet.lock"), pid.to_string()).unwrap();
+        let out = query(dir.path()).wait_with_output().unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(String::from_utf8_lossy(&out.stderr).contains("taking over the stale build lock"));
+        assert!(!data.join(".design.parquet.lock").exists());
+    }
+}
