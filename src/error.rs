@@ -8,7 +8,7 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum Error {
     /// A parameter outside its valid range (negative, zero, NaN, infinite, …).
-    #[error("{field} = {value} is invalid: must be {expected}")]
+    #[error("{}", invalid_text(field, *value, expected))]
     InvalidParameter {
         /// Dotted name of the field, e.g. `balloon.diameter_m`.
         field: String,
@@ -98,6 +98,17 @@ pub(crate) fn positive(field: &str, value: f64) -> Result<()> {
     }
 }
 
+/// The message of [`Error::InvalidParameter`]: `field = value is invalid: must be …`, or, for
+/// a field that quotes the offending text itself (`shard "3/2"`, a cell that is not a number,
+/// whose value is NaN as a stand-in), `field is invalid: must be …`.
+fn invalid_text(field: &str, value: f64, expected: &str) -> String {
+    if value.is_nan() && field.ends_with('"') {
+        format!("{field} is invalid: must be {expected}")
+    } else {
+        format!("{field} = {value} is invalid: must be {expected}")
+    }
+}
+
 /// Check that `value` is finite and not negative.
 pub(crate) fn non_negative(field: &str, value: f64) -> Result<()> {
     if value.is_finite() && value >= 0.0 {
@@ -121,5 +132,29 @@ pub(crate) fn within(field: &str, value: f64, lo: f64, hi: f64) -> Result<()> {
             value,
             expected: format!("finite and within [{lo}, {hi}]"),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_quoted_field_does_not_print_its_stand_in_nan() {
+        let quoted = Error::InvalidParameter {
+            field: "shard \"3/2\"".into(),
+            value: f64::NAN,
+            expected: "I/N".into(),
+        };
+        assert_eq!(quoted.to_string(), "shard \"3/2\" is invalid: must be I/N");
+        let given = Error::InvalidParameter {
+            field: "balloon.diameter_m".into(),
+            value: f64::NAN,
+            expected: "finite and > 0".into(),
+        };
+        assert_eq!(
+            given.to_string(),
+            "balloon.diameter_m = NaN is invalid: must be finite and > 0"
+        );
     }
 }

@@ -39,6 +39,7 @@ pub fn write_atomically_at(
         .extension()
         .map(|e| format!(".{}", e.to_string_lossy()))
         .unwrap_or_default();
+    remove_stale_temporaries(path, &name);
     let tmp = path.with_file_name(format!(".{name}.tmp-{}{ext}", std::process::id()));
     let result = write(&tmp)
         .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| format!("cannot write: {e}")))
@@ -47,6 +48,34 @@ pub fn write_atomically_at(
         std::fs::remove_file(&tmp).ok();
     }
     result
+}
+
+/// Remove the temporary siblings `.NAME.tmp-PID…` of `path` left by writers that were killed
+/// (their process is gone; Linux's /proc tells), so that an interrupted run leaves nothing
+/// behind after the next one. A live writer's temporary file is left alone.
+fn remove_stale_temporaries(path: &Path, name: &str) {
+    let proc = Path::new("/proc");
+    if !proc.is_dir() {
+        return;
+    }
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let prefix = format!(".{name}.tmp-");
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let file = e.file_name().to_string_lossy().into_owned();
+        let Some(rest) = file.strip_prefix(&prefix) else {
+            continue;
+        };
+        let pid: String = rest.chars().take_while(char::is_ascii_digit).collect();
+        if !pid.is_empty() && !proc.join(&pid).exists() {
+            std::fs::remove_file(e.path()).ok();
+        }
+    }
 }
 
 /// [`write_atomically_at`] for a writer of an open file: `fill` writes it, then it is flushed

@@ -750,3 +750,84 @@ mod concurrency {
         assert!(!data.join(".design.parquet.lock").exists());
     }
 }
+
+mod kill_safety {
+    use super::*;
+    use std::time::{Duration, Instant};
+
+    /// Start `aerostat build -o out` in `dir` and SIGKILL it once its temporary file exists.
+    fn build_killed_midway(dir: &Path, out: &str) {
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_aerostat"))
+            .current_dir(dir)
+            .args(["build", "--d-step-m", "0.002", "--threads", "1", "-o", out])
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let started = Instant::now();
+        let temporary = |d: &Path| {
+            std::fs::read_dir(d)
+                .unwrap()
+                .any(|e| e.unwrap().file_name().to_string_lossy().contains(".tmp-"))
+        };
+        // the sweep runs first (seconds), the write last: kill during the sweep, or as soon
+        // as the temporary file appears
+        while !temporary(dir) && started.elapsed() < Duration::from_millis(1500) {
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        child.kill().unwrap();
+        child.wait().unwrap();
+    }
+
+    #[test]
+    fn a_killed_build_leaves_the_previous_file_or_none_and_no_stray_temporaries() {
+        let dir = tempfile::tempdir().unwrap();
+        build_killed_midway(dir.path(), "db.parquet");
+        assert!(
+            !dir.path().join("db.parquet").exists(),
+            "no partial file under the name"
+        );
+        // a complete small database, then a killed rebuild over it: the old file survives
+        let small = [
+            "build",
+            "--d-min-m",
+            "4",
+            "--d-max-m",
+            "5",
+            "--length-samples",
+            "11",
+        ];
+        aerostat()
+            .current_dir(dir.path())
+            .args(small)
+            .args(["-o", "db.parquet"])
+            .assert()
+            .success();
+        let before = std::fs::read(dir.path().join("db.parquet")).unwrap();
+        build_killed_midway(dir.path(), "db.parquet");
+        assert_eq!(
+            std::fs::read(dir.path().join("db.parquet")).unwrap(),
+            before
+        );
+        // a stray temporary file of a dead writer is cleaned by the next write
+        let mut gone = std::process::Command::new("true").spawn().unwrap();
+        let pid = gone.id();
+        gone.wait().unwrap();
+        std::fs::write(
+            dir.path().join(format!(".db.parquet.tmp-{pid}.parquet")),
+            b"partial",
+        )
+        .unwrap();
+        aerostat()
+            .current_dir(dir.path())
+            .args(small)
+            .args(["-o", "db.parquet"])
+            .assert()
+            .success();
+        let names: Vec<String> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(names, vec!["db.parquet".to_owned()], "{names:?}");
+    }
+}
