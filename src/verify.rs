@@ -215,14 +215,45 @@ pub fn compare(model: &Model, length_m: f64, options: &FemOptions) -> Result<Com
             },
         },
         gaps,
-        max_shape_gap_m: all.iter().map(|g| g.shape_m).fold(0.0, f64::max),
-        max_tension_gap_percent: all.iter().map(|g| g.tension_percent).fold(0.0, f64::max),
+        max_shape_gap_m: largest(all.iter().map(|g| g.shape_m)),
+        max_tension_gap_percent: largest(all.iter().map(|g| g.tension_percent)),
         wind_profile: model.config.wind.record(),
     };
+    if verification.max_shape_gap_m.is_nan() || verification.max_tension_gap_percent.is_nan() {
+        return Err(Error::NoConvergence {
+            what: format!("verification at tether_length_m = {length_m}"),
+            detail: "a gap between the methods is not a number".into(),
+        });
+    }
     Ok(Comparison {
         verification,
         segments,
         continuous,
         fem,
     })
+}
+
+/// The largest of `values` (0 for none), NaN if any is NaN — `f64::max` would drop it and let
+/// a broken comparison pass.
+fn largest(values: impl Iterator<Item = f64>) -> f64 {
+    values.fold(0.0, |a, b| {
+        if a.is_nan() || b.is_nan() {
+            f64::NAN
+        } else {
+            a.max(b)
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_nan_gap_is_not_dropped() {
+        assert_eq!(largest([0.5, 2.0, 1.0].into_iter()), 2.0);
+        assert!(largest([0.5, f64::NAN, 1.0].into_iter()).is_nan());
+        assert!(largest([f64::NAN].into_iter()).is_nan());
+        assert_eq!(largest(std::iter::empty()), 0.0);
+    }
 }
