@@ -28,7 +28,7 @@ use serde::Serialize;
 
 use crate::ascent::{self, Reach};
 use crate::config::Config;
-use crate::envelope::{self, Hang};
+use crate::envelope;
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::numerics::minimise;
@@ -350,29 +350,27 @@ pub fn smallest(parts: &[f64]) -> f64 {
 }
 
 fn quantities(model: &Model, s: &crate::TetherSolution, max_length_m: f64) -> Quantities {
-    let d = model.design(s);
-    Quantities {
-        altitude_m: d.altitude_m,
-        drift_m: d.drift_m,
-        stress_max_pa: d.stress_max_pa,
-        safety_factor: d.safety_factor,
-        max_length_m,
-        tether_length_m: s.released_length_m,
+    Quantities::of(&model.design(s), max_length_m)
+}
+
+impl Quantities {
+    /// The quantities of a design record whose balloon reaches `max_length_m` in its wind.
+    pub fn of(d: &crate::Design, max_length_m: f64) -> Self {
+        Self {
+            altitude_m: d.altitude_m,
+            drift_m: d.drift_m,
+            stress_max_pa: d.stress_max_pa,
+            safety_factor: d.safety_factor,
+            max_length_m,
+            tether_length_m: d.tether_length_m,
+        }
     }
 }
 
 /// The quantities of design (D, L) at reference wind speed `v` (None when unsolved).
 pub fn quantities_at(config: &Config, d: f64, l: f64, v: f64) -> Option<Quantities> {
     let s = envelope::state(&config.with_diameter_m(d), l, v, 0.0).ok()?;
-    let mut q = quantities(
-        &Model::new(&config.with_diameter_m(d).at_wind_speed(v).ok()?).ok()?,
-        &s.solution,
-        s.max_length_m,
-    );
-    if s.hang == Hang::Grounded {
-        q.max_length_m = s.max_length_m;
-    }
-    Some(q)
+    Some(Quantities::of(&s.design, s.max_length_m))
 }
 
 /// The worst case of one requirement over the whole wind range.

@@ -161,8 +161,9 @@ pub fn design(config: &Config, req: &Requirements, seeds: &Seeds) -> Result<Robu
             Objective::Length => l_cap.min(1e6),
         };
         while at_hi.margin < 0.0 && hi < limit {
+            let width = (hi - lo).max(tol * 100.0);
             lo = hi;
-            hi = (hi + 4.0 * (hi - lo).max(tol * 100.0)).min(limit);
+            hi = (hi + 4.0 * width).min(limit);
             at_hi = best(hi, &winds);
         }
         if at_hi.margin < 0.0 {
