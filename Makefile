@@ -42,8 +42,8 @@ db:
 	$(CARGO) run --release -- build --out data/design.parquet
 
 queries: db
-	$(CARGO) run --release -- batch queries/paper.csv -o data/paper-results.csv
-	$(CARGO) run --release -- batch queries/example.csv -o data/example-results.csv
+	$(CARGO) run --release -- batch queries/paper.csv -o data/paper-results.csv || [ $$? -eq 1 ]
+	$(CARGO) run --release -- batch queries/example.csv -o data/example-results.csv || [ $$? -eq 1 ]
 
 # The Table 1 figures in docs/ (README).
 figures: db

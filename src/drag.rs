@@ -57,6 +57,11 @@ pub fn sphere_drag_n(
         return 0.0;
     }
     let re = reynolds(density_kg_per_m3, speed_m_per_s, diameter_m, viscosity_pa_s);
+    if re <= 1.0 {
+        // Stokes: ½ ρ v² (π D²/4)·24/Re = 3π μ D v, written so that a vanishing speed (Re
+        // underflowing to 0) gives a vanishing force, not ∞·0
+        return 3.0 * std::f64::consts::PI * viscosity_pa_s * diameter_m * speed_m_per_s;
+    }
     let area_m2 = std::f64::consts::PI * diameter_m * diameter_m / 4.0;
     0.5 * density_kg_per_m3 * speed_m_per_s * speed_m_per_s * area_m2 * sphere_drag_coefficient(re)
 }
@@ -80,6 +85,11 @@ pub fn cylinder_normal_drag_n_per_m(
         diameter_m,
         viscosity_pa_s,
     );
+    if re <= 1.0 {
+        // ½ ρ v² d·8π/(Re (2 − ln Re)) = 4π μ v/(2 − ln Re): finite (→ 0) as Re → 0
+        return 4.0 * std::f64::consts::PI * viscosity_pa_s * normal_speed_m_per_s
+            / (2.0 - re.ln());
+    }
     0.5 * density_kg_per_m3
         * normal_speed_m_per_s
         * normal_speed_m_per_s
@@ -91,6 +101,30 @@ pub fn cylinder_normal_drag_n_per_m(
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn the_stokes_forms_equal_the_curves_and_vanish_with_the_speed() {
+        let (rho, mu, d) = (1.2, 1.8e-5, 0.006);
+        let v = 1e-3; // Re = 0.4
+        let re = reynolds(rho, v, d, mu);
+        assert!(re < 1.0);
+        let curve =
+            0.5 * rho * v * v * std::f64::consts::PI * d * d / 4.0 * sphere_drag_coefficient(re);
+        assert_relative_eq!(sphere_drag_n(rho, v, d, mu), curve, max_relative = 1e-12);
+        let curve = 0.5 * rho * v * v * d * cylinder_normal_drag_coefficient(re, 2.0 / 3.0);
+        assert_relative_eq!(
+            cylinder_normal_drag_n_per_m(rho, v, d, mu, 2.0 / 3.0),
+            curve,
+            max_relative = 1e-12
+        );
+        // a subnormal speed: Re underflows, the force is tiny and finite (was ∞·0 = NaN)
+        for f in [
+            sphere_drag_n(rho, 5e-324, d, mu),
+            cylinder_normal_drag_n_per_m(rho, 5e-324, d, mu, 2.0 / 3.0),
+        ] {
+            assert!(f.is_finite() && (0.0..1e-300).contains(&f), "{f}");
+        }
+    }
 
     #[test]
     fn sphere_pieces_at_their_breakpoints() {

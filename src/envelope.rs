@@ -15,7 +15,7 @@ use serde::Serialize;
 use crate::ascent::{self, Reach};
 use crate::config::Config;
 use crate::design::Design;
-use crate::error::{non_negative, Result};
+use crate::error::{non_negative, Error, Result};
 use crate::model::Model;
 use crate::tether::{Method, TetherSolution};
 
@@ -259,6 +259,26 @@ pub struct Envelope {
 }
 
 impl Envelope {
+    /// Check that at least one speed was solved.
+    ///
+    /// # Errors
+    /// [`Error::NoConvergence`] with the first speed's reason when none was.
+    pub fn check_solved(&self) -> Result<()> {
+        if self.states.iter().any(|s| s.is_ok()) {
+            return Ok(());
+        }
+        let first = self
+            .speeds_m_per_s
+            .iter()
+            .zip(&self.states)
+            .find_map(|(v, s)| s.as_ref().err().map(|e| format!("at {v} m/s: {e}")))
+            .unwrap_or_default();
+        Err(Error::NoConvergence {
+            what: "wind envelope".into(),
+            detail: format!("no wind speed could be solved ({first})"),
+        })
+    }
+
     /// Rows for output, one per speed.
     pub fn rows(&self) -> Vec<EnvelopeRow> {
         self.speeds_m_per_s

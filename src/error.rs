@@ -28,7 +28,7 @@ pub enum Error {
         max_m: f64,
     },
     /// The balloon cannot lift itself at the ground.
-    #[error("net lift {net_lift_n:.1} N at ground: balloon.diameter_m = {diameter_m} is too small, D must be ≥ {min_diameter_m:.2} m for {mass_kg} kg of envelope and payload")]
+    #[error("net lift {net_lift_n:.1} N at ground: balloon.diameter_m = {} is too small, D must be ≥ {min_diameter_m:.2} m for {mass_kg} kg of envelope and payload", number(*diameter_m))]
     BalloonTooSmall {
         /// Net lift at the ground, buoyancy minus weight [N].
         net_lift_n: f64,
@@ -40,7 +40,7 @@ pub enum Error {
         mass_kg: f64,
     },
     /// The tether is too heavy (or dragged too hard) for the balloon to rise one step.
-    #[error("tether too heavy to leave the ground: net lift {net_lift_n:.1} N at ground carries {:.3} m of tether weighing {weight_per_length_n_per_m:.4} N/m, less than one altitude step ({step_m} m); use a lighter tether or a larger balloon", net_lift_n / weight_per_length_n_per_m)]
+    #[error("tether too heavy to leave the ground: net lift {net_lift_n:.1} N at ground carries {:.3} m of tether weighing {weight_per_length_n_per_m:.4} N/m (tether.diameter_m and tether.density_kg_per_m3), less than one altitude step (numerics.initial_step_m = {} m); use a lighter tether or a larger balloon", net_lift_n / weight_per_length_n_per_m, number(*step_m))]
     TetherTooHeavy {
         /// Net lift at the ground [N].
         net_lift_n: f64,
@@ -50,7 +50,7 @@ pub enum Error {
         weight_per_length_n_per_m: f64,
     },
     /// A released tether length beyond what the balloon can carry.
-    #[error("tether_length_m = {length_m} is beyond reach: L_max for this balloon is {max_length_m:.1} m (valid range [0, {max_length_m:.1}] m)")]
+    #[error("tether_length_m = {} is beyond reach: L_max for this balloon is {max_length_m:.1} m (valid range [0, {max_length_m:.1}] m)", number(*length_m))]
     LengthBeyondMax {
         /// The length asked for [m].
         length_m: f64,
@@ -77,6 +77,10 @@ pub enum Error {
     /// A file that cannot be read or written.
     #[error("{0}")]
     Io(String),
+    /// A question that is not well posed as a whole (not two of the four targets given); the
+    /// message names what was given.
+    #[error("{0}")]
+    InvalidQuestion(String),
     /// A design database that is missing, corrupt, or does not match the question.
     #[error("database {0}")]
     Database(String),
@@ -105,7 +109,19 @@ fn invalid_text(field: &str, value: f64, expected: &str) -> String {
     if value.is_nan() && field.ends_with('"') {
         format!("{field} is invalid: must be {expected}")
     } else {
-        format!("{field} = {value} is invalid: must be {expected}")
+        format!("{field} = {} is invalid: must be {expected}", number(value))
+    }
+}
+
+/// `v` as a user would write it: plainly (`4000`, `0.25`), or in exponent form when that is
+/// shorter (`5e-324`, `1e300`, where plain digits would run to hundreds of characters).
+pub fn number(v: f64) -> String {
+    let plain = v.to_string();
+    let exponent = format!("{v:e}");
+    if exponent.len() + 3 < plain.len() {
+        exponent
+    } else {
+        plain
     }
 }
 
@@ -130,7 +146,20 @@ pub(crate) fn within(field: &str, value: f64, lo: f64, hi: f64) -> Result<()> {
         Err(Error::InvalidParameter {
             field: field.to_owned(),
             value,
-            expected: format!("finite and within [{lo}, {hi}]"),
+            expected: format!("finite and within [{}, {}]", number(lo), number(hi)),
+        })
+    }
+}
+
+/// Check that `value` is finite and within `(lo, hi]`.
+pub(crate) fn within_open(field: &str, value: f64, lo: f64, hi: f64) -> Result<()> {
+    if value.is_finite() && value > lo && value <= hi {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter {
+            field: field.to_owned(),
+            value,
+            expected: format!("finite and within ({}, {}]", number(lo), number(hi)),
         })
     }
 }

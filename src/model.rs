@@ -222,7 +222,16 @@ impl Model {
                 what: "no-wind maximum altitude".into(),
                 detail: match e {
                     numerics::SolveError::NotBracketed { .. } => {
-                        "the balloon still lifts its tether at the tropopause (11 km)".into()
+                        format!(
+                            "the balloon still lifts its tether at the tropopause (11 km), the \
+                             top of the model's atmosphere: the tether (tether.diameter_m = {}, \
+                             tether.density_kg_per_m3 = {}) weighs {:.4} N/m, too little for \
+                             this balloon (balloon.diameter_m = {})",
+                            crate::error::number(self.config.tether.diameter_m),
+                            crate::error::number(self.config.tether.density_kg_per_m3),
+                            self.tether_weight_n_per_m,
+                            crate::error::number(self.diameter_m())
+                        )
                     }
                     other => format!("{other:?}"),
                 },

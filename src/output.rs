@@ -54,10 +54,6 @@ pub fn write_atomically_at(
 /// (their process is gone; Linux's /proc tells), so that an interrupted run leaves nothing
 /// behind after the next one. A live writer's temporary file is left alone.
 fn remove_stale_temporaries(path: &Path, name: &str) {
-    let proc = Path::new("/proc");
-    if !proc.is_dir() {
-        return;
-    }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
@@ -72,9 +68,27 @@ fn remove_stale_temporaries(path: &Path, name: &str) {
             continue;
         };
         let pid: String = rest.chars().take_while(char::is_ascii_digit).collect();
-        if !pid.is_empty() && !proc.join(&pid).exists() {
+        if pid.parse().is_ok_and(process_is_gone) {
             std::fs::remove_file(e.path()).ok();
         }
+    }
+}
+
+/// Whether process `pid` is gone, as far as Linux's /proc tells: no such process, or one that
+/// has died and not yet been reaped (a zombie, state `Z` or `X`). `false` where /proc is
+/// missing (nothing can be told).
+pub fn process_is_gone(pid: u32) -> bool {
+    let proc = Path::new("/proc");
+    if !proc.is_dir() {
+        return false;
+    }
+    match std::fs::read_to_string(proc.join(pid.to_string()).join("stat")) {
+        // "pid (comm) S …": the state follows the last ')' (comm may hold one)
+        Ok(stat) => stat
+            .rsplit_once(')')
+            .and_then(|(_, rest)| rest.trim_start().chars().next())
+            .is_some_and(|state| matches!(state, 'Z' | 'X')),
+        Err(_) => !proc.join(pid.to_string()).exists(),
     }
 }
 
@@ -102,67 +116,142 @@ pub fn write_atomically(
 /// # Errors
 /// [`Error::Io`] when the file cannot be written.
 pub fn write_batch_parquet(path: &Path, rows: &[BatchRow]) -> Result<()> {
-    use arrow_array::UInt64Array;
-    let f = |name: &str, get: fn(&BatchRow) -> Option<f64>| -> (Field, ArrayRef) {
-        (
-            Field::new(name, DataType::Float64, true),
-            Arc::new(rows.iter().map(get).collect::<Float64Array>()),
-        )
-    };
-    let s = |name: &str, get: fn(&BatchRow) -> &str| -> (Field, ArrayRef) {
-        (
-            Field::new(name, DataType::Utf8, false),
-            Arc::new(rows.iter().map(|r| Some(get(r))).collect::<StringArray>()),
-        )
-    };
-    let columns: Vec<(Field, ArrayRef)> = vec![
-        s("id", |r| &r.id),
-        f("target_drift_m", |r| r.target_drift_m),
-        f("target_altitude_m", |r| r.target_altitude_m),
-        f("target_diameter_m", |r| r.target_diameter_m),
-        f("target_tether_length_m", |r| r.target_tether_length_m),
-        s("status", |r| &r.status),
-        f("diameter_m", |r| r.diameter_m),
-        f("tether_length_m", |r| r.tether_length_m),
-        f("drift_m", |r| r.drift_m),
-        f("altitude_m", |r| r.altitude_m),
-        f("distance_m", |r| r.distance_m),
-        f("tension_top_n", |r| r.tension_top_n),
-        f("stress_max_pa", |r| r.stress_max_pa),
-        f("safety_factor", |r| r.safety_factor),
-        (
-            Field::new("refine_iterations", DataType::UInt64, true),
-            Arc::new(
-                rows.iter()
-                    .map(|r| r.refine_iterations)
-                    .collect::<UInt64Array>(),
-            ),
-        ),
-        (
-            Field::new("n_solutions", DataType::UInt64, false),
-            Arc::new(
-                rows.iter()
-                    .map(|r| Some(r.n_solutions as u64))
-                    .collect::<UInt64Array>(),
-            ),
-        ),
-        s("error", |r| &r.error),
-    ];
-    let (fields, arrays): (Vec<Field>, Vec<ArrayRef>) = columns.into_iter().unzip();
-    let schema = Arc::new(Schema::new(fields));
-    let batch =
-        RecordBatch::try_new(schema.clone(), arrays).map_err(|e| Error::Io(e.to_string()))?;
+    let batch = batch_record(rows)?;
     write_atomically(path, |file| {
-        let mut w = ArrowWriter::try_new(file, schema, None).map_err(|e| e.to_string())?;
+        let mut w = BatchParquet::new(file).map_err(|e| e.to_string())?;
         w.write(&batch).map_err(|e| e.to_string())?;
-        w.close().map_err(|e| e.to_string())?;
-        Ok(())
+        w.finish().map_err(|e| e.to_string())
     })
+}
+
+/// Batch results written to Parquet a chunk at a time ([`crate::query::batch::TargetStream`]):
+/// row groups of at most [`BatchParquet::ROW_GROUP_ROWS`] rows, so memory stays bounded
+/// however many rows are written.
+pub struct BatchParquet<W: Write + Send> {
+    writer: ArrowWriter<W>,
+}
+
+impl<W: Write + Send> BatchParquet<W> {
+    /// Rows per row group.
+    pub const ROW_GROUP_ROWS: usize = 65_536;
+
+    /// A writer of batch results to `sink`.
+    ///
+    /// # Errors
+    /// [`Error::Io`] when the header cannot be written.
+    pub fn new(sink: W) -> Result<Self> {
+        let props = parquet::file::properties::WriterProperties::builder()
+            .set_max_row_group_row_count(Some(Self::ROW_GROUP_ROWS))
+            .build();
+        let writer = ArrowWriter::try_new(sink, batch_schema(), Some(props))
+            .map_err(|e| Error::Io(e.to_string()))?;
+        Ok(Self { writer })
+    }
+
+    /// Append `batch` (from [`batch_record`]).
+    ///
+    /// # Errors
+    /// [`Error::Io`] when it cannot be written.
+    pub fn write(&mut self, batch: &RecordBatch) -> Result<()> {
+        self.writer
+            .write(batch)
+            .map_err(|e| Error::Io(e.to_string()))?;
+        Ok(())
+    }
+
+    /// Write the footer.
+    ///
+    /// # Errors
+    /// [`Error::Io`] when it cannot be written.
+    pub fn finish(self) -> Result<()> {
+        self.writer.close().map_err(|e| Error::Io(e.to_string()))?;
+        Ok(())
+    }
+}
+
+/// The Arrow schema of batch results ([`crate::query::batch::COLUMNS`]).
+pub fn batch_schema() -> Arc<Schema> {
+    use crate::query::batch::COLUMNS;
+    let fields = COLUMNS.iter().map(|&name| {
+        let (data_type, nullable) = match name {
+            "id" | "status" | "error" => (DataType::Utf8, false),
+            "refine_iterations" => (DataType::UInt64, true),
+            "n_solutions" => (DataType::UInt64, false),
+            _ => (DataType::Float64, true),
+        };
+        Field::new(name, data_type, nullable)
+    });
+    Arc::new(Schema::new(fields.collect::<Vec<_>>()))
+}
+
+/// `rows` as one Arrow record batch of [`batch_schema`].
+///
+/// # Errors
+/// [`Error::Io`] if the arrays do not fit the schema (a bug).
+pub fn batch_record(rows: &[BatchRow]) -> Result<RecordBatch> {
+    use arrow_array::UInt64Array;
+    let f = |get: fn(&BatchRow) -> Option<f64>| -> ArrayRef {
+        Arc::new(rows.iter().map(get).collect::<Float64Array>())
+    };
+    let s = |get: fn(&BatchRow) -> &str| -> ArrayRef {
+        Arc::new(rows.iter().map(|r| Some(get(r))).collect::<StringArray>())
+    };
+    let arrays: Vec<ArrayRef> = vec![
+        s(|r| &r.id),
+        f(|r| r.target_drift_m),
+        f(|r| r.target_altitude_m),
+        f(|r| r.target_diameter_m),
+        f(|r| r.target_tether_length_m),
+        s(|r| &r.status),
+        f(|r| r.diameter_m),
+        f(|r| r.tether_length_m),
+        f(|r| r.drift_m),
+        f(|r| r.altitude_m),
+        f(|r| r.distance_m),
+        f(|r| r.tension_top_n),
+        f(|r| r.stress_max_pa),
+        f(|r| r.safety_factor),
+        Arc::new(
+            rows.iter()
+                .map(|r| r.refine_iterations)
+                .collect::<UInt64Array>(),
+        ),
+        Arc::new(
+            rows.iter()
+                .map(|r| Some(r.n_solutions as u64))
+                .collect::<UInt64Array>(),
+        ),
+        s(|r| &r.error),
+    ];
+    RecordBatch::try_new(batch_schema(), arrays).map_err(|e| Error::Io(e.to_string()))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_dead_unreaped_process_is_gone_a_live_one_is_not() {
+        if !Path::new("/proc").is_dir() {
+            eprintln!("skipped: no /proc");
+            return;
+        }
+        assert!(!process_is_gone(std::process::id()));
+        let mut child = std::process::Command::new("true").spawn().unwrap();
+        let pid = child.id();
+        // exited but not yet waited for: a zombie, whose /proc entry still exists
+        let started = std::time::Instant::now();
+        while !process_is_gone(pid) && started.elapsed().as_secs() < 10 {
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        assert!(
+            Path::new("/proc").join(pid.to_string()).exists(),
+            "still a zombie"
+        );
+        assert!(process_is_gone(pid));
+        child.wait().unwrap();
+        assert!(process_is_gone(pid));
+    }
 
     #[cfg(unix)]
     #[test]

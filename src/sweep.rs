@@ -58,7 +58,12 @@ impl SweepGrid {
             return Err(Error::InvalidParameter {
                 field: "d_step_m".into(),
                 value: self.d_step_m,
-                expected: "large enough for at most 100000 diameters".into(),
+                expected: format!(
+                    "≥ {:.3e} m, for at most 100000 diameters from d_min_m = {} to d_max_m = {}",
+                    (self.d_max_m - self.d_min_m) / 99_999.0,
+                    self.d_min_m,
+                    self.d_max_m
+                ),
             });
         }
         if !(2..=100_000).contains(&self.length_samples) {
@@ -71,9 +76,14 @@ impl SweepGrid {
         Ok(())
     }
 
-    /// Number of diameters.
+    /// Number of diameters (`usize::MAX` for a step too small to count them by).
     pub fn diameter_count(&self) -> usize {
-        ((self.d_max_m - self.d_min_m) / self.d_step_m + 1e-9).floor() as usize + 1
+        let steps = ((self.d_max_m - self.d_min_m) / self.d_step_m + 1e-9).floor();
+        if (0.0..1e15).contains(&steps) {
+            steps as usize + 1
+        } else {
+            usize::MAX
+        }
     }
 
     /// Diameter `i` [m], rounded to 1e-9 m so that it prints as written.

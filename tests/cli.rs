@@ -241,7 +241,7 @@ mod bad_input {
     fn negative_zero_nan_and_infinite_values_name_the_field() {
         fails_with(
             &["ascent", "--diameter-m", "-5"],
-            "balloon.diameter_m = -5 is invalid: must be finite and > 0",
+            "balloon.diameter_m = -5 is invalid: must be finite and within (0, 1000]",
         );
         fails_with(
             &["ascent", "--diameter-m", "0"],
@@ -257,7 +257,7 @@ mod bad_input {
         );
         fails_with(
             &["ascent", "--wind-speed-m-per-s", "-1"],
-            "wind.reference_speed_m_per_s = -1 is invalid: must be finite and ≥ 0",
+            "wind.reference_speed_m_per_s = -1 is invalid: must be finite and within [0, 100]",
         );
         fails_with(
             &["ascent", "--step-factor", "1.5"],
@@ -280,7 +280,14 @@ mod bad_input {
     #[test]
     fn a_tether_too_heavy_to_leave_the_ground() {
         fails_with(
-            &["ascent", "--tether-density-kg-per-m3", "1e7"],
+            // a 10 cm steel cable: 604 N/m against 579 N of lift
+            &[
+                "ascent",
+                "--tether-density-kg-per-m3",
+                "7850",
+                "--tether-diameter-m",
+                "0.1",
+            ],
             "tether too heavy to leave the ground",
         );
     }
@@ -686,148 +693,4 @@ fn a_database_built_in_a_measured_wind_answers_questions_in_that_wind_only() {
         .stderr(predicate::str::contains(
             "wind.profile = \"table\" (database) vs – (query)",
         ));
-}
-
-mod concurrency {
-    use super::*;
-
-    fn query(dir: &Path) -> std::process::Child {
-        std::process::Command::new(env!("CARGO_BIN_EXE_aerostat"))
-            .current_dir(dir)
-            .args(["query", "--x-m", "4000", "--h-m", "4000", "--json"])
-            .stdout(std::process::Stdio::piped())
-            .stderr(std::process::Stdio::piped())
-            .spawn()
-            .unwrap()
-    }
-
-    #[test]
-    fn two_queries_on_a_fresh_clone_run_one_build_and_both_answer() {
-        let dir = tempfile::tempdir().unwrap();
-        let (a, b) = (query(dir.path()), query(dir.path()));
-        let (a, b) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
-        assert!(a.status.success() && b.status.success());
-        assert_eq!(a.stdout, b.stdout, "the same answer from the one database");
-        let said = |o: &std::process::Output, what: &str| {
-            String::from_utf8_lossy(&o.stderr).matches(what).count()
-        };
-        assert_eq!(
-            said(&a, "building the design database") + said(&b, "building the design database"),
-            1
-        );
-        assert_eq!(
-            said(&a, "waiting for process") + said(&b, "waiting for process"),
-            1
-        );
-        let left: Vec<String> = std::fs::read_dir(dir.path().join("data"))
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        assert_eq!(
-            left,
-            vec!["design.parquet".to_owned()],
-            "no lock or temporary file left"
-        );
-    }
-
-    #[test]
-    fn a_stale_lock_of_a_killed_build_is_taken_over() {
-        let dir = tempfile::tempdir().unwrap();
-        let data = dir.path().join("data");
-        std::fs::create_dir_all(&data).unwrap();
-        // a process id that is not running: a child that has exited
-        let mut gone = std::process::Command::new("true").spawn().unwrap();
-        let pid = gone.id();
-        gone.wait().unwrap();
-        std::fs::write(data.join(".design.parquet.lock"), pid.to_string()).unwrap();
-        let out = query(dir.path()).wait_with_output().unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        assert!(String::from_utf8_lossy(&out.stderr).contains("taking over the stale build lock"));
-        assert!(!data.join(".design.parquet.lock").exists());
-    }
-}
-
-mod kill_safety {
-    use super::*;
-    use std::time::{Duration, Instant};
-
-    /// Start `aerostat build -o out` in `dir` and SIGKILL it once its temporary file exists.
-    fn build_killed_midway(dir: &Path, out: &str) {
-        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_aerostat"))
-            .current_dir(dir)
-            .args(["build", "--d-step-m", "0.002", "--threads", "1", "-o", out])
-            .stdout(std::process::Stdio::null())
-            .stderr(std::process::Stdio::null())
-            .spawn()
-            .unwrap();
-        let started = Instant::now();
-        let temporary = |d: &Path| {
-            std::fs::read_dir(d)
-                .unwrap()
-                .any(|e| e.unwrap().file_name().to_string_lossy().contains(".tmp-"))
-        };
-        // the sweep runs first (seconds), the write last: kill during the sweep, or as soon
-        // as the temporary file appears
-        while !temporary(dir) && started.elapsed() < Duration::from_millis(1500) {
-            std::thread::sleep(Duration::from_millis(5));
-        }
-        child.kill().unwrap();
-        child.wait().unwrap();
-    }
-
-    #[test]
-    fn a_killed_build_leaves_the_previous_file_or_none_and_no_stray_temporaries() {
-        let dir = tempfile::tempdir().unwrap();
-        build_killed_midway(dir.path(), "db.parquet");
-        assert!(
-            !dir.path().join("db.parquet").exists(),
-            "no partial file under the name"
-        );
-        // a complete small database, then a killed rebuild over it: the old file survives
-        let small = [
-            "build",
-            "--d-min-m",
-            "4",
-            "--d-max-m",
-            "5",
-            "--length-samples",
-            "11",
-        ];
-        aerostat()
-            .current_dir(dir.path())
-            .args(small)
-            .args(["-o", "db.parquet"])
-            .assert()
-            .success();
-        let before = std::fs::read(dir.path().join("db.parquet")).unwrap();
-        build_killed_midway(dir.path(), "db.parquet");
-        assert_eq!(
-            std::fs::read(dir.path().join("db.parquet")).unwrap(),
-            before
-        );
-        // a stray temporary file of a dead writer is cleaned by the next write
-        let mut gone = std::process::Command::new("true").spawn().unwrap();
-        let pid = gone.id();
-        gone.wait().unwrap();
-        std::fs::write(
-            dir.path().join(format!(".db.parquet.tmp-{pid}.parquet")),
-            b"partial",
-        )
-        .unwrap();
-        aerostat()
-            .current_dir(dir.path())
-            .args(small)
-            .args(["-o", "db.parquet"])
-            .assert()
-            .success();
-        let names: Vec<String> = std::fs::read_dir(dir.path())
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        assert_eq!(names, vec!["db.parquet".to_owned()], "{names:?}");
-    }
 }

@@ -533,7 +533,8 @@ fn a_batch_keeps_every_row_in_order_with_its_status() {
         .arg("-o")
         .arg(&out)
         .assert()
-        .success()
+        // some rows are in error: the worst row's code, every row still written
+        .code(2)
         .stdout(predicate::str::contains("9 rows"));
     let mut r = csv::Reader::from_path(&out).unwrap();
     let header: Vec<String> = r.headers().unwrap().iter().map(str::to_owned).collect();
@@ -595,7 +596,7 @@ fn a_batch_keeps_every_row_in_order_with_its_status() {
         .arg("-o")
         .arg(&pq)
         .assert()
-        .success();
+        .code(2);
     assert!(std::fs::metadata(&pq).unwrap().len() > 0);
     // the results drop into the user's dataframes: same rows, order, statuses and messages
     if common::python_dataframes() {
@@ -833,7 +834,7 @@ fn the_small_database_and_its_batch_match_those_built_before_the_performance_wor
         .arg("-o")
         .arg(&out)
         .assert()
-        .success();
+        .code(1);
     let now = {
         let mut r = csv::Reader::from_path(&out).unwrap();
         let header: Vec<String> = r.headers().unwrap().iter().map(str::to_owned).collect();

@@ -380,7 +380,7 @@ fn bad_wind_ranges_and_requirement_files_are_clear_errors() {
         ),
         (
             &["envelope", "--l-m", "1000", "--wind-m-per-s", "-1,2"][..],
-            "finite and ≥ 0",
+            "--wind-m-per-s = -1 is invalid: must be finite and within [0, 100]",
         ),
         (
             &["design", "--wind-m-per-s", "4", "--min-altitude-m", "100"][..],

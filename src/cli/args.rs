@@ -524,6 +524,10 @@ pub struct BatchArgs {
     /// Print the results as a JSON array on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Continue an interrupted batch: keep the complete rows of FILE.csv.partial (checked to be
+    /// this target list's first rows, made with the same inputs) and answer only the rest.
+    #[arg(long)]
+    pub resume: bool,
     /// Constraints for rows that give none.
     #[command(flatten)]
     pub constraints: ConstraintArgs,

@@ -11,6 +11,7 @@ use aerostat::store::{self, DesignTable};
 use aerostat::sweep::{self, Shard, SweepGrid};
 
 use super::args::GridArgs;
+use super::lock::FileLock;
 
 /// Where `build` writes and the queries read by default.
 pub const DEFAULT_DB: &str = "data/design.parquet";
@@ -100,7 +101,7 @@ pub fn open(config: &Config, path: &Path, rebuild: bool) -> Result<DesignTable> 
     let is_default = path == Path::new(DEFAULT_DB);
     if rebuild || (!path.exists() && is_default) {
         // one build for all the processes that need it at once: the others wait, then read it
-        let _lock = BuildLock::acquire(path)?;
+        let _lock = FileLock::acquire(path, "building")?;
         if !rebuild && path.exists() {
             let table = store::load_columns(path, &aerostat::design::Column::QUERY)?;
             store::check_matches(&table, config, path)?;
@@ -149,97 +150,11 @@ pub fn open_in_wind(
         anyhow::bail!(
             "{} has a wind axis ({} m/s): choose one with --wind-speed-m-per-s",
             path.display(),
-            axis.iter()
-                .map(|v| v.to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
+            store::wind_axis_list(&axis)
         );
     };
     let config = config.at_wind_speed(v)?;
     let table = store::load_at_wind(path, &aerostat::design::Column::QUERY, v)?;
     store::check_matches(&table, &config, path)?;
     Ok((config, table))
-}
-
-/// A lock on building the database at a path: a sibling file `.NAME.lock` holding the builder's
-/// process id, created exclusively, removed when the guard drops. A lock whose process is gone
-/// (a killed build) is taken over.
-pub struct BuildLock {
-    path: std::path::PathBuf,
-}
-
-impl BuildLock {
-    /// Take the lock for building `db`, waiting (and saying so once on stderr) while a live
-    /// process holds it.
-    pub fn acquire(db: &Path) -> Result<Self> {
-        let name = db
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let path = db.with_file_name(format!(".{name}.lock"));
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir)
-                .with_context(|| format!("cannot create {}", dir.display()))?;
-        }
-        let mut said = false;
-        loop {
-            match std::fs::OpenOptions::new()
-                .write(true)
-                .create_new(true)
-                .open(&path)
-            {
-                Ok(mut f) => {
-                    use std::io::Write;
-                    write!(f, "{}", std::process::id())
-                        .with_context(|| format!("cannot write {}", path.display()))?;
-                    return Ok(Self { path });
-                }
-                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
-                    let holder = std::fs::read_to_string(&path).unwrap_or_default();
-                    if Self::is_stale(&path, holder.trim()) {
-                        eprintln!(
-                            "aerostat: taking over the stale build lock {} (process {} is gone)",
-                            path.display(),
-                            holder.trim()
-                        );
-                        std::fs::remove_file(&path).ok();
-                        continue;
-                    }
-                    if !said {
-                        eprintln!(
-                            "aerostat: waiting for process {} to finish building {}…",
-                            holder.trim(),
-                            db.display()
-                        );
-                        said = true;
-                    }
-                    std::thread::sleep(std::time::Duration::from_millis(100));
-                }
-                Err(e) => {
-                    return Err(anyhow::anyhow!("cannot create {}: {e}", path.display()));
-                }
-            }
-        }
-    }
-
-    /// Whether the lock's holder is gone: its process no longer exists (Linux's /proc), or,
-    /// where that cannot be told, the lock is over an hour old. A lock still being written
-    /// (no id yet) is not stale.
-    fn is_stale(path: &Path, holder: &str) -> bool {
-        let Ok(pid) = holder.parse::<u32>() else {
-            let age = std::fs::metadata(path)
-                .and_then(|m| m.modified())
-                .ok()
-                .and_then(|t| t.elapsed().ok());
-            return age.is_some_and(|a| a.as_secs() > 3600);
-        };
-        let proc = Path::new("/proc");
-        proc.is_dir() && !proc.join(pid.to_string()).exists()
-    }
-}
-
-impl Drop for BuildLock {
-    fn drop(&mut self) {
-        std::fs::remove_file(&self.path).ok();
-    }
 }

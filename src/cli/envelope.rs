@@ -69,6 +69,8 @@ pub fn run(a: EnvelopeArgs) -> Result<u8> {
     let config = config_with_diameter(&a.design, a.d_m)?;
     let speeds = parse_wind_speeds("--wind-m-per-s", &a.wind_m_per_s, a.samples)?;
     let e: Envelope = envelope::envelope(&config, a.l_m, &speeds, 0.0)?;
+    e.check_solved()
+        .map_err(|err| anyhow::anyhow!("--wind-m-per-s {}: {err}", a.wind_m_per_s))?;
     let rows = e.rows();
     let worst = e.worst();
     if let Some(path) = &a.out {

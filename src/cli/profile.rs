@@ -38,10 +38,15 @@ pub fn run(p: args::ProfileArgs) -> Result<u8> {
     if p.nearest_step && method != Method::Segments {
         bail!("--nearest-step applies to --method segments only (the continuous method solves for the exact length)");
     }
-    if !(p.node_spacing_m.is_finite() && p.node_spacing_m > 0.0) {
+    // nodes every spacing along L: at most a million of them
+    let fewest_m = p.length_m / 1e6;
+    if !(p.node_spacing_m.is_finite() && p.node_spacing_m > 0.0 && p.node_spacing_m >= fewest_m) {
         bail!(
-            "--node-spacing-m = {} is invalid: must be finite and > 0",
-            p.node_spacing_m
+            "--node-spacing-m = {} is invalid: must be finite, > 0 and ≥ {} m (at most \
+             1000000 nodes along --length-m = {} m)",
+            aerostat::error::number(p.node_spacing_m),
+            aerostat::error::number(fewest_m),
+            aerostat::error::number(p.length_m)
         );
     }
     let lookup = if p.nearest_step {

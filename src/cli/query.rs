@@ -1,6 +1,6 @@
 //! `aerostat query`: one inverse-design question from the command line.
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use std::io::Write;
 
 use aerostat::query::{Engine, Query, Status, Target};
@@ -21,8 +21,17 @@ pub fn run(a: QueryArgs) -> Result<u8> {
         constraints,
         metric,
     };
-    q.validate()
-        .context("give exactly two of --x-m, --h-m, --d-m, --l-m")?;
+    q.validate().map_err(|e| match e {
+        // the CLI's names for the library's
+        aerostat::Error::InvalidQuestion(m) => anyhow::anyhow!(
+            "{}",
+            m.replace("drift_m", "--x-m")
+                .replace("altitude_m", "--h-m")
+                .replace("diameter_m", "--d-m")
+                .replace("tether_length_m", "--l-m")
+        ),
+        other => other.into(),
+    })?;
     let (config, table) =
         database::open_in_wind(&config, &a.db.db, a.db.rebuild, a.design.wind_speed_m_per_s)?;
     let answer = match Engine::new(&table, &config)?.answer(&q) {

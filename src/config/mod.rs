@@ -13,12 +13,14 @@
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-use crate::error::{non_negative, positive, within, Error, Result};
+use crate::error::{non_negative, within, within_open, Error, Result};
 use crate::units;
 
 mod wind;
 
-pub use wind::{parse_wind_speeds, Wind, WindProfileKind, WindRecord, MAX_WIND_SPEEDS};
+pub use wind::{
+    parse_wind_speeds, Wind, WindProfileKind, WindRecord, MAX_WIND_SPEEDS, MAX_WIND_SPEED_M_PER_S,
+};
 
 /// The spherical balloon (paper section 3.1, Table 1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -325,18 +327,40 @@ impl Config {
     /// # Errors
     /// [`Error::InvalidParameter`] naming the first field out of range.
     pub fn validate(&self) -> Result<()> {
+        // Ranges wide enough for any real tethered balloon, narrow enough that the model's
+        // numbers stay finite (README, "Valid ranges").
         let b = &self.balloon;
-        positive("balloon.diameter_m", b.diameter_m)?;
-        non_negative("balloon.envelope_mass_kg", b.envelope_mass_kg)?;
-        non_negative("balloon.payload_mass_kg", b.payload_mass_kg)?;
+        within_open("balloon.diameter_m", b.diameter_m, 0.0, 1000.0)?;
+        within("balloon.envelope_mass_kg", b.envelope_mass_kg, 0.0, 1e6)?;
+        within("balloon.payload_mass_kg", b.payload_mass_kg, 0.0, 1e6)?;
         let t = &self.tether;
-        positive("tether.diameter_m", t.diameter_m)?;
-        positive("tether.density_kg_per_m3", t.density_kg_per_m3)?;
-        positive("tether.elastic_modulus_pa", t.elastic_modulus_pa)?;
-        positive("tether.failure_strength_pa", t.failure_strength_pa)?;
+        within("tether.diameter_m", t.diameter_m, 1e-4, 1.0)?;
+        within(
+            "tether.density_kg_per_m3",
+            t.density_kg_per_m3,
+            1.0,
+            25_000.0,
+        )?;
+        within("tether.elastic_modulus_pa", t.elastic_modulus_pa, 1e6, 1e20)?;
+        within_open(
+            "tether.failure_strength_pa",
+            t.failure_strength_pa,
+            0.0,
+            1e12,
+        )?;
         let w = &self.wind;
-        non_negative("wind.reference_speed_m_per_s", w.reference_speed_m_per_s)?;
-        positive("wind.reference_height_m", w.reference_height_m)?;
+        within(
+            "wind.reference_speed_m_per_s",
+            w.reference_speed_m_per_s,
+            0.0,
+            wind::MAX_WIND_SPEED_M_PER_S,
+        )?;
+        within(
+            "wind.reference_height_m",
+            w.reference_height_m,
+            0.01,
+            1000.0,
+        )?;
         within("wind.shear_exponent", w.shear_exponent, 0.0, 1.0)?;
         w.validate_profile()?;
         within(
@@ -347,7 +371,7 @@ impl Config {
         )?;
         let n = &self.numerics;
         within("numerics.segment_length_m", n.segment_length_m, 1e-4, 100.0)?;
-        positive("numerics.initial_step_m", n.initial_step_m)?;
+        within("numerics.initial_step_m", n.initial_step_m, 1e-9, 1000.0)?;
         if !(n.step_factor > 0.0 && n.step_factor < 1.0) {
             return Err(Error::InvalidParameter {
                 field: "numerics.step_factor".into(),
@@ -355,15 +379,34 @@ impl Config {
                 expected: "within (0, 1)".into(),
             });
         }
-        within("numerics.min_step_m", n.min_step_m, 1e-9, n.initial_step_m)?;
-        non_negative("numerics.ground_tolerance_m", n.ground_tolerance_m)?;
+        if !(n.min_step_m.is_finite() && (1e-9..=n.initial_step_m).contains(&n.min_step_m)) {
+            return Err(Error::InvalidParameter {
+                field: "numerics.min_step_m".into(),
+                value: n.min_step_m,
+                expected: format!(
+                    "within [1e-9, numerics.initial_step_m = {}] m",
+                    crate::error::number(n.initial_step_m)
+                ),
+            });
+        }
+        within(
+            "numerics.ground_tolerance_m",
+            n.ground_tolerance_m,
+            0.0,
+            100.0,
+        )?;
         within(
             "numerics.ode_relative_tolerance",
             n.ode_relative_tolerance,
             1e-14,
             1e-3,
         )?;
-        positive("numerics.path_tolerance_m", n.path_tolerance_m)?;
+        within(
+            "numerics.path_tolerance_m",
+            n.path_tolerance_m,
+            1e-6,
+            1000.0,
+        )?;
         let m = self.model.resolve();
         within("model.gravity_m_per_s2", m.gravity_m_per_s2, 0.1, 100.0)?;
         non_negative("model.wind_floor_m", m.wind_floor_m)?;
@@ -451,8 +494,32 @@ mod tests {
         let e = c.validate().unwrap_err().to_string();
         assert_eq!(
             e,
-            "balloon.diameter_m = -1 is invalid: must be finite and > 0"
+            "balloon.diameter_m = -1 is invalid: must be finite and within (0, 1000]"
         );
+        // the upper ends: beyond any real balloon or tether, where the model's numbers would
+        // overflow (a 1e9 m balloon's top is above the atmosphere)
+        for (set, says) in [
+            (
+                (|c: &mut Config| c.balloon.diameter_m = 1e9) as fn(&mut Config),
+                "balloon.diameter_m = 1e9 is invalid: must be finite and within (0, 1000]",
+            ),
+            (
+                |c| c.tether.density_kg_per_m3 = 0.5,
+                "tether.density_kg_per_m3 = 0.5 is invalid: must be finite and within [1, 25000]",
+            ),
+            (
+                |c| c.wind.reference_speed_m_per_s = 1e300,
+                "wind.reference_speed_m_per_s = 1e300 is invalid: must be finite and within [0, 100]",
+            ),
+            (
+                |c| c.numerics.initial_step_m = 0.001,
+                "numerics.min_step_m = 0.01 is invalid: must be within [1e-9, numerics.initial_step_m = 0.001] m",
+            ),
+        ] {
+            let mut c = Config::default();
+            set(&mut c);
+            assert_eq!(c.validate().unwrap_err().to_string(), says);
+        }
         let mut c = Config::default();
         c.tether.elastic_modulus_pa = f64::NAN;
         assert!(c

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-use crate::error::{non_negative, Error, Result};
+use crate::error::{non_negative, within, Error, Result};
 
 /// Which wind profile a design flies in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -229,7 +229,12 @@ impl Wind {
     /// [`Error::InvalidParameter`] for a speed that is negative or not finite, or a table
     /// whose speed at the reference height is zero (it cannot be scaled).
     pub fn at_reference_speed(&self, speed_m_per_s: f64) -> Result<Wind> {
-        non_negative("wind_speed_m_per_s", speed_m_per_s)?;
+        within(
+            "wind_speed_m_per_s",
+            speed_m_per_s,
+            0.0,
+            MAX_WIND_SPEED_M_PER_S,
+        )?;
         let mut wind = self.clone();
         wind.reference_speed_m_per_s = speed_m_per_s;
         if self.profile == WindProfileKind::Table {
@@ -257,6 +262,10 @@ impl Wind {
 /// Most speeds a wind axis may hold.
 pub const MAX_WIND_SPEEDS: usize = 10_000;
 
+/// The highest reference wind speed accepted [m/s]: above any tethered-balloon operation
+/// (the strongest measured gusts are ~110 m/s), low enough that drag and tension stay finite.
+pub const MAX_WIND_SPEED_M_PER_S: f64 = 100.0;
+
 /// The reference wind speeds of a wind axis [m/s], from `A:B` (`samples` evenly spaced speeds,
 /// both ends included) or a list `1,2,5,8` (sorted ascending).
 ///
@@ -274,7 +283,7 @@ pub fn parse_wind_speeds(field: &str, spec: &str, samples: usize) -> Result<Vec<
                 value: f64::NAN,
                 expected: "A:B (a range) or a list such as 1,2,5,8, of speeds in m/s".into(),
             })?;
-        non_negative(field, v)?;
+        within(field, v, 0.0, MAX_WIND_SPEED_M_PER_S)?;
         Ok(v)
     };
     if let Some((a, b)) = spec.split_once(':') {

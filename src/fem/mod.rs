@@ -248,6 +248,18 @@ pub fn validate(length_m: f64, options: &FemOptions) -> Result<()> {
             expected: "an integer within [1, 2000]".into(),
         });
     }
+    // an element of a millimetre or less is below what the catenary element resolves
+    let shortest_m = 1e-3 * options.elements as f64;
+    if length_m < shortest_m {
+        return Err(Error::InvalidParameter {
+            field: "tether_length_m".into(),
+            value: length_m,
+            expected: format!(
+                "≥ {shortest_m} m for {} elements (1 mm each) in the finite-element check",
+                options.elements
+            ),
+        });
+    }
     Ok(())
 }
 

@@ -138,21 +138,53 @@ impl RowError {
     }
 }
 
-/// A target list: its header and its records, each read or with the reader's complaint.
+/// The output columns of a batch, in [`BatchRow`] order (the CSV header, the Parquet schema).
+pub const COLUMNS: [&str; 17] = [
+    "id",
+    "target_drift_m",
+    "target_altitude_m",
+    "target_diameter_m",
+    "target_tether_length_m",
+    "status",
+    "diameter_m",
+    "tether_length_m",
+    "drift_m",
+    "altitude_m",
+    "distance_m",
+    "tension_top_n",
+    "stress_max_pa",
+    "safety_factor",
+    "refine_iterations",
+    "n_solutions",
+    "error",
+];
+
+/// A target list, or a chunk of one: its header and its records, each read or with the
+/// reader's complaint, numbered from `first_row`.
 #[derive(Debug, Clone)]
 pub struct Targets {
     header: Vec<String>,
     records: Vec<std::result::Result<csv::StringRecord, String>>,
+    /// Rows before this chunk (0 for a whole list).
+    first_row: usize,
 }
 
-impl Targets {
-    /// Read the target list at `path` (CSV with a header; cells trimmed; ragged rows kept,
-    /// and reported as the rows' own errors).
+/// A target list read a chunk at a time, so that a batch of any length runs in bounded memory
+/// ([`TargetStream::next_chunk`]).
+pub struct TargetStream {
+    header: Vec<String>,
+    reader: csv::Reader<std::fs::File>,
+    rows_read: usize,
+}
+
+impl TargetStream {
+    /// Open the target list at `path` and read its header (CSV; cells trimmed; ragged rows
+    /// kept, and reported as the rows' own errors).
     ///
     /// # Errors
-    /// [`Error::Io`] for a file that cannot be read or has no header,
-    /// [`Error::InvalidParameter`] for a column the batch does not know.
-    pub fn read(path: &Path) -> Result<Self> {
+    /// [`Error::Io`] for a file that cannot be read, has no header or has a column the batch
+    /// does not know (listing the known ones).
+    pub fn open(path: &Path) -> Result<Self> {
         let mut reader = csv::ReaderBuilder::new()
             .flexible(true)
             .trim(csv::Trim::All)
@@ -177,11 +209,68 @@ impl Targets {
                 known.join(", ")
             )));
         }
-        let records = reader
-            .records()
-            .map(|r| r.map_err(|e| e.to_string()))
-            .collect();
-        Ok(Self { header, records })
+        Ok(Self {
+            header,
+            reader,
+            rows_read: 0,
+        })
+    }
+
+    /// The next at most `n` rows (`None` once the list is exhausted). A record the CSV reader
+    /// rejects is kept as that row's error.
+    pub fn next_chunk(&mut self, n: usize) -> Option<Targets> {
+        let mut records = Vec::with_capacity(n.min(1 << 16));
+        let mut record = csv::StringRecord::new();
+        while records.len() < n {
+            match self.reader.read_record(&mut record) {
+                Ok(true) => records.push(Ok(record.clone())),
+                Ok(false) => break,
+                Err(e) => {
+                    // an I/O error repeats at the same place: stop there, reported once
+                    let io = matches!(e.kind(), csv::ErrorKind::Io(_));
+                    records.push(Err(e.to_string()));
+                    if io {
+                        break;
+                    }
+                }
+            }
+        }
+        if records.is_empty() {
+            return None;
+        }
+        let chunk = Targets {
+            header: self.header.clone(),
+            records,
+            first_row: self.rows_read,
+        };
+        self.rows_read += chunk.len();
+        Some(chunk)
+    }
+
+    /// Rows read so far.
+    pub fn rows_read(&self) -> usize {
+        self.rows_read
+    }
+}
+
+impl Targets {
+    /// Read the whole target list at `path` ([`TargetStream`] reads it a chunk at a time).
+    ///
+    /// # Errors
+    /// As [`TargetStream::open`].
+    pub fn read(path: &Path) -> Result<Self> {
+        let mut stream = TargetStream::open(path)?;
+        let header = stream.header.clone();
+        Ok(stream.next_chunk(usize::MAX).unwrap_or(Targets {
+            header,
+            records: Vec::new(),
+            first_row: 0,
+        }))
+    }
+
+    /// The number of the first row of this chunk, counted from 1 after the header.
+    pub fn first_row(&self) -> usize {
+        self.first_row + 1
     }
 
     /// Number of rows.
@@ -192,6 +281,13 @@ impl Targets {
     /// Whether the list has no rows.
     pub fn is_empty(&self) -> bool {
         self.records.is_empty()
+    }
+
+    /// Record `k`'s (0-based) `id` and target cells as a batch echoes them in its output
+    /// (a cell that is not a finite number echoed empty).
+    pub fn echo(&self, k: usize) -> (String, [Option<f64>; 4]) {
+        let (id, cells, _) = self.parse(k, Constraints::default(), Metric::Euclidean);
+        (id, cells)
     }
 
     /// Parse record `k` (0-based) into a query, with the row's id and target cells (echoed in
@@ -206,11 +302,12 @@ impl Targets {
         [Option<f64>; 4],
         std::result::Result<Query, RowError>,
     ) {
+        let row = self.first_row + k + 1;
         let record = match &self.records[k] {
             Ok(r) => r,
             Err(e) => {
                 let why = format!("unreadable CSV ({e})");
-                return (String::new(), [None; 4], Err(RowError::bad(k + 1, &why)));
+                return (String::new(), [None; 4], Err(RowError::bad(row, &why)));
             }
         };
         let header = &self.header;
@@ -245,7 +342,7 @@ impl Targets {
         let targets = TARGET_COLUMNS.map(&mut number);
         let c = CONSTRAINT_COLUMNS.map(&mut number);
         if !problems.is_empty() {
-            return (id, targets, Err(RowError::bad(k + 1, &problems.join("; "))));
+            return (id, targets, Err(RowError::bad(row, &problems.join("; "))));
         }
         let q = Query {
             target: Target {
@@ -262,7 +359,7 @@ impl Targets {
             },
             metric,
         };
-        let checked = q.validate().map(|_| q).map_err(|e| RowError::of(k + 1, &e));
+        let checked = q.validate().map(|_| q).map_err(|e| RowError::of(row, &e));
         (id, targets, checked)
     }
 }
@@ -279,8 +376,70 @@ pub fn run(
         .into_par_iter()
         .map(|k| {
             let (id, cells, query) = targets.parse(k, defaults, metric);
-            let answer = query.and_then(|q| engine.answer(&q).map_err(|e| RowError::of(k + 1, &e)));
+            let row = targets.first_row + k + 1;
+            let answer = query.and_then(|q| engine.answer(&q).map_err(|e| RowError::of(row, &e)));
             BatchRow::new(id, cells, answer)
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_columns_are_the_serialised_header() {
+        let row = BatchRow::new(String::new(), [None; 4], Err(RowError::bad(1, "x")));
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.serialize(&row).unwrap();
+        let text = String::from_utf8(w.into_inner().unwrap()).unwrap();
+        assert_eq!(text.lines().next().unwrap(), COLUMNS.join(","));
+    }
+
+    #[test]
+    fn a_stream_reads_chunks_numbered_on_from_the_header() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.csv");
+        let mut text = String::from("id,drift_m,altitude_m\n");
+        for k in 0..10 {
+            text.push_str(&format!("r{k},{},1000\n", 100 * k));
+        }
+        text.push_str("bad,x,1000\n");
+        std::fs::write(&path, text).unwrap();
+        let mut stream = TargetStream::open(&path).unwrap();
+        let mut seen = Vec::new();
+        while let Some(chunk) = stream.next_chunk(4) {
+            assert_eq!(chunk.first_row(), seen.len() + 1);
+            for k in 0..chunk.len() {
+                seen.push(chunk.echo(k));
+            }
+        }
+        assert_eq!(stream.rows_read(), 11);
+        assert_eq!(seen.len(), 11);
+        assert_eq!(
+            seen[7],
+            ("r7".to_owned(), [Some(700.0), Some(1000.0), None, None])
+        );
+        // the bad row is numbered where it stands in the file, not in its chunk
+        let last = stream_chunk_of(&path, 4, 2);
+        let (_, _, parsed) = last.parse(2, Constraints::default(), Metric::Euclidean);
+        let Err(e) = parsed else {
+            panic!("row 11 parsed")
+        };
+        assert!(
+            e.message.starts_with("row 11: drift_m = \"x\""),
+            "{}",
+            e.message
+        );
+        assert_eq!(Targets::read(&path).unwrap().len(), 11);
+    }
+
+    /// Chunk `index` (0-based) of `path` read `n` rows at a time.
+    fn stream_chunk_of(path: &Path, n: usize, index: usize) -> Targets {
+        let mut stream = TargetStream::open(path).unwrap();
+        (0..index).for_each(|_| {
+            stream.next_chunk(n);
+        });
+        stream.next_chunk(n).unwrap()
+    }
 }

@@ -24,6 +24,26 @@ pub struct Constraints {
     pub max_length_m: Option<f64>,
 }
 
+impl Constraints {
+    /// Check that each limit given is finite and positive.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the limit.
+    pub fn validate(&self) -> Result<()> {
+        for (name, v) in [
+            ("max_stress_pa", self.max_stress_pa),
+            ("min_safety_factor", self.min_safety_factor),
+            ("max_diameter_m", self.max_diameter_m),
+            ("max_length_m", self.max_length_m),
+        ] {
+            if let Some(v) = v {
+                crate::error::positive(name, v)?;
+            }
+        }
+        Ok(())
+    }
+}
+
 /// How "nearest" is measured.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -144,16 +164,22 @@ impl TryFrom<Target> for Question {
 
     /// Exactly two of the four, each finite and in range.
     fn try_from(t: Target) -> Result<Self> {
-        let given = [t.drift_m, t.altitude_m, t.diameter_m, t.tether_length_m]
+        let names = ["drift_m", "altitude_m", "diameter_m", "tether_length_m"];
+        let given: Vec<&str> = [t.drift_m, t.altitude_m, t.diameter_m, t.tether_length_m]
             .iter()
-            .filter(|v| v.is_some())
-            .count();
-        if given != 2 {
-            return Err(invalid(
-                "query",
-                given as f64,
-                "exactly two of drift_m, altitude_m, diameter_m, tether_length_m (got that many)",
-            ));
+            .zip(names)
+            .filter_map(|(v, name)| v.map(|_| name))
+            .collect();
+        if given.len() != 2 {
+            return Err(Error::InvalidQuestion(format!(
+                "give exactly two of {}: {} given{}",
+                names.join(", "),
+                given.len(),
+                match given.len() {
+                    0 => String::new(),
+                    _ => format!(" ({})", given.join(", ")),
+                }
+            )));
         }
         for (name, v, positive) in [
             ("drift_m", t.drift_m, false),
@@ -299,17 +325,7 @@ impl Query {
     /// [`Error::InvalidParameter`] naming the offending input.
     pub fn question(&self) -> Result<Question> {
         let question = Question::try_from(self.target)?;
-        let c = &self.constraints;
-        for (name, v) in [
-            ("max_stress_pa", c.max_stress_pa),
-            ("min_safety_factor", c.min_safety_factor),
-            ("max_diameter_m", c.max_diameter_m),
-            ("max_length_m", c.max_length_m),
-        ] {
-            if let Some(v) = v {
-                crate::error::positive(name, v)?;
-            }
-        }
+        self.constraints.validate()?;
         Ok(question)
     }
 
@@ -322,20 +338,25 @@ impl Query {
     }
 }
 
-/// Euclidean distance of a design's given quantities from the targets [m].
+/// Euclidean distance of a design's given quantities from the targets [m]; a target so far
+/// (1e300 m) that the sum of squares overflows is measured by `hypot` instead, which stays
+/// finite.
 fn distance(t: &Target, s: &Solution) -> f64 {
-    let mut d2 = 0.0;
-    for (target, value) in [
+    let gaps: Vec<f64> = [
         (t.drift_m, s.drift_m),
         (t.altitude_m, s.altitude_m),
         (t.diameter_m, s.diameter_m),
         (t.tether_length_m, s.tether_length_m),
-    ] {
-        if let Some(v) = target {
-            d2 += (value - v).powi(2);
-        }
+    ]
+    .iter()
+    .filter_map(|(target, value)| target.map(|v| value - v))
+    .collect();
+    let d2: f64 = gaps.iter().map(|g| g * g).sum();
+    if d2.is_finite() {
+        d2.sqrt()
+    } else {
+        gaps.iter().fold(0.0, |d, g| d.hypot(*g))
     }
-    d2.sqrt()
 }
 
 #[cfg(test)]

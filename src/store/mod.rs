@@ -30,7 +30,7 @@ mod table;
 mod wind;
 
 pub use table::{load, load_columns, DesignTable};
-pub use wind::{load_at_wind, load_axis, wind_index, AxisTable};
+pub use wind::{list as wind_axis_list, load_at_wind, load_axis, wind_index, AxisTable};
 
 /// Version of the file layout; bumped on any column or metadata change.
 pub const SCHEMA_VERSION: u32 = 1;

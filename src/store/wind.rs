@@ -19,9 +19,9 @@ use super::table::{read_columns, shared_metadata};
 use super::{database_files, DesignTable};
 
 /// The speeds of a wind axis as text (`1, 2, 3`).
-pub(super) fn list(axis: &[f64]) -> String {
+pub fn list(axis: &[f64]) -> String {
     axis.iter()
-        .map(|v| v.to_string())
+        .map(|v| crate::error::number(*v))
         .collect::<Vec<_>>()
         .join(", ")
 }

@@ -14,6 +14,8 @@
 # example batches, a 10,000-target batch (examples/targets, seed 11) in CSV and Parquet,
 # `ascent --json`, `profile --json`, `verify --json`, single queries and every figure.
 set -euo pipefail
+# a batch exits 1 when some rows have only a nearest answer: that is an answer here
+answered() { "$@" || [ $? -eq 1 ]; }
 cd "$(dirname "$0")/../.."
 mode=${1:-check}
 out=${EQUIVALENCE_OUT:-target/equivalence}
@@ -37,12 +39,12 @@ data = [t.column(c).to_pylist() for c in cols]
 for row in zip(*data):
     print(",".join("" if v is None else repr(v) for v in row))
 PY
-"$bin" batch queries/paper.csv --db "$db" -o "$out/paper.csv" > /dev/null
-"$bin" batch queries/example.csv --db "$db" -o "$out/example.csv" > /dev/null
+answered "$bin" batch queries/paper.csv --db "$db" -o "$out/paper.csv" > /dev/null
+answered "$bin" batch queries/example.csv --db "$db" -o "$out/example.csv" > /dev/null
 target/release/examples/targets 10000 11 > "$out/targets-10k.csv"
-"$bin" batch "$out/targets-10k.csv" --db "$db" -o "$out/targets-10k-results.csv" > /dev/null
-"$bin" batch queries/paper.csv --db "$db" -o "$out/paper.parquet" > /dev/null
-"$bin" batch queries/paper.csv --db "$db" --json > "$out/paper.json"
+answered "$bin" batch "$out/targets-10k.csv" --db "$db" -o "$out/targets-10k-results.csv" > /dev/null
+answered "$bin" batch queries/paper.csv --db "$db" -o "$out/paper.parquet" > /dev/null
+answered "$bin" batch queries/paper.csv --db "$db" --json > "$out/paper.json"
 "$bin" ascent --json > "$out/ascent.json"
 "$bin" ascent --method segments --json > "$out/ascent-segments.json"
 "$bin" profile --length-m 1000 --json > "$out/profile.json"

@@ -71,11 +71,8 @@ pub fn envelope(a: PlotEnvelopeArgs) -> Result<u8> {
     let e = envelope::envelope(&config, a.l_m, &speeds, 0.0)?;
     let solved: Vec<&envelope::WindState> =
         e.states.iter().filter_map(|s| s.as_ref().ok()).collect();
-    anyhow::ensure!(
-        !solved.is_empty(),
-        "no wind speed of {} could be solved",
-        a.wind_m_per_s
-    );
+    e.check_solved()
+        .map_err(|err| anyhow::anyhow!("--wind-m-per-s {}: {err}", a.wind_m_per_s))?;
     // the tethers at four speeds across the range
     let mut picks: Vec<usize> = (0..4).map(|k| k * (speeds.len() - 1) / 3).collect();
     picks.dedup();

@@ -1,0 +1,387 @@
+//! Shared use and interruption, with real processes: one database build for many queries (a
+//! lock, taken over from a killed holder), outputs that a SIGKILL at any moment leaves complete
+//! or absent, and a killed batch resumed to the same bytes as one that ran through.
+
+mod common;
+
+use assert_cmd::Command;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+fn aerostat() -> Command {
+    Command::cargo_bin("aerostat").expect("binary built")
+}
+
+/// The names in `dir`, sorted.
+fn names(dir: &Path) -> Vec<String> {
+    let mut n: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    n.sort();
+    n
+}
+
+mod concurrency {
+    use super::*;
+
+    fn query(dir: &Path) -> std::process::Child {
+        std::process::Command::new(env!("CARGO_BIN_EXE_aerostat"))
+            .current_dir(dir)
+            .args(["query", "--x-m", "4000", "--h-m", "4000", "--json"])
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap()
+    }
+
+    #[test]
+    fn two_queries_on_a_fresh_clone_run_one_build_and_both_answer() {
+        let dir = tempfile::tempdir().unwrap();
+        let (a, b) = (query(dir.path()), query(dir.path()));
+        let (a, b) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
+        assert!(a.status.success() && b.status.success());
+        assert_eq!(a.stdout, b.stdout, "the same answer from the one database");
+        let said = |o: &std::process::Output, what: &str| {
+            String::from_utf8_lossy(&o.stderr).matches(what).count()
+        };
+        assert_eq!(
+            said(&a, "building the design database") + said(&b, "building the design database"),
+            1
+        );
+        assert_eq!(
+            said(&a, "waiting for process") + said(&b, "waiting for process"),
+            1
+        );
+        assert_eq!(
+            names(&dir.path().join("data")),
+            ["design.parquet"],
+            "no lock or temporary file left"
+        );
+    }
+
+    #[test]
+    fn a_stale_lock_of_a_killed_build_is_taken_over() {
+        let dir = tempfile::tempdir().unwrap();
+        let data = dir.path().join("data");
+        std::fs::create_dir_all(&data).unwrap();
+        // a process id that is not running: a child that has exited
+        let mut gone = std::process::Command::new("true").spawn().unwrap();
+        let pid = gone.id();
+        gone.wait().unwrap();
+        std::fs::write(data.join(".design.parquet.lock"), pid.to_string()).unwrap();
+        let out = query(dir.path()).wait_with_output().unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(String::from_utf8_lossy(&out.stderr).contains("taking over the stale lock"));
+        assert!(!data.join(".design.parquet.lock").exists());
+    }
+}
+
+mod kill_safety {
+    use super::*;
+
+    /// Start `aerostat build -o out` in `dir` and SIGKILL it once its temporary file exists.
+    fn build_killed_midway(dir: &Path, out: &str) {
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_aerostat"))
+            .current_dir(dir)
+            .args(["build", "--d-step-m", "0.002", "--threads", "1", "-o", out])
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let started = Instant::now();
+        let temporary = |d: &Path| {
+            std::fs::read_dir(d)
+                .unwrap()
+                .any(|e| e.unwrap().file_name().to_string_lossy().contains(".tmp-"))
+        };
+        // the sweep runs first (seconds), the write last: kill during the sweep, or as soon
+        // as the temporary file appears
+        while !temporary(dir) && started.elapsed() < Duration::from_millis(1500) {
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        child.kill().unwrap();
+        child.wait().unwrap();
+    }
+
+    #[test]
+    fn a_killed_build_leaves_the_previous_file_or_none_and_no_stray_temporaries() {
+        let dir = tempfile::tempdir().unwrap();
+        build_killed_midway(dir.path(), "db.parquet");
+        assert!(
+            !dir.path().join("db.parquet").exists(),
+            "no partial file under the name"
+        );
+        // a complete small database, then a killed rebuild over it: the old file survives
+        let small = [
+            "build",
+            "--d-min-m",
+            "4",
+            "--d-max-m",
+            "5",
+            "--length-samples",
+            "11",
+        ];
+        aerostat()
+            .current_dir(dir.path())
+            .args(small)
+            .args(["-o", "db.parquet"])
+            .assert()
+            .success();
+        let before = std::fs::read(dir.path().join("db.parquet")).unwrap();
+        build_killed_midway(dir.path(), "db.parquet");
+        assert_eq!(
+            std::fs::read(dir.path().join("db.parquet")).unwrap(),
+            before
+        );
+        // a stray temporary file of a dead writer is cleaned by the next write
+        let mut gone = std::process::Command::new("true").spawn().unwrap();
+        let pid = gone.id();
+        gone.wait().unwrap();
+        std::fs::write(
+            dir.path().join(format!(".db.parquet.tmp-{pid}.parquet")),
+            b"partial",
+        )
+        .unwrap();
+        aerostat()
+            .current_dir(dir.path())
+            .args(small)
+            .args(["-o", "db.parquet"])
+            .assert()
+            .success();
+        assert_eq!(names(dir.path()), ["db.parquet"]);
+    }
+}
+
+mod batch {
+    use super::*;
+
+    /// `n` targets spread over X, H = 300 … 5000 m (most answered exact or nearest on the
+    /// small database), with ids.
+    fn targets(dir: &Path, name: &str, n: usize) -> std::path::PathBuf {
+        let mut text = String::from("id,drift_m,altitude_m\n");
+        for k in 0..n {
+            let x = 300 + (k * 7919) % 4700;
+            let h = 300 + (k * 104_729) % 4200;
+            text.push_str(&format!("t{k},{x},{h}\n"));
+        }
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        path
+    }
+
+    fn batch(dir: &Path, db: &Path, extra: &[&str]) -> std::process::Command {
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_aerostat"));
+        c.current_dir(dir)
+            .arg("batch")
+            .arg("targets.csv")
+            .arg("--db")
+            .arg(db)
+            .args(extra)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null());
+        c
+    }
+
+    /// Start the batch, wait until `ready` says so (or 20 s), then SIGKILL it; whether it had
+    /// already finished.
+    fn killed_when(mut c: std::process::Command, ready: impl Fn() -> bool) -> bool {
+        let mut child = c.spawn().unwrap();
+        let started = Instant::now();
+        while !ready() && started.elapsed() < Duration::from_secs(20) {
+            if child.try_wait().unwrap().is_some() {
+                return true;
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        child.kill().unwrap();
+        child.wait().unwrap();
+        false
+    }
+
+    fn size(p: &Path) -> u64 {
+        std::fs::metadata(p).map_or(0, |m| m.len())
+    }
+
+    #[test]
+    fn a_killed_csv_batch_leaves_the_old_output_and_resumes_to_the_same_bytes() {
+        let db = common::build_small_db("interruption-batch");
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        // 3.5 chunks of 8192 rows
+        targets(d, "targets.csv", 28_000);
+        let out = d.join("out.csv");
+        let partial = d.join("out.csv.partial");
+        assert_eq!(
+            batch(d, &db, &["-o", "whole.csv"]).status().unwrap().code(),
+            Some(1),
+            "nearest rows: exit 1"
+        );
+        let whole = std::fs::read(d.join("whole.csv")).unwrap();
+        assert_eq!(whole.iter().filter(|&&b| b == b'\n').count(), 28_001);
+        std::fs::copy(d.join("whole.csv"), &out).unwrap();
+        // killed after its first chunk: the old output stands, the rows so far are in the
+        // partial file
+        let header = 300;
+        let finished = killed_when(batch(d, &db, &["-o", "out.csv"]), || {
+            size(&partial) > header
+        });
+        assert!(!finished, "the batch ran through before it could be killed");
+        assert_eq!(
+            std::fs::read(&out).unwrap(),
+            whole,
+            "the previous output is untouched"
+        );
+        let first = size(&partial);
+        assert!(first > 100_000, "{first} bytes written before the kill");
+        // killed again at other moments, each resuming where the last stopped: early (loading
+        // the database or checking the kept rows) and once the partial file has grown
+        for ready_after in [Duration::from_millis(40), Duration::from_millis(0)] {
+            let at = size(&partial);
+            let started = Instant::now();
+            killed_when(batch(d, &db, &["-o", "out.csv", "--resume"]), || {
+                started.elapsed() >= ready_after
+                    && (!ready_after.is_zero() || size(&partial) > at + 1000)
+            });
+            assert_eq!(std::fs::read(&out).unwrap(), whole);
+        }
+        // a row cut in half by the kill is answered again
+        let cut = size(&partial) - 37;
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open(&partial)
+            .unwrap()
+            .set_len(cut)
+            .unwrap();
+        let done = aerostat()
+            .current_dir(d)
+            .args(["batch", "targets.csv", "--db"])
+            .arg(&db)
+            .args(["-o", "out.csv", "--resume"])
+            .output()
+            .unwrap();
+        assert_eq!(
+            done.status.code(),
+            Some(1),
+            "{}",
+            String::from_utf8_lossy(&done.stderr)
+        );
+        let said = String::from_utf8_lossy(&done.stdout);
+        assert!(
+            said.contains("28000 rows") && said.contains("resumed from"),
+            "{said}"
+        );
+        assert_eq!(
+            std::fs::read(&out).unwrap(),
+            whole,
+            "resumed = run through, byte for byte"
+        );
+        assert_eq!(
+            names(d),
+            ["out.csv", "targets.csv", "whole.csv"],
+            "nothing left behind"
+        );
+    }
+
+    #[test]
+    fn a_partial_output_of_other_inputs_is_not_resumed_and_a_new_run_starts_over() {
+        let db = common::build_small_db("interruption-mismatch");
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        targets(d, "targets.csv", 20_000);
+        let partial = d.join("out.csv.partial");
+        killed_when(batch(d, &db, &["-o", "out.csv"]), || size(&partial) > 300);
+        let resume = |extra: &[&str]| {
+            aerostat()
+                .current_dir(d)
+                .args(["batch", "targets.csv", "--db"])
+                .arg(&db)
+                .args(["-o", "out.csv", "--resume"])
+                .args(extra)
+                .assert()
+                .code(2)
+        };
+        // other limits: the options the rows depend on are recorded
+        resume(&["--max-stress-pa", "5e7"]).stderr(predicates::str::contains(
+            "made with other inputs (constraints = ",
+        ));
+        // another target list under the same name: its first rows differ
+        let mut other = std::fs::read_to_string(d.join("targets.csv")).unwrap();
+        other = other.replacen("t0,300,300", "t0,301,300", 1);
+        std::fs::write(d.join("targets.csv"), other).unwrap();
+        resume(&[]).stderr(predicates::str::contains(
+            "its row 1 (id \"t0\") is not row 1 of the target list",
+        ));
+        assert!(partial.exists(), "a refused resume keeps the partial file");
+        // resuming needs a CSV file
+        aerostat()
+            .current_dir(d)
+            .args(["batch", "targets.csv", "--db"])
+            .arg(&db)
+            .args(["-o", "out.parquet", "--resume"])
+            .assert()
+            .code(2)
+            .stderr(predicates::str::contains(
+                "--resume continues a CSV output file",
+            ));
+        // without --resume the partial file is removed and the batch starts over
+        aerostat()
+            .current_dir(d)
+            .args(["batch", "targets.csv", "--db"])
+            .arg(&db)
+            .args(["-o", "out.csv"])
+            .assert()
+            .code(1)
+            .stderr(predicates::str::contains("removing"));
+        assert_eq!(names(d), ["out.csv", "targets.csv"]);
+    }
+
+    #[test]
+    fn two_batches_into_one_output_the_second_is_refused() {
+        let db = common::build_small_db("interruption-lock");
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        targets(d, "targets.csv", 20_000);
+        let mut first = batch(d, &db, &["-o", "out.csv"]).spawn().unwrap();
+        let lock = d.join(".out.csv.lock");
+        let started = Instant::now();
+        while !lock.exists() && started.elapsed() < Duration::from_secs(20) {
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        aerostat()
+            .current_dir(d)
+            .args(["batch", "targets.csv", "--db"])
+            .arg(&db)
+            .args(["-o", "out.csv"])
+            .assert()
+            .code(2)
+            .stderr(predicates::str::contains(
+                "out.csv is being written by process",
+            ));
+        assert_eq!(first.wait().unwrap().code(), Some(1));
+        assert_eq!(names(d), ["out.csv", "targets.csv"]);
+    }
+
+    #[test]
+    fn killed_parquet_and_json_batches_leave_nothing_and_the_next_run_no_stray_files() {
+        let db = common::build_small_db("interruption-formats");
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        targets(d, "targets.csv", 20_000);
+        for out in ["out.parquet", "out.json"] {
+            let temporary = || names(d).iter().any(|n| n.contains(".tmp-"));
+            let finished = killed_when(batch(d, &db, &["-o", out]), temporary);
+            assert!(!finished);
+            assert!(!d.join(out).exists(), "no partial {out}");
+            assert_eq!(
+                batch(d, &db, &["-o", out]).status().unwrap().code(),
+                Some(1)
+            );
+        }
+        assert_eq!(names(d), ["out.json", "out.parquet", "targets.csv"]);
+    }
+}
