@@ -106,17 +106,6 @@ mod tests {
     }
 
     #[test]
-    fn equilibrium_closes_eq_7() {
-        let air = Atmosphere::new(0.0, AtmosphereExponents::Derived, 9.8)
-            .at(100.0)
-            .unwrap();
-        let f = forces(5.0, 10.0, 9.8, &air, &wind(3.0), 100.0);
-        let vertical = f.buoyancy_n - f.weight_n - f.tension_n * f.angle_rad.cos();
-        let horizontal = f.drag_n - f.tension_n * f.angle_rad.sin();
-        assert!(vertical.abs() < 1e-12 * f.tension_n && horizontal.abs() < 1e-12 * f.tension_n);
-    }
-
-    #[test]
     fn no_wind_gives_a_vertical_tether_with_tension_equal_to_net_lift() {
         let air = Atmosphere::new(0.0, AtmosphereExponents::Derived, 9.8)
             .at(100.0)

@@ -79,7 +79,9 @@ impl SweepGrid {
     /// Number of diameters (`usize::MAX` for a step too small to count them by).
     pub fn diameter_count(&self) -> usize {
         let steps = ((self.d_max_m - self.d_min_m) / self.d_step_m + 1e-9).floor();
-        if (0.0..1e15).contains(&steps) {
+        if steps < 0.0 {
+            0 // d_max below d_min (validate refuses it)
+        } else if steps < 1e15 {
             steps as usize + 1
         } else {
             usize::MAX

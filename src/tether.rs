@@ -269,6 +269,9 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
     }
     let released = n as f64 * k;
     to_anchor_frame(&mut nodes, x);
+    // Eq 26. F_z fell by seg_weight = K w plus a non-negative drag term per segment and is
+    // still > 0 here, so the margin (≥ F_z) is too: the check cannot fail after a march that
+    // reached the ground, and is kept as the paper writes it (no test can reach it).
     let margin = f.net_lift_n - released * model.tether_weight_n_per_m;
     if margin <= 0.0 {
         return Ok(March::Infeasible(Infeasible::Overweight {

@@ -77,20 +77,46 @@ mod ascent {
     #[test]
     fn json_has_summary_and_path_with_the_documented_keys() {
         let v = json(&["ascent", "--json"]);
-        for key in [
+        // exactly the README's summary keys, each with a value (no null: a NaN would be one)
+        let documented = [
             "diameter_m",
             "max_altitude_m",
             "max_length_m",
             "drift_at_max_length_m",
             "max_tension_n",
+            "max_tension_altitude_m",
+            "max_tension_length_m",
             "max_stress_pa",
             "min_safety_factor",
+            "no_wind_max_altitude_m",
+            "limit",
             "method",
             "model",
-        ] {
-            assert!(v["summary"].get(key).is_some(), "summary lacks {key}");
+            "marches",
+            "evaluations",
+        ];
+        let readme =
+            std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"))
+                .unwrap();
+        let summary = v["summary"].as_object().unwrap();
+        let mut keys: Vec<&str> = summary.keys().map(String::as_str).collect();
+        keys.sort_unstable();
+        let mut want = documented.to_vec();
+        want.sort_unstable();
+        assert_eq!(keys, want);
+        for key in documented {
+            assert!(readme.contains(&format!("`{key}`")), "README lacks {key}");
+            let value = &summary[key];
+            match key {
+                "limit" | "method" | "model" => assert!(value.is_string(), "{key} = {value}"),
+                _ => assert!(
+                    value.as_f64().is_some_and(f64::is_finite),
+                    "{key} = {value}"
+                ),
+            }
         }
         assert_eq!(v["summary"]["method"], "continuous");
+        assert_eq!(v["summary"]["limit"], "tether_on_ground");
         let row = &v["path"][3];
         for key in [
             "tether_length_m",
@@ -107,10 +133,59 @@ mod ascent {
 
     #[test]
     fn the_paper_profile_is_selectable_and_recorded() {
+        // no published number for the printed equations exists (the paper's are HATASIM's):
+        // the segment march checks the continuum, to its discretisation (K = 0.1 m: a few cm)
         let v = json(&["ascent", "--json", "--model", "paper"]);
         assert_eq!(v["summary"]["model"], "paper");
         let h = v["summary"]["max_altitude_m"].as_f64().unwrap();
-        assert!((h - 1044.2).abs() < 1.0, "{h}");
+        let s = json(&[
+            "ascent", "--json", "--model", "paper", "--method", "segments",
+        ]);
+        let h_segments = s["summary"]["max_altitude_m"].as_f64().unwrap();
+        assert!((h - h_segments).abs() < 0.05, "{h} vs {h_segments}");
+        let hatasim = json(&["ascent", "--json"])["summary"]["max_altitude_m"]
+            .as_f64()
+            .unwrap();
+        assert!(h < hatasim, "the profile was not applied: {h} vs {hatasim}");
+    }
+
+    #[test]
+    fn a_light_tether_rises_to_the_tropopause_and_says_so() {
+        // 1 kg/m³ of tether (the lightest accepted) in 0.5 m/s: still lifting at 11 km
+        let v = json(&[
+            "ascent",
+            "--json",
+            "--tether-density-kg-per-m3",
+            "1",
+            "--wind-speed-m-per-s",
+            "0.5",
+        ]);
+        let s = &v["summary"];
+        assert_eq!(s["limit"], "tropopause");
+        assert_eq!(
+            s["max_altitude_m"], 11_000.0,
+            "the model's top, the ground at sea level"
+        );
+        assert!(
+            s.get("no_wind_max_altitude_m").is_none(),
+            "no root below the tropopause"
+        );
+        let l = s["max_length_m"].as_f64().unwrap();
+        assert!(l.is_finite() && l > 11_000.0 - 2.5, "{l}");
+        let last = v["path"].as_array().unwrap().last().unwrap().clone();
+        assert_eq!(last["altitude_m"], 11_000.0);
+        aerostat()
+            .args([
+                "ascent",
+                "--tether-density-kg-per-m3",
+                "1",
+                "--wind-speed-m-per-s",
+                "0.5",
+            ])
+            .assert()
+            .success()
+            .stdout(predicate::str::contains("top of the troposphere model"))
+            .stdout(predicate::str::contains("above the tropopause"));
     }
 
     #[test]
@@ -130,7 +205,26 @@ mod ascent {
             "--diameter-m",
             "6",
         ]);
-        assert_eq!(v["summary"]["diameter_m"], 6.0);
+        assert_eq!(
+            v["summary"]["diameter_m"], 6.0,
+            "the flag wins over the file"
+        );
+        // the file's wind applies: the same as giving it as a flag, not the default 3 m/s
+        let h = |v: &serde_json::Value| v["summary"]["max_altitude_m"].as_f64().unwrap();
+        let flags = json(&[
+            "ascent",
+            "--json",
+            "--diameter-m",
+            "6",
+            "--wind-speed-m-per-s",
+            "4",
+        ]);
+        assert_eq!(h(&v), h(&flags));
+        let default_wind = json(&["ascent", "--json", "--diameter-m", "6"]);
+        assert!(
+            h(&default_wind) > h(&v) + 1.0,
+            "the file's wind was ignored"
+        );
     }
 
     #[test]
@@ -344,6 +438,32 @@ mod bad_input {
             .code(2)
             .stderr(predicate::str::contains("path.csv"));
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+        // the write succeeds and the rename fails (the name is a directory): the temporary
+        // file, written in full, is removed
+        let taken = dir.path().join("path.csv");
+        std::fs::create_dir(&taken).unwrap();
+        for args in [
+            &["ascent", "--out", "path.csv"][..],
+            &["plot", "ascent", "-o", "path.csv.png"][..],
+        ] {
+            let target = dir.path().join(args[args.len() - 1]);
+            std::fs::create_dir_all(&target).unwrap();
+            aerostat()
+                .current_dir(dir.path())
+                .args(args)
+                .assert()
+                .code(2)
+                .stderr(predicate::str::contains("cannot write"));
+            let names: Vec<String> = std::fs::read_dir(dir.path())
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            assert!(
+                names.iter().all(|n| !n.contains(".tmp-")),
+                "a temporary file was left: {names:?}"
+            );
+            assert!(target.is_dir(), "the directory is untouched");
+        }
     }
 
     #[test]

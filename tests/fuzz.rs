@@ -150,6 +150,84 @@ fn the_database_reader_survives_mutated_files() {
     });
 }
 
+/// The footer's key-value metadata edited in place: digits of the JSON values (the grid, the
+/// parameters, the schema version) changed to other digits, which keeps the Thrift footer
+/// well formed, so that the reader's own consistency checks are what stands between an edited
+/// file and a wrong answer. A file that still loads must hold the rows its grid says, with
+/// finite values in its solved cells.
+#[test]
+fn the_database_reader_checks_edited_footer_metadata() {
+    let dir = scratch("fuzz-footer");
+    let good = dir.join("good.parquet");
+    let grid = SweepGrid {
+        d_min_m: 4.0,
+        d_max_m: 5.0,
+        d_step_m: 0.5,
+        length_samples: 6,
+    };
+    aerostat::build_database(&Config::default(), &grid, None, &good, &|| {}).unwrap();
+    let base = std::fs::read(&good).unwrap();
+    let n = base.len();
+    let footer_len = u32::from_le_bytes(base[n - 8..n - 4].try_into().unwrap()) as usize;
+    let footer = n - 8 - footer_len..n - 8;
+    // the digits inside aerostat's metadata values (after the first "aerostat." key)
+    let first_key = base[footer.clone()]
+        .windows(9)
+        .position(|w| w == b"aerostat.")
+        .unwrap()
+        + footer.start;
+    let digits: Vec<usize> = (first_key..footer.end)
+        .filter(|&i| base[i].is_ascii_digit())
+        .collect();
+    assert!(digits.len() > 50, "{} digits", digits.len());
+    let mut rng = Rng(5);
+    let path = dir.join("edited.parquet");
+    let (start, mut accepted) = (std::time::Instant::now(), 0);
+    for case in 0..cases() {
+        let mut bytes = base.clone();
+        for _ in 0..1 + rng.below(3) {
+            let at = digits[rng.below(digits.len())];
+            bytes[at] = b'0' + ((bytes[at] - b'0' + 1 + rng.below(9) as u8) % 10);
+        }
+        std::fs::write(&path, &bytes).unwrap();
+        let outcome = catch_unwind(AssertUnwindSafe(|| match store::load(&path) {
+            Ok(t) => {
+                assert_eq!(
+                    t.tether_length_m.len(),
+                    t.meta.grid.diameter_count() * t.meta.grid.length_samples,
+                    "rows and grid disagree"
+                );
+                for (c, v) in &t.values {
+                    for (k, x) in v.iter().enumerate() {
+                        assert!(!t.ok[k] || x.is_finite(), "{c} row {k} = {x}");
+                    }
+                }
+                true
+            }
+            Err(e) => {
+                assert!(!e.to_string().is_empty());
+                false
+            }
+        }));
+        match outcome {
+            Ok(ok) => accepted += usize::from(ok),
+            Err(_) => {
+                let keep = path.with_extension(format!("crash-{case}"));
+                std::fs::copy(&path, &keep).ok();
+                panic!(
+                    "footer: case {case} failed (input kept in {})",
+                    keep.display()
+                );
+            }
+        }
+    }
+    eprintln!(
+        "fuzz footer metadata: {} cases, {accepted} accepted, the rest refused with an error, none panicked, {:.2} s",
+        cases(),
+        start.elapsed().as_secs_f64()
+    );
+}
+
 #[test]
 fn the_target_reader_survives_mutated_lists() {
     let dir = scratch("fuzz-targets");

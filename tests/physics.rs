@@ -53,8 +53,13 @@ fn published_table_1_example_with_the_segment_method() {
 fn nearest_step_lookup_picks_a_recorded_step() {
     let m = model(|_| {});
     let p = ascent::profile(&m, Method::Segments, 1500.0, Lookup::NearestStep, 1.0).unwrap();
-    // The tool's query lands several metres from the request (code notes §5: 1500 → 1502.2).
-    assert!((p.released_length_m - 1500.0).abs() < 5.0);
+    // The tool's query lands several metres from the request (code notes §5: 1500 → 1502.2,
+    // printed to 0.1 m): the same recorded step.
+    assert!(
+        (p.released_length_m - 1502.2).abs() < 0.05,
+        "{}",
+        p.released_length_m
+    );
     let exact = ascent::profile(&m, Method::Segments, 1500.0, Lookup::Root, 1.0).unwrap();
     assert!((exact.released_length_m - 1500.0).abs() < 1e-9);
     assert!(
@@ -84,20 +89,27 @@ fn the_continuous_method_meets_the_published_numbers_too() {
     );
 }
 
+/// No published number exists for the printed equations (the paper's figures are HATASIM's),
+/// so the profile gap is checked across the two methods instead: the segment march and the
+/// continuum ODE must find the same gap, to the segment method's discretisation (K = 0.1 m:
+/// a few cm in H_max, code notes §3), and the gap must be one the switches explain (the paper
+/// lower: g = 9.80665 and the printed exponents give less lift per m³).
 #[test]
-fn the_paper_profile_differs_by_a_few_metres() {
-    let h = ascent::max_altitude(&model(|_| {}), Method::Continuous).unwrap();
-    let p = ascent::max_altitude(
-        &model(|c| c.model = ModelSettings::of(ModelProfile::Paper)),
-        Method::Continuous,
-    )
-    .unwrap();
-    let gap = h.max_altitude_m - p.max_altitude_m;
+fn the_paper_profile_gap_is_the_same_by_both_methods() {
+    let gap = |method| {
+        let h = ascent::max_altitude(&model(|_| {}), method).unwrap();
+        let p = ascent::max_altitude(
+            &model(|c| c.model = ModelSettings::of(ModelProfile::Paper)),
+            method,
+        )
+        .unwrap();
+        h.max_altitude_m - p.max_altitude_m
+    };
+    let (continuous, segments) = (gap(Method::Continuous), gap(Method::Segments));
+    assert!(continuous > 0.0, "{continuous}");
     assert!(
-        gap > 1.0 && gap < 20.0,
-        "hatasim {} vs paper {}",
-        h.max_altitude_m,
-        p.max_altitude_m
+        (continuous - segments).abs() < 0.05,
+        "continuous {continuous} vs segments {segments}"
     );
 }
 

@@ -127,9 +127,12 @@ fn one_dimensional_queries_hit_their_targets() {
     let (_, v) = query_json(&["--d-m", "6", "--h-m", "1500"]);
     let l = v["solutions"][0]["tether_length_m"].as_f64().unwrap();
     assert!((forward(6.0, l).1 - 1500.0).abs() < 0.01);
+    // D and L given: the forward model's answer; the authors' tool prints H = 863.5 m at
+    // L = 1000 m (to 0.1 m), and the continuum differs from the tool's 1 m-step march by ~1 cm
     let (code, v) = query_json(&["--d-m", "5", "--l-m", "1000"]);
     assert_eq!(code, 0);
-    assert!((v["solutions"][0]["altitude_m"].as_f64().unwrap() - 863.535).abs() < 0.01);
+    let h = v["solutions"][0]["altitude_m"].as_f64().unwrap();
+    assert!((h - 863.5).abs() < 0.05 + 0.02, "{h}");
 }
 
 /// Random designs inside the feasible set, run forward and queried back: the answer reproduces

@@ -102,8 +102,11 @@ pub struct AscentSummary {
     pub max_stress_pa: f64,
     /// Failure strength / largest stress [-].
     pub min_safety_factor: f64,
-    /// Maximum altitude with no wind (vertical tether) [m above ground].
-    pub no_wind_max_altitude_m: f64,
+    /// Maximum altitude with no wind (vertical tether) [m above ground]; `None` (absent from
+    /// JSON) when that root lies above the tropopause, the top of the model's atmosphere
+    /// (then the ascent's limit is [`AscentLimit::Tropopause`] or the tether's own).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub no_wind_max_altitude_m: Option<f64>,
     /// What stopped the ascent.
     pub limit: AscentLimit,
     /// Solver method.
@@ -189,7 +192,11 @@ pub fn ascent(model: &Model, method: Method) -> Result<Ascent> {
             max_tension_length_m: first_max.tether_length_m,
             max_stress_pa: max_stress,
             min_safety_factor: model.safety_factor(max_stress),
-            no_wind_max_altitude_m: model.no_wind_max_altitude_m()?,
+            no_wind_max_altitude_m: match model.no_wind_max_altitude_m() {
+                Ok(h) => Some(h),
+                Err(Error::NoConvergence { .. }) => None,
+                Err(e) => return Err(e),
+            },
             limit: top.limit,
             method,
             model: model.options.profile.name(),

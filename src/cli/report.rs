@@ -77,11 +77,10 @@ impl Display for AscentReport<'_> {
             "  min safety factor            {:>12.1}",
             s.min_safety_factor
         )?;
-        writeln!(
-            out,
-            "  no-wind maximum altitude     {:>12.3} m",
-            s.no_wind_max_altitude_m
-        )?;
+        match s.no_wind_max_altitude_m {
+            Some(h) => writeln!(out, "  no-wind maximum altitude     {h:>12.3} m")?,
+            None => writeln!(out, "  no-wind maximum altitude      above the tropopause")?,
+        }
         writeln!(out, "  limit: {}", limit_text(s.limit))?;
         writeln!(
             out,

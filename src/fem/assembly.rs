@@ -309,9 +309,12 @@ mod jacobian_check {
     use super::*;
     use crate::config::Config;
 
-    #[test]
-    fn assembled_jacobian_matches_finite_differences_of_the_residual() {
-        let model = Model::new(&Config::default()).unwrap();
+    /// The entries of the assembled Jacobian that differ from central differences of the
+    /// residual by more than 1e-5 relative (with a 1e-5 N/m floor, far below the smallest
+    /// entries that matter: the drag and balloon-load derivatives, ~0.05 N/m; the central
+    /// difference's own error is ~1e-6 N/m here), as (row, column, analytic, difference).
+    fn mismatches(config: &Config) -> Vec<(usize, usize, f64, f64)> {
+        let model = Model::new(config).unwrap();
         let (n, length_m) = (20, 1000.0);
         let p = Problem::new(&model, length_m, n, 8);
         let u = super::super::test_start(&model, length_m, n);
@@ -320,55 +323,57 @@ mod jacobian_check {
             u: u.clone(),
             forces,
         };
-        let (r0, _, jac) = p.residual(&model, &st, true).unwrap();
-        let jac = jac.unwrap();
+        let jac = p.residual(&model, &st, true).unwrap().2.unwrap();
         let m = 2 * n;
-        let mut worst: (f64, usize, usize, f64, f64) = (0.0, 0, 0, 0.0, 0.0);
+        let residual_at = |u: Vec<f64>| {
+            let forces = p.solve_elements(&u, &st.forces).unwrap();
+            p.residual(&model, &State { forces, u }, false).unwrap().0
+        };
+        let mut bad = Vec::new();
         for col in 0..m {
             let h = 1e-7;
             let mut up = u.clone();
             up[col] += h;
             let mut um = u.clone();
             um[col] -= h;
-            let rp = p
-                .residual(
-                    &model,
-                    &State {
-                        forces: p.solve_elements(&up, &st.forces).unwrap(),
-                        u: up,
-                    },
-                    false,
-                )
-                .unwrap()
-                .0;
-            let rm = p
-                .residual(
-                    &model,
-                    &State {
-                        forces: p.solve_elements(&um, &st.forces).unwrap(),
-                        u: um,
-                    },
-                    false,
-                )
-                .unwrap()
-                .0;
+            let (rp, rm) = (residual_at(up), residual_at(um));
             for row in 0..m {
                 let fd = (rp[row] - rm[row]) / (2.0 * h);
                 let an = jac[row * m + col];
-                let err = (fd - an).abs() / (1.0 + fd.abs().max(an.abs()) * 1e-3);
-                if err > worst.0 {
-                    worst = (err, row, col, an, fd);
+                if (fd - an).abs() > 1e-5 + 1e-5 * fd.abs().max(an.abs()) {
+                    bad.push((row, col, an, fd));
                 }
             }
         }
-        let _ = r0;
-        assert!(
-            worst.0 < 1.0,
-            "worst entry row {} col {}: analytic {} vs fd {}",
-            worst.1,
-            worst.2,
-            worst.3,
-            worst.4
-        );
+        bad
+    }
+
+    #[test]
+    fn assembled_jacobian_matches_finite_differences_of_the_residual() {
+        // the printed equations: each element's loads depend on its own nodes only, and every
+        // entry is exact
+        let paper = Config {
+            model: crate::config::ModelSettings {
+                profile: crate::config::ModelProfile::Paper,
+                ..Default::default()
+            },
+            ..Config::default()
+        };
+        let bad = mismatches(&paper);
+        assert!(bad.is_empty(), "{bad:?}");
+        // HATASIM takes the tether's air at the balloon: every element's drag then depends on
+        // the top node's height too, a coupling the Jacobian leaves out (≤ 1e-3 N/m against
+        // stiffness entries of ~1e2 N/m; Newton's convergence does not need it). Only that
+        // column differs, and only by that little.
+        let bad = mismatches(&Config::default());
+        let m = 40;
+        assert!(!bad.is_empty(), "the omitted coupling is measurable");
+        for (row, col, an, fd) in bad {
+            assert!(
+                col == m - 1 && row < m - 2,
+                "row {row} col {col}: {an} vs {fd}"
+            );
+            assert!(an == 0.0 && fd.abs() < 1e-3, "row {row}: {fd}");
+        }
     }
 }

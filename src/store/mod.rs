@@ -273,7 +273,7 @@ pub fn read_metadata(path: &Path) -> Result<DbMetadata> {
     let parse = |k: &str| -> Result<serde_json::Value> {
         serde_json::from_str(get(k)?).map_err(|e| bad(format!("{k}: {e}")))
     };
-    Ok(DbMetadata {
+    let meta = DbMetadata {
         parameters: serde_json::from_value(parse("aerostat.parameters")?)
             .map_err(|e| bad(format!("parameters: {e}")))?,
         grid: serde_json::from_value(parse("aerostat.grid")?)
@@ -289,7 +289,28 @@ pub fn read_metadata(path: &Path) -> Result<DbMetadata> {
             Some(_) => serde_json::from_value(parse("aerostat.wind_axis")?)
                 .map_err(|e| bad(format!("wind axis: {e}")))?,
         },
-    })
+    };
+    // an edited or damaged footer that still parses: its values must be ones a build writes
+    meta.grid
+        .validate()
+        .map_err(|e| bad(format!("metadata grid: {e}")))?;
+    meta.parameters
+        .validate()
+        .map_err(|e| bad(format!("metadata parameters: {e}")))?;
+    if let Some(axis) = &meta.wind_axis_m_per_s {
+        let ascending = axis.windows(2).all(|w| w[0] < w[1]);
+        let in_range = axis
+            .iter()
+            .all(|v| (0.0..=crate::config::MAX_WIND_SPEED_M_PER_S).contains(v));
+        if axis.is_empty() || !ascending || !in_range {
+            return Err(bad(format!(
+                "metadata wind axis {} m/s: must be ascending speeds within [0, {}]",
+                wind::list(axis),
+                crate::config::MAX_WIND_SPEED_M_PER_S
+            )));
+        }
+    }
+    Ok(meta)
 }
 
 /// The Parquet files of a database: `path` itself, or every `*.parquet` in it if a directory
@@ -424,9 +445,58 @@ mod tests {
     fn write_then_load_round_trips_every_value() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("db.parquet");
-        let (rows, meta) = tiny();
+        let (mut rows, meta) = tiny();
+        // a failed cell among the solved ones: its values are null in the file
+        rows[5].outcome = Err("solver did not converge (test)".into());
         write(&path, &rows, &meta).unwrap();
+        // the file itself: every column of every row, nulls where the cell failed
+        {
+            use arrow_array::cast::AsArray;
+            use arrow_array::types::Float64Type;
+            use arrow_array::Array;
+            use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+            let file = std::fs::File::open(&path).unwrap();
+            let batches: Vec<_> = ParquetRecordBatchReaderBuilder::try_new(file)
+                .unwrap()
+                .build()
+                .unwrap()
+                .map(|b| b.unwrap())
+                .collect();
+            assert_eq!(batches.len(), 1, "a dozen rows read as one batch");
+            let batch = &batches[0];
+            assert_eq!(batch.num_rows(), rows.len());
+            let f64s = |name: &str| {
+                batch
+                    .column_by_name(name)
+                    .unwrap()
+                    .as_primitive::<Float64Type>()
+                    .clone()
+            };
+            let status = batch
+                .column_by_name("status")
+                .unwrap()
+                .as_string::<i32>()
+                .clone();
+            for (k, r) in rows.iter().enumerate() {
+                assert_eq!(f64s("diameter_m").value(k), r.diameter_m);
+                assert_eq!(f64s("tether_length_m").value(k), r.tether_length_m);
+                assert_eq!(f64s("length_fraction").value(k), r.length_fraction);
+                assert_eq!(status.value(k), r.status(), "row {k}");
+                for c in Column::VALUES {
+                    let col = f64s(c.name());
+                    match r.value(c) {
+                        Some(v) => assert_eq!(col.value(k), v, "row {k} {c}"),
+                        None => assert!(col.is_null(k), "row {k} {c}: a failed cell is null"),
+                    }
+                }
+            }
+        }
         let t = load(&path).unwrap();
+        assert!(!t.ok[5] && t.ok[4]);
+        assert_eq!(t.diameters, vec![4.0, 4.1, 4.2]);
+        for (k, r) in rows.iter().enumerate() {
+            assert_eq!(t.fractions[k % t.n_u()], r.length_fraction, "row {k}");
+        }
         assert_eq!(t.meta, meta);
         assert_eq!(t.tether_length_m.len(), rows.len());
         for (k, r) in rows.iter().enumerate() {
@@ -434,10 +504,38 @@ mod tests {
             assert_eq!(t.ok[k], r.is_ok());
             for c in Column::VALUES {
                 let loaded = t.column(c).unwrap()[k];
-                assert_eq!(Some(loaded), r.value(c), "row {k} column {c}");
+                match r.value(c) {
+                    Some(v) => assert_eq!(loaded, v, "row {k} column {c}"),
+                    // in memory a failed cell is NaN behind ok = false, never read
+                    None => assert!(!t.ok[k] && loaded.is_nan(), "row {k} column {c}"),
+                }
             }
         }
         assert_eq!(t.max_length_m(1), rows[7].tether_length_m);
+    }
+
+    /// Found by `make fuzz` (footer metadata edited in place): a grid whose d_max_m is below
+    /// its d_min_m made the reader allocate usize::MAX cells and abort ("capacity overflow").
+    #[test]
+    fn regression_an_edited_grid_in_the_footer_is_refused_not_a_crash() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("db.parquet");
+        let (rows, mut meta) = tiny();
+        meta.grid.d_max_m = 3.0;
+        write(&path, &rows, &meta).unwrap();
+        let e = load(&path).unwrap_err().to_string();
+        assert!(
+            e.contains("metadata grid: d_max_m = 3 is invalid: must be finite and ≥ d_min_m = 4"),
+            "{e}"
+        );
+        let (rows, mut meta) = tiny();
+        meta.parameters.tether.diameter_m = -0.006;
+        write(&path, &rows, &meta).unwrap();
+        let e = load(&path).unwrap_err().to_string();
+        assert!(
+            e.contains("metadata parameters: tether.diameter_m = -0.006"),
+            "{e}"
+        );
     }
 
     #[test]
