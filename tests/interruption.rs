@@ -385,3 +385,66 @@ mod batch {
         assert_eq!(names(d), ["out.json", "out.parquet", "targets.csv"]);
     }
 }
+
+mod design_batch {
+    use super::*;
+
+    /// `design-batch` killed while it builds its seed database and again while it answers:
+    /// no output under the name, nothing half-written in data/, and the next run completes
+    /// with nothing stray left.
+    #[test]
+    fn a_killed_design_batch_leaves_nothing_and_the_next_run_completes() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let shipped = std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("queries/robust.csv"),
+        )
+        .unwrap();
+        let mut lines = shipped.lines();
+        let mut text = format!("{}\n", lines.next().unwrap());
+        let rows: Vec<&str> = lines.filter(|l| l.contains(",2,4,")).collect();
+        assert!(!rows.is_empty());
+        for k in 0..12 {
+            let row = rows[k % rows.len()];
+            let (_, rest) = row.split_once(',').unwrap();
+            text.push_str(&format!("r{k},{rest}\n"));
+        }
+        std::fs::write(d.join("req.csv"), text).unwrap();
+        let run = || {
+            let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_aerostat"));
+            c.current_dir(d)
+                .args(["design-batch", "req.csv", "-o", "out.csv"])
+                .stdout(std::process::Stdio::null())
+                .stderr(std::process::Stdio::null());
+            c
+        };
+        let stray = |dir: &Path| {
+            dir.is_dir()
+                && names(dir)
+                    .iter()
+                    .any(|n| n.contains(".tmp-") || n.ends_with(".lock"))
+        };
+        for wait in [Duration::from_millis(300), Duration::from_millis(2500)] {
+            let mut child = run().spawn().unwrap();
+            std::thread::sleep(wait);
+            let finished = child.try_wait().unwrap().is_some();
+            child.kill().ok();
+            child.wait().unwrap();
+            if !finished {
+                assert!(
+                    !d.join("out.csv").exists(),
+                    "no partial output after {wait:?}"
+                );
+            }
+        }
+        let status = run().status().unwrap();
+        assert!(status.code().is_some_and(|c| c <= 1), "{status:?}");
+        let out = std::fs::read_to_string(d.join("out.csv")).unwrap();
+        assert_eq!(out.lines().count(), 13, "{out}");
+        assert!(
+            !stray(d) && !stray(&d.join("data")),
+            "{:?}",
+            names(&d.join("data"))
+        );
+    }
+}
