@@ -236,8 +236,9 @@ mod batch {
             whole,
             "the previous output is untouched"
         );
+        // (the rows reach the file in the writer's 8 kB blocks: the kill may cut one)
         let first = size(&partial);
-        assert!(first > 100_000, "{first} bytes written before the kill");
+        assert!(first > header, "{first} bytes written before the kill");
         // killed again at other moments, each resuming where the last stopped: early (loading
         // the database or checking the kept rows) and once the partial file has grown
         for ready_after in [Duration::from_millis(40), Duration::from_millis(0)] {

@@ -455,6 +455,34 @@ fn every_own_flag_of_the_other_commands() {
     assert_none(&failures, runs);
 }
 
+/// `design`'s own flags (the requirements and the wind range; `plot design` parses the same
+/// arguments). Its seed database for 2–4 m/s is built once, in this test's folder.
+#[test]
+fn every_requirement_flag_of_the_robust_design() {
+    let dir = scratch("numeric-design");
+    let design = design_flags();
+    let flags: BTreeSet<String> = numeric_flags(&["design"])
+        .difference(&design)
+        .cloned()
+        .collect();
+    assert!(flags.len() >= 9, "{flags:?}");
+    let case = Case {
+        command: vec!["design"],
+        base: strings(&[
+            "--wind-m-per-s",
+            "2:4",
+            "--min-altitude-m",
+            "1000",
+            "--json",
+        ]),
+        files: vec![],
+        flags,
+    };
+    let mut failures = Vec::new();
+    let runs = check(&case, &dir, &mut failures);
+    assert_none(&failures, runs);
+}
+
 #[test]
 fn every_numeric_config_field() {
     let dir = scratch("numeric-config");

@@ -130,7 +130,7 @@ pub fn run(a: BatchArgs) -> Result<u8> {
                     tally.count(s)
                 })?;
             tally.resumed = done;
-            if a.resume {
+            if done > 0 {
                 resumed_from = Some(partial.path().to_owned());
             }
             let sink = sink::Csv::new(BufWriter::new(partial.file()?), label, false)?;

@@ -96,13 +96,23 @@ impl Partial {
         let key_path = sibling(&partial, ".", ".key");
         let exists = partial.is_file();
         if exists && resume {
-            let earlier = std::fs::read_to_string(&key_path).unwrap_or_default();
-            if let Some((then, now)) = earlier
-                .lines()
-                .zip(key.lines())
-                .find(|(a, b)| a != b)
-                .or((earlier.lines().count() != key.lines().count()).then_some(("?", "?")))
-            {
+            let Ok(earlier) = std::fs::read_to_string(&key_path) else {
+                bail!(
+                    "cannot resume {}: the record of its inputs, {}, is missing; run without \
+                     --resume to start over",
+                    partial.display(),
+                    key_path.display()
+                );
+            };
+            let (mut then, mut now) = (earlier.lines(), key.lines());
+            let differs = loop {
+                match (then.next(), now.next()) {
+                    (None, None) => break None,
+                    (a, b) if a != b => break Some((a.unwrap_or("–"), b.unwrap_or("–"))),
+                    _ => {}
+                }
+            };
+            if let Some((then, now)) = differs {
                 bail!(
                     "cannot resume {}: it was made with other inputs ({then}; now {now}); run \
                      without --resume to start over",
