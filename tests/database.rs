@@ -135,6 +135,11 @@ fn three_shards_in_a_directory_equal_the_full_build() {
         e.contains("diameters missing") && e.contains("a shard is missing"),
         "{e}"
     );
+    // a shard twice (copied under another name): its diameters are named as duplicated
+    std::fs::copy(shards.join("s1.parquet"), shards.join("s2.parquet")).unwrap();
+    std::fs::copy(shards.join("s3.parquet"), shards.join("s3-copy.parquet")).unwrap();
+    let e = store::load(&shards).unwrap_err().to_string();
+    assert!(e.contains("appears twice (overlapping shards?)"), "{e}");
 }
 
 #[test]
