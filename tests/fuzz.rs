@@ -88,10 +88,21 @@ fn mutate(base: &[u8], rng: &mut Rng) -> Vec<u8> {
 /// Run `read` on `cases()` mutations of `base` written to `path`; panics name the case.
 /// `read` says whether the input was accepted; the counts are printed (`--nocapture`).
 fn fuzz(name: &str, base: &[u8], path: &Path, seed: u64, read: impl Fn(&Path) -> bool) {
+    fuzz_with(name, path, seed, |rng| mutate(base, rng), read);
+}
+
+/// [`fuzz`] with the inputs made by `make` (one per case, from the case's generator).
+fn fuzz_with(
+    name: &str,
+    path: &Path,
+    seed: u64,
+    make: impl Fn(&mut Rng) -> Vec<u8>,
+    read: impl Fn(&Path) -> bool,
+) {
     let mut rng = Rng(seed);
     let (start, mut accepted) = (std::time::Instant::now(), 0);
     for case in 0..cases() {
-        let bytes = mutate(base, &mut rng);
+        let bytes = make(&mut rng);
         std::fs::write(path, &bytes).unwrap();
         match catch_unwind(AssertUnwindSafe(|| read(path))) {
             Ok(ok) => accepted += usize::from(ok),
@@ -180,51 +191,39 @@ fn the_database_reader_checks_edited_footer_metadata() {
         .filter(|&i| base[i].is_ascii_digit())
         .collect();
     assert!(digits.len() > 50, "{} digits", digits.len());
-    let mut rng = Rng(5);
-    let path = dir.join("edited.parquet");
-    let (start, mut accepted) = (std::time::Instant::now(), 0);
-    for case in 0..cases() {
+    let edit = |rng: &mut Rng| {
         let mut bytes = base.clone();
         for _ in 0..1 + rng.below(3) {
             let at = digits[rng.below(digits.len())];
             bytes[at] = b'0' + ((bytes[at] - b'0' + 1 + rng.below(9) as u8) % 10);
         }
-        std::fs::write(&path, &bytes).unwrap();
-        let outcome = catch_unwind(AssertUnwindSafe(|| match store::load(&path) {
-            Ok(t) => {
-                assert_eq!(
-                    t.tether_length_m.len(),
-                    t.meta.grid.diameter_count() * t.meta.grid.length_samples,
-                    "rows and grid disagree"
-                );
-                for (c, v) in &t.values {
-                    for (k, x) in v.iter().enumerate() {
-                        assert!(!t.ok[k] || x.is_finite(), "{c} row {k} = {x}");
-                    }
+        bytes
+    };
+    let read = |p: &Path| match store::load(p) {
+        Ok(t) => {
+            assert_eq!(
+                t.tether_length_m.len(),
+                t.meta.grid.diameter_count() * t.meta.grid.length_samples,
+                "rows and grid disagree"
+            );
+            for (c, v) in &t.values {
+                for (k, x) in v.iter().enumerate() {
+                    assert!(!t.ok[k] || x.is_finite(), "{c} row {k} = {x}");
                 }
-                true
             }
-            Err(e) => {
-                assert!(!e.to_string().is_empty());
-                false
-            }
-        }));
-        match outcome {
-            Ok(ok) => accepted += usize::from(ok),
-            Err(_) => {
-                let keep = path.with_extension(format!("crash-{case}"));
-                std::fs::copy(&path, &keep).ok();
-                panic!(
-                    "footer: case {case} failed (input kept in {})",
-                    keep.display()
-                );
-            }
+            true
         }
-    }
-    eprintln!(
-        "fuzz footer metadata: {} cases, {accepted} accepted, the rest refused with an error, none panicked, {:.2} s",
-        cases(),
-        start.elapsed().as_secs_f64()
+        Err(e) => {
+            assert!(!e.to_string().is_empty());
+            false
+        }
+    };
+    fuzz_with(
+        "footer metadata",
+        &dir.join("edited.parquet"),
+        5,
+        edit,
+        read,
     );
 }
 

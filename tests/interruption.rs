@@ -203,6 +203,16 @@ mod batch {
         false
     }
 
+    /// `aerostat batch targets.csv --db DB EXTRA…` in `d`, run to its end.
+    fn answered(d: &Path, db: &Path, extra: &[&str]) -> assert_cmd::assert::Assert {
+        aerostat()
+            .current_dir(d)
+            .args(["batch", "targets.csv", "--db"])
+            .arg(db)
+            .args(extra)
+            .assert()
+    }
+
     fn size(p: &Path) -> u64 {
         std::fs::metadata(p).map_or(0, |m| m.len())
     }
@@ -258,13 +268,9 @@ mod batch {
             .unwrap()
             .set_len(cut)
             .unwrap();
-        let done = aerostat()
-            .current_dir(d)
-            .args(["batch", "targets.csv", "--db"])
-            .arg(&db)
-            .args(["-o", "out.csv", "--resume"])
-            .output()
-            .unwrap();
+        let done = answered(d, &db, &["-o", "out.csv", "--resume"])
+            .get_output()
+            .clone();
         assert_eq!(
             done.status.code(),
             Some(1),
@@ -297,14 +303,12 @@ mod batch {
         let partial = d.join("out.csv.partial");
         killed_when(batch(d, &db, &["-o", "out.csv"]), || size(&partial) > 300);
         let resume = |extra: &[&str]| {
-            aerostat()
-                .current_dir(d)
-                .args(["batch", "targets.csv", "--db"])
-                .arg(&db)
-                .args(["-o", "out.csv", "--resume"])
-                .args(extra)
-                .assert()
-                .code(2)
+            answered(
+                d,
+                &db,
+                &[&["-o", "out.csv", "--resume"][..], extra].concat(),
+            )
+            .code(2)
         };
         // other limits: the options the rows depend on are recorded
         resume(&["--max-stress-pa", "5e7"]).stderr(predicates::str::contains(
@@ -319,23 +323,13 @@ mod batch {
         ));
         assert!(partial.exists(), "a refused resume keeps the partial file");
         // resuming needs a CSV file
-        aerostat()
-            .current_dir(d)
-            .args(["batch", "targets.csv", "--db"])
-            .arg(&db)
-            .args(["-o", "out.parquet", "--resume"])
-            .assert()
+        answered(d, &db, &["-o", "out.parquet", "--resume"])
             .code(2)
             .stderr(predicates::str::contains(
                 "--resume continues a CSV output file",
             ));
         // without --resume the partial file is removed and the batch starts over
-        aerostat()
-            .current_dir(d)
-            .args(["batch", "targets.csv", "--db"])
-            .arg(&db)
-            .args(["-o", "out.csv"])
-            .assert()
+        answered(d, &db, &["-o", "out.csv"])
             .code(1)
             .stderr(predicates::str::contains("removing"));
         assert_eq!(names(d), ["out.csv", "targets.csv"]);
@@ -353,12 +347,7 @@ mod batch {
         while !lock.exists() && started.elapsed() < Duration::from_secs(20) {
             std::thread::sleep(Duration::from_millis(2));
         }
-        aerostat()
-            .current_dir(d)
-            .args(["batch", "targets.csv", "--db"])
-            .arg(&db)
-            .args(["-o", "out.csv"])
-            .assert()
+        answered(d, &db, &["-o", "out.csv"])
             .code(2)
             .stderr(predicates::str::contains(
                 "out.csv is being written by process",
