@@ -101,10 +101,16 @@ fn fuzz_with(
 ) {
     let mut rng = Rng(seed);
     let (start, mut accepted) = (std::time::Instant::now(), 0);
+    let mut slowest = (std::time::Duration::ZERO, 0);
+    let watch = Watchdog::start(name, std::time::Duration::from_secs(60));
     for case in 0..cases() {
         let bytes = make(&mut rng);
         std::fs::write(path, &bytes).unwrap();
-        match catch_unwind(AssertUnwindSafe(|| read(path))) {
+        watch.begin(case);
+        let began = std::time::Instant::now();
+        let outcome = catch_unwind(AssertUnwindSafe(|| read(path)));
+        slowest = slowest.max((began.elapsed(), case));
+        match outcome {
             Ok(ok) => accepted += usize::from(ok),
             Err(_) => {
                 let keep = path.with_extension(format!("crash-{case}"));
@@ -117,10 +123,57 @@ fn fuzz_with(
         }
     }
     eprintln!(
-        "fuzz {name}: {} cases, {accepted} accepted, the rest refused with an error, none panicked, {:.2} s",
+        "fuzz {name}: {} cases, {accepted} accepted, the rest refused with an error, none panicked, {:.2} s (slowest case {} ms)",
         cases(),
-        start.elapsed().as_secs_f64()
+        start.elapsed().as_secs_f64(),
+        slowest.0.as_millis()
     );
+    drop(watch);
+    // no hang: each case is bounded (a case takes ~0.3 ms; 10 s is far beyond any load)
+    assert!(
+        slowest.0 < std::time::Duration::from_secs(10),
+        "{name}: case {} took {:?}",
+        slowest.1,
+        slowest.0
+    );
+}
+
+/// Ends the test process, naming the case, if one case runs longer than its limit (a hang in
+/// a reader would otherwise stall the suite until CI's own limit).
+struct Watchdog {
+    case: std::sync::Arc<std::sync::Mutex<(usize, std::time::Instant)>>,
+    done: std::sync::Arc<std::sync::atomic::AtomicBool>,
+}
+
+impl Watchdog {
+    fn start(name: &str, limit: std::time::Duration) -> Self {
+        use std::sync::atomic::Ordering;
+        let case = std::sync::Arc::new(std::sync::Mutex::new((0, std::time::Instant::now())));
+        let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let (c, d, name) = (case.clone(), done.clone(), name.to_owned());
+        std::thread::spawn(move || {
+            while !d.load(Ordering::Relaxed) {
+                let (k, began) = *c.lock().unwrap();
+                if began.elapsed() > limit {
+                    eprintln!("fuzz {name}: case {k} hung for over {limit:?}");
+                    std::process::exit(101);
+                }
+                std::thread::sleep(std::time::Duration::from_millis(100));
+            }
+        });
+        Self { case, done }
+    }
+
+    fn begin(&self, case: usize) {
+        *self.case.lock().unwrap() = (case, std::time::Instant::now());
+    }
+}
+
+impl Drop for Watchdog {
+    /// The fuzz loop ended (or panicked on a crash, reported by itself).
+    fn drop(&mut self) {
+        self.done.store(true, std::sync::atomic::Ordering::Relaxed);
+    }
 }
 
 fn scratch(name: &str) -> PathBuf {
