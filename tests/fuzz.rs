@@ -182,9 +182,8 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-#[test]
-fn the_database_reader_survives_mutated_files() {
-    let dir = scratch("fuzz-db");
+/// The bytes of a small real database (3 diameters × 6 lengths) built in `dir`.
+fn small_database(dir: &Path) -> Vec<u8> {
     let good = dir.join("good.parquet");
     let grid = SweepGrid {
         d_min_m: 4.0,
@@ -193,10 +192,19 @@ fn the_database_reader_survives_mutated_files() {
         length_samples: 6,
     };
     aerostat::build_database(&Config::default(), &grid, None, &good, &|| {}).unwrap();
-    let base = std::fs::read(&good).unwrap();
-    let path = dir.join("mutated.parquet");
-    fuzz("database", &base, &path, 1, |p| match store::load(p) {
+    std::fs::read(&good).unwrap()
+}
+
+/// Read a (mutated) database: accepted only with as many rows as its grid says and finite
+/// values in every solved cell, else refused with a message.
+fn read_database(p: &Path) -> bool {
+    match store::load(p) {
         Ok(t) => {
+            assert_eq!(
+                t.tether_length_m.len(),
+                t.meta.grid.diameter_count() * t.meta.grid.length_samples,
+                "rows and grid disagree"
+            );
             for (c, v) in &t.values {
                 for (k, x) in v.iter().enumerate() {
                     assert!(
@@ -211,7 +219,20 @@ fn the_database_reader_survives_mutated_files() {
             assert!(!e.to_string().is_empty());
             false
         }
-    });
+    }
+}
+
+#[test]
+fn the_database_reader_survives_mutated_files() {
+    let dir = scratch("fuzz-db");
+    let base = small_database(&dir);
+    fuzz(
+        "database",
+        &base,
+        &dir.join("mutated.parquet"),
+        1,
+        read_database,
+    );
 }
 
 /// The footer's key-value metadata edited in place: digits of the JSON values (the grid, the
@@ -222,15 +243,7 @@ fn the_database_reader_survives_mutated_files() {
 #[test]
 fn the_database_reader_checks_edited_footer_metadata() {
     let dir = scratch("fuzz-footer");
-    let good = dir.join("good.parquet");
-    let grid = SweepGrid {
-        d_min_m: 4.0,
-        d_max_m: 5.0,
-        d_step_m: 0.5,
-        length_samples: 6,
-    };
-    aerostat::build_database(&Config::default(), &grid, None, &good, &|| {}).unwrap();
-    let base = std::fs::read(&good).unwrap();
+    let base = small_database(&dir);
     let n = base.len();
     let footer_len = u32::from_le_bytes(base[n - 8..n - 4].try_into().unwrap()) as usize;
     let footer = n - 8 - footer_len..n - 8;
@@ -252,31 +265,12 @@ fn the_database_reader_checks_edited_footer_metadata() {
         }
         bytes
     };
-    let read = |p: &Path| match store::load(p) {
-        Ok(t) => {
-            assert_eq!(
-                t.tether_length_m.len(),
-                t.meta.grid.diameter_count() * t.meta.grid.length_samples,
-                "rows and grid disagree"
-            );
-            for (c, v) in &t.values {
-                for (k, x) in v.iter().enumerate() {
-                    assert!(!t.ok[k] || x.is_finite(), "{c} row {k} = {x}");
-                }
-            }
-            true
-        }
-        Err(e) => {
-            assert!(!e.to_string().is_empty());
-            false
-        }
-    };
     fuzz_with(
         "footer metadata",
         &dir.join("edited.parquet"),
         5,
         edit,
-        read,
+        read_database,
     );
 }
 

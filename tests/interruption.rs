@@ -174,6 +174,15 @@ mod batch {
         path
     }
 
+    /// The small database (built under `name`) and a scratch folder holding `rows` targets
+    /// as `targets.csv`.
+    fn setup(name: &str, rows: usize) -> (std::path::PathBuf, tempfile::TempDir) {
+        let db = common::build_small_db(name);
+        let dir = tempfile::tempdir().unwrap();
+        targets(dir.path(), "targets.csv", rows);
+        (db, dir)
+    }
+
     fn batch(dir: &Path, db: &Path, extra: &[&str]) -> std::process::Command {
         let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_aerostat"));
         c.current_dir(dir)
@@ -219,11 +228,9 @@ mod batch {
 
     #[test]
     fn a_killed_csv_batch_leaves_the_old_output_and_resumes_to_the_same_bytes() {
-        let db = common::build_small_db("interruption-batch");
-        let dir = tempfile::tempdir().unwrap();
-        let d = dir.path();
         // 3.5 chunks of 8192 rows
-        targets(d, "targets.csv", 28_000);
+        let (db, dir) = setup("interruption-batch", 28_000);
+        let d = dir.path();
         let out = d.join("out.csv");
         let partial = d.join("out.csv.partial");
         assert_eq!(
@@ -296,10 +303,8 @@ mod batch {
 
     #[test]
     fn a_partial_output_of_other_inputs_is_not_resumed_and_a_new_run_starts_over() {
-        let db = common::build_small_db("interruption-mismatch");
-        let dir = tempfile::tempdir().unwrap();
+        let (db, dir) = setup("interruption-mismatch", 20_000);
         let d = dir.path();
-        targets(d, "targets.csv", 20_000);
         let partial = d.join("out.csv.partial");
         killed_when(batch(d, &db, &["-o", "out.csv"]), || size(&partial) > 300);
         let resume = |extra: &[&str]| {
@@ -337,10 +342,8 @@ mod batch {
 
     #[test]
     fn two_batches_into_one_output_the_second_is_refused() {
-        let db = common::build_small_db("interruption-lock");
-        let dir = tempfile::tempdir().unwrap();
+        let (db, dir) = setup("interruption-lock", 20_000);
         let d = dir.path();
-        targets(d, "targets.csv", 20_000);
         let mut first = batch(d, &db, &["-o", "out.csv"]).spawn().unwrap();
         let lock = d.join(".out.csv.lock");
         let started = Instant::now();
@@ -358,10 +361,8 @@ mod batch {
 
     #[test]
     fn killed_parquet_and_json_batches_leave_nothing_and_the_next_run_no_stray_files() {
-        let db = common::build_small_db("interruption-formats");
-        let dir = tempfile::tempdir().unwrap();
+        let (db, dir) = setup("interruption-formats", 20_000);
         let d = dir.path();
-        targets(d, "targets.csv", 20_000);
         for out in ["out.parquet", "out.json"] {
             let temporary = || names(d).iter().any(|n| n.contains(".tmp-"));
             let finished = killed_when(batch(d, &db, &["-o", out]), temporary);

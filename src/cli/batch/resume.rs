@@ -128,14 +128,7 @@ impl Partial {
             file.set_len(end)
                 .with_context(|| format!("cannot truncate {}", partial.display()))?;
             file.seek(std::io::SeekFrom::End(0))?;
-            let held = Self {
-                out: out.to_owned(),
-                partial,
-                key: key_path,
-                file,
-                _lock: lock,
-            };
-            return Ok((held, keep));
+            return Ok((Self::held(out, partial, key_path, file, lock), keep));
         }
         if exists {
             eprintln!(
@@ -152,14 +145,17 @@ impl Partial {
         w.write_record(header)?;
         file.write_all(&w.into_inner().context("CSV header")?)
             .with_context(|| format!("cannot write {}", partial.display()))?;
-        let held = Self {
+        Ok((Self::held(out, partial, key_path, file, lock), 0))
+    }
+
+    fn held(out: &Path, partial: PathBuf, key: PathBuf, file: File, lock: FileLock) -> Self {
+        Self {
             out: out.to_owned(),
             partial,
-            key: key_path,
+            key,
             file,
             _lock: lock,
-        };
-        Ok((held, 0))
+        }
     }
 
     /// The partial file, for the rows (appended).
