@@ -84,6 +84,10 @@ pub enum Error {
     /// A design database that is missing, corrupt, or does not match the question.
     #[error("database {0}")]
     Database(String),
+    /// A SQL statement that does not parse or run over the registered tables (feature
+    /// `polars`, [`crate::explore`]); the message is polars' own, which quotes the offending part.
+    #[error("sql: {0}")]
+    Sql(String),
 }
 
 /// Result alias of the library.

@@ -17,8 +17,9 @@
 //! - drivers: [`sweep`] (the D × L grid, in parallel, at one wind or at each of a wind axis),
 //!   [`query`] (inverse design, batches), [`envelope`] (one design across wind speeds),
 //!   [`robust`] (the design that holds over a range of winds);
-//! - edges: [`store`] (the Parquet database), [`output`] (atomic writes), and the `aerostat`
-//!   binary, which alone prints.
+//! - edges: [`store`] (the Parquet database), [`output`] (atomic writes), `explore` (SQL over
+//!   the database and result files; feature `polars`), and the `aerostat` binary, which alone
+//!   prints.
 //!
 //! # Example
 //! A forward solve, a small design database, and one inverse-design question:
@@ -73,6 +74,8 @@ pub mod design;
 pub mod drag;
 pub mod envelope;
 pub mod error;
+#[cfg(feature = "polars")]
+pub mod explore;
 pub mod fem;
 pub mod model;
 pub mod numerics;

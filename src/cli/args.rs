@@ -57,6 +57,11 @@ pub enum Command {
     ///
     /// Example: aerostat design-batch queries/robust.csv -o robust-results.csv
     DesignBatch(super::design::DesignBatchArgs),
+    /// SQL over the design database (table `design`) and result files (needs the `polars`
+    /// feature: cargo install --path . --features polars).
+    ///
+    /// Example: aerostat sql "SELECT * FROM design WHERE altitude_m > 3000 ORDER BY diameter_m LIMIT 5"
+    Sql(super::sql::SqlArgs),
     /// Figures (SVG or PNG by the extension of --out).
     #[command(subcommand)]
     Plot(PlotCommand),

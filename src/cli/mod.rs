@@ -15,6 +15,7 @@ mod plot;
 mod profile;
 mod query;
 mod report;
+mod sql;
 mod verify;
 
 use anyhow::Result;
@@ -36,6 +37,7 @@ pub fn run() -> Result<u8> {
         Command::Envelope(e) => envelope::run(e),
         Command::Design(d) => design::run(d),
         Command::DesignBatch(d) => design::batch(d),
+        Command::Sql(s) => sql::run(s),
         Command::Plot(p) => match p {
             args::PlotCommand::Ascent(a) => plot::ascent(a),
             args::PlotCommand::Map(a) => plot::map(a),
