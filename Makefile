@@ -1,7 +1,7 @@
 # Thin wrappers over cargo and the binary. `make` = `make check` = what CI runs.
 CARGO ?= cargo
 
-.PHONY: check fmt fmt-check lint test test-unit test-cli fuzz proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc equivalence equivalence-record bench-db bench-query clean
+.PHONY: check check-polars lint-polars test-polars sql-examples fmt fmt-check lint test test-unit test-cli fuzz proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc equivalence equivalence-record bench-db bench-query clean
 
 check: fmt-check lint test
 
@@ -16,6 +16,16 @@ lint:
 
 test:
 	$(CARGO) test
+
+# The opt-in `polars` feature (`aerostat sql`): clippy and the whole test suite with it (CI runs
+# both this and `make check`).
+check-polars: lint-polars test-polars
+
+lint-polars:
+	$(CARGO) clippy --features polars --all-targets -- -D warnings
+
+test-polars:
+	$(CARGO) test --features polars
 
 test-unit:
 	$(CARGO) test --lib
@@ -44,6 +54,15 @@ db:
 queries: db
 	$(CARGO) run --release -- batch queries/paper.csv -o data/paper-results.csv || [ $$? -eq 1 ]
 	$(CARGO) run --release -- batch queries/example.csv -o data/example-results.csv || [ $$? -eq 1 ]
+
+# The README's "Explore the design table" queries (queries/sql/), release build with polars; the
+# wind-axis database they read is built once.
+SQL = $(CARGO) run --release --features polars -- sql
+sql-examples: queries
+	test -e data/wind.parquet || $(CARGO) run --release -- build --wind-m-per-s 2:5 -o data/wind.parquet
+	$(SQL) --file queries/sql/stress-altitude.sql
+	$(SQL) --file queries/sql/worst-wind.sql --db data/wind.parquet
+	$(SQL) --file queries/sql/results-targets.sql --table results=data/example-results.csv --table targets=queries/example.csv
 
 # The Table 1 figures in docs/ (README).
 figures: db

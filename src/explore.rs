@@ -86,6 +86,12 @@ impl Session {
     pub fn register_file(&mut self, name: &str, path: &Path) -> Result<()> {
         check_name(name)?;
         let shown = path.display();
+        let kind = extension(path);
+        if !path.is_dir() && !matches!(kind.as_deref(), Some("csv" | "parquet")) {
+            return Err(Error::InvalidQuestion(format!(
+                "table {name}: {shown}: the extension must be .csv or .parquet (or a directory of .parquet files)"
+            )));
+        }
         if !path.exists() {
             return Err(Error::Io(format!("table {name}: {shown}: no such file")));
         }
@@ -94,19 +100,14 @@ impl Session {
                 store::database_files(path).map_err(|e| Error::Io(format!("table {name}: {e}")))?;
             scan_parquet(&files, path)?
         } else {
-            match extension(path).as_deref() {
+            match kind.as_deref() {
                 Some("csv") => LazyCsvReader::new(pl_path(path)?)
                     .with_has_header(true)
                     .with_infer_schema_length(None)
                     .with_glob(false)
                     .finish()
                     .map_err(|e| sql_error(&format!("{shown}"), e))?,
-                Some("parquet") => scan_parquet(&[path.to_path_buf()], path)?,
-                _ => {
-                    return Err(Error::InvalidQuestion(format!(
-                        "table {name}: {shown}: the extension must be .csv or .parquet"
-                    )))
-                }
+                _ => scan_parquet(&[path.to_path_buf()], path)?,
             }
         };
         self.add(name, path, frame)

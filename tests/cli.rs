@@ -814,3 +814,33 @@ fn a_database_built_in_a_measured_wind_answers_questions_in_that_wind_only() {
             "wind.profile = \"table\" (database) vs – (query)",
         ));
 }
+
+/// A build without the `polars` feature keeps `aerostat sql` and its help, and says in one line
+/// how to get a build that runs it.
+#[cfg(not(feature = "polars"))]
+#[test]
+fn sql_without_the_polars_feature_says_how_to_get_it() {
+    let out = aerostat()
+        .args(["sql", "SELECT count(*) FROM design"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty());
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1, "{err}");
+    for w in [
+        "`polars` feature",
+        "cargo install --path . --features polars",
+        "cargo run --release --features polars -- sql",
+    ] {
+        assert!(err.contains(w), "{w:?} in {err}");
+    }
+    aerostat()
+        .args(["sql", "--help"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("--table <NAME=PATH>"))
+        .stdout(predicate::str::contains(
+            "Exit status: 0 with rows, 1 with an empty result",
+        ));
+}

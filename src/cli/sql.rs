@@ -10,13 +10,18 @@ use std::path::PathBuf;
 #[command(
     after_help = "Exit status: 0 with rows, 1 with an empty result, 2 on any error.\n\n\
 Examples:\n  \
-aerostat sql \"SELECT diameter_m, tether_length_m, altitude_m FROM design WHERE stress_max_pa < 60e6 AND altitude_m > 3000 ORDER BY diameter_m LIMIT 5\"\n  \
-aerostat sql \"SELECT * FROM r JOIN t USING (id)\" --table r=results.csv --table t=queries/paper.csv -o joined.csv"
+aerostat sql \"SELECT diameter_m, tether_length_m, altitude_m FROM design WHERE stress_max_pa < 60000000 AND altitude_m > 3000 ORDER BY diameter_m LIMIT 5\"\n  \
+aerostat sql \"SELECT * FROM r JOIN t ON r.id = t.id\" --table r=results.csv --table t=queries/paper.csv -o joined.csv\n  \
+aerostat sql --file queries/sql/worst-wind.sql --db data/wind.parquet"
 )]
 pub struct SqlArgs {
     /// One SQL statement (polars' dialect: SELECT … FROM … WHERE, GROUP BY, JOIN, ORDER BY,
     /// LIMIT, WITH, window functions).
-    pub query: String,
+    #[arg(required_unless_present = "file", conflicts_with = "file")]
+    pub query: Option<String>,
+    /// Read the statement from FILE instead (`--` comments allowed), e.g. queries/sql/*.sql.
+    #[arg(long, short = 'f', value_name = "FILE")]
+    pub file: Option<PathBuf>,
     /// The design database, table `design`: one Parquet file or a directory of shards [default:
     /// data/design.parquet, built on first use as `aerostat query` does].
     #[arg(long, value_name = "PATH")]
@@ -64,6 +69,12 @@ mod with_polars {
 
     /// Register the tables, run the statement, print or write the answer; exit 1 when empty.
     pub fn run(args: SqlArgs) -> Result<u8> {
+        let query = match (&args.query, &args.file) {
+            (Some(q), _) => q.clone(),
+            (None, Some(f)) => std::fs::read_to_string(f)
+                .map_err(|e| anyhow::anyhow!("--file {}: {e}", f.display()))?,
+            (None, None) => bail!("give the SQL statement, or --file FILE"),
+        };
         let mut session = Session::new();
         let tables = args
             .tables
@@ -72,7 +83,7 @@ mod with_polars {
             .collect::<Result<Vec<_>>>()?;
         // the default database is built (as `aerostat query` does) only for a statement that
         // reads `design`; one that reads result files alone needs none
-        let wanted = explore::referenced_tables(&args.query)?;
+        let wanted = explore::referenced_tables(&query)?;
         let is_design = |t: &String| t.eq_ignore_ascii_case("design");
         let design_is_a_file = tables.iter().any(|(n, _)| is_design(n));
         if let Some(db) = &args.db {
@@ -92,7 +103,7 @@ mod with_polars {
         for (name, path) in &tables {
             session.register_file(name, path)?;
         }
-        let mut frame = session.query(&args.query)?;
+        let mut frame = session.query(&query)?;
         let code = u8::from(frame.height() == 0);
         if let Some(out) = &args.out {
             explore::write(&mut frame, out)?;
