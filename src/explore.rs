@@ -143,14 +143,17 @@ impl Session {
             }
         };
         let frame = self.context.execute(sql).map_err(|e| {
-            let mut message = e.to_string();
+            let mut message = one_line(&e);
             if message.contains("was not found") {
                 message.push_str(&format!(
                     " (tables: {}; register a file with --table NAME=PATH)",
                     names()
                 ));
             }
-            if message.contains("cannot parse literal") {
+            let exponent = message
+                .split_once("cannot parse literal: ")
+                .is_some_and(|(_, literal)| literal.contains(['e', 'E']));
+            if exponent {
                 // polars 0.55 reads `60e6` as an integer literal
                 message.push_str(
                     " (polars' SQL reads an exponent only after a decimal point: write 60.0e6 or 60000000, not 60e6)",
@@ -158,8 +161,19 @@ impl Session {
             }
             Error::Sql(message)
         })?;
-        frame.collect().map_err(|e| Error::Sql(e.to_string()))
+        frame.collect().map_err(|e| Error::Sql(one_line(&e)))
     }
+}
+
+/// polars' message on one line, without the query plan it appends for its own debugging
+/// ("Resolved plan until failure: …").
+fn one_line(e: &PolarsError) -> String {
+    let text = e.to_string();
+    let text = text
+        .split("Resolved plan until failure")
+        .next()
+        .unwrap_or_default();
+    text.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
 /// The table names `sql` reads (its FROM and JOIN relations; CTE names included), so that a
@@ -276,8 +290,8 @@ fn for_each_row(
     Ok(())
 }
 
-/// One cell as JSON: numbers as numbers (non-finite ones as `null`), strings as strings, any
-/// other type (dates, lists) as polars prints it.
+/// One cell as JSON: numbers as numbers (non-finite ones as `null`), strings as strings, a list
+/// (`array_agg`) as an array, any other type (dates, structs) as polars prints it.
 fn json_value(value: &AnyValue) -> serde_json::Value {
     use serde_json::Value;
     match value {
@@ -297,6 +311,11 @@ fn json_value(value: &AnyValue) -> serde_json::Value {
         AnyValue::UInt16(v) => Value::from(*v),
         AnyValue::UInt32(v) => Value::from(*v),
         AnyValue::UInt64(v) => Value::from(*v),
+        AnyValue::List(list) => Value::Array(
+            (0..list.len())
+                .map(|i| list.get(i).map_or(Value::Null, |v| json_value(&v)))
+                .collect(),
+        ),
         other => Value::from(other.to_string()),
     }
 }
@@ -320,7 +339,7 @@ fn pl_path(path: &Path) -> Result<PlRefPath> {
 }
 
 fn sql_error(what: &str, e: PolarsError) -> Error {
-    Error::Sql(format!("{what}: {e}"))
+    Error::Sql(format!("{what}: {}", one_line(&e)))
 }
 
 fn extension(path: &Path) -> Option<String> {

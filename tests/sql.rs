@@ -634,3 +634,76 @@ fn the_library_session_answers_as_the_command_does() {
         .unwrap_err();
     assert!(matches!(e, aerostat::Error::Database(_)), "{e}");
 }
+
+#[test]
+fn hostile_statements_are_errors_or_answers_never_a_crash() {
+    // each: an error (exit 2, one line) or an answer (exit 0/1), never a panic or a hang
+    let statements = [
+        "",
+        ";",
+        "SELECT * FROM design; SELECT 1",
+        "SELECT * FROM design LIMIT -1",
+        "SELECT * FROM design ORDER BY 100",
+        "WITH RECURSIVE t AS (SELECT 1) SELECT * FROM t",
+        "SELECT 1 AS a, 2 AS a",
+        "SELECT CAST(status AS DOUBLE) FROM design",
+        "SELECT count(*) FROM design d1 CROSS JOIN design d2 CROSS JOIN design d3",
+        // integer overflow inside polars: a panic in a build with overflow checks
+        "SELECT POW(10, 400) AS x",
+        "SELECT -9223372036854775808 - 1 AS x",
+        "SELECT * FROM read_parquet('Cargo.toml')",
+        &format!("SELECT {}1{} AS x", "(".repeat(5000), ")".repeat(5000)),
+    ];
+    for q in statements {
+        let out = aerostat()
+            .args(["sql", q, "--json"])
+            .args(db_arg())
+            .timeout(std::time::Duration::from_secs(60))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        let code = out.status.code();
+        let shown = &q[..q.len().min(60)];
+        assert!(matches!(code, Some(0..=2)), "{shown}: {code:?} {err}");
+        assert!(!err.contains("panicked"), "{shown}: {err}");
+        if code == Some(2) {
+            assert!(err.starts_with("error: "), "{shown}: {err}");
+            assert_eq!(err.lines().count(), 1, "{shown}: {err}");
+        }
+    }
+    // the exponent hint only where an exponent is the trouble
+    let out = aerostat()
+        .args(["sql", "SELECT 9223372036854775808 AS x"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("cannot parse literal") && !err.contains("60.0e6"),
+        "{err}"
+    );
+}
+
+#[test]
+fn lists_are_json_arrays_and_a_bad_output_is_refused_before_the_query_runs() {
+    let (_, rows) = sql_json(
+        "SELECT diameter_m, array_agg(tether_length_m) AS lengths_m FROM design \
+         WHERE diameter_m = 5 GROUP BY diameter_m",
+        &db_arg(),
+    );
+    let lengths = rows[0]["lengths_m"].as_array().unwrap();
+    assert_eq!(lengths.len(), 21);
+    let db = read_arrow(small_db());
+    let expected: Vec<f64> = (0..db.rows())
+        .filter(|&i| db.f("diameter_m")[i] == 5.0)
+        .map(|i| db.f("tether_length_m")[i])
+        .collect();
+    let got: Vec<f64> = lengths.iter().map(|v| v.as_f64().unwrap()).collect();
+    assert_eq!(got, expected);
+    // a missing file behind a bad extension: the extension is the error, nothing is run
+    aerostat()
+        .args(["sql", "SELECT * FROM nowhere", "-o", "out.txt"])
+        .args(db_arg())
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("--out out.txt"));
+}

@@ -68,7 +68,38 @@ mod with_polars {
     use crate::cli::database;
 
     /// Register the tables, run the statement, print or write the answer; exit 1 when empty.
+    /// A panic inside polars (a statement its planner does not expect) is an error naming it,
+    /// not a crash.
     pub fn run(args: SqlArgs) -> Result<u8> {
+        let message = std::sync::Arc::new(std::sync::Mutex::new(String::new()));
+        let seen = message.clone();
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if let Ok(mut m) = seen.lock() {
+                let payload = info.payload();
+                *m = payload
+                    .downcast_ref::<&str>()
+                    .map(|s| (*s).to_owned())
+                    .or_else(|| payload.downcast_ref::<String>().cloned())
+                    .unwrap_or_else(|| "an internal error".to_owned());
+            }
+        }));
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| answer(args)));
+        std::panic::set_hook(previous);
+        result.unwrap_or_else(|_| {
+            let m = message.lock().map(|m| m.clone()).unwrap_or_default();
+            bail!(
+                "sql: polars failed on this statement ({}); try another form of it",
+                m.replace('\n', " ")
+            )
+        })
+    }
+
+    fn answer(args: SqlArgs) -> Result<u8> {
+        if let Some(out) = &args.out {
+            // before any work: an output that cannot be written is not worth a query
+            explore::Format::of(out)?;
+        }
         let query = match (&args.query, &args.file) {
             (Some(q), _) => q.clone(),
             (None, Some(f)) => std::fs::read_to_string(f)
