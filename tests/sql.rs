@@ -282,16 +282,9 @@ fn a_directory_of_shards_is_one_table() {
     for k in ["1/2", "2/2"] {
         let name = format!("part-{}.parquet", &k[..1]);
         aerostat()
-            .args([
-                "build",
-                "--d-min-m",
-                "3",
-                "--d-max-m",
-                "9",
-                "--d-step-m",
-                "0.25",
-            ])
-            .args(["--length-samples", "21", "--shard", k, "-o"])
+            .arg("build")
+            .args(common::SMALL_GRID)
+            .args(["--shard", k, "-o"])
             .arg(shards.join(name))
             .assert()
             .success();
