@@ -13,7 +13,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::ascent::{self, Reach};
-use crate::config::Config;
+use crate::config::{Config, WindRecord};
 use crate::design::Design;
 use crate::error::{non_negative, Error, Result};
 use crate::model::Model;
@@ -242,6 +242,35 @@ impl Worst {
                 .map(|(&v, _)| v)
                 .collect(),
         })
+    }
+}
+
+/// The design of an envelope (the JSON `design`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EnvelopeDesign {
+    /// Balloon diameter D [m].
+    pub diameter_m: f64,
+    /// Released tether length L [m].
+    pub tether_length_m: f64,
+    /// Height of the reference wind speeds [m above ground].
+    pub reference_height_m: f64,
+    /// The model profile (`hatasim` or `paper`).
+    pub model: &'static str,
+    /// The measured wind profile, when the wind is one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_profile: Option<WindRecord>,
+}
+
+impl EnvelopeDesign {
+    /// The design of envelope `e`, computed with `config`.
+    pub fn of(config: &Config, e: &Envelope) -> Self {
+        Self {
+            diameter_m: e.diameter_m,
+            tether_length_m: e.tether_length_m,
+            reference_height_m: config.wind.reference_height_m,
+            model: config.model.profile.name(),
+            wind_profile: config.wind.record(),
+        }
     }
 }
 

@@ -88,6 +88,9 @@ pub enum Error {
     /// `polars`, [`crate::explore`]); the message is polars' own, which quotes the offending part.
     #[error("sql: {0}")]
     Sql(String),
+    /// Work stopped on request (an interrupt) before it finished; nothing was written.
+    #[error("cancelled: {0}")]
+    Cancelled(String),
 }
 
 /// Result alias of the library.

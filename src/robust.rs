@@ -35,9 +35,11 @@ use crate::numerics::minimise;
 use crate::tether::Method;
 
 pub mod batch;
+mod report;
 pub mod search;
 mod seeds;
 
+pub use report::{DesignDoc, DesignPoint, ENVELOPE_SPEEDS};
 pub use seeds::Seeds;
 
 /// What the design must achieve.

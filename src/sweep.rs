@@ -13,6 +13,7 @@
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::ascent::{self, Reach};
 use crate::config::Config;
@@ -331,6 +332,28 @@ pub fn run_in_winds(
     shard: Option<Shard>,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<DesignRow>> {
+    run_in_winds_until(
+        config,
+        grid,
+        speeds_m_per_s,
+        shard,
+        progress,
+        &AtomicBool::new(false),
+    )
+}
+
+/// [`run_in_winds`], stopped early once `cancel` is set (checked before each diameter).
+///
+/// # Errors
+/// As [`run_in_winds`], and [`Error::Cancelled`] when `cancel` was set.
+pub fn run_in_winds_until(
+    config: &Config,
+    grid: &SweepGrid,
+    speeds_m_per_s: &[f64],
+    shard: Option<Shard>,
+    progress: &(dyn Fn() + Sync),
+    cancel: &AtomicBool,
+) -> Result<Vec<DesignRow>> {
     config.validate()?;
     grid.validate()?;
     for &v in speeds_m_per_s {
@@ -347,6 +370,9 @@ pub fn run_in_winds(
     let per_diameter: Vec<Vec<Option<Vec<DesignRow>>>> = indices
         .par_iter()
         .map(|&i| {
+            if cancel.load(Ordering::Relaxed) {
+                return Vec::new();
+            }
             let rows = diameter_rows_in_winds(
                 config,
                 grid.diameter(i),
@@ -358,6 +384,7 @@ pub fn run_in_winds(
             rows
         })
         .collect();
+    cancelled(cancel)?;
     let mut out = Vec::new();
     for w in 0..speeds_m_per_s.len() {
         for rows in &per_diameter {
@@ -380,6 +407,20 @@ pub fn run(
     shard: Option<Shard>,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<DesignRow>> {
+    run_until(config, grid, shard, progress, &AtomicBool::new(false))
+}
+
+/// [`run`], stopped early once `cancel` is set (checked before each diameter).
+///
+/// # Errors
+/// As [`run`], and [`Error::Cancelled`] when `cancel` was set.
+pub fn run_until(
+    config: &Config,
+    grid: &SweepGrid,
+    shard: Option<Shard>,
+    progress: &(dyn Fn() + Sync),
+    cancel: &AtomicBool,
+) -> Result<Vec<DesignRow>> {
     config.validate()?;
     grid.validate()?;
     let fractions = grid.fractions();
@@ -389,12 +430,24 @@ pub fn run(
     let blocks: Vec<Vec<DesignRow>> = indices
         .par_iter()
         .map(|&i| {
+            if cancel.load(Ordering::Relaxed) {
+                return Vec::new();
+            }
             let rows = diameter_rows(config, grid.diameter(i), &fractions);
             progress();
             rows
         })
         .collect();
+    cancelled(cancel)?;
     Ok(blocks.into_iter().flatten().collect())
+}
+
+/// [`Error::Cancelled`] once `cancel` is set.
+fn cancelled(cancel: &AtomicBool) -> Result<()> {
+    if cancel.load(Ordering::Relaxed) {
+        return Err(Error::Cancelled("the sweep was interrupted".into()));
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -20,9 +20,11 @@
 
 mod lengths;
 mod path;
+mod summary;
 mod top;
 
 pub use lengths::at_lengths;
+pub use summary::{node_rows, NodeRow, ProfileSummary};
 
 use path::{continuous_ascent, path_altitude, stepped_ascent};
 use top::top_by_root;

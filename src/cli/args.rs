@@ -4,7 +4,7 @@
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
-use aerostat::config::{Config, ModelProfile};
+use aerostat::config::{Config, ModelProfile, Overrides};
 use aerostat::query::{Constraints, Metric};
 use aerostat::Method;
 
@@ -251,50 +251,37 @@ pub struct DesignArgs {
 impl DesignArgs {
     /// The configuration: defaults, then the file, then the flags.
     pub fn config(&self) -> anyhow::Result<Config> {
-        let mut c = match &self.config {
-            Some(path) => Config::from_toml_file(path)?,
-            None => Config::default(),
-        };
-        if let Some(m) = self.model {
-            c.model.profile = match m {
+        Ok(self.overrides().resolve()?)
+    }
+
+    /// The flags as the library's [`Overrides`].
+    pub fn overrides(&self) -> Overrides {
+        Overrides {
+            config_file: self.config.clone(),
+            model: self.model.map(|m| match m {
                 ModelArg::Hatasim => ModelProfile::Hatasim,
                 ModelArg::Paper => ModelProfile::Paper,
-            };
+            }),
+            diameter_m: self.diameter_m,
+            envelope_mass_kg: self.envelope_mass_kg,
+            payload_mass_kg: self.payload_mass_kg,
+            tether_diameter_m: self.tether_diameter_m,
+            tether_density_kg_per_m3: self.tether_density_kg_per_m3,
+            elastic_modulus_pa: self.elastic_modulus_pa,
+            failure_strength_pa: self.failure_strength_pa,
+            wind_speed_m_per_s: self.wind_speed_m_per_s,
+            reference_height_m: self.reference_height_m,
+            shear_exponent: self.shear_exponent,
+            wind_profile: self.wind_profile.clone(),
+            ground_altitude_m: self.ground_altitude_m,
+            segment_length_m: self.segment_length_m,
+            initial_step_m: self.initial_step_m,
+            step_factor: self.step_factor,
+            min_step_m: self.min_step_m,
+            ground_tolerance_m: self.ground_tolerance_m,
+            ode_relative_tolerance: self.ode_relative_tolerance,
+            path_tolerance_m: self.path_tolerance_m,
         }
-        let set = |dst: &mut f64, src: Option<f64>| {
-            if let Some(v) = src {
-                *dst = v;
-            }
-        };
-        set(&mut c.balloon.diameter_m, self.diameter_m);
-        set(&mut c.balloon.envelope_mass_kg, self.envelope_mass_kg);
-        set(&mut c.balloon.payload_mass_kg, self.payload_mass_kg);
-        set(&mut c.tether.diameter_m, self.tether_diameter_m);
-        set(
-            &mut c.tether.density_kg_per_m3,
-            self.tether_density_kg_per_m3,
-        );
-        set(&mut c.tether.elastic_modulus_pa, self.elastic_modulus_pa);
-        set(&mut c.tether.failure_strength_pa, self.failure_strength_pa);
-        set(&mut c.wind.reference_speed_m_per_s, self.wind_speed_m_per_s);
-        set(&mut c.wind.reference_height_m, self.reference_height_m);
-        set(&mut c.wind.shear_exponent, self.shear_exponent);
-        if let Some(path) = &self.wind_profile {
-            c.wind.load_profile_file(path)?;
-        }
-        set(&mut c.site.ground_altitude_m, self.ground_altitude_m);
-        set(&mut c.numerics.segment_length_m, self.segment_length_m);
-        set(&mut c.numerics.initial_step_m, self.initial_step_m);
-        set(&mut c.numerics.step_factor, self.step_factor);
-        set(&mut c.numerics.min_step_m, self.min_step_m);
-        set(&mut c.numerics.ground_tolerance_m, self.ground_tolerance_m);
-        set(
-            &mut c.numerics.ode_relative_tolerance,
-            self.ode_relative_tolerance,
-        );
-        set(&mut c.numerics.path_tolerance_m, self.path_tolerance_m);
-        c.validate()?;
-        Ok(c)
     }
 
     /// The configuration of a command that answers from the database, which sweeps the

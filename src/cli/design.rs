@@ -8,9 +8,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use aerostat::config::{parse_wind_speeds, Config};
-use aerostat::envelope::{self, EnvelopeRow};
-use aerostat::robust::{self, Binding, Objective, Requirements, RobustDesign, Seeds};
-use aerostat::store;
+use aerostat::robust::{self, DesignDoc, Objective, Requirements, RobustDesign, Seeds};
 
 use super::args::{DesignArgs, GridArgs};
 use super::{database, output, report};
@@ -105,33 +103,7 @@ fn seed_path(a: f64, b: f64) -> PathBuf {
 /// The seeds for range [a, b]: the given database, or the cached default one (built when
 /// missing or made with other parameters, said on stderr).
 pub fn seeds(config: &Config, db: Option<&Path>, a: f64, b: f64) -> Result<Seeds> {
-    let matches = |p: &Path| -> Result<Seeds> {
-        let t = store::load_axis(p)?;
-        let axis = t.meta.wind_axis_m_per_s.clone().unwrap_or_default();
-        if axis.first() != Some(&a) || axis.last() != Some(&b) {
-            bail!(
-                "{}: its wind axis runs {:?} m/s, not over the range {a}:{b}",
-                p.display(),
-                axis
-            );
-        }
-        let base = t.meta.parameters.at_wind_speed(a)?;
-        let here = config.at_wind_speed(a)?;
-        let view = store::DesignTable {
-            meta: store::DbMetadata {
-                parameters: base,
-                ..t.meta.clone()
-            },
-            diameters: Vec::new(),
-            fractions: Vec::new(),
-            tether_length_m: Vec::new(),
-            values: Default::default(),
-            ok: Vec::new(),
-            files: Vec::new(),
-        };
-        store::check_matches(&view, &here, p)?;
-        Ok(Seeds::from_axis(&t))
-    };
+    let matches = |p: &Path| -> Result<Seeds> { Ok(Seeds::load(p, config, a, b)?) };
     if let Some(p) = db {
         return matches(p);
     }
@@ -190,26 +162,6 @@ pub fn wind_range(spec: &str) -> Result<(f64, f64)> {
     Ok((s[0], s[1]))
 }
 
-/// The JSON of a robust design.
-#[derive(Debug, Serialize)]
-pub struct DesignDoc<'a> {
-    pub status: robust::search::Feasibility,
-    pub design: DesignPoint,
-    pub binding: Vec<Binding>,
-    pub worst: &'a [Binding],
-    pub envelope: Vec<EnvelopeRow>,
-    pub winds_m_per_s: &'a [f64],
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub wind_profile: Option<aerostat::config::WindRecord>,
-}
-
-/// D and L of an answer.
-#[derive(Debug, Serialize)]
-pub struct DesignPoint {
-    pub diameter_m: f64,
-    pub tether_length_m: f64,
-}
-
 pub fn run(a: DesignCommandArgs) -> Result<u8> {
     let config = a.design.swept_config("design")?;
     let (lo, hi) = wind_range(&a.wind_m_per_s)?;
@@ -217,27 +169,8 @@ pub fn run(a: DesignCommandArgs) -> Result<u8> {
     req.validate()?;
     let seeds = seeds(&config, a.db.as_deref(), lo, hi)?;
     let answer: RobustDesign = robust::design(&config, &req, &seeds)?;
-    let speeds = parse_wind_speeds("--wind-m-per-s", &a.wind_m_per_s, 21)?;
-    let rows = envelope::envelope(
-        &config.with_diameter_m(answer.diameter_m),
-        answer.tether_length_m,
-        &speeds,
-        0.0,
-    )
-    .map(|e| e.rows())
-    .unwrap_or_default();
-    let doc = DesignDoc {
-        status: answer.status,
-        design: DesignPoint {
-            diameter_m: answer.diameter_m,
-            tether_length_m: answer.tether_length_m,
-        },
-        binding: answer.binding(),
-        worst: &answer.requirements,
-        envelope: rows,
-        winds_m_per_s: &answer.winds_m_per_s,
-        wind_profile: config.wind.record(),
-    };
+    let speeds = parse_wind_speeds("--wind-m-per-s", &a.wind_m_per_s, robust::ENVELOPE_SPEEDS)?;
+    let doc = DesignDoc::new(&config, &answer, &speeds);
     let mut out = std::io::stdout().lock();
     if a.json {
         serde_json::to_writer(&mut out, &doc)?;

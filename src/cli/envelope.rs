@@ -6,8 +6,8 @@ use serde::Serialize;
 use std::io::Write;
 use std::path::PathBuf;
 
-use aerostat::config::{parse_wind_speeds, Config, WindRecord};
-use aerostat::envelope::{self, Envelope, EnvelopeRow, Worst};
+use aerostat::config::{parse_wind_speeds, Config};
+use aerostat::envelope::{self, Envelope, EnvelopeDesign, EnvelopeRow, Worst};
 
 use super::{args::DesignArgs, output, report};
 
@@ -38,17 +38,6 @@ pub struct EnvelopeArgs {
     pub design: DesignArgs,
 }
 
-/// The design of an envelope (JSON `design`).
-#[derive(Debug, Serialize)]
-pub struct EnvelopeDesign {
-    pub diameter_m: f64,
-    pub tether_length_m: f64,
-    pub reference_height_m: f64,
-    pub model: &'static str,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub wind_profile: Option<WindRecord>,
-}
-
 /// The design's config: `--d-m` or the config's diameter (not both ways at once).
 pub fn config_with_diameter(design: &DesignArgs, d_m: Option<f64>) -> Result<Config> {
     if let (Some(a), Some(b)) = (d_m, design.diameter_m) {
@@ -76,13 +65,7 @@ pub fn run(a: EnvelopeArgs) -> Result<u8> {
     if let Some(path) = &a.out {
         output::write_csv(path, &rows, &config.wind)?;
     }
-    let design = EnvelopeDesign {
-        diameter_m: e.diameter_m,
-        tether_length_m: e.tether_length_m,
-        reference_height_m: config.wind.reference_height_m,
-        model: config.model.profile.name(),
-        wind_profile: config.wind.record(),
-    };
+    let design = EnvelopeDesign::of(&config, &e);
     let mut out = std::io::stdout().lock();
     if a.json {
         #[derive(Serialize)]

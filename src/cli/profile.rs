@@ -4,32 +4,10 @@ use anyhow::{bail, Result};
 use serde::Serialize;
 use std::io::Write;
 
-use aerostat::ascent::{self, Lookup};
+use aerostat::ascent::{self, Lookup, NodeRow, ProfileSummary};
 use aerostat::{Method, Model};
 
 use super::{args, output, report};
-
-/// Summary of a profile (JSON `summary`).
-#[derive(Debug, Serialize)]
-pub struct ProfileSummary {
-    pub diameter_m: f64,
-    pub tether_length_m: f64,
-    pub altitude_m: f64,
-    pub drift_m: f64,
-    pub tension_top_n: f64,
-    pub tension_ground_n: f64,
-    pub angle_top_rad: f64,
-    pub angle_ground_rad: f64,
-    pub stress_max_pa: f64,
-    pub safety_factor: f64,
-    pub deformed_length_m: f64,
-    pub net_lift_n: f64,
-    pub balloon_drag_n: f64,
-    pub method: Method,
-    pub model: &'static str,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub wind_profile: Option<aerostat::config::WindRecord>,
-}
 
 pub fn run(p: args::ProfileArgs) -> Result<u8> {
     let config = p.design.config()?;
@@ -55,46 +33,8 @@ pub fn run(p: args::ProfileArgs) -> Result<u8> {
         Lookup::Root
     };
     let s = ascent::profile(&model, method, p.length_m, lookup, p.node_spacing_m)?;
-    let d = model.design(&s);
-    let summary = ProfileSummary {
-        diameter_m: d.diameter_m,
-        tether_length_m: d.tether_length_m,
-        altitude_m: d.altitude_m,
-        drift_m: d.drift_m,
-        tension_top_n: d.tension_top_n,
-        tension_ground_n: d.tension_ground_n,
-        angle_top_rad: d.angle_top_rad,
-        angle_ground_rad: d.angle_ground_rad,
-        stress_max_pa: d.stress_max_pa,
-        safety_factor: d.safety_factor,
-        deformed_length_m: d.deformed_length_m,
-        net_lift_n: d.net_lift_n,
-        balloon_drag_n: d.balloon_drag_n,
-        method,
-        model: model.options.profile.name(),
-        wind_profile: config.wind.record(),
-    };
-    #[derive(Serialize)]
-    struct NodeRow {
-        arc_length_m: f64,
-        drift_m: f64,
-        altitude_m: f64,
-        tension_n: f64,
-        angle_rad: f64,
-        stress_pa: f64,
-    }
-    let rows: Vec<NodeRow> = s
-        .nodes
-        .iter()
-        .map(|n| NodeRow {
-            arc_length_m: n.arc_length_m,
-            drift_m: n.drift_m,
-            altitude_m: n.altitude_m,
-            tension_n: n.tension_n,
-            angle_rad: n.angle_rad,
-            stress_pa: model.stress_pa(n.tension_n),
-        })
-        .collect();
+    let summary = ProfileSummary::new(&config, &model, method, &s);
+    let rows = ascent::node_rows(&model, &s);
     if let Some(path) = &p.out {
         output::write_csv(path, &rows, &config.wind)?;
     }

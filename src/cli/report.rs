@@ -9,7 +9,7 @@ use aerostat::ascent::{Ascent, AscentLimit};
 use aerostat::query::{Answer, Status};
 use aerostat::verify::{Comparison, MethodResult};
 
-use super::profile::ProfileSummary;
+use aerostat::ascent::ProfileSummary;
 
 pub fn limit_text(limit: AscentLimit) -> &'static str {
     match limit {
@@ -275,7 +275,7 @@ impl Display for AnswerReport<'_> {
 
 /// A wind envelope: one line per speed, then the worst case.
 pub struct EnvelopeReport<'a> {
-    pub design: &'a super::envelope::EnvelopeDesign,
+    pub design: &'a aerostat::envelope::EnvelopeDesign,
     pub rows: &'a [aerostat::envelope::EnvelopeRow],
     pub worst: Option<&'a aerostat::envelope::Worst>,
     pub written: Option<&'a Path>,
@@ -381,7 +381,7 @@ impl Display for EnvelopeReport<'_> {
 }
 
 /// A robust design: the answer, what binds, the worst case of every requirement.
-pub struct DesignReport<'a>(pub &'a super::design::DesignDoc<'a>);
+pub struct DesignReport<'a>(pub &'a aerostat::robust::DesignDoc);
 
 impl Display for DesignReport<'_> {
     fn fmt(&self, out: &mut Formatter<'_>) -> fmt::Result {
@@ -409,7 +409,7 @@ impl Display for DesignReport<'_> {
             "  {:<18} {:>14} {:>14} {:>10} {:>11}",
             "requirement", "worst value", "limit", "at m/s", "margin"
         )?;
-        for b in d.worst {
+        for b in &d.worst {
             let binds = if b.margin < 0.0 {
                 "  MISSED"
             } else if b.margin <= aerostat::robust::search::BINDING_MARGIN {

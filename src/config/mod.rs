@@ -16,7 +16,10 @@ use std::path::Path;
 use crate::error::{non_negative, within, within_open, Error, Result};
 use crate::units;
 
+mod overrides;
 mod wind;
+
+pub use overrides::Overrides;
 
 pub use wind::{
     parse_wind_speeds, Wind, WindProfileKind, WindRecord, MAX_WIND_SPEEDS, MAX_WIND_SPEED_M_PER_S,

@@ -254,6 +254,32 @@ impl TargetStream {
 }
 
 impl Targets {
+    /// A target list from its header and its rows of cells, as a CSV file would give them
+    /// (the Python API's DataFrames). Columns the batch does not know are carried and ignored;
+    /// a row with another number of cells than the header is that row's error.
+    pub fn from_records(header: Vec<String>, rows: Vec<Vec<String>>) -> Self {
+        Self {
+            header,
+            records: rows
+                .into_iter()
+                .map(|r| Ok(csv::StringRecord::from(r)))
+                .collect(),
+            first_row: 0,
+        }
+    }
+
+    /// The rows `start..end` of this list as a list of their own (numbered as here), for work
+    /// taken a chunk at a time.
+    pub fn slice(&self, start: usize, end: usize) -> Self {
+        let end = end.min(self.records.len());
+        let start = start.min(end);
+        Self {
+            header: self.header.clone(),
+            records: self.records[start..end].to_vec(),
+            first_row: self.first_row + start,
+        }
+    }
+
     /// Read the whole target list at `path` ([`TargetStream`] reads it a chunk at a time).
     ///
     /// # Errors

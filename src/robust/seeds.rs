@@ -1,8 +1,12 @@
 //! The seeds of a robust design: a wind-axis database's cells as the quantities the
 //! requirements look at, at each of its winds.
 
+use std::path::Path;
+
+use crate::config::Config;
 use crate::design::Column;
-use crate::store::AxisTable;
+use crate::error::{Error, Result};
+use crate::store::{self, AxisTable};
 
 use super::{Quantities, Requirement, Requirements, UNSOLVED_MARGIN};
 
@@ -22,6 +26,40 @@ pub struct Seeds {
 }
 
 impl Seeds {
+    /// The seeds of the wind-axis database at `path` for a design over `[a, b]` m/s with
+    /// `config`: its axis must run from `a` to `b` and its parameters be `config`'s.
+    ///
+    /// # Errors
+    /// [`Error::Database`] for a file that is not a wind-axis database, has another axis, or was
+    /// built with other parameters (each named).
+    pub fn load(path: &Path, config: &Config, a: f64, b: f64) -> Result<Self> {
+        let t = store::load_axis(path)?;
+        let axis = t.meta.wind_axis_m_per_s.clone().unwrap_or_default();
+        if axis.first() != Some(&a) || axis.last() != Some(&b) {
+            return Err(Error::Database(format!(
+                "{}: its wind axis runs {:?} m/s, not over the range {a}:{b}",
+                path.display(),
+                axis
+            )));
+        }
+        let base = t.meta.parameters.at_wind_speed(a)?;
+        let here = config.at_wind_speed(a)?;
+        let view = store::DesignTable {
+            meta: store::DbMetadata {
+                parameters: base,
+                ..t.meta.clone()
+            },
+            diameters: Vec::new(),
+            fractions: Vec::new(),
+            tether_length_m: Vec::new(),
+            values: Default::default(),
+            ok: Vec::new(),
+            files: Vec::new(),
+        };
+        store::check_matches(&view, &here, path)?;
+        Ok(Self::from_axis(&t))
+    }
+
     /// The seeds of a wind-axis table.
     pub fn from_axis(t: &AxisTable) -> Self {
         let at = |c: Column| AxisTable::column_index(c).unwrap_or(0);

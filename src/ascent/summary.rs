@@ -1,0 +1,105 @@
+//! The equilibrium at one released length as `aerostat profile` reports it (and the Python
+//! API returns it): a summary of the design there and the tether's node table.
+
+use serde::Serialize;
+
+use crate::config::{Config, WindRecord};
+use crate::model::Model;
+use crate::tether::{Method, TetherSolution};
+
+/// Summary of a profile (the JSON `summary`; Eqs 14–25 at one length, stress and safety factor
+/// from the largest tension).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ProfileSummary {
+    /// Balloon diameter D [m].
+    pub diameter_m: f64,
+    /// Released (unstretched) tether length L [m].
+    pub tether_length_m: f64,
+    /// Balloon centre height H above ground [m].
+    pub altitude_m: f64,
+    /// Drift X [m].
+    pub drift_m: f64,
+    /// Tension at the balloon [N].
+    pub tension_top_n: f64,
+    /// Tension at the anchor [N].
+    pub tension_ground_n: f64,
+    /// Tether angle from the vertical at the balloon [rad].
+    pub angle_top_rad: f64,
+    /// Tether angle from the vertical at the anchor [rad].
+    pub angle_ground_rad: f64,
+    /// Largest tether stress [Pa].
+    pub stress_max_pa: f64,
+    /// Failure strength over the largest stress [-].
+    pub safety_factor: f64,
+    /// Deformed tether length [m].
+    pub deformed_length_m: f64,
+    /// Buoyancy minus weights of the balloon [N].
+    pub net_lift_n: f64,
+    /// Drag on the balloon [N].
+    pub balloon_drag_n: f64,
+    /// The tether solver.
+    pub method: Method,
+    /// The model profile (`hatasim` or `paper`).
+    pub model: &'static str,
+    /// The measured wind profile, when the wind is one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_profile: Option<WindRecord>,
+}
+
+/// One tether node of a profile (the CSV/JSON `nodes` row).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct NodeRow {
+    /// Unstretched arc length s from the balloon [m].
+    pub arc_length_m: f64,
+    /// Horizontal position x [m].
+    pub drift_m: f64,
+    /// Height h above ground [m].
+    pub altitude_m: f64,
+    /// Tension T [N].
+    pub tension_n: f64,
+    /// Angle from the vertical θ [rad].
+    pub angle_rad: f64,
+    /// Stress T / A_tet [Pa].
+    pub stress_pa: f64,
+}
+
+impl ProfileSummary {
+    /// The summary of `solution`, an equilibrium of `model` (built from `config`) by `method`.
+    pub fn new(config: &Config, model: &Model, method: Method, solution: &TetherSolution) -> Self {
+        let d = model.design(solution);
+        Self {
+            diameter_m: d.diameter_m,
+            tether_length_m: d.tether_length_m,
+            altitude_m: d.altitude_m,
+            drift_m: d.drift_m,
+            tension_top_n: d.tension_top_n,
+            tension_ground_n: d.tension_ground_n,
+            angle_top_rad: d.angle_top_rad,
+            angle_ground_rad: d.angle_ground_rad,
+            stress_max_pa: d.stress_max_pa,
+            safety_factor: d.safety_factor,
+            deformed_length_m: d.deformed_length_m,
+            net_lift_n: d.net_lift_n,
+            balloon_drag_n: d.balloon_drag_n,
+            method,
+            model: model.options.profile.name(),
+            wind_profile: config.wind.record(),
+        }
+    }
+}
+
+/// The node table of `solution`, with each node's stress.
+pub fn node_rows(model: &Model, solution: &TetherSolution) -> Vec<NodeRow> {
+    solution
+        .nodes
+        .iter()
+        .map(|n| NodeRow {
+            arc_length_m: n.arc_length_m,
+            drift_m: n.drift_m,
+            altitude_m: n.altitude_m,
+            tension_n: n.tension_n,
+            angle_rad: n.angle_rad,
+            stress_pa: model.stress_pa(n.tension_n),
+        })
+        .collect()
+}
