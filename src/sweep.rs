@@ -465,6 +465,24 @@ mod tests {
     }
 
     #[test]
+    fn a_cancelled_sweep_stops_with_an_error_and_an_unset_flag_changes_nothing() {
+        let c = Config::default();
+        let stop = AtomicBool::new(true);
+        assert!(matches!(
+            run_until(&c, &grid(), None, &|| {}, &stop),
+            Err(Error::Cancelled(_))
+        ));
+        assert!(matches!(
+            run_in_winds_until(&c, &grid(), &[2.0, 3.0], None, &|| {}, &stop),
+            Err(Error::Cancelled(_))
+        ));
+        let go = AtomicBool::new(false);
+        let rows = run_until(&c, &grid(), None, &|| {}, &go).unwrap();
+        assert_eq!(rows, run(&c, &grid(), None, &|| {}).unwrap());
+        assert_eq!(rows.len(), 3 * 5);
+    }
+
+    #[test]
     fn grid_counts_include_both_ends() {
         let g = SweepGrid {
             d_min_m: 2.63,

@@ -423,6 +423,35 @@ mod tests {
     }
 
     #[test]
+    fn records_given_as_cells_parse_as_a_file_would_and_slices_keep_their_numbers() {
+        let header = ["site", "drift_m", "altitude_m"].map(String::from).to_vec();
+        let rows = vec![
+            vec!["a".into(), "478".into(), "864".into()],
+            vec!["b".into(), "x".into(), "864".into()],
+            vec!["c".into(), "478".into()],
+        ];
+        let t = Targets::from_records(header, rows);
+        assert_eq!(t.len(), 3);
+        // an extra column is carried and ignored
+        let (_, cells, q) = t.parse(0, Constraints::default(), Metric::Euclidean);
+        assert_eq!(cells, [Some(478.0), Some(864.0), None, None]);
+        assert!(q.is_ok());
+        let second = t.slice(1, 3);
+        assert_eq!((second.len(), second.first_row()), (2, t.first_row() + 1));
+        let (_, _, q) = second.parse(0, Constraints::default(), Metric::Euclidean);
+        let message = q.unwrap_err().message;
+        assert!(
+            message.contains("row 2") && message.contains("drift_m = \"x\""),
+            "{message}"
+        );
+        let (_, _, q) = second.parse(1, Constraints::default(), Metric::Euclidean);
+        assert!(q
+            .unwrap_err()
+            .message
+            .contains("has 2 fields, the header 3"));
+    }
+
+    #[test]
     fn a_stream_reads_chunks_numbered_on_from_the_header() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("t.csv");
