@@ -1,7 +1,7 @@
 # Thin wrappers over cargo and the binary. `make` = `make check` = what CI runs.
 CARGO ?= cargo
 
-.PHONY: check check-polars lint-polars test-polars sql-examples fmt fmt-check lint test test-unit test-cli fuzz proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc equivalence equivalence-record bench-db bench-query clean
+.PHONY: check check-polars lint-polars test-polars check-python lint-python test-python python python-example sql-examples fmt fmt-check lint test test-unit test-cli fuzz proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc equivalence equivalence-record bench-db bench-query clean
 
 check: fmt-check lint test
 
@@ -26,6 +26,25 @@ lint-polars:
 
 test-polars:
 	$(CARGO) test --features polars
+
+# The Python package (python/: PyO3, built by maturin as `pip install ./python` does; release
+# profile, so it shares the release build of `make equivalence`): clippy on its Rust, its unit
+# tests, and pytest against the CLI (CI runs this after `make equivalence`).
+check-python: lint-python test-python
+
+lint-python:
+	$(CARGO) clippy -p aerostat-python --all-targets -- -D warnings
+
+python:
+	python3 -m pip install --quiet --disable-pip-version-check "./python[test]"
+
+test-python: python
+	$(CARGO) test --release -p aerostat-python
+	python3 -m pytest -q python/tests
+
+# The README's "From Python" example (needs matplotlib), run from the project root.
+python-example: python queries
+	python3 python/examples/notebook.py
 
 test-unit:
 	$(CARGO) test --lib

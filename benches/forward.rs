@@ -96,6 +96,27 @@ fn main() {
         a.summary.max_length_m,
         a.path.len()
     );
+    // `aerostat profile --length-m 1000` (and the Python API's `aerostat.profile(1000)`): the
+    // equilibrium at a given length, by root on the ascent, with its node table
+    for spacing_m in [1.0, 1000.0] {
+        let (t, p) = median(201, || {
+            ascent::profile(
+                &seg_model,
+                Method::Continuous,
+                1000.0,
+                ascent::Lookup::Root,
+                spacing_m,
+            )
+            .expect("profile at 1000 m")
+        });
+        println!(
+            "| profile at L = 1000 m, continuous, nodes every {spacing_m} m | {:.1} µs | {} | H {:.3} m, {} nodes |",
+            t.as_secs_f64() * 1e6,
+            p.evaluations,
+            p.altitude_m,
+            p.nodes.len()
+        );
+    }
     println!();
     println!(
         "ascent speed-up at the defaults: {:.0}×",

@@ -1,0 +1,739 @@
+"""aerostat: design tethered spherical helium balloons, from Python.
+
+The same model as the ``aerostat`` command line (Ni et al. 2025, "Predicting the ascent of
+high-altitude tethered spherical balloons"; equation numbers are the paper's), compiled from the
+same Rust library: every function here resolves the design as the CLI does, runs the same code
+and returns the numbers its ``--json`` prints, to the last digit.
+
+Units are SI and every name carries its unit (``diameter_m``, ``tension_top_n``,
+``stress_max_pa``). The defaults are the paper's Table 1 balloon, the ``hatasim`` model profile
+and the continuous tether method, as on the command line.
+
+>>> import aerostat
+>>> r = aerostat.ascent(diameter_m=5, wind_speed_m_per_s=3)
+>>> round(r.summary["max_altitude_m"], 3)
+1052.148
+>>> df = r.to_pandas()          # the ascent path, one row per equilibrium
+
+Functions: :func:`ascent`, :func:`profile`, :func:`verify`, :func:`envelope` (one design),
+:func:`build` (a design database) and :func:`open` (a database: ``.query``, ``.batch``,
+``.design``). Each returns a :class:`Result` (or, for ``build``, a summary dict).
+
+Errors: bad input raises ``ValueError`` (or ``TypeError`` for a wrong type or an unknown
+keyword) with the CLI's message; a failure that is not bad input raises :class:`AerostatError`
+or one of its subclasses :class:`SolverError`, :class:`DatabaseError`, :class:`InfeasibleError`.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+from typing import TYPE_CHECKING, Any, Callable, Dict, Iterable, List, Mapping, Optional, Tuple, Union
+
+import numpy as np
+
+from . import _native
+from ._native import AerostatError, DatabaseError, InfeasibleError, SolverError
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas
+    import polars
+    from typing_extensions import TypedDict, Unpack
+
+    class Design(TypedDict, total=False):
+        """The design keywords (each a CLI design flag without its dashes)."""
+
+        config: Union[str, "os.PathLike[str]"]
+        model: str
+        diameter_m: float
+        envelope_mass_kg: float
+        payload_mass_kg: float
+        tether_diameter_m: float
+        tether_density_kg_per_m3: float
+        elastic_modulus_pa: float
+        failure_strength_pa: float
+        wind_speed_m_per_s: float
+        reference_height_m: float
+        shear_exponent: float
+        wind_profile: Union[str, "os.PathLike[str]"]
+        ground_altitude_m: float
+        segment_length_m: float
+        initial_step_m: float
+        step_factor: float
+        min_step_m: float
+        ground_tolerance_m: float
+        ode_relative_tolerance: float
+        path_tolerance_m: float
+
+
+__version__: str = _native.VERSION
+
+__all__ = [
+    "AerostatError",
+    "Database",
+    "DatabaseError",
+    "InfeasibleError",
+    "Result",
+    "SolverError",
+    "ascent",
+    "build",
+    "envelope",
+    "open",
+    "profile",
+    "verify",
+]
+
+DESIGN_DOC = """
+    Design keywords (any of them; the rest keep their Table 1 value, or the config file's):
+        config: TOML file with any of [balloon], [tether], [wind], [site], [numerics], [model].
+        model: model profile, "hatasim" (the paper's published numbers, default) or "paper"
+            (the equations as printed).
+        diameter_m: balloon diameter D [m] (Table 1: 5).
+        envelope_mass_kg: envelope mass [kg] (5).   payload_mass_kg: payload mass [kg] (5).
+        tether_diameter_m: tether diameter d [m] (0.006).
+        tether_density_kg_per_m3: tether density [kg/m^3] (970).
+        elastic_modulus_pa: tether Young's modulus [Pa] (95e9).
+        failure_strength_pa: tether failure strength for the safety factor [Pa] (1.06e9).
+        wind_speed_m_per_s: reference wind speed v_ref [m/s] (3).
+        reference_height_m: height of v_ref [m above ground] (10).
+        shear_exponent: power-law exponent alpha [-] (0.2).
+        wind_profile: a measured wind profile, CSV with columns height_m,speed_m_per_s (heights
+            above ground; linear between points), replacing the power law.
+        ground_altitude_m: ground altitude above sea level [m] (0).
+        segment_length_m: segment length K of the segment method [m] (0.1).
+        initial_step_m, step_factor, min_step_m: the stepped ascent's altitude steps [m], [-], [m]
+            (1, 0.01, 0.01).
+        ground_tolerance_m: ground threshold of the segment stop rule [m] (0.001).
+        ode_relative_tolerance: relative tolerance of the ODE integrator [-] (1e-8).
+        path_tolerance_m: interpolation tolerance of the continuous ascent path [m] (0.05).
+"""
+
+# --- results -------------------------------------------------------------------------------
+
+
+def _column(kind: str, data: Any, valid: Any) -> np.ndarray:
+    """One column of a native table as a numpy array (a masked array where cells are missing)."""
+    if kind == "f8":
+        a = np.frombuffer(data, dtype="<f8")
+    elif kind == "i8":
+        a = np.frombuffer(data, dtype="<i8")
+    elif kind == "b1":
+        a = np.frombuffer(data, dtype=np.uint8).astype(bool)
+    elif kind == "null":
+        return np.ma.masked_all((data,), dtype=float)
+    else:
+        a = np.empty(len(data), dtype=object)
+        a[:] = data
+    if valid is not None:
+        missing = np.frombuffer(valid, dtype=np.uint8) == 0
+        return np.ma.MaskedArray(a, mask=missing)
+    return a
+
+
+def _table(native: Tuple[int, list]) -> Dict[str, np.ndarray]:
+    _, columns = native
+    return {name: _column(kind, data, valid) for name, kind, data, valid in columns}
+
+
+def _plain(v: Any) -> Any:
+    """A numpy scalar as the Python value (a masked one as None)."""
+    if v is np.ma.masked:
+        return None
+    if isinstance(v, np.generic):
+        return v.item()
+    return v
+
+
+class Result:
+    """What a function returns: ``.summary`` (a dict of the answer's values) and its tables.
+
+    Each table is a dict of columns (numpy arrays, one per field, named and in the order of the
+    CLI's JSON; a column with missing cells is a masked array, never NaN), reachable as an
+    attribute (``r.path``, ``r.nodes``, ``r.rows``, ``r.solutions``) or ``r.tables[name]``.
+    ``to_pandas()`` / ``to_polars()`` turn a table into a DataFrame (missing cells as <NA> /
+    null); ``to_dict()`` gives the CLI's JSON document as Python objects.
+    """
+
+    __slots__ = ("summary", "values", "main", "_native", "_tables")
+
+    def __init__(self, values: Dict[str, Any], tables: Dict[str, Any], main: Optional[str]):
+        #: The plain fields of the CLI's JSON document.
+        self.values: Dict[str, Any] = values
+        #: The answer's values: the document's ``summary`` when it has one, else its plain fields.
+        self.summary: Dict[str, Any] = (
+            values["summary"] if set(values) == {"summary"} and isinstance(values["summary"], dict) else values
+        )
+        #: The table ``to_pandas()`` / ``to_polars()`` convert by default.
+        self.main: Optional[str] = main if main in tables else next(iter(tables), None)
+        # the native tables, made numpy arrays on first use
+        self._native = tables
+        self._tables: Optional[Dict[str, Dict[str, np.ndarray]]] = None
+
+    @property
+    def tables(self) -> Dict[str, Dict[str, np.ndarray]]:
+        """The tables, name -> {column name -> numpy array}."""
+        if self._tables is None:
+            self._tables = {k: _table(t) for k, t in self._native.items()}
+        return self._tables
+
+    def __getattr__(self, name: str) -> Dict[str, np.ndarray]:
+        if name.startswith("_"):
+            raise AttributeError(name)
+        try:
+            return self.tables[name]
+        except KeyError:
+            raise AttributeError(
+                f"Result has no table {name!r} (tables: {', '.join(self.tables) or 'none'})"
+            ) from None
+
+    def __dir__(self) -> Iterable[str]:
+        return list(super().__dir__()) + list(self.tables)
+
+    def __repr__(self) -> str:
+        shown = {k: v for k, v in self.summary.items() if not isinstance(v, (dict, list))}
+        tables = ", ".join(f"{k}: {_rows(t)} rows" for k, t in self.tables.items())
+        return f"<aerostat.Result {shown}{' | ' + tables if tables else ''}>"
+
+    def _pick(self, table: Optional[str]) -> Dict[str, np.ndarray]:
+        name = table or self.main
+        if name is None or name not in self.tables:
+            raise KeyError(f"no table {name!r} (tables: {', '.join(self.tables) or 'none'})")
+        return self.tables[name]
+
+    def records(self, table: Optional[str] = None) -> List[Dict[str, Any]]:
+        """The rows of a table (default: the main one) as dicts, missing cells as None."""
+        cols = self._pick(table)
+        n = _rows(cols)
+        return [{k: _plain(v[i]) for k, v in cols.items()} for i in range(n)]
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The CLI's ``--json`` document: plain fields and every table as a list of row dicts."""
+        out = dict(self.values)
+        for name in self.tables:
+            out[name] = self.records(name)
+        return out
+
+    def to_pandas(self, table: Optional[str] = None) -> "pandas.DataFrame":
+        """A table (default: the main one) as a pandas DataFrame; missing cells are <NA>."""
+        import pandas as pd
+
+        data = {}
+        for name, a in self._pick(table).items():
+            if isinstance(a, np.ma.MaskedArray):
+                mask = np.ma.getmaskarray(a).copy()
+                raw = np.ma.getdata(a)
+                if raw.dtype.kind == "f":
+                    data[name] = pd.arrays.FloatingArray(raw.astype("f8"), mask)
+                elif raw.dtype.kind == "i":
+                    data[name] = pd.arrays.IntegerArray(raw.astype("i8"), mask)
+                elif raw.dtype.kind == "b":
+                    data[name] = pd.arrays.BooleanArray(raw.astype(bool), mask)
+                else:
+                    data[name] = pd.array([None if m else v for v, m in zip(raw, mask)], dtype=object)
+            else:
+                data[name] = a
+        return pd.DataFrame(data)
+
+    def to_polars(self, table: Optional[str] = None) -> "polars.DataFrame":
+        """A table (default: the main one) as a polars DataFrame; missing cells are null."""
+        import polars as pl
+
+        series = []
+        for name, a in self._pick(table).items():
+            if isinstance(a, np.ma.MaskedArray):
+                raw = np.ma.getdata(a)
+                mask = np.ma.getmaskarray(a)
+                if raw.dtype.kind in "fib":
+                    series.append(pl.Series(name, raw).set(pl.Series(mask), None))
+                else:
+                    series.append(pl.Series(name, [None if m else v for v, m in zip(raw.tolist(), mask.tolist())]))
+            elif a.dtype == object:
+                series.append(pl.Series(name, a.tolist()))
+            else:
+                series.append(pl.Series(name, a))
+        return pl.DataFrame(series)
+
+
+def _rows(cols: Mapping[str, np.ndarray]) -> int:
+    return len(next(iter(cols.values()))) if cols else 0
+
+
+def _result(native: Tuple[Dict[str, Any], Dict[str, Any]], main: Optional[str] = None) -> Result:
+    values, tables = native
+    return Result(values, tables, main)
+
+
+# --- arguments -----------------------------------------------------------------------------
+
+
+def _winds(spec: Any, what: str = "wind_m_per_s") -> str:
+    """Wind speeds as the CLI writes them: a 2-tuple (a, b) is the range a:b, a list the speeds."""
+    if isinstance(spec, str):
+        return spec
+    if isinstance(spec, tuple) and len(spec) == 2:
+        return f"{_number(spec[0], what)}:{_number(spec[1], what)}"
+    try:
+        speeds = [_number(v, what) for v in spec]
+    except TypeError:
+        raise TypeError(
+            f"{what} = {spec!r} is invalid: give a range (a, b), a list of speeds or the CLI's text"
+        ) from None
+    return ",".join(speeds)
+
+
+def _number(v: Any, what: str) -> str:
+    """A number as text that reads back exactly (8.0 as "8", as a user writes it on the CLI)."""
+    try:
+        f = float(v)
+    except (TypeError, ValueError):
+        raise TypeError(f"{what}: {v!r} is not a number") from None
+    return str(int(f)) if f.is_integer() and abs(f) < 1e15 else repr(f)
+
+
+def _design(design: Mapping[str, Any]) -> Dict[str, Any]:
+    return {k: (os.fspath(v) if k in ("config", "wind_profile") and v is not None else v) for k, v in design.items()}
+
+
+def _document(fn: Callable[..., Any], doc_extra: str = DESIGN_DOC) -> Callable[..., Any]:
+    fn.__doc__ = (fn.__doc__ or "") + doc_extra
+    return fn
+
+
+# --- one design ----------------------------------------------------------------------------
+
+
+@_document
+def ascent(*, method: str = "continuous", **design: Unpack[Design]) -> Result:
+    """The ascent of one balloon as tether is paid out (``aerostat ascent --json``).
+
+    Paper Algorithm 1: the equilibrium (Eqs 7-25) at each released length up to L_max, where the
+    tether meets the ground tangentially; the maximum altitude H_max.
+
+    Args:
+        method: tether solver, "continuous" (the K -> 0 ODE, default) or "segments" (the
+            paper's segment march with segment length K).
+
+    Returns:
+        ``summary``: max_altitude_m, max_length_m, drift_at_max_length_m, max_tension_n,
+        max_stress_pa, min_safety_factor, limit, … ; table ``path`` (main): tether_length_m,
+        altitude_m, drift_m, tension_top_n, tension_ground_n, stress_max_pa, deformed_length_m.
+    """
+    return _result(_native.ascent_doc(_design(design), method), "path")
+
+
+@_document
+def profile(
+    length_m: float,
+    *,
+    method: str = "continuous",
+    nearest_step: bool = False,
+    node_spacing_m: float = 1.0,
+    **design: Unpack[Design],
+) -> Result:
+    """The equilibrium at one released tether length (``aerostat profile --json``).
+
+    Args:
+        length_m: released (unstretched) tether length L [m], within [0, L_max].
+        method: "continuous" (default) or "segments".
+        nearest_step: HATASIM compatibility: the stepped ascent's step nearest to length_m
+            instead of the exact length (segments only).
+        node_spacing_m: spacing of the continuous method's node table [m] (segments: every
+            segment).
+
+    Returns:
+        ``summary``: altitude_m, drift_m, tension_top_n, tension_ground_n, angle_top_rad,
+        angle_ground_rad, stress_max_pa, safety_factor, deformed_length_m, net_lift_n,
+        balloon_drag_n, … ; table ``nodes`` (main): arc_length_m, drift_m, altitude_m,
+        tension_n, angle_rad, stress_pa, from the balloon down to the anchor.
+    """
+    return _result(
+        _native.profile_doc(_design(design), float(length_m), method, bool(nearest_step), float(node_spacing_m)),
+        "nodes",
+    )
+
+
+@_document
+def verify(length_m: float, *, elements: int = 40, vertical_start: bool = False, **design: Unpack[Design]) -> Result:
+    """One released length with the segment, continuous and finite-element models (paper §4;
+    ``aerostat verify --json``).
+
+    Args:
+        length_m: released tether length L [m], within (0, L_max].
+        elements: finite elements of equal unstretched length, 1-2000 (Eqs 27-37).
+        vertical_start: start the FE Newton iteration from the vertical hanging tether instead
+            of the continuous solution (slower; the same equilibrium).
+
+    Returns:
+        ``summary``: tether_length_m, ``methods`` (segments, continuous, fem: altitude_m,
+        drift_m, tension_top_n, tension_ground_n, …), ``gaps`` between each pair (shape_m,
+        tension_percent), max_shape_gap_m, max_tension_gap_percent.
+    """
+    return _result(_native.verify_doc(_design(design), float(length_m), int(elements), bool(vertical_start)))
+
+
+@_document
+def envelope(
+    diameter_m: Optional[float] = None,
+    tether_length_m: Optional[float] = None,
+    *,
+    wind_m_per_s: Any = (1.0, 8.0),
+    samples: int = 21,
+    **design: Unpack[Design],
+) -> Result:
+    """One design (D, L) across a range of wind speeds (``aerostat envelope --json``): where it
+    flies, how far it drifts, how hard it pulls; grounded (L > L_max) where the wind is too strong.
+
+    Args:
+        diameter_m: balloon diameter D [m] (default: the config's, Table 1: 5).
+        tether_length_m: released tether length L [m] (required).
+        wind_m_per_s: reference wind speeds [m/s] at reference_height_m: a range ``(a, b)`` of
+            ``samples`` evenly spaced speeds, a list of speeds, or the CLI's text ("1:8", "1,2,5").
+        samples: speeds of a range.
+
+    Returns:
+        ``summary``: ``design`` (diameter_m, tether_length_m, reference_height_m, model) and
+        ``worst`` (each quantity's worst value and the speed where it occurs); table ``rows``
+        (main): wind_speed_m_per_s, status (free/grounded), altitude_m, drift_m, tension_top_n,
+        tension_ground_n, stress_max_pa, safety_factor, max_length_m, max_altitude_m.
+    """
+    if tether_length_m is None:
+        raise TypeError("envelope() needs tether_length_m [m]")
+    d = _design(design)
+    if diameter_m is not None:
+        d["diameter_m"] = diameter_m
+    return _result(_native.envelope_doc(d, float(tether_length_m), _winds(wind_m_per_s), int(samples)), "rows")
+
+
+# --- databases -----------------------------------------------------------------------------
+
+
+def _progress_printer(what: str) -> Callable[[int, int], None]:
+    def show(done: int, total: int) -> None:
+        end = "\n" if done >= total else ""
+        print(f"\raerostat: {done}/{total} {what}", end=end, file=sys.stderr, flush=True)
+
+    return show
+
+
+def _progress(progress: Union[bool, Callable[[int, int], Any], None], what: str) -> Optional[Callable[[int, int], Any]]:
+    if progress is True:
+        return _progress_printer(what)
+    if progress in (False, None):
+        return None
+    if not callable(progress):
+        raise TypeError("progress must be True, False or a callable progress(done, total)")
+    return progress
+
+
+@_document
+def build(
+    path: Union[str, "os.PathLike[str]"] = "data/design.parquet",
+    *,
+    d_min_m: Optional[float] = None,
+    d_max_m: float = 10.0,
+    d_step_m: float = 0.01,
+    length_samples: int = 101,
+    wind_m_per_s: Any = None,
+    wind_samples: int = 8,
+    threads: Optional[int] = None,
+    progress: Union[bool, Callable[[int, int], Any]] = False,
+    **design: Unpack[Design],
+) -> Dict[str, Any]:
+    """Build a design database (``aerostat build``): the parallel sweep over diameter x
+    normalised length u = L / L_max(D), written to Parquet atomically.
+
+    Uses every core (or ``threads``) without holding the GIL. Ctrl-C (KeyboardInterrupt) stops
+    it within a few diameters and leaves no file behind.
+
+    Args:
+        path: output Parquet file.
+        d_min_m: smallest diameter [m] (default: the smallest that flies, rounded up to the
+            step: 2.63 for Table 1).
+        d_max_m: largest diameter [m].   d_step_m: diameter step [m].
+        length_samples: samples of u in [0, 1] per diameter.
+        wind_m_per_s: a wind axis (every cell at each reference speed [m/s]): a range ``(a, b)``
+            of ``wind_samples`` speeds, a list of speeds, or the CLI's text.
+        threads: worker threads (default: all cores).
+        progress: True to print progress on stderr, or a callable ``progress(done, total)``
+            (diameters), called from the calling thread.
+
+    Returns:
+        A dict: path, rows, failed, grounded, diameters, length_samples, d_min_m, d_max_m,
+        d_step_m, wind_axis_m_per_s, build_seconds.
+    """
+    winds = None if wind_m_per_s is None else _winds(wind_m_per_s)
+    return _native.build(
+        os.fspath(path),
+        _design(design),
+        None if d_min_m is None else float(d_min_m),
+        float(d_max_m),
+        float(d_step_m),
+        int(length_samples),
+        winds,
+        int(wind_samples),
+        None if threads is None else int(threads),
+        _progress(progress, "diameters"),
+    )
+
+
+def open(path: Union[str, "os.PathLike[str]"] = "data/design.parquet") -> "Database":  # noqa: A001
+    """Open a design database (a Parquet file or a directory of shards) built by
+    :func:`build` or ``aerostat build``. Its footer is checked; the answers use the parameters
+    it was built with.
+
+    Raises:
+        DatabaseError: no database there, or a file that is not one.
+    """
+    return Database(path)
+
+
+_LIMITS = ("max_stress_pa", "min_safety_factor", "max_diameter_m", "max_length_m")
+
+
+def _limit(v: Optional[float], name: str) -> Optional[float]:
+    if v is None:
+        return None
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} = {v!r} is invalid: must be a number") from None
+
+
+class Database:
+    """A design database: inverse design (``query``, ``batch``) and, for a database with a
+    wind axis, robust design over a wind range (``design``).
+
+    Attributes:
+        path: where it is.
+        metadata: parameters, grid, build time and wind axis, as stored in its footer.
+        wind_axis_m_per_s: the reference wind speeds of a wind-axis database (else None).
+    """
+
+    def __init__(self, path: Union[str, "os.PathLike[str]"] = "data/design.parquet"):
+        self.path: str = os.fspath(path)
+        self._db = _native.Database(self.path)
+        self.metadata: Dict[str, Any] = self._db.metadata()
+        self.wind_axis_m_per_s: Optional[List[float]] = self.metadata.get("wind_axis_m_per_s")
+
+    def __repr__(self) -> str:
+        grid = self.metadata.get("grid", {})
+        axis = f", wind axis {self.wind_axis_m_per_s} m/s" if self.wind_axis_m_per_s else ""
+        return (
+            f"<aerostat.Database {self.path!r}: D {grid.get('d_min_m')}–{grid.get('d_max_m')} m "
+            f"step {grid.get('d_step_m')} × {grid.get('length_samples')} lengths{axis}>"
+        )
+
+    def query(
+        self,
+        *,
+        drift_m: Optional[float] = None,
+        altitude_m: Optional[float] = None,
+        diameter_m: Optional[float] = None,
+        tether_length_m: Optional[float] = None,
+        max_stress_pa: Optional[float] = None,
+        min_safety_factor: Optional[float] = None,
+        max_diameter_m: Optional[float] = None,
+        max_length_m: Optional[float] = None,
+        metric: str = "euclidean",
+        wind_speed_m_per_s: Optional[float] = None,
+    ) -> Result:
+        """Inverse design (``aerostat query --json``): give two of drift_m X [m], altitude_m
+        H [m above ground], diameter_m D [m], tether_length_m L [m]; get the other two — from
+        the isolines of the database, refined on the model.
+
+        Args:
+            max_stress_pa, min_safety_factor, max_diameter_m, max_length_m: constraints [Pa],
+                [-], [m], [m].
+            metric: distance of the nearest design when none is exact, "euclidean" [m] or
+                "relative" (each quantity relative to its target).
+            wind_speed_m_per_s: the reference wind speed to answer at (a wind-axis database
+                only; one of its speeds).
+
+        Returns:
+            ``summary``: status ("exact" or "nearest"), target; table ``solutions`` (main):
+            diameter_m, tether_length_m, drift_m, altitude_m, distance_m, stresses, ….
+
+        Raises:
+            ValueError: not two targets, or a bad value. InfeasibleError: nothing within the
+            constraints.
+        """
+        target = [_limit(v, n) for v, n in ((drift_m, "drift_m"), (altitude_m, "altitude_m"), (diameter_m, "diameter_m"), (tether_length_m, "tether_length_m"))]
+        limits = [_limit(v, n) for v, n in zip((max_stress_pa, min_safety_factor, max_diameter_m, max_length_m), _LIMITS)]
+        return _result(
+            self._db.query_doc(target, limits, metric, _limit(wind_speed_m_per_s, "wind_speed_m_per_s")),
+            "solutions",
+        )
+
+    def batch(
+        self,
+        targets: Any,
+        *,
+        max_stress_pa: Optional[float] = None,
+        min_safety_factor: Optional[float] = None,
+        max_diameter_m: Optional[float] = None,
+        max_length_m: Optional[float] = None,
+        metric: str = "euclidean",
+        wind_speed_m_per_s: Optional[float] = None,
+        progress: Union[bool, Callable[[int, int], Any]] = False,
+    ) -> Result:
+        """Inverse design for every row of a target list (``aerostat batch --json``), in
+        parallel, in input order. One bad row is that row's error; the rest still run.
+
+        Args:
+            targets: a pandas or polars DataFrame, a dict of columns, or the path of a CSV file,
+                with columns drift_m, altitude_m, diameter_m, tether_length_m (two per row),
+                optional id and per-row limits max_stress_pa, min_safety_factor, max_diameter_m,
+                max_length_m. Other columns are the caller's: they are kept, after the results.
+            max_stress_pa, min_safety_factor, max_diameter_m, max_length_m: limits for rows
+                that give none.
+            metric, wind_speed_m_per_s: as in :meth:`query`.
+            progress: True to print progress on stderr, or a callable ``progress(done, total)``.
+
+        Returns:
+            Table ``rows`` (main), one per target row: id, target_drift_m, …, status (exact,
+            nearest, infeasible or error), diameter_m, tether_length_m, drift_m, altitude_m,
+            distance_m, tension_top_n, stress_max_pa, safety_factor, refine_iterations,
+            n_solutions, error — then the caller's other columns.
+
+        Ctrl-C (KeyboardInterrupt) stops it within a chunk of rows.
+        """
+        header, rows, extras = _target_cells(targets)
+        limits = [_limit(v, n) for v, n in zip((max_stress_pa, min_safety_factor, max_diameter_m, max_length_m), _LIMITS)]
+        result = _result(
+            self._db.batch_doc(
+                header,
+                rows,
+                limits,
+                metric,
+                _limit(wind_speed_m_per_s, "wind_speed_m_per_s"),
+                _progress(progress, "rows"),
+            ),
+            "rows",
+        )
+        table = result.tables.setdefault("rows", {})
+        for name, column in extras.items():
+            key = name if name not in table else f"input_{name}"
+            table[key] = column
+        return result
+
+    def design(
+        self,
+        *,
+        wind_m_per_s: Optional[Tuple[float, float]] = None,
+        min_altitude_m: Optional[float] = None,
+        max_altitude_m: Optional[float] = None,
+        min_drift_m: Optional[float] = None,
+        max_drift_m: Optional[float] = None,
+        max_stress_pa: Optional[float] = None,
+        min_safety_factor: Optional[float] = None,
+        max_diameter_m: Optional[float] = None,
+        max_length_m: Optional[float] = None,
+        allow_grounded: bool = False,
+        objective: str = "diameter",
+    ) -> Result:
+        """Robust inverse design (``aerostat design --json``): the smallest balloon (or shortest
+        tether) meeting every requirement at every wind speed of a range, seeded by this
+        wind-axis database and refined on the model.
+
+        Args:
+            wind_m_per_s: the reference wind range ``(a, b)`` [m/s] (default: the database's
+                axis, which must run from a to b).
+            min_altitude_m, max_altitude_m: altitude bounds [m above ground] at every wind.
+            min_drift_m, max_drift_m: drift bounds [m].
+            max_stress_pa, min_safety_factor: tether stress [Pa] and safety factor [-] limits.
+            max_diameter_m, max_length_m: the largest balloon and longest tether [m].
+            allow_grounded: accept a design whose tether grounds (L > L_max) at some wind.
+            objective: "diameter" (smallest balloon, then shortest tether) or "length".
+
+        Returns:
+            ``summary``: status (feasible/infeasible), design (diameter_m, tether_length_m),
+            winds_m_per_s; tables ``binding`` and ``worst`` (requirement, wind_speed_m_per_s,
+            value, limit, margin) and ``envelope`` (main; the answer at 21 speeds).
+        """
+        if wind_m_per_s is None:
+            if not self.wind_axis_m_per_s:
+                raise ValueError(f"{self.path} has no wind axis: build one with aerostat.build(path, wind_m_per_s=(a, b))")
+            lo, hi = self.wind_axis_m_per_s[0], self.wind_axis_m_per_s[-1]
+        else:
+            if not (isinstance(wind_m_per_s, (tuple, list)) and len(wind_m_per_s) == 2):
+                raise TypeError(f"wind_m_per_s = {wind_m_per_s!r} is invalid: give a range (a, b) [m/s]")
+            lo, hi = (float(_limit(v, "wind_m_per_s")) for v in wind_m_per_s)
+        names = ("min_altitude_m", "max_altitude_m", "min_drift_m", "max_drift_m", "max_stress_pa", "min_safety_factor", "max_diameter_m", "max_length_m")
+        values = (min_altitude_m, max_altitude_m, min_drift_m, max_drift_m, max_stress_pa, min_safety_factor, max_diameter_m, max_length_m)
+        limits = [_limit(v, n) for v, n in zip(values, names)]
+        return _result(self._db.design_doc(lo, hi, limits, bool(allow_grounded), objective), "envelope")
+
+
+# --- target lists --------------------------------------------------------------------------
+
+
+def _cell(v: Any) -> str:
+    """A target-list cell as the CSV text the CLI would read (numbers exactly, missing empty)."""
+    if v is None:
+        return ""
+    if isinstance(v, str):
+        return v
+    if isinstance(v, (bool, np.bool_)):
+        return str(bool(v))
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        f = float(v)
+        return "" if math.isnan(f) else repr(f)
+    if type(v).__name__ in ("NAType", "NaTType"):
+        return ""
+    return str(v)
+
+
+def _columns_of(targets: Any) -> Tuple[List[str], Callable[[str], list], Callable[[str], np.ndarray]]:
+    """The column names of a DataFrame or dict of columns, their cells and their arrays."""
+    if isinstance(targets, Mapping):
+        names = [str(k) for k in targets]
+        return names, lambda n: list(targets[n]), lambda n: np.asarray(targets[n])
+    columns = getattr(targets, "columns", None)
+    if columns is None:
+        raise TypeError(
+            f"targets: {type(targets).__name__} is not a target list: give a pandas or polars "
+            "DataFrame, a dict of columns, or a CSV path"
+        )
+    names = [str(c) for c in columns]
+
+    def cells(n: str) -> list:
+        c = targets[n]
+        return c.to_list() if hasattr(c, "to_list") else list(c)
+
+    return names, cells, lambda n: targets[n].to_numpy()
+
+
+def _text_column(cells: List[str]) -> np.ndarray:
+    """A CSV column kept for the caller: numbers when every non-empty cell is one."""
+    try:
+        values = [float(c) if c != "" else math.nan for c in cells]
+    except ValueError:
+        a = np.empty(len(cells), dtype=object)
+        a[:] = cells
+        return a
+    if any(c == "" for c in cells):
+        return np.ma.MaskedArray(np.array(values), mask=[c == "" for c in cells])
+    return np.array(values)
+
+
+def _target_cells(targets: Any) -> Tuple[List[str], List[List[str]], Dict[str, np.ndarray]]:
+    """(header, rows of cells, the caller's other columns) of a target list."""
+    known = set(_native.batch_columns())
+    if isinstance(targets, (str, os.PathLike)):
+        header, rows = _native.read_csv_cells(os.fspath(targets))
+        extras = {
+            h: _text_column([r[k] if k < len(r) else "" for r in rows])
+            for k, h in enumerate(header)
+            if h not in known
+        }
+        return header, rows, extras
+    names, cells, array = _columns_of(targets)
+    used = [n for n in names if n in known]
+    columns = [[_cell(v) for v in cells(n)] for n in used]
+    n_rows = len(columns[0]) if columns else (len(cells(names[0])) if names else 0)
+    rows = [list(r) for r in zip(*columns)] if columns else [[] for _ in range(n_rows)]
+    extras = {n: array(n) for n in names if n not in known}
+    return used, rows, extras

@@ -1,0 +1,207 @@
+//! Between Python objects and the library's: the design keywords into
+//! [`aerostat::config::Overrides`], documents and JSON values into Python objects.
+
+use std::path::PathBuf;
+
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyByteArray, PyDict, PyList, PyTuple};
+use pyo3::IntoPyObjectExt;
+
+use aerostat::config::{ModelProfile, Overrides};
+
+use crate::columns::{Column, Document, Table, Values};
+
+/// The design keywords, every one of them a CLI design flag without its dashes.
+pub const DESIGN_KEYWORDS: [&str; 22] = [
+    "config",
+    "model",
+    "diameter_m",
+    "envelope_mass_kg",
+    "payload_mass_kg",
+    "tether_diameter_m",
+    "tether_density_kg_per_m3",
+    "elastic_modulus_pa",
+    "failure_strength_pa",
+    "wind_speed_m_per_s",
+    "reference_height_m",
+    "shear_exponent",
+    "wind_profile",
+    "ground_altitude_m",
+    "segment_length_m",
+    "initial_step_m",
+    "step_factor",
+    "min_step_m",
+    "ground_tolerance_m",
+    "ode_relative_tolerance",
+    "path_tolerance_m",
+    "method",
+];
+
+/// The design given as keywords (`None` values are absent).
+pub fn overrides(design: &Bound<'_, PyDict>) -> PyResult<Overrides> {
+    let mut o = Overrides::default();
+    for (key, value) in design.iter() {
+        let key: String = key.extract()?;
+        if value.is_none() {
+            continue;
+        }
+        let number = |slot: &mut Option<f64>| -> PyResult<()> {
+            let v: f64 = value.extract().map_err(|_| {
+                PyTypeError::new_err(format!(
+                    "{key} = {} is invalid: must be a number",
+                    value.repr().map(|r| r.to_string()).unwrap_or_default()
+                ))
+            })?;
+            *slot = Some(v);
+            Ok(())
+        };
+        match key.as_str() {
+            "config" => o.config_file = Some(value.extract::<PathBuf>()?),
+            "wind_profile" => o.wind_profile = Some(value.extract::<PathBuf>()?),
+            "model" => {
+                let name: String = value.extract()?;
+                o.model = Some(match name.as_str() {
+                    "hatasim" => ModelProfile::Hatasim,
+                    "paper" => ModelProfile::Paper,
+                    _ => {
+                        return Err(PyValueError::new_err(format!(
+                            "model = {name:?} is invalid: must be \"hatasim\" or \"paper\""
+                        )))
+                    }
+                });
+            }
+            "diameter_m" => number(&mut o.diameter_m)?,
+            "envelope_mass_kg" => number(&mut o.envelope_mass_kg)?,
+            "payload_mass_kg" => number(&mut o.payload_mass_kg)?,
+            "tether_diameter_m" => number(&mut o.tether_diameter_m)?,
+            "tether_density_kg_per_m3" => number(&mut o.tether_density_kg_per_m3)?,
+            "elastic_modulus_pa" => number(&mut o.elastic_modulus_pa)?,
+            "failure_strength_pa" => number(&mut o.failure_strength_pa)?,
+            "wind_speed_m_per_s" => number(&mut o.wind_speed_m_per_s)?,
+            "reference_height_m" => number(&mut o.reference_height_m)?,
+            "shear_exponent" => number(&mut o.shear_exponent)?,
+            "ground_altitude_m" => number(&mut o.ground_altitude_m)?,
+            "segment_length_m" => number(&mut o.segment_length_m)?,
+            "initial_step_m" => number(&mut o.initial_step_m)?,
+            "step_factor" => number(&mut o.step_factor)?,
+            "min_step_m" => number(&mut o.min_step_m)?,
+            "ground_tolerance_m" => number(&mut o.ground_tolerance_m)?,
+            "ode_relative_tolerance" => number(&mut o.ode_relative_tolerance)?,
+            "path_tolerance_m" => number(&mut o.path_tolerance_m)?,
+            _ => {
+                return Err(PyTypeError::new_err(format!(
+                    "unknown design keyword {key:?} (known: {})",
+                    DESIGN_KEYWORDS[..21].join(", ")
+                )))
+            }
+        }
+    }
+    Ok(o)
+}
+
+/// A JSON value as a Python object (numbers keep their exact value).
+pub fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    use serde_json::Value as J;
+    match v {
+        J::Null => Ok(py.None().into_bound(py)),
+        J::Bool(b) => b.into_bound_py_any(py),
+        J::Number(n) => {
+            if let Some(i) = n.as_i64() {
+                i.into_bound_py_any(py)
+            } else if let Some(u) = n.as_u64() {
+                u.into_bound_py_any(py)
+            } else {
+                n.as_f64().unwrap_or(f64::NAN).into_bound_py_any(py)
+            }
+        }
+        J::String(s) => s.into_bound_py_any(py),
+        J::Array(items) => {
+            let list = PyList::empty(py);
+            for item in items {
+                list.append(json_to_py(py, item)?)?;
+            }
+            Ok(list.into_any())
+        }
+        J::Object(map) => {
+            let dict = PyDict::new(py);
+            for (k, item) in map {
+                dict.set_item(k, json_to_py(py, item)?)?;
+            }
+            Ok(dict.into_any())
+        }
+    }
+}
+
+fn le_bytes<const N: usize, T>(values: &[T], bytes: impl Fn(&T) -> [u8; N]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(values.len() * N);
+    for v in values {
+        out.extend_from_slice(&bytes(v));
+    }
+    out
+}
+
+/// One column as `(name, kind, data, valid)`: kind `f8`/`i8`/`b1` with little-endian bytes
+/// (a `bytearray`), `str`/`obj` with a list, `null` with the row count; `valid` is a
+/// `bytearray` of 0/1 per row when a cell is missing, else None.
+fn column<'py>(py: Python<'py>, c: &Column, rows: usize) -> PyResult<Bound<'py, PyTuple>> {
+    let (kind, data): (&str, Bound<'py, PyAny>) = match &c.values {
+        Values::Empty => ("null", rows.into_bound_py_any(py)?),
+        Values::F64(v) => (
+            "f8",
+            PyByteArray::new(py, &le_bytes(v, |x| x.to_le_bytes())).into_any(),
+        ),
+        Values::I64(v) => (
+            "i8",
+            PyByteArray::new(py, &le_bytes(v, |x| x.to_le_bytes())).into_any(),
+        ),
+        Values::Bool(v) => (
+            "b1",
+            PyByteArray::new(py, &le_bytes(v, |&x| [u8::from(x)])).into_any(),
+        ),
+        Values::Str(v) => ("str", PyList::new(py, v)?.into_any()),
+        Values::Json(v) => {
+            let list = PyList::empty(py);
+            for item in v {
+                list.append(json_to_py(py, item)?)?;
+            }
+            ("obj", list.into_any())
+        }
+    };
+    let valid = if c.has_missing() {
+        PyByteArray::new(py, &le_bytes(&c.valid, |&x| [u8::from(x)])).into_any()
+    } else {
+        py.None().into_bound(py)
+    };
+    PyTuple::new(
+        py,
+        [
+            c.name.as_str().into_bound_py_any(py)?,
+            kind.into_bound_py_any(py)?,
+            data,
+            valid,
+        ],
+    )
+}
+
+fn table<'py>(py: Python<'py>, t: &Table) -> PyResult<Bound<'py, PyAny>> {
+    let cols = PyList::empty(py);
+    for c in &t.columns {
+        cols.append(column(py, c, t.rows)?)?;
+    }
+    (t.rows, cols).into_bound_py_any(py)
+}
+
+/// A document as `(values, tables)`: a dict of its plain fields and a dict of its tables,
+/// each `(rows, [column, …])`.
+pub fn document<'py>(py: Python<'py>, d: &Document) -> PyResult<Bound<'py, PyAny>> {
+    let values = PyDict::new(py);
+    for (k, v) in &d.values {
+        values.set_item(k, json_to_py(py, v)?)?;
+    }
+    let tables = PyDict::new(py);
+    for (k, t) in &d.tables {
+        tables.set_item(k, table(py, t)?)?;
+    }
+    (values, tables).into_bound_py_any(py)
+}

@@ -1,0 +1,675 @@
+//! `aerostat._native`: the aerostat library bound for Python with PyO3. The Python package
+//! `aerostat` (python/aerostat/__init__.py) wraps these functions with keyword signatures,
+//! docstrings and result objects; nothing here is a second implementation of the model — each
+//! function resolves the design as the CLI does (`aerostat::config::Overrides`), calls the same
+//! library function and hands back the same document the CLI's `--json` prints, split into plain
+//! values and column tables ([`columns::Document`]).
+//!
+//! Long calls (`build`, `Database.batch`) run on a worker thread while the calling thread waits
+//! without the GIL and checks for signals every 50 ms: Ctrl-C stops them within a chunk of work
+//! and nothing is written. Every call releases the GIL while it computes. A panic becomes
+//! `aerostat.AerostatError`, never a crash of the interpreter.
+
+mod columns;
+mod convert;
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Condvar, Mutex};
+use std::time::Duration;
+
+use pyo3::exceptions::{PyException, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use aerostat::config::{parse_wind_speeds, Config};
+use aerostat::design::Column;
+use aerostat::query::batch::{self as qbatch, Targets};
+use aerostat::query::{Constraints, Engine, Metric, Query, Target};
+use aerostat::robust::{self, DesignDoc, Objective, Requirements, Seeds};
+use aerostat::store::{self, DbMetadata, DesignTable};
+use aerostat::{ascent, envelope, Method, Model};
+
+use columns::Document;
+use convert::{document, json_to_py, overrides};
+
+pyo3::create_exception!(
+    _native,
+    AerostatError,
+    PyException,
+    "A failure of aerostat that is not bad input: a solver that did not converge, a corrupt or mismatched database, a file that cannot be read or written."
+);
+pyo3::create_exception!(
+    _native,
+    SolverError,
+    AerostatError,
+    "A numerical method did not converge."
+);
+pyo3::create_exception!(
+    _native,
+    DatabaseError,
+    AerostatError,
+    "A design database that is missing, corrupt, or does not match the question."
+);
+pyo3::create_exception!(
+    _native,
+    InfeasibleError,
+    AerostatError,
+    "A valid question that no design answers within the constraints."
+);
+
+/// The Python exception of a library error, with the message the CLI prints after `error: `.
+fn py_err(e: aerostat::Error) -> PyErr {
+    use aerostat::Error as E;
+    let text = e.to_string().trim_end().to_owned();
+    match e {
+        E::InvalidParameter { .. }
+        | E::AltitudeOutOfRange { .. }
+        | E::BalloonTooSmall { .. }
+        | E::TetherTooHeavy { .. }
+        | E::LengthBeyondMax { .. }
+        | E::Config(_)
+        | E::InvalidQuestion(_) => PyValueError::new_err(text),
+        E::NoConvergence { .. } => SolverError::new_err(text),
+        E::NoFeasibleDesign { .. } => InfeasibleError::new_err(text),
+        E::Database(_) => DatabaseError::new_err(text),
+        E::Cancelled(_) => pyo3::exceptions::PyKeyboardInterrupt::new_err(text),
+        _ => AerostatError::new_err(text),
+    }
+}
+
+/// Run `f` (without the GIL), turning a panic into `AerostatError`.
+fn guarded<T: Send>(py: Python<'_>, f: impl FnOnce() -> aerostat::Result<T> + Send) -> PyResult<T> {
+    match py.detach(|| catch_unwind(AssertUnwindSafe(f))) {
+        Ok(r) => r.map_err(py_err),
+        Err(panic) => Err(panic_err(panic)),
+    }
+}
+
+fn panic_err(panic: Box<dyn std::any::Any + Send>) -> PyErr {
+    let what = panic
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into());
+    AerostatError::new_err(format!(
+        "internal error (a bug in aerostat, please report it): {what}"
+    ))
+}
+
+/// Run `work` on a worker thread while this thread waits without the GIL, checks for signals
+/// and reports progress every 50 ms. On a signal (KeyboardInterrupt) `cancel` is set, the worker
+/// stops at its next check and the signal's exception is raised.
+fn interruptible<T: Send>(
+    py: Python<'_>,
+    progress: Option<&Bound<'_, PyAny>>,
+    total: usize,
+    work: impl FnOnce(&AtomicBool, &AtomicUsize) -> aerostat::Result<T> + Send,
+) -> PyResult<T> {
+    let cancel = AtomicBool::new(false);
+    let done = AtomicUsize::new(0);
+    // the worker's "finished", which the waiting thread sleeps on
+    let finished = (Mutex::new(false), Condvar::new());
+    std::thread::scope(|s| {
+        let worker = s.spawn(|| {
+            let r = catch_unwind(AssertUnwindSafe(|| work(&cancel, &done)));
+            *finished.0.lock().unwrap_or_else(|p| p.into_inner()) = true;
+            finished.1.notify_all();
+            r
+        });
+        let mut reported = usize::MAX;
+        let stop: Option<PyErr> = loop {
+            let over = py.detach(|| {
+                let guard = finished.0.lock().unwrap_or_else(|p| p.into_inner());
+                let (guard, _) = finished
+                    .1
+                    .wait_timeout_while(guard, Duration::from_millis(50), |f| !*f)
+                    .unwrap_or_else(|p| p.into_inner());
+                *guard
+            });
+            if let Some(cb) = progress {
+                let n = done.load(Ordering::Relaxed);
+                if n != reported {
+                    reported = n;
+                    if let Err(e) = cb.call1((n, total)) {
+                        break Some(e);
+                    }
+                }
+            }
+            if over {
+                break None;
+            }
+            if let Err(e) = py.check_signals() {
+                break Some(e);
+            }
+        };
+        if stop.is_some() {
+            cancel.store(true, Ordering::Relaxed);
+        }
+        let joined = py.detach(|| worker.join());
+        if let Some(e) = stop {
+            return Err(e);
+        }
+        match joined {
+            Ok(Ok(r)) => r.map_err(py_err),
+            Ok(Err(panic)) | Err(panic) => Err(panic_err(panic)),
+        }
+    })
+}
+
+fn method(name: &str) -> PyResult<Method> {
+    match name {
+        "continuous" => Ok(Method::Continuous),
+        "segments" => Ok(Method::Segments),
+        _ => Err(PyValueError::new_err(format!(
+            "method = {name:?} is invalid: must be \"continuous\" or \"segments\""
+        ))),
+    }
+}
+
+fn metric(name: &str) -> PyResult<Metric> {
+    match name {
+        "euclidean" => Ok(Metric::Euclidean),
+        "relative" => Ok(Metric::Relative),
+        _ => Err(PyValueError::new_err(format!(
+            "metric = {name:?} is invalid: must be \"euclidean\" or \"relative\""
+        ))),
+    }
+}
+
+/// The ascent (`aerostat ascent --json`): `(values, tables)` with `summary` and `path`.
+#[pyfunction]
+fn ascent_doc<'py>(
+    py: Python<'py>,
+    design: &Bound<'py, PyDict>,
+    method_name: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let o = overrides(design)?;
+    let m = method(method_name)?;
+    let doc = guarded(py, || {
+        let config = o.resolve()?;
+        let model = Model::new(&config)?;
+        Ok(Document::of(&ascent::ascent(&model, m)?))
+    })?;
+    document(py, &doc)
+}
+
+/// The equilibrium at one length (`aerostat profile --json`): `summary` and `nodes`.
+#[pyfunction]
+fn profile_doc<'py>(
+    py: Python<'py>,
+    design: &Bound<'py, PyDict>,
+    length_m: f64,
+    method_name: &str,
+    nearest_step: bool,
+    node_spacing_m: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let o = overrides(design)?;
+    let m = method(method_name)?;
+    if nearest_step && m != Method::Segments {
+        return Err(PyValueError::new_err(
+            "nearest_step applies to method=\"segments\" only (the continuous method solves for the exact length)",
+        ));
+    }
+    let fewest_m = length_m / 1e6;
+    if !(node_spacing_m.is_finite() && node_spacing_m > 0.0 && node_spacing_m >= fewest_m) {
+        return Err(PyValueError::new_err(format!(
+            "node_spacing_m = {} is invalid: must be finite, > 0 and ≥ {} m (at most 1000000 nodes along length_m = {} m)",
+            aerostat::error::number(node_spacing_m),
+            aerostat::error::number(fewest_m),
+            aerostat::error::number(length_m)
+        )));
+    }
+    let lookup = if nearest_step {
+        ascent::Lookup::NearestStep
+    } else {
+        ascent::Lookup::Root
+    };
+    let doc = guarded(py, || {
+        let config = o.resolve()?;
+        let model = Model::new(&config)?;
+        let s = ascent::profile(&model, m, length_m, lookup, node_spacing_m)?;
+        #[derive(serde::Serialize)]
+        struct Doc {
+            summary: ascent::ProfileSummary,
+            nodes: Vec<ascent::NodeRow>,
+        }
+        Ok(Document::of(&Doc {
+            summary: ascent::ProfileSummary::new(&config, &model, m, &s),
+            nodes: ascent::node_rows(&model, &s),
+        }))
+    })?;
+    document(py, &doc)
+}
+
+/// The three tether models at one length (`aerostat verify --json`).
+#[pyfunction]
+fn verify_doc<'py>(
+    py: Python<'py>,
+    design: &Bound<'py, PyDict>,
+    length_m: f64,
+    elements: usize,
+    vertical_start: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let o = overrides(design)?;
+    let doc = guarded(py, || {
+        let config = o.resolve()?;
+        let model = Model::new(&config)?;
+        let options = aerostat::fem::FemOptions {
+            elements,
+            start: if vertical_start {
+                aerostat::fem::Start::Vertical
+            } else {
+                aerostat::fem::Start::Continuous
+            },
+            ..Default::default()
+        };
+        let c = aerostat::verify::compare(&model, length_m, &options)?;
+        Ok(Document::of(&c.verification))
+    })?;
+    document(py, &doc)
+}
+
+/// One design across wind speeds (`aerostat envelope --json`): `design`, `rows`, `worst`.
+#[pyfunction]
+fn envelope_doc<'py>(
+    py: Python<'py>,
+    design: &Bound<'py, PyDict>,
+    tether_length_m: f64,
+    winds: &str,
+    samples: usize,
+) -> PyResult<Bound<'py, PyAny>> {
+    let o = overrides(design)?;
+    let winds = winds.to_owned();
+    let doc = guarded(py, || {
+        let config = o.resolve()?;
+        let speeds = parse_wind_speeds("wind_m_per_s", &winds, samples)?;
+        let e = envelope::envelope(&config, tether_length_m, &speeds, 0.0)?;
+        e.check_solved()?;
+        #[derive(serde::Serialize)]
+        struct Doc {
+            design: envelope::EnvelopeDesign,
+            rows: Vec<envelope::EnvelopeRow>,
+            worst: Option<envelope::Worst>,
+        }
+        Ok(Document::of(&Doc {
+            design: envelope::EnvelopeDesign::of(&config, &e),
+            rows: e.rows(),
+            worst: e.worst(),
+        }))
+    })?;
+    document(py, &doc)
+}
+
+/// Build a design database (`aerostat build`); its summary.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+fn build<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    design: &Bound<'py, PyDict>,
+    d_min_m: Option<f64>,
+    d_max_m: f64,
+    d_step_m: f64,
+    length_samples: usize,
+    winds: Option<&str>,
+    wind_samples: usize,
+    threads: Option<usize>,
+    progress: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let o = overrides(design)?;
+    if o.diameter_m.is_some() {
+        return Err(PyValueError::new_err(
+            "diameter_m does not apply to build: the database sweeps the diameter (d_min_m, d_max_m, d_step_m)",
+        ));
+    }
+    if let Some(n) = threads {
+        if !(1..=1024).contains(&n) {
+            return Err(PyValueError::new_err(format!(
+                "threads = {n} is invalid: must be within [1, 1024]"
+            )));
+        }
+    }
+    let (config, grid, speeds) = guarded(py, || {
+        let config = o.resolve()?;
+        let d_min_m = match d_min_m {
+            Some(d) => d,
+            None => aerostat::sweep::smallest_flying_diameter_m(&config, d_step_m)?,
+        };
+        let grid = aerostat::SweepGrid {
+            d_min_m,
+            d_max_m,
+            d_step_m,
+            length_samples,
+        };
+        grid.validate()?;
+        let speeds = match winds {
+            Some(w) => Some(parse_wind_speeds("wind_m_per_s", w, wind_samples)?),
+            None => None,
+        };
+        Ok((config, grid, speeds))
+    })?;
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| AerostatError::new_err(format!("cannot create {}: {e}", dir.display())))?;
+    }
+    let total = grid.diameter_count();
+    let built = interruptible(py, progress, total, |cancel, done| {
+        let mut pool = rayon::ThreadPoolBuilder::new();
+        if let Some(n) = threads {
+            pool = pool.num_threads(n);
+        }
+        let pool = pool
+            .build()
+            .map_err(|e| aerostat::Error::Io(format!("cannot start the worker threads: {e}")))?;
+        let tick = || {
+            done.fetch_add(1, Ordering::Relaxed);
+        };
+        pool.install(|| {
+            store::build_until(
+                &config,
+                &grid,
+                speeds.as_deref(),
+                None,
+                &path,
+                &tick,
+                cancel,
+            )
+        })
+    })?;
+    #[derive(serde::Serialize)]
+    struct Summary<'a> {
+        path: String,
+        rows: usize,
+        failed: usize,
+        grounded: usize,
+        diameters: usize,
+        length_samples: usize,
+        d_min_m: f64,
+        d_max_m: f64,
+        d_step_m: f64,
+        wind_axis_m_per_s: Option<&'a [f64]>,
+        build_seconds: f64,
+    }
+    let summary = Summary {
+        path: path.display().to_string(),
+        rows: built.rows,
+        failed: built.failed,
+        grounded: built.grounded,
+        diameters: total,
+        length_samples: grid.length_samples,
+        d_min_m: grid.d_min_m,
+        d_max_m: grid.d_max_m,
+        d_step_m: grid.d_step_m,
+        wind_axis_m_per_s: speeds.as_deref(),
+        build_seconds: built.meta.build_seconds,
+    };
+    json_to_py(py, &serde_json::to_value(&summary).unwrap_or_default())
+}
+
+/// The target columns of a batch and the per-row limits, the names a target list may use.
+#[pyfunction]
+fn batch_columns() -> Vec<&'static str> {
+    ["id"]
+        .into_iter()
+        .chain(qbatch::TARGET_COLUMNS)
+        .chain(qbatch::CONSTRAINT_COLUMNS)
+        .collect()
+}
+
+/// A CSV file's header and rows of cells, read as `aerostat batch` reads a target list
+/// (cells trimmed, ragged rows kept); every column is kept.
+#[pyfunction]
+fn read_csv_cells(py: Python<'_>, path: PathBuf) -> PyResult<(Vec<String>, Vec<Vec<String>>)> {
+    guarded(py, || {
+        let cannot =
+            |e: csv::Error| aerostat::Error::Io(format!("cannot read {}: {e}", path.display()));
+        let mut reader = csv::ReaderBuilder::new()
+            .flexible(true)
+            .trim(csv::Trim::All)
+            .from_path(&path)
+            .map_err(cannot)?;
+        let header = reader
+            .headers()
+            .map_err(cannot)?
+            .iter()
+            .map(str::to_owned)
+            .collect();
+        let mut rows = Vec::new();
+        for record in reader.records() {
+            rows.push(record.map_err(cannot)?.iter().map(str::to_owned).collect());
+        }
+        Ok((header, rows))
+    })
+}
+
+/// An open design database.
+#[pyclass(module = "aerostat._native", frozen)]
+struct Database {
+    path: PathBuf,
+    meta: DbMetadata,
+    /// A single-wind database's table; for a wind axis, the last wind asked for.
+    table: Mutex<Option<(Option<f64>, std::sync::Arc<DesignTable>)>>,
+}
+
+impl Database {
+    /// The configuration and table to answer in at `wind` (required for a wind axis).
+    fn at_wind(
+        &self,
+        wind: Option<f64>,
+    ) -> aerostat::Result<(Config, std::sync::Arc<DesignTable>)> {
+        let axis = self.meta.wind_axis_m_per_s.as_deref();
+        let config = match (axis, wind) {
+            (Some(a), None) => {
+                return Err(aerostat::Error::InvalidQuestion(format!(
+                    "{} has a wind axis ({} m/s): choose one with wind_speed_m_per_s",
+                    self.path.display(),
+                    store::wind_axis_list(a)
+                )))
+            }
+            (Some(_), Some(v)) => self.meta.parameters.at_wind_speed(v)?,
+            (None, Some(v)) if v != self.meta.parameters.wind.reference_speed_m_per_s => {
+                return Err(aerostat::Error::InvalidQuestion(format!(
+                    "wind_speed_m_per_s = {} : {} was built at {} m/s only (no wind axis)",
+                    aerostat::error::number(v),
+                    self.path.display(),
+                    aerostat::error::number(self.meta.parameters.wind.reference_speed_m_per_s)
+                )))
+            }
+            (None, _) => self.meta.parameters.clone(),
+        };
+        let key = axis.and(wind);
+        let mut cached = self.table.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some((k, t)) = cached.as_ref() {
+            if *k == key {
+                return Ok((config, t.clone()));
+            }
+        }
+        let table = match key {
+            Some(v) => store::load_at_wind(&self.path, &Column::QUERY, v)?,
+            None => store::load_columns(&self.path, &Column::QUERY)?,
+        };
+        store::check_matches(&table, &config, &self.path)?;
+        let table = std::sync::Arc::new(table);
+        *cached = Some((key, table.clone()));
+        Ok((config, table))
+    }
+}
+
+fn constraints(limits: [Option<f64>; 4]) -> Constraints {
+    Constraints {
+        max_stress_pa: limits[0],
+        min_safety_factor: limits[1],
+        max_diameter_m: limits[2],
+        max_length_m: limits[3],
+    }
+}
+
+/// Rows of a batch answered at a time between checks for an interrupt.
+const BATCH_CHUNK: usize = 512;
+
+#[pymethods]
+impl Database {
+    #[new]
+    fn open(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        let p = path.clone();
+        let meta = guarded(py, move || {
+            let files = store::database_files(&p)?;
+            let first = files.first().ok_or_else(|| {
+                aerostat::Error::Database(format!("{}: no database files in it", p.display()))
+            })?;
+            store::read_metadata(first)
+        })?;
+        Ok(Self {
+            path,
+            meta,
+            table: Mutex::new(None),
+        })
+    }
+
+    /// The database's metadata: parameters, grid, wind axis, build time.
+    fn metadata<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(py, &serde_json::to_value(&self.meta).unwrap_or_default())
+    }
+
+    /// One inverse-design question (`aerostat query --json`).
+    #[allow(clippy::too_many_arguments)]
+    fn query_doc<'py>(
+        &self,
+        py: Python<'py>,
+        target: [Option<f64>; 4],
+        limits: [Option<f64>; 4],
+        metric_name: &str,
+        wind_speed_m_per_s: Option<f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let q = Query {
+            target: Target {
+                drift_m: target[0],
+                altitude_m: target[1],
+                diameter_m: target[2],
+                tether_length_m: target[3],
+            },
+            constraints: constraints(limits),
+            metric: metric(metric_name)?,
+        };
+        let doc = guarded(py, || {
+            q.validate()?;
+            let (config, table) = self.at_wind(wind_speed_m_per_s)?;
+            let answer = Engine::new(&table, &config)?.answer(&q)?;
+            Ok(Document::of(&answer))
+        })?;
+        document(py, &doc)
+    }
+
+    /// A batch of questions (`aerostat batch --json`): one row per target row, in order.
+    #[allow(clippy::too_many_arguments)]
+    fn batch_doc<'py>(
+        &self,
+        py: Python<'py>,
+        header: Vec<String>,
+        rows: Vec<Vec<String>>,
+        limits: [Option<f64>; 4],
+        metric_name: &str,
+        wind_speed_m_per_s: Option<f64>,
+        progress: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let defaults = constraints(limits);
+        let metric = metric(metric_name)?;
+        let (config, table) = guarded(py, || {
+            defaults.validate()?;
+            self.at_wind(wind_speed_m_per_s)
+        })?;
+        let targets = Targets::from_records(header, rows);
+        let n = targets.len();
+        let answered = interruptible(py, progress, n, |cancel, done| {
+            let engine = Engine::new(&table, &config)?;
+            let mut out = Vec::with_capacity(n);
+            let mut start = 0;
+            while start < n {
+                if cancel.load(Ordering::Relaxed) {
+                    return Err(aerostat::Error::Cancelled(
+                        "the batch was interrupted".into(),
+                    ));
+                }
+                let chunk = targets.slice(start, start + BATCH_CHUNK);
+                out.extend(qbatch::run(&engine, &chunk, defaults, metric));
+                start += BATCH_CHUNK;
+                done.store(out.len(), Ordering::Relaxed);
+            }
+            Ok(out)
+        })?;
+        #[derive(serde::Serialize)]
+        struct Doc {
+            rows: Vec<qbatch::BatchRow>,
+        }
+        document(py, &Document::of(&Doc { rows: answered }))
+    }
+
+    /// A robust design over a wind range (`aerostat design --json`), seeded by this
+    /// wind-axis database.
+    #[allow(clippy::too_many_arguments)]
+    fn design_doc<'py>(
+        &self,
+        py: Python<'py>,
+        wind_min_m_per_s: f64,
+        wind_max_m_per_s: f64,
+        limits: [Option<f64>; 8],
+        allow_grounded: bool,
+        objective: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let objective = match objective {
+            "diameter" => Objective::Diameter,
+            "length" => Objective::Length,
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "objective = {other:?} is invalid: must be \"diameter\" or \"length\""
+                )))
+            }
+        };
+        let req = Requirements {
+            wind_min_m_per_s,
+            wind_max_m_per_s,
+            min_altitude_m: limits[0],
+            max_altitude_m: limits[1],
+            min_drift_m: limits[2],
+            max_drift_m: limits[3],
+            max_stress_pa: limits[4],
+            min_safety_factor: limits[5],
+            max_diameter_m: limits[6],
+            max_length_m: limits[7],
+            allow_grounded,
+            objective,
+        };
+        let doc = guarded(py, || {
+            req.validate()?;
+            let config = &self.meta.parameters;
+            let seeds = Seeds::load(&self.path, config, wind_min_m_per_s, wind_max_m_per_s)?;
+            let answer = robust::design(config, &req, &seeds)?;
+            let spec = format!("{wind_min_m_per_s}:{wind_max_m_per_s}");
+            let speeds = parse_wind_speeds("wind_m_per_s", &spec, robust::ENVELOPE_SPEEDS)?;
+            Ok(Document::of(&DesignDoc::new(config, &answer, &speeds)))
+        })?;
+        document(py, &doc)
+    }
+}
+
+/// The compiled part of the `aerostat` package.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("AerostatError", py.get_type::<AerostatError>())?;
+    m.add("SolverError", py.get_type::<SolverError>())?;
+    m.add("DatabaseError", py.get_type::<DatabaseError>())?;
+    m.add("InfeasibleError", py.get_type::<InfeasibleError>())?;
+    m.add("VERSION", env!("CARGO_PKG_VERSION"))?;
+    m.add_function(wrap_pyfunction!(ascent_doc, m)?)?;
+    m.add_function(wrap_pyfunction!(profile_doc, m)?)?;
+    m.add_function(wrap_pyfunction!(verify_doc, m)?)?;
+    m.add_function(wrap_pyfunction!(envelope_doc, m)?)?;
+    m.add_function(wrap_pyfunction!(build, m)?)?;
+    m.add_function(wrap_pyfunction!(batch_columns, m)?)?;
+    m.add_function(wrap_pyfunction!(read_csv_cells, m)?)?;
+    m.add_class::<Database>()?;
+    Ok(())
+}

@@ -1,0 +1,65 @@
+"""Ctrl-C during a long build or batch: KeyboardInterrupt within a second, nothing written.
+The interrupt is what Ctrl-C delivers, a SIGINT to the main thread, sent from a timer thread."""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+
+import pytest
+
+import aerostat
+
+
+def interrupt_after(seconds: float) -> list:
+    sent: list = []
+
+    def fire() -> None:
+        sent.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Timer(seconds, fire).start()
+    return sent
+
+
+def test_interrupting_a_batch(small_db):
+    db = aerostat.open(small_db)
+    # ~50k nearest-design rows: many seconds of work
+    n = 50_000
+    targets = {"drift_m": [100.0 + (k % 977) * 7.0 for k in range(n)], "altitude_m": [8000.0 - (k % 613) for k in range(n)]}
+    started = time.perf_counter()
+    sent = interrupt_after(0.5)
+    with pytest.raises(KeyboardInterrupt):
+        db.batch(targets)
+    stopped = time.perf_counter()
+    assert sent, "the batch finished before the interrupt: make it longer"
+    assert stopped - sent[0] < 1.0, f"stopped {stopped - sent[0]:.2f} s after the interrupt"
+    assert stopped - started > 0.4
+    # the database still answers afterwards
+    assert db.query(drift_m=478, altitude_m=864).summary["status"] == "exact"
+
+
+def test_interrupting_a_build_leaves_no_file(tmp_path):
+    path = tmp_path / "big.parquet"
+    sent = interrupt_after(0.5)
+    with pytest.raises(KeyboardInterrupt):
+        aerostat.build(path, d_step_m=0.001)  # 7,400 diameters: a minute of work
+    stopped = time.perf_counter()
+    assert sent and stopped - sent[0] < 1.0, f"stopped {stopped - sent[0]:.2f} s after the interrupt"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_progress_callback_sees_the_build_and_can_stop_it(tmp_path):
+    seen = []
+    aerostat.build(tmp_path / "a.parquet", d_step_m=0.2, length_samples=11, progress=lambda done, total: seen.append((done, total)))
+    assert seen[-1] == (37, 37) and all(t == 37 for _, t in seen)
+
+    def stop(done: int, total: int) -> None:
+        if done > 0:
+            raise RuntimeError("enough")
+
+    with pytest.raises(RuntimeError, match="enough"):
+        aerostat.build(tmp_path / "b.parquet", d_step_m=0.005, progress=stop)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.parquet"]
