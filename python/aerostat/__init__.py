@@ -80,6 +80,7 @@ __all__ = [
     "build",
     "envelope",
     "open",
+    "parameters",
     "profile",
     "verify",
 ]
@@ -304,6 +305,15 @@ def _document(fn: Callable[..., Any], doc_extra: str = DESIGN_DOC) -> Callable[.
 
 
 @_document
+def parameters(**design: Unpack[Design]) -> Dict[str, Any]:
+    """The resolved parameters of a design (``aerostat config``): defaults (Table 1), then the
+    config file, then the keywords, validated; a dict of [balloon], [tether], [wind], [site],
+    [numerics] and [model], each value in the unit its name gives.
+    """
+    return _native.parameters(_design(design))
+
+
+@_document
 def ascent(*, method: str = "continuous", **design: Unpack[Design]) -> Result:
     """The ascent of one balloon as tether is paid out (``aerostat ascent --json``).
 
@@ -481,6 +491,9 @@ def open(path: Union[str, "os.PathLike[str]"] = "data/design.parquet") -> "Datab
     """Open a design database (a Parquet file or a directory of shards) built by
     :func:`build` or ``aerostat build``. Its footer is checked; the answers use the parameters
     it was built with.
+
+    Args:
+        path: the database: a Parquet file or a directory of shards.
 
     Raises:
         DatabaseError: no database there, or a file that is not one.
@@ -697,13 +710,13 @@ def _columns_of(targets: Any) -> Tuple[List[str], Callable[[str], list], Callabl
             f"targets: {type(targets).__name__} is not a target list: give a pandas or polars "
             "DataFrame, a dict of columns, or a CSV path"
         )
-    names = [str(c) for c in columns]
+    labels = {str(c): c for c in columns}  # a pandas label need not be a string
 
     def cells(n: str) -> list:
-        c = targets[n]
+        c = targets[labels[n]]
         return c.to_list() if hasattr(c, "to_list") else list(c)
 
-    return names, cells, lambda n: targets[n].to_numpy()
+    return list(labels), cells, lambda n: targets[labels[n]].to_numpy()
 
 
 def _text_column(cells: List[str]) -> np.ndarray:

@@ -13,7 +13,7 @@ use aerostat::config::{ModelProfile, Overrides};
 use crate::columns::{Column, Document, Table, Values};
 
 /// The design keywords, every one of them a CLI design flag without its dashes.
-pub const DESIGN_KEYWORDS: [&str; 22] = [
+pub const DESIGN_KEYWORDS: [&str; 21] = [
     "config",
     "model",
     "diameter_m",
@@ -35,7 +35,6 @@ pub const DESIGN_KEYWORDS: [&str; 22] = [
     "ground_tolerance_m",
     "ode_relative_tolerance",
     "path_tolerance_m",
-    "method",
 ];
 
 /// The design given as keywords (`None` values are absent).
@@ -92,7 +91,7 @@ pub fn overrides(design: &Bound<'_, PyDict>) -> PyResult<Overrides> {
             _ => {
                 return Err(PyTypeError::new_err(format!(
                     "unknown design keyword {key:?} (known: {})",
-                    DESIGN_KEYWORDS[..21].join(", ")
+                    DESIGN_KEYWORDS.join(", ")
                 )))
             }
         }

@@ -408,6 +408,20 @@ fn build<'py>(
     json_to_py(py, &serde_json::to_value(&summary).unwrap_or_default())
 }
 
+/// The design keywords (the CLI's design flags without their dashes).
+#[pyfunction]
+fn design_keywords() -> Vec<&'static str> {
+    convert::DESIGN_KEYWORDS.to_vec()
+}
+
+/// The resolved parameters of a design (`aerostat config`, as a dict).
+#[pyfunction]
+fn parameters<'py>(py: Python<'py>, design: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
+    let o = overrides(design)?;
+    let config = guarded(py, || o.resolve())?;
+    json_to_py(py, &serde_json::to_value(&config).unwrap_or_default())
+}
+
 /// The target columns of a batch and the per-row limits, the names a target list may use.
 #[pyfunction]
 fn batch_columns() -> Vec<&'static str> {
@@ -669,6 +683,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(envelope_doc, m)?)?;
     m.add_function(wrap_pyfunction!(build, m)?)?;
     m.add_function(wrap_pyfunction!(batch_columns, m)?)?;
+    m.add_function(wrap_pyfunction!(design_keywords, m)?)?;
+    m.add_function(wrap_pyfunction!(parameters, m)?)?;
     m.add_function(wrap_pyfunction!(read_csv_cells, m)?)?;
     m.add_class::<Database>()?;
     Ok(())
