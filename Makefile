@@ -1,7 +1,7 @@
 # Thin wrappers over cargo and the binary. `make` = `make check` = what CI runs.
 CARGO ?= cargo
 
-.PHONY: check check-polars lint-polars test-polars check-python lint-python test-python python python-example sql-examples fmt fmt-check lint test test-unit test-cli fuzz proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc equivalence equivalence-record bench-db bench-query clean
+.PHONY: test-browser screenshots bench-serve check check-polars lint-polars test-polars check-python lint-python test-python python python-example sql-examples fmt fmt-check lint test test-unit test-cli fuzz proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc equivalence equivalence-record bench-db bench-query clean
 
 check: fmt-check lint test
 
@@ -45,6 +45,17 @@ test-python: python
 # The README's "From Python" example (needs matplotlib), run from the project root.
 python-example: python queries
 	python3 python/examples/notebook.py
+
+# The page of `aerostat serve` in headless Chromium (Debian's chromium and chromium-driver,
+# driven by Selenium from PyPI): what it shows against the CLI's answers (release build).
+test-browser:
+	$(CARGO) build --release --bin aerostat
+	python3 -m pytest -q tests/browser
+
+# The README's screenshots of the page (docs/serve-*.png), taken by the browser tests.
+screenshots:
+	$(CARGO) build --release --bin aerostat
+	AEROSTAT_SCREENSHOTS=docs python3 -m pytest -q tests/browser -k "inverse_design or readable"
 
 test-unit:
 	$(CARGO) test --lib
@@ -99,6 +110,12 @@ bench:
 # Scaling tables (BENCHMARKS.md): database build time against cells and threads; batch time
 # against rows (1k, 10k, 100k of examples/targets, seed 11) and per kind of target; one query
 # in a fresh process; each with its peak RSS.
+# API latency of `aerostat serve` (200 calls per endpoint) and the page's change-to-redraw time
+# in headless Chromium (BENCHMARKS.md "aerostat serve").
+bench-serve: db
+	$(CARGO) build --release --bin aerostat
+	python3 benches/serve.py
+
 bench-db:
 	bash benches/scaling.sh db
 

@@ -261,6 +261,28 @@ pub struct EnvelopeDesign {
     pub wind_profile: Option<WindRecord>,
 }
 
+/// An envelope as `aerostat envelope --json` prints it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EnvelopeDoc {
+    /// The design.
+    pub design: EnvelopeDesign,
+    /// One row per wind speed.
+    pub rows: Vec<EnvelopeRow>,
+    /// Each quantity's worst case over the speeds (None when no speed was solved).
+    pub worst: Option<Worst>,
+}
+
+impl EnvelopeDoc {
+    /// The document of envelope `e`, computed with `config`.
+    pub fn of(config: &Config, e: &Envelope) -> Self {
+        Self {
+            design: EnvelopeDesign::of(config, e),
+            rows: e.rows(),
+            worst: e.worst(),
+        }
+    }
+}
+
 impl EnvelopeDesign {
     /// The design of envelope `e`, computed with `config`.
     pub fn of(config: &Config, e: &Envelope) -> Self {

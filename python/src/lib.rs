@@ -230,15 +230,9 @@ fn profile_doc<'py>(
         let config = o.resolve()?;
         let model = Model::new(&config)?;
         let s = ascent::profile(&model, m, length_m, lookup, node_spacing_m)?;
-        #[derive(serde::Serialize)]
-        struct Doc {
-            summary: ascent::ProfileSummary,
-            nodes: Vec<ascent::NodeRow>,
-        }
-        Ok(Document::of(&Doc {
-            summary: ascent::ProfileSummary::new(&config, &model, m, &s),
-            nodes: ascent::node_rows(&model, &s),
-        }))
+        Ok(Document::of(&ascent::ProfileDoc::new(
+            &config, &model, m, &s,
+        )))
     })?;
     document(py, &doc)
 }
@@ -287,17 +281,7 @@ fn envelope_doc<'py>(
         let speeds = parse_wind_speeds("wind_m_per_s", &winds, samples)?;
         let e = envelope::envelope(&config, tether_length_m, &speeds, 0.0)?;
         e.check_solved()?;
-        #[derive(serde::Serialize)]
-        struct Doc {
-            design: envelope::EnvelopeDesign,
-            rows: Vec<envelope::EnvelopeRow>,
-            worst: Option<envelope::Worst>,
-        }
-        Ok(Document::of(&Doc {
-            design: envelope::EnvelopeDesign::of(&config, &e),
-            rows: e.rows(),
-            worst: e.worst(),
-        }))
+        Ok(Document::of(&envelope::EnvelopeDoc::of(&config, &e)))
     })?;
     document(py, &doc)
 }

@@ -24,7 +24,7 @@ mod summary;
 mod top;
 
 pub use lengths::at_lengths;
-pub use summary::{node_rows, NodeRow, ProfileSummary};
+pub use summary::{node_rows, NodeRow, ProfileDoc, ProfileSummary};
 
 use path::{continuous_ascent, path_altitude, stepped_ascent};
 use top::top_by_root;

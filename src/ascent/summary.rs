@@ -88,6 +88,25 @@ impl ProfileSummary {
     }
 }
 
+/// A profile as `aerostat profile --json` prints it: the summary and the node table.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ProfileDoc {
+    /// The design at this length.
+    pub summary: ProfileSummary,
+    /// The tether's nodes, from the balloon down to the anchor.
+    pub nodes: Vec<NodeRow>,
+}
+
+impl ProfileDoc {
+    /// The document of `solution`, an equilibrium of `model` (built from `config`) by `method`.
+    pub fn new(config: &Config, model: &Model, method: Method, solution: &TetherSolution) -> Self {
+        Self {
+            summary: ProfileSummary::new(config, model, method, solution),
+            nodes: node_rows(model, solution),
+        }
+    }
+}
+
 /// The node table of `solution`, with each node's stress.
 pub fn node_rows(model: &Model, solution: &TetherSolution) -> Vec<NodeRow> {
     solution

@@ -65,6 +65,11 @@ pub enum Command {
     /// Figures (SVG or PNG by the extension of --out).
     #[command(subcommand)]
     Plot(PlotCommand),
+    /// The commands over HTTP on this machine: GET /api/COMMAND?flag=value answers with the
+    /// command's --json document.
+    ///
+    /// Example: aerostat serve --port 8787   (then: curl 'http://127.0.0.1:8787/api/profile?length_m=1000')
+    Serve(super::serve::ServeArgs),
     /// Print the resolved parameters as TOML (a starting point for --config).
     Config(DesignArgs),
 }

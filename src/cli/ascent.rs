@@ -8,7 +8,8 @@ use aerostat::{Method, Model};
 
 use super::{args, output, report};
 
-pub fn run(a: args::AscentArgs) -> Result<u8> {
+/// The ascent of `a`'s design (and its CSV written, with `--out`).
+fn compute(a: &args::AscentArgs) -> Result<(aerostat::Config, ascent::Ascent)> {
     let config = a.design.config()?;
     let model = Model::new(&config)?;
     let method: Method = a.method.into();
@@ -16,6 +17,16 @@ pub fn run(a: args::AscentArgs) -> Result<u8> {
     if let Some(path) = &a.out {
         output::write_csv(path, &result.path, &config.wind)?;
     }
+    Ok((config, result))
+}
+
+/// The `--json` document and the exit code.
+pub fn json(a: &args::AscentArgs) -> Result<(Vec<u8>, u8)> {
+    Ok((serde_json::to_vec(&compute(a)?.1)?, 0))
+}
+
+pub fn run(a: args::AscentArgs) -> Result<u8> {
+    let (config, result) = compute(&a)?;
     let mut out = std::io::stdout().lock();
     if a.json {
         serde_json::to_writer(&mut out, &result)?;

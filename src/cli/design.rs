@@ -162,7 +162,8 @@ pub fn wind_range(spec: &str) -> Result<(f64, f64)> {
     Ok((s[0], s[1]))
 }
 
-pub fn run(a: DesignCommandArgs) -> Result<u8> {
+/// The robust design of `a`.
+fn compute(a: &DesignCommandArgs) -> Result<DesignDoc> {
     let config = a.design.swept_config("design")?;
     let (lo, hi) = wind_range(&a.wind_m_per_s)?;
     let req = a.requirements.resolve(lo, hi);
@@ -170,7 +171,24 @@ pub fn run(a: DesignCommandArgs) -> Result<u8> {
     let seeds = seeds(&config, a.db.as_deref(), lo, hi)?;
     let answer: RobustDesign = robust::design(&config, &req, &seeds)?;
     let speeds = parse_wind_speeds("--wind-m-per-s", &a.wind_m_per_s, robust::ENVELOPE_SPEEDS)?;
-    let doc = DesignDoc::new(&config, &answer, &speeds);
+    Ok(DesignDoc::new(&config, &answer, &speeds))
+}
+
+fn exit_code(doc: &DesignDoc) -> u8 {
+    match doc.status {
+        robust::search::Feasibility::Feasible => 0,
+        robust::search::Feasibility::Infeasible => 1,
+    }
+}
+
+/// The `--json` document and the exit code.
+pub fn json(a: &DesignCommandArgs) -> Result<(Vec<u8>, u8)> {
+    let doc = compute(a)?;
+    Ok((serde_json::to_vec(&doc)?, exit_code(&doc)))
+}
+
+pub fn run(a: DesignCommandArgs) -> Result<u8> {
+    let doc = compute(&a)?;
     let mut out = std::io::stdout().lock();
     if a.json {
         serde_json::to_writer(&mut out, &doc)?;
@@ -178,10 +196,7 @@ pub fn run(a: DesignCommandArgs) -> Result<u8> {
     } else {
         write!(out, "{}", report::DesignReport(&doc))?;
     }
-    Ok(match answer.status {
-        robust::search::Feasibility::Feasible => 0,
-        robust::search::Feasibility::Infeasible => 1,
-    })
+    Ok(exit_code(&doc))
 }
 
 /// One row of a design batch's output.

@@ -2,12 +2,11 @@
 
 use anyhow::{bail, Result};
 use clap::Args;
-use serde::Serialize;
 use std::io::Write;
 use std::path::PathBuf;
 
 use aerostat::config::{parse_wind_speeds, Config};
-use aerostat::envelope::{self, Envelope, EnvelopeDesign, EnvelopeRow, Worst};
+use aerostat::envelope::{self, Envelope, EnvelopeDoc};
 
 use super::{args::DesignArgs, output, report};
 
@@ -54,42 +53,43 @@ pub fn config_with_diameter(design: &DesignArgs, d_m: Option<f64>) -> Result<Con
     })
 }
 
-pub fn run(a: EnvelopeArgs) -> Result<u8> {
+/// The envelope of `a` (and its CSV written, with `--out`).
+fn compute(a: &EnvelopeArgs) -> Result<EnvelopeDoc> {
     let config = config_with_diameter(&a.design, a.d_m)?;
     let speeds = parse_wind_speeds("--wind-m-per-s", &a.wind_m_per_s, a.samples)?;
     let e: Envelope = envelope::envelope(&config, a.l_m, &speeds, 0.0)?;
     e.check_solved()
         .map_err(|err| anyhow::anyhow!("--wind-m-per-s {}: {err}", a.wind_m_per_s))?;
-    let rows = e.rows();
-    let worst = e.worst();
+    let doc = EnvelopeDoc::of(&config, &e);
     if let Some(path) = &a.out {
-        output::write_csv(path, &rows, &config.wind)?;
+        output::write_csv(path, &doc.rows, &config.wind)?;
     }
-    let design = EnvelopeDesign::of(&config, &e);
+    Ok(doc)
+}
+
+/// The `--json` document and the exit code (2 when no speed was solved).
+pub fn json(a: &EnvelopeArgs) -> Result<(Vec<u8>, u8)> {
+    let doc = compute(a)?;
+    Ok((
+        serde_json::to_vec(&doc)?,
+        if doc.worst.is_some() { 0 } else { 2 },
+    ))
+}
+
+pub fn run(a: EnvelopeArgs) -> Result<u8> {
+    let doc = compute(&a)?;
+    let (design, rows, worst) = (&doc.design, &doc.rows, &doc.worst);
     let mut out = std::io::stdout().lock();
     if a.json {
-        #[derive(Serialize)]
-        struct Doc<'a> {
-            design: &'a EnvelopeDesign,
-            rows: &'a [EnvelopeRow],
-            worst: &'a Option<Worst>,
-        }
-        serde_json::to_writer(
-            &mut out,
-            &Doc {
-                design: &design,
-                rows: &rows,
-                worst: &worst,
-            },
-        )?;
+        serde_json::to_writer(&mut out, &doc)?;
         writeln!(out)?;
     } else {
         write!(
             out,
             "{}",
             report::EnvelopeReport {
-                design: &design,
-                rows: &rows,
+                design,
+                rows,
                 worst: worst.as_ref(),
                 written: a.out.as_deref(),
             }

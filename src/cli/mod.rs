@@ -15,6 +15,7 @@ mod plot;
 mod profile;
 mod query;
 mod report;
+mod serve;
 mod sql;
 mod verify;
 
@@ -38,14 +39,12 @@ pub fn run() -> Result<u8> {
         Command::Design(d) => design::run(d),
         Command::DesignBatch(d) => design::batch(d),
         Command::Sql(s) => sql::run(s),
-        Command::Plot(p) => match p {
-            args::PlotCommand::Ascent(a) => plot::ascent(a),
-            args::PlotCommand::Map(a) => plot::map(a),
-            args::PlotCommand::Query(a) => plot::query(a),
-            args::PlotCommand::Verify(a) => plot::verify(a),
-            args::PlotCommand::Envelope(a) => plot::envelope(a),
-            args::PlotCommand::Design(a) => plot::design(a),
-        },
+        Command::Serve(s) => serve::run(s),
+        Command::Plot(p) => {
+            let (kind, out, code) = plot::draw(p)?;
+            println!("aerostat plot {kind} → {}", out.display());
+            Ok(code)
+        }
         Command::Config(d) => {
             let c = d.config()?;
             let text = toml::to_string(&c)?;

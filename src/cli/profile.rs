@@ -1,15 +1,15 @@
 //! `aerostat profile`: the equilibrium at one released length, with the tether's nodes.
 
 use anyhow::{bail, Result};
-use serde::Serialize;
 use std::io::Write;
 
-use aerostat::ascent::{self, Lookup, NodeRow, ProfileSummary};
+use aerostat::ascent::{self, Lookup, ProfileDoc};
 use aerostat::{Method, Model};
 
 use super::{args, output, report};
 
-pub fn run(p: args::ProfileArgs) -> Result<u8> {
+/// The profile of `p` (and its CSV written, with `--out`).
+fn compute(p: &args::ProfileArgs) -> Result<(aerostat::Config, ProfileDoc)> {
     let config = p.design.config()?;
     let model = Model::new(&config)?;
     let method: Method = p.method.into();
@@ -33,25 +33,24 @@ pub fn run(p: args::ProfileArgs) -> Result<u8> {
         Lookup::Root
     };
     let s = ascent::profile(&model, method, p.length_m, lookup, p.node_spacing_m)?;
-    let summary = ProfileSummary::new(&config, &model, method, &s);
-    let rows = ascent::node_rows(&model, &s);
+    let doc = ProfileDoc::new(&config, &model, method, &s);
     if let Some(path) = &p.out {
-        output::write_csv(path, &rows, &config.wind)?;
+        output::write_csv(path, &doc.nodes, &config.wind)?;
     }
+    Ok((config, doc))
+}
+
+/// The `--json` document and the exit code.
+pub fn json(p: &args::ProfileArgs) -> Result<(Vec<u8>, u8)> {
+    Ok((serde_json::to_vec(&compute(p)?.1)?, 0))
+}
+
+pub fn run(p: args::ProfileArgs) -> Result<u8> {
+    let (config, doc) = compute(&p)?;
+    let (summary, rows) = (&doc.summary, &doc.nodes);
     let mut out = std::io::stdout().lock();
     if p.json {
-        #[derive(Serialize)]
-        struct Doc<'a> {
-            summary: &'a ProfileSummary,
-            nodes: &'a [NodeRow],
-        }
-        serde_json::to_writer(
-            &mut out,
-            &Doc {
-                summary: &summary,
-                nodes: &rows,
-            },
-        )?;
+        serde_json::to_writer(&mut out, &doc)?;
         writeln!(out)?;
         return Ok(0);
     }
@@ -59,7 +58,7 @@ pub fn run(p: args::ProfileArgs) -> Result<u8> {
         out,
         "{}",
         report::ProfileReport {
-            summary: &summary,
+            summary,
             length_m: p.length_m,
             nodes: rows.len(),
             written: p.out.as_deref(),

@@ -3,12 +3,14 @@
 use anyhow::Result;
 use std::io::Write;
 
-use aerostat::query::{Engine, Query, Status, Target};
+use aerostat::query::{Answer, Engine, Query, Status, Target};
 
 use super::args::QueryArgs;
 use super::{database, report};
 
-pub fn run(a: QueryArgs) -> Result<u8> {
+/// The answer to `a` (`Err` with the library's `NoFeasibleDesign` when nothing meets the
+/// constraints).
+fn compute(a: &QueryArgs) -> Result<Answer> {
     let config = a.design.swept_config("query")?;
     let (constraints, metric) = a.constraints.resolve();
     let q = Query {
@@ -34,12 +36,32 @@ pub fn run(a: QueryArgs) -> Result<u8> {
     })?;
     let (config, table) =
         database::open_in_wind(&config, &a.db.db, a.db.rebuild, a.design.wind_speed_m_per_s)?;
-    let answer = match Engine::new(&table, &config)?.answer(&q) {
-        Err(e @ aerostat::Error::NoFeasibleDesign { .. }) => {
-            eprintln!("aerostat query: {e}");
-            return Ok(1);
-        }
-        other => other?,
+    Ok(Engine::new(&table, &config)?.answer(&q)?)
+}
+
+fn exit_code(answer: &Answer) -> u8 {
+    match answer.status {
+        Status::Exact => 0,
+        Status::Nearest => 1,
+    }
+}
+
+/// The `--json` document and the exit code (an infeasible question is an error here).
+pub fn json(a: &QueryArgs) -> Result<(Vec<u8>, u8)> {
+    let answer = compute(a)?;
+    Ok((serde_json::to_vec(&answer)?, exit_code(&answer)))
+}
+
+pub fn run(a: QueryArgs) -> Result<u8> {
+    let answer = match compute(&a) {
+        Err(e) => match e.downcast_ref::<aerostat::Error>() {
+            Some(no @ aerostat::Error::NoFeasibleDesign { .. }) => {
+                eprintln!("aerostat query: {no}");
+                return Ok(1);
+            }
+            _ => return Err(e),
+        },
+        Ok(answer) => answer,
     };
     let mut out = std::io::stdout().lock();
     if a.json {
@@ -48,8 +70,5 @@ pub fn run(a: QueryArgs) -> Result<u8> {
     } else {
         write!(out, "{}", report::AnswerReport(&answer))?;
     }
-    Ok(match answer.status {
-        Status::Exact => 0,
-        Status::Nearest => 1,
-    })
+    Ok(exit_code(&answer))
 }

@@ -7,7 +7,8 @@ use aerostat::Model;
 
 use super::{args, report};
 
-pub fn run(v: args::VerifyArgs) -> Result<u8> {
+/// The comparison of `v`'s length.
+fn compute(v: &args::VerifyArgs) -> Result<(Model, aerostat::Comparison)> {
     let config = v.design.config()?;
     let model = Model::new(&config)?;
     let options = aerostat::fem::FemOptions {
@@ -20,6 +21,16 @@ pub fn run(v: args::VerifyArgs) -> Result<u8> {
         ..Default::default()
     };
     let c = aerostat::verify::compare(&model, v.length_m, &options)?;
+    Ok((model, c))
+}
+
+/// The `--json` document and the exit code.
+pub fn json(v: &args::VerifyArgs) -> Result<(Vec<u8>, u8)> {
+    Ok((serde_json::to_vec(&compute(v)?.1.verification)?, 0))
+}
+
+pub fn run(v: args::VerifyArgs) -> Result<u8> {
+    let (model, c) = compute(&v)?;
     let r = &c.verification;
     let mut out = std::io::stdout().lock();
     if v.json {

@@ -19,7 +19,7 @@ use crate::units;
 mod overrides;
 mod wind;
 
-pub use overrides::Overrides;
+pub use overrides::{Overrides, CONFIG_FIELDS};
 
 pub use wind::{
     parse_wind_speeds, Wind, WindProfileKind, WindRecord, MAX_WIND_SPEEDS, MAX_WIND_SPEED_M_PER_S,

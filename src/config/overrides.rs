@@ -55,6 +55,30 @@ pub struct Overrides {
     pub path_tolerance_m: Option<f64>,
 }
 
+/// Each numeric override and the configuration field it sets (`diameter_m` →
+/// `balloon.diameter_m`): the name a refusal of [`Config::validate`] gives, so a front end that
+/// shows the message can put it on the right input.
+pub const CONFIG_FIELDS: [(&str, &str); 18] = [
+    ("diameter_m", "balloon.diameter_m"),
+    ("envelope_mass_kg", "balloon.envelope_mass_kg"),
+    ("payload_mass_kg", "balloon.payload_mass_kg"),
+    ("tether_diameter_m", "tether.diameter_m"),
+    ("tether_density_kg_per_m3", "tether.density_kg_per_m3"),
+    ("elastic_modulus_pa", "tether.elastic_modulus_pa"),
+    ("failure_strength_pa", "tether.failure_strength_pa"),
+    ("wind_speed_m_per_s", "wind.reference_speed_m_per_s"),
+    ("reference_height_m", "wind.reference_height_m"),
+    ("shear_exponent", "wind.shear_exponent"),
+    ("ground_altitude_m", "site.ground_altitude_m"),
+    ("segment_length_m", "numerics.segment_length_m"),
+    ("initial_step_m", "numerics.initial_step_m"),
+    ("step_factor", "numerics.step_factor"),
+    ("min_step_m", "numerics.min_step_m"),
+    ("ground_tolerance_m", "numerics.ground_tolerance_m"),
+    ("ode_relative_tolerance", "numerics.ode_relative_tolerance"),
+    ("path_tolerance_m", "numerics.path_tolerance_m"),
+];
+
 impl Overrides {
     /// The configuration: defaults, then the file, then the values; validated.
     ///
@@ -109,6 +133,41 @@ impl Overrides {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An out-of-range value of each override is refused naming its [`CONFIG_FIELDS`] field.
+    #[test]
+    fn each_override_is_refused_under_its_config_field() {
+        for (name, field) in CONFIG_FIELDS {
+            let mut o = Overrides::default();
+            let v = Some(-1e30);
+            match name {
+                "diameter_m" => o.diameter_m = v,
+                "envelope_mass_kg" => o.envelope_mass_kg = v,
+                "payload_mass_kg" => o.payload_mass_kg = v,
+                "tether_diameter_m" => o.tether_diameter_m = v,
+                "tether_density_kg_per_m3" => o.tether_density_kg_per_m3 = v,
+                "elastic_modulus_pa" => o.elastic_modulus_pa = v,
+                "failure_strength_pa" => o.failure_strength_pa = v,
+                "wind_speed_m_per_s" => o.wind_speed_m_per_s = v,
+                "reference_height_m" => o.reference_height_m = v,
+                "shear_exponent" => o.shear_exponent = v,
+                "ground_altitude_m" => o.ground_altitude_m = v,
+                "segment_length_m" => o.segment_length_m = v,
+                "initial_step_m" => o.initial_step_m = v,
+                "step_factor" => o.step_factor = v,
+                "min_step_m" => o.min_step_m = v,
+                "ground_tolerance_m" => o.ground_tolerance_m = v,
+                "ode_relative_tolerance" => o.ode_relative_tolerance = v,
+                "path_tolerance_m" => o.path_tolerance_m = v,
+                other => panic!("{other} is not an override"),
+            }
+            let message = o.resolve().unwrap_err().to_string();
+            assert!(
+                message.starts_with(&format!("{field} = ")),
+                "{name}: {message}"
+            );
+        }
+    }
 
     #[test]
     fn values_override_the_defaults_and_are_validated() {

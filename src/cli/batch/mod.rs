@@ -80,6 +80,11 @@ impl Tally {
 }
 
 pub fn run(a: BatchArgs) -> Result<u8> {
+    run_into(a, &mut std::io::stdout().lock())
+}
+
+/// [`run`] with `stdout` for the standard output (the server's response body).
+pub fn run_into(a: BatchArgs, stdout: &mut dyn std::io::Write) -> Result<u8> {
     let config = a.design.swept_config("batch")?;
     let (defaults, metric) = a.constraints.resolve();
     // the flags' limits apply to every row that gives none: wrong, they are an error up front
@@ -102,14 +107,14 @@ pub fn run(a: BatchArgs) -> Result<u8> {
     let label = config.wind.record().map(|r| r.label());
     let mut tally = Tally::default();
     let started = std::time::Instant::now();
-    let answer = |stream: &mut TargetStream, sink: Box<dyn Sink>, tally: &mut Tally| {
+    let answer = |stream: &mut TargetStream, sink: Box<dyn Sink + '_>, tally: &mut Tally| {
         answer_all(stream, &engine, defaults, metric, sink, tally)
     };
     let mut resumed_from = None;
     match &a.out {
         None => {
-            let out = BufWriter::new(std::io::stdout().lock());
-            let sink: Box<dyn Sink> = if a.json {
+            let out = BufWriter::new(&mut *stdout);
+            let sink: Box<dyn Sink + '_> = if a.json {
                 Box::new(sink::Json::new(out, true)?)
             } else {
                 Box::new(sink::Csv::new(out, label, true)?)
@@ -174,7 +179,8 @@ pub fn run(a: BatchArgs) -> Result<u8> {
             Some(p) => format!(", {} of them resumed from {}", tally.resumed, p.display()),
             None => String::new(),
         };
-        println!(
+        writeln!(
+            stdout,
             "aerostat batch: {} rows → {} ({} exact, {} nearest{infeasible}, {} errors; answered in {answered_s:.2} s on {threads} thread{}{resumed})",
             tally.rows,
             path.display(),
@@ -182,7 +188,7 @@ pub fn run(a: BatchArgs) -> Result<u8> {
             tally.nearest,
             tally.errors,
             if threads == 1 { "" } else { "s" }
-        );
+        )?;
     }
     Ok(tally.exit_code())
 }
@@ -193,7 +199,7 @@ fn answer_all(
     engine: &Engine<'_>,
     defaults: Constraints,
     metric: Metric,
-    mut sink: Box<dyn Sink>,
+    mut sink: Box<dyn Sink + '_>,
     tally: &mut Tally,
 ) -> Result<()> {
     while let Some(chunk) = stream.next_chunk(CHUNK_ROWS) {

@@ -65,7 +65,6 @@ pub fn ascent(a: PlotAscentArgs) -> Result<u8> {
         tension(&panels[1], &profiles, l_max)?;
         stress(&panels[2], path, &profiles, top, &stress_mpa)
     })?;
-    println!("aerostat plot ascent → {}", a.out.display());
     Ok(0)
 }
 

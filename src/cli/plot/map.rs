@@ -188,7 +188,6 @@ pub fn map(a: PlotMapArgs) -> Result<u8> {
             "(b) altitude H(D, L) [m]",
         )
     })?;
-    println!("aerostat plot map → {}", a.out.display());
     Ok(0)
 }
 
@@ -285,9 +284,86 @@ pub fn query(a: PlotQueryArgs) -> Result<u8> {
         legend(&mut c, SeriesLabelPosition::UpperLeft)?;
         Ok::<(), anyhow::Error>(())
     })?;
-    println!("aerostat plot query → {}", a.out.display());
     Ok(match answer.status {
         Status::Exact => 0,
         Status::Nearest => 1,
     })
+}
+
+/// The data behind `aerostat plot map` as one JSON document, for a page that draws the map
+/// itself (`GET /api/map` of `aerostat serve`): the grid (at most ~`max_columns` diameters,
+/// every length fraction), each column's L_max, the labelled isolines of X and H in (D, L) and,
+/// given targets (X, H), their isolines. Values that are not finite (cells the model could not
+/// solve) are `null`.
+pub fn map_doc(
+    a: &PlotMapArgs,
+    targets: Option<(f64, f64)>,
+    max_columns: usize,
+) -> Result<serde_json::Value> {
+    use serde_json::json;
+    let config = a.design.swept_config("plot map")?;
+    let table = database::open(&config, &a.db.db, a.db.rebuild)?;
+    let engine = Engine::new(&table, &config)?;
+    let [x, h] = table.columns([Column::DriftM, Column::AltitudeM])?;
+    let (nd, nu) = (table.diameters.len(), table.n_u());
+    let step = nd.div_ceil(max_columns.max(1)).max(1);
+    let mut picked: Vec<usize> = (0..nd).step_by(step).collect();
+    if picked.last() != Some(&(nd - 1)) {
+        picked.push(nd - 1);
+    }
+    let finite = |v: f64| v.is_finite().then_some(v);
+    let grid = |v: &[f64]| -> Vec<Vec<Option<f64>>> {
+        picked
+            .iter()
+            .map(|&i| (0..nu).map(|j| finite(v[i * nu + j])).collect())
+            .collect()
+    };
+    let lines = |column: Column, level: f64| -> Result<Vec<Vec<[f64; 2]>>> {
+        Ok(engine
+            .isolines(column, level)?
+            .into_iter()
+            .map(|l: Polyline| {
+                smooth(&l.iter().map(|p| to_dl(&table, *p)).collect::<Vec<_>>())
+                    .into_iter()
+                    .map(|(d, l)| [d, l])
+                    .collect()
+            })
+            .collect())
+    };
+    let labelled = |column: Column, values: &[f64]| -> Result<serde_json::Value> {
+        let hi = values
+            .iter()
+            .copied()
+            .filter(|v| v.is_finite())
+            .fold(0.0, f64::max);
+        let mut out = Vec::new();
+        for level in nice_levels(hi, 8) {
+            out.push(json!({ "level": level, "lines": lines(column, level)? }));
+        }
+        Ok(json!(out))
+    };
+    let mut doc = json!({
+        "diameters_m": picked.iter().map(|&i| table.diameters[i]).collect::<Vec<_>>(),
+        "max_length_m": picked.iter().map(|&i| finite(table.max_length_m(i))).collect::<Vec<_>>(),
+        "length_fractions": table.fractions,
+        "tether_length_m": grid(&table.tether_length_m),
+        "drift_m": grid(x),
+        "altitude_m": grid(h),
+        "isolines": {
+            "drift_m": labelled(Column::DriftM, x)?,
+            "altitude_m": labelled(Column::AltitudeM, h)?,
+        },
+        "wind_speed_m_per_s": config.wind.reference_speed_m_per_s,
+        "model": config.model.profile.name(),
+        "database": a.db.db.display().to_string(),
+    });
+    if let Some((tx, th)) = targets {
+        doc["target"] = json!({
+            "drift_m": tx,
+            "altitude_m": th,
+            "drift_isolines": lines(Column::DriftM, tx)?,
+            "altitude_isolines": lines(Column::AltitudeM, th)?,
+        });
+    }
+    Ok(doc)
 }

@@ -64,9 +64,25 @@ mod verify;
 mod wind;
 
 pub use ascent::ascent;
-pub use map::{map, query};
+pub use map::{map, map_doc, query};
 pub use verify::verify;
 pub use wind::{design, envelope, PlotDesignArgs, PlotEnvelopeArgs};
+
+use super::args::PlotCommand;
+
+/// Draw the figure of `p`: its kind, its file and the command's exit code (`plot query`: 1 when
+/// only a nearest design answers, as `aerostat query`).
+pub fn draw(p: PlotCommand) -> Result<(&'static str, std::path::PathBuf, u8)> {
+    let (kind, out, drawn) = match p {
+        PlotCommand::Ascent(a) => ("ascent", a.out.clone(), ascent(a)),
+        PlotCommand::Map(a) => ("map", a.out.clone(), map(a)),
+        PlotCommand::Query(a) => ("query", a.out.clone(), query(a)),
+        PlotCommand::Verify(a) => ("verify", a.out.clone(), verify(a)),
+        PlotCommand::Envelope(a) => ("envelope", a.out.clone(), envelope(a)),
+        PlotCommand::Design(a) => ("design", a.out.clone(), design(a)),
+    };
+    Ok((kind, out, drawn?))
+}
 
 fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("drawing failed: {e:?}")

@@ -76,6 +76,5 @@ pub fn verify(a: PlotVerifyArgs) -> Result<u8> {
         legend(&mut ch, SeriesLabelPosition::UpperLeft)?;
         Ok::<(), anyhow::Error>(())
     })?;
-    println!("aerostat plot verify → {}", a.out.display());
     Ok(0)
 }

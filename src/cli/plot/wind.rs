@@ -192,7 +192,6 @@ pub fn envelope(a: PlotEnvelopeArgs) -> Result<u8> {
         legend(&mut c, SeriesLabelPosition::UpperRight)?;
         Ok::<(), anyhow::Error>(())
     })?;
-    println!("aerostat plot envelope → {}", a.out.display());
     Ok(0)
 }
 
@@ -316,7 +315,6 @@ pub fn design(a: PlotDesignArgs) -> Result<u8> {
         legend(&mut c, SeriesLabelPosition::UpperLeft)?;
         Ok::<(), anyhow::Error>(())
     })?;
-    println!("aerostat plot design → {}", a.out.display());
     Ok(match answer.status {
         Feasibility::Feasible => 0,
         Feasibility::Infeasible => 1,

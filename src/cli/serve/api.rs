@@ -1,0 +1,356 @@
+//! The API of `aerostat serve`: a request's path and parameters as the command line they stand
+//! for, parsed by the CLI's own parser and run in-process; the answers' HTTP statuses; the page's
+//! helpers (`/api/flags`, `/api/map`).
+
+use anyhow::{anyhow, bail, Context, Result};
+use clap::{CommandFactory, Parser};
+use std::path::PathBuf;
+
+use super::{Reply, Server};
+use crate::cli::args::{Cli, Command, PlotCommand};
+
+/// Commands `GET /api/NAME` runs.
+pub(super) const COMMANDS: [&str; 6] =
+    ["ascent", "profile", "verify", "envelope", "query", "design"];
+
+/// Flags a request may not give: they name files of the server's machine (the database is the
+/// server's own), or choose the output format, which the API fixes.
+const REFUSED: [&str; 9] = [
+    "out",
+    "o",
+    "json",
+    "config",
+    "wind_profile",
+    "db",
+    "rebuild",
+    "resume",
+    "help",
+];
+
+/// Diameters at most in a `/api/map` grid (the page draws one quad per cell).
+const MAP_COLUMNS: usize = 120;
+
+/// What a request answers with.
+enum Output {
+    /// The command's `--json` document.
+    Json,
+    /// The figure `aerostat plot KIND` writes to this file, in this format.
+    Figure(PathBuf, &'static str),
+    /// `/api/map`: the data of `aerostat plot map`, with the targets' isolines if given.
+    Map(Option<(f64, f64)>),
+}
+
+impl Server {
+    /// The work of `/api/NAME`: the command line it stands for, parsed now (a bad flag is an
+    /// error before any work), run by the returned closure.
+    pub(super) fn job(
+        &self,
+        name: &str,
+        pairs: &[(String, String)],
+        body: Option<Vec<u8>>,
+    ) -> Result<Box<dyn FnOnce() -> Reply + Send>> {
+        let mut argv: Vec<String> = vec!["aerostat".into()];
+        let scratch = self.scratch.join(format!(
+            "{}-{}",
+            std::process::id(),
+            REQUEST.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+        ));
+        let mut files = Vec::new();
+        let value = |key: &str| {
+            pairs
+                .iter()
+                .find(|(k, _)| k == key)
+                .map(|(_, v)| v.as_str())
+        };
+        // parameters the endpoint consumes itself rather than passing on as flags
+        let mut own: &[&str] = &[];
+        let output = match name.strip_prefix("plot/") {
+            Some(kind) => {
+                let format: &'static str = match value("format").unwrap_or("svg") {
+                    "svg" => "svg",
+                    "png" => "png",
+                    other => bail!("format = {other:?} is invalid: must be svg or png"),
+                };
+                let out = scratch.with_extension(format);
+                argv.extend(["plot".into(), kind.into(), "-o".into()]);
+                argv.push(out.display().to_string());
+                files.push(out.clone());
+                own = &["format"];
+                Output::Figure(out, format)
+            }
+            None if name == "map" => {
+                let number = |key: &str| -> Result<Option<f64>> {
+                    value(key)
+                        .map(|v| {
+                            v.parse::<f64>()
+                                .ok()
+                                .filter(|x| x.is_finite() && *x > 0.0)
+                                .ok_or_else(|| {
+                                    anyhow!("{key} = {v:?} is invalid: must be a number > 0 [m]")
+                                })
+                        })
+                        .transpose()
+                };
+                let targets = match (number("x_m")?, number("h_m")?) {
+                    (Some(x), Some(h)) => Some((x, h)),
+                    (None, None) => None,
+                    _ => bail!(
+                        "give both x_m and h_m (the targets whose isolines are drawn), or neither"
+                    ),
+                };
+                argv.extend(["plot".into(), "map".into()]);
+                own = &["x_m", "h_m"];
+                Output::Map(targets)
+            }
+            None if name == "batch" => {
+                let targets = scratch.with_extension("csv");
+                let body = body.clone().unwrap_or_default();
+                std::fs::write(&targets, &body)
+                    .with_context(|| format!("cannot write {}", targets.display()))?;
+                argv.extend(["batch".into(), targets.display().to_string()]);
+                files.push(targets);
+                Output::Json
+            }
+            None if COMMANDS.contains(&name) => {
+                argv.push(name.into());
+                Output::Json
+            }
+            None => bail!(
+                "no endpoint /api/{name} (endpoints: {}, batch, map, flags, plot/KIND)",
+                COMMANDS.join(", ")
+            ),
+        };
+        for (key, value) in pairs {
+            if own.contains(&key.as_str()) {
+                continue;
+            }
+            anyhow::ensure!(
+                !REFUSED.contains(&key.as_str()),
+                "{key} cannot be given to the server (it reads or writes files of the server's machine, or is fixed by the API)"
+            );
+            argv.push(format!("--{}", key.replace('_', "-")));
+            match value.as_str() {
+                // a switch: ?nearest_step or ?nearest_step=true
+                "" | "true" => {}
+                v => argv.push(v.into()),
+            }
+        }
+        // a measured wind profile given as the body of a model request
+        if name != "batch" {
+            if let Some(b) = body.filter(|b| !b.is_empty()) {
+                let profile = scratch.with_extension("wind.csv");
+                std::fs::write(&profile, &b)
+                    .with_context(|| format!("cannot write {}", profile.display()))?;
+                argv.extend(["--wind-profile".into(), profile.display().to_string()]);
+                files.push(profile);
+            }
+        }
+        if matches!(name, "query" | "batch" | "map" | "plot/map" | "plot/query") {
+            argv.extend(["--db".into(), self.db.display().to_string()]);
+        }
+        if matches!(output, Output::Json) {
+            argv.push("--json".into());
+        }
+        let cli = Cli::try_parse_from(&argv).map_err(|e| {
+            // clap's message without its usage and help lines
+            let text = e.render().to_string();
+            let first = text
+                .lines()
+                .filter(|l| !l.trim().is_empty())
+                .take_while(|l| !l.starts_with("Usage:"))
+                .collect::<Vec<_>>()
+                .join(" ");
+            anyhow!("{}", first.trim_start_matches("error: "))
+        })?;
+        Ok(Box::new(move || {
+            let reply = match run_parsed(cli.command, output) {
+                Ok(r) => r,
+                Err(e) => Reply::error(status_of(&e), &format!("{e:#}")),
+            };
+            for f in files {
+                std::fs::remove_file(f).ok();
+            }
+            reply
+        }))
+    }
+}
+
+static REQUEST: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// The answer of a parsed command: its `--json` document, the figure drawn, or the map's data.
+fn run_parsed(command: Command, output: Output) -> Result<Reply> {
+    let (body, code) = match command {
+        Command::Ascent(a) => crate::cli::ascent::json(&a)?,
+        Command::Profile(p) => crate::cli::profile::json(&p)?,
+        Command::Verify(v) => crate::cli::verify::json(&v)?,
+        Command::Envelope(e) => crate::cli::envelope::json(&e)?,
+        Command::Query(q) => crate::cli::query::json(&q)?,
+        Command::Design(d) => crate::cli::design::json(&d)?,
+        Command::Batch(b) => {
+            let mut out = Vec::new();
+            let code = crate::cli::batch::run_into(b, &mut out)?;
+            (out, code)
+        }
+        Command::Plot(PlotCommand::Map(m)) if matches!(output, Output::Map(_)) => {
+            let Output::Map(targets) = output else {
+                unreachable!()
+            };
+            let doc = crate::cli::plot::map_doc(&m, targets, MAP_COLUMNS)?;
+            (serde_json::to_vec(&doc)?, 0)
+        }
+        Command::Plot(p) => {
+            let Output::Figure(path, format) = output else {
+                bail!("a figure without a file");
+            };
+            crate::cli::plot::draw(p)?;
+            let body =
+                std::fs::read(&path).with_context(|| format!("cannot read {}", path.display()))?;
+            return Ok(Reply {
+                status: 200,
+                content_type: if format == "png" {
+                    "image/png"
+                } else {
+                    "image/svg+xml"
+                },
+                body,
+            });
+        }
+        _ => bail!("not served"),
+    };
+    // the exit code is not the HTTP status: 1 (nearest only, some rows not exact) and 2 with a
+    // document (an envelope no speed of which was solved) are answers all the same
+    let _ = code;
+    Ok(Reply::json(200, body))
+}
+
+/// The HTTP status of a failed command: 422 for a valid question no design answers, 500 for
+/// the server's own trouble (its database, a solver), 400 for bad input.
+pub(super) fn status_of(e: &anyhow::Error) -> u16 {
+    match e.downcast_ref::<aerostat::Error>() {
+        Some(aerostat::Error::NoFeasibleDesign { .. }) => 422,
+        Some(aerostat::Error::NoConvergence { .. } | aerostat::Error::Database(_)) => 500,
+        _ => 400,
+    }
+}
+
+/// `a=1&b=x%20y` into pairs (`+` is a space), names checked to be flag-like.
+pub fn parse_query(query: &str) -> std::result::Result<Vec<(String, String)>, String> {
+    let mut pairs = Vec::new();
+    for part in query.split('&').filter(|p| !p.is_empty()) {
+        let (k, v) = part.split_once('=').unwrap_or((part, ""));
+        let (k, v) = (percent_decode(k)?, percent_decode(v)?);
+        if k.is_empty()
+            || !k
+                .bytes()
+                .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'_')
+        {
+            return Err(format!(
+                "query parameter {k:?} is invalid: names are a flag's name with _ for - (diameter_m for --diameter-m)"
+            ));
+        }
+        pairs.push((k, v));
+    }
+    Ok(pairs)
+}
+
+fn percent_decode(s: &str) -> std::result::Result<String, String> {
+    let bytes = s.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'+' => out.push(b' '),
+            b'%' => {
+                let hex = bytes
+                    .get(i + 1..i + 3)
+                    .and_then(|h| std::str::from_utf8(h).ok())
+                    .and_then(|h| u8::from_str_radix(h, 16).ok())
+                    .ok_or_else(|| format!("bad percent escape in {s:?}"))?;
+                out.push(hex);
+                i += 2;
+            }
+            b => out.push(b),
+        }
+        i += 1;
+    }
+    String::from_utf8(out).map_err(|_| format!("{s:?} is not UTF-8"))
+}
+
+/// `GET /api/`: the endpoints.
+pub(super) fn api_index() -> Vec<u8> {
+    let doc = serde_json::json!({
+        "endpoints": {
+            "GET /api/ascent": "aerostat ascent --json (flags as parameters: ?diameter_m=6&wind_speed_m_per_s=4)",
+            "GET /api/profile": "aerostat profile --json (?length_m=1000)",
+            "GET /api/verify": "aerostat verify --json (?length_m=1000&elements=40)",
+            "GET /api/envelope": "aerostat envelope --json (?d_m=8.4164&l_m=6027.86&wind_m_per_s=1:8)",
+            "GET /api/query": "aerostat query --json on the server's database (?x_m=4000&h_m=4000)",
+            "GET /api/design": "aerostat design --json (?wind_m_per_s=2:4&min_altitude_m=3000)",
+            "POST /api/batch": "aerostat batch --json: the body is the target list (CSV)",
+            "GET /api/map": "the data of aerostat plot map as JSON: the grid, L_max, isolines (?x_m=4000&h_m=4000 adds the targets' isolines)",
+            "GET /api/flags": "the design flags of aerostat ascent: name, help with unit and Table 1 default, value name, choices",
+            "GET /api/plot/KIND": "aerostat plot KIND (ascent, map, query, verify, envelope, design): ?format=svg|png",
+            "POST (any model endpoint)": "the body is a measured wind profile (CSV height_m,speed_m_per_s)",
+        },
+        "errors": "400 bad input, 404 no such endpoint, 413 body too large, 422 no feasible design, 500 server trouble, 503 over the time limit; the body is {\"error\": message} with the CLI's message",
+    });
+    serde_json::to_vec_pretty(&doc).unwrap_or_default()
+}
+
+/// `GET /api/flags`: the design flags of `aerostat ascent` (and its `--method`) as the page's
+/// parameter panel needs them — the name as a query parameter, the help text (unit and Table 1
+/// default), the default pulled out of it, the choices of an enumeration, the configuration field
+/// its refusals name (`balloon.diameter_m`) — read from the CLI's
+/// own definition, so the page never lists a flag the CLI lacks.
+pub(super) fn flags_doc() -> Vec<u8> {
+    let cli = Cli::command();
+    let Some(ascent) = cli.find_subcommand("ascent") else {
+        return b"[]".to_vec();
+    };
+    let flags: Vec<serde_json::Value> = ascent
+        .get_arguments()
+        .filter_map(|arg| {
+            let long = arg.get_long()?;
+            if ["out", "json", "help", "config", "wind-profile"].contains(&long) {
+                return None;
+            }
+            let help = arg.get_help().map(|h| h.to_string()).unwrap_or_default();
+            let choices: Vec<String> = arg
+                .get_possible_values()
+                .iter()
+                .map(|v| v.get_name().to_owned())
+                .collect();
+            let default = arg
+                .get_default_values()
+                .first()
+                .map(|v| v.to_string_lossy().into_owned())
+                .or_else(|| help_default(&help));
+            let name = long.replace('-', "_");
+            let config_field = aerostat::config::CONFIG_FIELDS
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, f)| *f);
+            Some(serde_json::json!({
+                "config_field": config_field,
+                "name": name,
+                "flag": format!("--{long}"),
+                "help": help,
+                "value_name": arg.get_value_names().and_then(|v| v.first()).map(|v| v.to_string()),
+                "default": default,
+                "choices": choices,
+            }))
+        })
+        .collect();
+    serde_json::to_vec(&flags).unwrap_or_default()
+}
+
+/// The default a help text names: "(Table 1: 5)", "(1e-8)" or "[default: hatasim, …]".
+fn help_default(help: &str) -> Option<String> {
+    if let Some(rest) = help.split("[default: ").nth(1) {
+        return rest.split([',', ']']).next().map(|s| s.trim().to_owned());
+    }
+    let open = help.rfind('(')?;
+    let inner = help[open + 1..].split(')').next()?;
+    let inner = inner.trim_start_matches("Table 1:").trim();
+    inner.parse::<f64>().is_ok().then(|| inner.to_owned())
+}
