@@ -118,9 +118,11 @@ def test_typed_targets_give_the_inverse_design(page, cli, screenshots):
     assert "Exact design" in text(page, "answer")
     # the answer is marked on the map, with the two target isolines
     assert page.find_elements(By.CSS_SELECTOR, "#fig-map circle")
-    page.execute_script("document.getElementById('map').scrollIntoView()")
-    time.sleep(0.2)
-    page.save_screenshot(str(screenshots / "serve-map.png"))
+    page.set_window_size(1280, 1500)  # the whole section in the viewport
+    page.execute_script("document.getElementById('map').scrollIntoView(); window.scrollBy(0, -90)")
+    time.sleep(0.3)
+    page.find_element(By.ID, "map").screenshot(str(screenshots / "serve-map.png"))
+    page.set_window_size(1280, 800)
 
 
 def page_db(browser) -> str:

@@ -109,8 +109,14 @@ pub fn run(a: ServeArgs) -> Result<u8> {
             a.host
         );
     }
-    let http = tiny_http::Server::http((a.host.as_str(), a.port))
+    let listener = std::net::TcpListener::bind((a.host.as_str(), a.port))
         .map_err(|e| anyhow!("cannot listen on {}:{}: {e}", a.host, a.port))?;
+    #[cfg(unix)]
+    if let Err(e) = no_delay(&listener) {
+        eprintln!("aerostat serve: cannot set TCP_NODELAY ({e}): small answers may wait 40 ms");
+    }
+    let http = tiny_http::Server::from_listener(listener, None)
+        .map_err(|e| anyhow!("cannot serve on {}:{}: {e}", a.host, a.port))?;
     let addr = http
         .server_addr()
         .to_ip()
@@ -266,6 +272,33 @@ impl Server {
                 ),
             )
         })
+    }
+}
+
+/// Send each write at once (TCP_NODELAY; Linux's accepted connections inherit it from the
+/// listening socket). tiny_http writes a response's head and its body separately, and with
+/// Nagle's algorithm the body waits for the client's ACK of the head, which a client that has
+/// nothing more to send delays by 40 ms: every call took 44 ms from Python's http.client
+/// (BENCHMARKS.md "aerostat serve").
+#[cfg(unix)]
+fn no_delay(listener: &std::net::TcpListener) -> std::io::Result<()> {
+    use std::os::fd::AsRawFd;
+    let one: libc::c_int = 1;
+    // SAFETY: a valid socket descriptor (borrowed for the call), a pointer to a c_int that
+    // lives across it and that int's size: setsockopt's contract for TCP_NODELAY.
+    let r = unsafe {
+        libc::setsockopt(
+            listener.as_raw_fd(),
+            libc::IPPROTO_TCP,
+            libc::TCP_NODELAY,
+            (&one as *const libc::c_int).cast(),
+            std::mem::size_of::<libc::c_int>() as libc::socklen_t,
+        )
+    };
+    if r == 0 {
+        Ok(())
+    } else {
+        Err(std::io::Error::last_os_error())
     }
 }
 

@@ -280,6 +280,9 @@ function extent(values, zero = false) {
   return [lo, hi];
 }
 
+/** A light outline behind a label, so it reads over lines and colour. */
+const HALO = { stroke: "#fff", "stroke-width": 3, "stroke-linejoin": "round", "paint-order": "stroke" };
+
 const COLOURS = ["#0b5cad", "#c0392b", "#1b7a1b", "#8e44ad", "#d35400"];
 
 /**
@@ -328,10 +331,13 @@ function lineChart(figure, { title, xLabel, yLabel, series, markers = [], equal 
   });
   for (const mk of markers) {
     plot.append(el("circle", { cx: X(mk.x), cy: Y(mk.y), r: 5, fill: mk.colour || "#1b7a1b", stroke: "#fff" }));
-    if (mk.label) plot.append(el("text", { x: X(mk.x) + 8, y: Y(mk.y) - 8, fill: mk.colour || "#1b7a1b", "font-weight": "bold" }, mk.label));
+    const right = X(mk.x) > 0.6 * W; // label to the left of a marker on the right
+    if (mk.label) plot.append(el("text", { x: X(mk.x) + (right ? -8 : 8), y: Y(mk.y) - 8, "text-anchor": right ? "end" : "start", fill: mk.text || mk.colour || "#1b7a1b", "font-weight": "bold", ...HALO }, mk.label));
   }
   svg.append(plot);
-  // legend
+  // legend, on a light box over the lines
+  const longest = Math.max(0, ...series.map((s) => s.name.length));
+  if (series.length) svg.append(el("rect", { x: m.l + 4, y: m.t + 3, width: 44 + 6.5 * longest, height: 16 * series.length + 4, fill: "#fff", "fill-opacity": 0.85, stroke: "#ccc" }));
   series.forEach((s, k) => {
     const y = m.t + 14 + 16 * k;
     svg.append(el("line", { x1: m.l + 10, x2: m.l + 34, y1: y - 4, y2: y - 4, stroke: s.colour || COLOURS[k % COLOURS.length], "stroke-width": 2, "stroke-dasharray": s.dash || "" }));
@@ -547,11 +553,11 @@ function drawMap(map, answer) {
   const target = map.target;
   const series = [{ name: "L_max(D): feasible below", points: D.map((d, i) => [d, map.max_length_m[i]]), colour: "#000" }];
   if (target) {
-    series.push({ name: `X = ${fmt(target.drift_m)} m`, points: [], colour: "#e8412c", width: 3 });
-    series.push({ name: `H = ${fmt(target.altitude_m)} m`, points: [], colour: "#00b7ff", width: 3 });
+    series.push({ name: `X = ${target.drift_m} m`, points: [], colour: "#e8412c", width: 3 });
+    series.push({ name: `H = ${target.altitude_m} m`, points: [], colour: "#00b7ff", width: 3 });
   }
   const markers = (answer?.solutions || []).map((s, k) => ({
-    x: s.diameter_m, y: s.tether_length_m, colour: "#fff",
+    x: s.diameter_m, y: s.tether_length_m, colour: "#fff", text: "#000",
     label: `${k ? "also" : answer.status === "exact" ? "exact" : "nearest"}: D ${fmt(s.diameter_m)} m, L ${fmt(s.tether_length_m)} m`,
   }));
   const c = lineChart($("fig-map"), {
@@ -566,21 +572,22 @@ function drawMap(map, answer) {
       const v = [Hg[i][j], Hg[i + 1][j], Hg[i][j + 1], Hg[i + 1][j + 1]];
       if (!v.every(Number.isFinite)) continue;
       const p = [[D[i], L[i][j]], [D[i + 1], L[i + 1][j]], [D[i + 1], L[i + 1][j + 1]], [D[i], L[i][j + 1]]];
-      g.append(el("polygon", { points: p.map(([d, l]) => `${c.X(d).toFixed(1)},${c.Y(l).toFixed(1)}`).join(" "), fill: ramp((v[0] + v[1] + v[2] + v[3]) / 4 / hTop), stroke: "none" }));
+      g.append(el("polygon", { points: p.map(([d, l]) => `${c.X(d).toFixed(1)},${c.Y(l).toFixed(1)}`).join(" "), fill: ramp((v[0] + v[1] + v[2] + v[3]) / 4 / hTop), "stroke-width": 0.6 }));
+      g.lastChild.setAttribute("stroke", g.lastChild.getAttribute("fill")); // no seams between cells
     }
   }
   const poly = (line) => line.map(([d, l], k) => `${k ? "L" : "M"}${c.X(d).toFixed(1)},${c.Y(l).toFixed(1)}`).join("");
-  const iso = (set, stroke, dash, width) => {
+  const iso = (set, stroke, dash, width, halo) => {
     for (const { level, lines } of set) for (const line of lines) {
       g.append(el("path", { d: poly(line), fill: "none", stroke, "stroke-width": width, "stroke-dasharray": dash }));
       if (line.length > 4) {
         const [d, l] = line[Math.floor(line.length / 2)];
-        g.append(el("text", { x: c.X(d), y: c.Y(l) - 3, fill: stroke, "font-size": "11", "text-anchor": "middle" }, fmt(level)));
+        g.append(el("text", { x: c.X(d), y: c.Y(l) - 3, fill: stroke, "font-size": "11", "text-anchor": "middle", ...HALO, stroke: halo }, `${Number(level.toPrecision(6))} m`));
       }
     }
   };
-  iso(map.isolines.altitude_m, "#fff", "", 1);
-  iso(map.isolines.drift_m, "#222", "5 3", 1);
+  iso(map.isolines.altitude_m, "#fff", "", 1, "rgba(0,0,0,0.55)");
+  iso(map.isolines.drift_m, "#111", "5 3", 1, "rgba(255,255,255,0.8)");
   if (target) {
     for (const line of target.drift_isolines) g.append(el("path", { d: poly(line), fill: "none", stroke: "#e8412c", "stroke-width": 3 }));
     for (const line of target.altitude_isolines) g.append(el("path", { d: poly(line), fill: "none", stroke: "#00b7ff", "stroke-width": 3 }));
@@ -589,7 +596,6 @@ function drawMap(map, answer) {
   const plotGroup = c.svg.querySelector("g[clip-path]");
   c.svg.insertBefore(g, plotGroup);
   for (const mk of c.svg.querySelectorAll("circle")) { mk.setAttribute("stroke", "#000"); mk.setAttribute("stroke-width", "2"); }
-  for (const t of plotGroup.querySelectorAll("text")) { t.setAttribute("fill", "#fff"); t.setAttribute("stroke", "#000"); t.setAttribute("stroke-width", "0.4"); }
   // a click (or Enter on the focused map: its centre, or the last click) picks targets
   const svg = c.svg;
   svg.setAttribute("tabindex", "0");
