@@ -69,13 +69,10 @@ def page_redraw(url: str, changes: int) -> None:
     from selenium.webdriver.common.keys import Keys
     from selenium.webdriver.support.ui import WebDriverWait
 
-    options = webdriver.ChromeOptions()
-    options.binary_location = "/usr/bin/chromium"
-    for flag in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                 "--window-size=1280,800"):
-        options.add_argument(flag)
-    d = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=options)
+    from conftest import CHROMEDRIVER, chrome_options
+
+    options = chrome_options(webdriver)
+    d = webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
     try:
         d.get(url)
         gen = lambda: d.execute_script("return document.getElementById('ascent-timing').dataset.generation || null")

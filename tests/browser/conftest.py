@@ -87,18 +87,12 @@ def screenshots(tmp_path_factory) -> Path:
     return path
 
 
-@pytest.fixture(scope="session")
-def browser(downloads):
-    try:
-        from selenium import webdriver
-        from selenium.webdriver.chrome.service import Service
-    except ImportError:
-        _missing("selenium (pip install selenium)")
-    if not (shutil.which(CHROMIUM) and shutil.which(CHROMEDRIVER)):
-        _missing("Chromium and ChromeDriver (apt-get install chromium chromium-driver)")
+def chrome_options(webdriver):
+    """Headless Chromium as root in a sandbox on a machine with no network: no sandbox, no GPU,
+    no calls home (each refused connection would be retried), a 1280×800 window. Shared with
+    benches/serve.py."""
     options = webdriver.ChromeOptions()
     options.binary_location = CHROMIUM
-    # as root, in a sandbox, on a machine with no network: no sandbox, no GPU, no calls home
     for flag in (
         "--headless=new",
         "--no-sandbox",
@@ -112,6 +106,19 @@ def browser(downloads):
         "--window-size=1280,800",
     ):
         options.add_argument(flag)
+    return options
+
+
+@pytest.fixture(scope="session")
+def browser(downloads):
+    try:
+        from selenium import webdriver
+        from selenium.webdriver.chrome.service import Service
+    except ImportError:
+        _missing("selenium (pip install selenium)")
+    if not (shutil.which(CHROMIUM) and shutil.which(CHROMEDRIVER)):
+        _missing("Chromium and ChromeDriver (apt-get install chromium chromium-driver)")
+    options = chrome_options(webdriver)
     options.add_experimental_option(
         "prefs",
         {"download.default_directory": str(downloads), "download.prompt_for_download": False},

@@ -48,6 +48,20 @@ fn smooth(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// The isolines `column` = `level` in (D, L), smoothed for display.
+fn isolines_dl(
+    engine: &Engine,
+    table: &DesignTable,
+    column: Column,
+    level: f64,
+) -> Result<Vec<Vec<(f64, f64)>>> {
+    Ok(engine
+        .isolines(column, level)?
+        .into_iter()
+        .map(|l: Polyline| smooth(&l.iter().map(|p| to_dl(table, *p)).collect::<Vec<_>>()))
+        .collect())
+}
+
 fn nice_levels(hi: f64, count: usize) -> Vec<f64> {
     let raw = hi / count as f64;
     let mag = 10f64.powf(raw.log10().floor());
@@ -206,16 +220,9 @@ pub fn query(a: PlotQueryArgs) -> Result<u8> {
     let table = database::open(&config, &a.db.db, a.db.rebuild)?;
     let engine = Engine::new(&table, &config)?;
     let answer = engine.answer(&q)?;
-    let lines = |column: Column, level: f64| -> Result<Vec<Vec<(f64, f64)>>> {
-        Ok(engine
-            .isolines(column, level)?
-            .into_iter()
-            .map(|l: Polyline| smooth(&l.iter().map(|p| to_dl(&table, *p)).collect::<Vec<_>>()))
-            .collect())
-    };
     let (xl, hl) = (
-        lines(Column::DriftM, a.x_m)?,
-        lines(Column::AltitudeM, a.h_m)?,
+        isolines_dl(&engine, &table, Column::DriftM, a.x_m)?,
+        isolines_dl(&engine, &table, Column::AltitudeM, a.h_m)?,
     );
     let nd = table.diameters.len();
     let l_top = (0..nd)
@@ -319,15 +326,9 @@ pub fn map_doc(
             .collect()
     };
     let lines = |column: Column, level: f64| -> Result<Vec<Vec<[f64; 2]>>> {
-        Ok(engine
-            .isolines(column, level)?
+        Ok(isolines_dl(&engine, &table, column, level)?
             .into_iter()
-            .map(|l: Polyline| {
-                smooth(&l.iter().map(|p| to_dl(&table, *p)).collect::<Vec<_>>())
-                    .into_iter()
-                    .map(|(d, l)| [d, l])
-                    .collect()
-            })
+            .map(|line| line.into_iter().map(|(d, l)| [d, l]).collect())
             .collect())
     };
     let labelled = |column: Column, values: &[f64]| -> Result<serde_json::Value> {

@@ -197,19 +197,14 @@ impl Server {
         let post = *request.method() == tiny_http::Method::Post;
         let get = *request.method() == tiny_http::Method::Get;
         let path = if path == "/index.html" { "/" } else { path };
+        if let Some(&(_, content_type, text)) = PAGE.iter().find(|(at, ..)| get && *at == path) {
+            return Reply {
+                status: 200,
+                content_type,
+                body: text.as_bytes().to_vec(),
+            };
+        }
         match path {
-            p if get && PAGE.iter().any(|(at, ..)| *at == p) => {
-                let (_, content_type, text) = PAGE
-                    .iter()
-                    .find(|(at, ..)| *at == p)
-                    .copied()
-                    .unwrap_or(PAGE[0]);
-                Reply {
-                    status: 200,
-                    content_type,
-                    body: text.as_bytes().to_vec(),
-                }
-            }
             "/api" | "/api/" if get => Reply::json(200, api::api_index()),
             "/api/flags" if get => Reply::json(200, api::flags_doc()),
             p if p.starts_with("/api/") => {

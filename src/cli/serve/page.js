@@ -425,7 +425,6 @@ function drawAscent(doc) {
     ["limited by", s.limit.replaceAll("_", " "), ""],
   ]);
   page.tables.ascent = { name: "ascent.csv", rows: path };
-  const L = path.map((r) => r.tether_length_m);
   lineChart($("fig-ascent-hx"), {
     title: "Altitude and drift", xLabel: "released tether length L [m]", yLabel: "[m]",
     series: [
@@ -449,7 +448,6 @@ function drawAscent(doc) {
   const slider = $("length-slider");
   slider.max = String(Math.floor(s.max_length_m));
   slider.value = String(Math.min(Number($("length").value) || 0, s.max_length_m));
-  void L;
 }
 
 function tetherLength() {
@@ -705,7 +703,6 @@ function drawEnvelope(doc) {
     ["grounded at", rows.filter((r) => r.status === "grounded").length ? rows.filter((r) => r.status === "grounded").map((r) => fmt(r.wind_speed_m_per_s)).join(", ") : "no speed", rows.some((r) => r.status === "grounded") ? "m/s" : ""],
   ]);
   page.tables.envelope = { name: "envelope.csv", rows };
-  const v = rows.map((r) => r.wind_speed_m_per_s);
   lineChart($("fig-envelope-hx"), {
     title: `D = ${fmt(doc.design.diameter_m)} m, L = ${fmt(doc.design.tether_length_m)} m over the wind`,
     xLabel: "reference wind speed [m/s]", yLabel: "[m]",
@@ -723,7 +720,6 @@ function drawEnvelope(doc) {
       { name: "at the winch", points: rows.map((r) => [r.wind_speed_m_per_s, r.tension_ground_n]), dash: "6 3" },
     ],
   });
-  void v;
 }
 
 function robustParams() {
