@@ -52,10 +52,21 @@ fn serve(db: &std::path::Path, extra: &[&str]) -> Served {
 /// (status, content type, body) of one request (HTTP/1.0: the body in one piece, where tiny_http
 /// would chunk a large HTTP/1.1 one).
 fn request(port: u16, method: &str, target: &str, body: &[u8]) -> (u16, String, Vec<u8>) {
+    request_to(port, &format!("localhost:{port}"), method, target, body)
+}
+
+/// [`request`] with this `Host` header.
+fn request_to(
+    port: u16,
+    host: &str,
+    method: &str,
+    target: &str,
+    body: &[u8],
+) -> (u16, String, Vec<u8>) {
     let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
     write!(
         s,
-        "{method} {target} HTTP/1.0\r\nHost: localhost\r\nContent-Length: {}\r\n\r\n",
+        "{method} {target} HTTP/1.0\r\nHost: {host}\r\nContent-Length: {}\r\n\r\n",
         body.len()
     )
     .unwrap();

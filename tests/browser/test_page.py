@@ -139,7 +139,12 @@ def test_a_click_on_the_map_picks_the_targets_of_that_design(page):
     wait(page, lambda d: d.find_element(By.ID, "target-x").get_attribute("value") != x_before, "new targets")
     x = float(page.find_element(By.ID, "target-x").get_attribute("value"))
     h_t = float(page.find_element(By.ID, "target-h").get_attribute("value"))
-    wait(page, lambda d: "Exact design" in text(d, "answer"), "an exact design")
+    wait(
+        page,
+        lambda d: d.execute_script("return page.answer && page.answer.target.drift_m") == x,
+        "the answer to the new targets",
+    )
+    assert "Exact design" in text(page, "answer")
     solutions = page.execute_script("return page.answer.solutions")
     assert any(abs(s["drift_m"] - x) < 1e-6 and abs(s["altitude_m"] - h_t) < 1e-6 for s in solutions), solutions
 

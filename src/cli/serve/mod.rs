@@ -6,7 +6,9 @@
 //! Bound to 127.0.0.1 unless `--host` says otherwise (with a warning); a body size limit; each
 //! request's work bounded in time (the worker gives up waiting and answers 503; the computation
 //! finishes in the background); flags that would read or write files of the server's machine are
-//! refused. tiny_http serves (a few small crates, no async runtime: BENCHMARKS.md "Server").
+//! refused; a request whose `Host` is not this server's name is refused (a web page elsewhere that
+//! rebinds its own name to 127.0.0.1 cannot use the API). tiny_http serves (a few small crates, no
+//! async runtime: BENCHMARKS.md "aerostat serve").
 
 use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
@@ -51,6 +53,8 @@ pub struct ServeArgs {
 /// What the server holds for its workers.
 struct Server {
     db: PathBuf,
+    /// The names a request's `Host` may give (without the port): loopback's, and `--host`.
+    hosts: Vec<String>,
     max_body_bytes: u64,
     time_limit: Duration,
     /// Where uploaded bodies and drawn figures are written for the commands that read files.
@@ -126,6 +130,10 @@ pub fn run(a: ServeArgs) -> Result<u8> {
         .with_context(|| format!("cannot create {}", scratch.display()))?;
     let server = Arc::new(Server {
         db: a.db.clone(),
+        hosts: ["127.0.0.1", "localhost", "[::1]", a.host.as_str()]
+            .iter()
+            .map(|h| h.to_ascii_lowercase())
+            .collect(),
         max_body_bytes: a.max_body_bytes,
         time_limit: Duration::from_secs_f64(a.time_limit_s),
         scratch,
@@ -184,6 +192,27 @@ impl Server {
     }
 
     fn reply(&self, request: &mut tiny_http::Request) -> Reply {
+        if let Some(host) = request
+            .headers()
+            .iter()
+            .find(|h| h.field.equiv("Host"))
+            .map(|h| h.value.as_str().to_ascii_lowercase())
+        {
+            // "name:port" or "[v6]:port" → the name
+            let name = match host.rsplit_once(':') {
+                Some((n, port)) if port.bytes().all(|b| b.is_ascii_digit()) => n,
+                _ => host.as_str(),
+            };
+            if !self.hosts.iter().any(|h| h == name) {
+                return Reply::error(
+                    403,
+                    &format!(
+                        "Host {host:?} is not this server's (it answers to {}, --host)",
+                        self.hosts.join(", ")
+                    ),
+                );
+            }
+        }
         let url = request.url().to_owned();
         let (path, query) = url.split_once('?').unwrap_or((url.as_str(), ""));
         let body = match self.body(request) {

@@ -27,6 +27,7 @@ const page = {
   lastChange: null,          // performance.now() of the last parameter change
   timers: {},
   generation: 0,             // the latest parameter state: older answers are dropped
+  mapGeneration: 0,          // the same for the design map and its answer
 };
 
 const $ = (id) => document.getElementById(id);
@@ -515,9 +516,9 @@ async function refreshMap() {
   const t = targets();
   const err = $("map-err");
   err.textContent = "";
+  const generation = ++page.mapGeneration; // a later request's answer wins
   try {
     const map = await api("map", t ? [["x_m", t[0]], ["h_m", t[1]], ...params] : params);
-    page.map = map;
     let answer = null;
     if (t) {
       try {
@@ -527,11 +528,13 @@ async function refreshMap() {
         err.textContent = e.message;
       }
     }
+    if (generation !== page.mapGeneration) return;
+    page.map = map;
     page.answer = answer;
     drawMap(map, answer);
     drawAnswer(answer);
   } catch (e) {
-    err.textContent = e.message;
+    if (generation === page.mapGeneration) err.textContent = e.message;
   }
 }
 
