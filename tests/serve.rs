@@ -26,6 +26,8 @@ fn serve(db: &std::path::Path, extra: &[&str]) -> Served {
         .args(["serve", "--port", "0", "--db"])
         .arg(db)
         .args(extra)
+        // where `design` builds its wind database: the test's own folder
+        .current_dir(db.parent().unwrap())
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
         .spawn()
@@ -171,6 +173,36 @@ fn every_endpoint_answers_as_the_cli() {
         assert_eq!(status, 200, "{target}: {doc}");
         assert_eq!(doc, cli_json(&args), "{target}");
     }
+    // a robust design: its wind database is built once, in the server's folder, and read by the
+    // CLI there
+    let (status, doc) = get_json(
+        s.port,
+        "/api/design?wind_m_per_s=2%3A4&min_altitude_m=3000&max_drift_m=4500",
+    );
+    assert_eq!(status, 200, "{doc}");
+    let out = Command::new(assert_cmd::cargo::cargo_bin("aerostat"))
+        .args([
+            "design",
+            "--wind-m-per-s",
+            "2:4",
+            "--min-altitude-m",
+            "3000",
+        ])
+        .args(["--max-drift-m", "4500", "--json"])
+        .current_dir(db.parent().unwrap())
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        doc,
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    );
+    assert_eq!(doc["status"], "feasible");
     // a batch: the body is the target list
     let targets = "id,drift_m,altitude_m,diameter_m\na,4000,4000,\nb,x,900,\nc,,3000,7\n";
     let (status, _, body) = request(
