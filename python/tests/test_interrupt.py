@@ -13,6 +13,15 @@ import pytest
 import aerostat
 
 
+@pytest.fixture(autouse=True)
+def sigint_raises():
+    """Ctrl-C's Python behaviour even where the test runs with SIGINT ignored (a shell's
+    background job): Python then installs no handler of its own, and nothing would raise."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
 def interrupt_after(seconds: float) -> list:
     sent: list = []
 
