@@ -265,6 +265,14 @@ fn every_endpoint_answers_as_the_cli() {
     let (status, content_type, png) = request(s.port, "GET", "/api/plot/ascent?format=png", b"");
     assert_eq!((status, content_type.as_str()), (200, "image/png"));
     assert_eq!(&png[1..4], b"PNG");
+    // every uploaded body and drawn figure was removed once answered
+    let mine = format!("aerostat-serve-{}-", s.child.id());
+    let left: Vec<_> = std::fs::read_dir(std::env::temp_dir())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with(&mine))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
 }
 
 #[test]

@@ -51,7 +51,7 @@ impl Server {
     ) -> Result<Box<dyn FnOnce() -> Reply + Send>> {
         let mut argv: Vec<String> = vec!["aerostat".into()];
         let scratch = self.scratch.join(format!(
-            "{}-{}",
+            "aerostat-serve-{}-{}",
             std::process::id(),
             REQUEST.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
         ));

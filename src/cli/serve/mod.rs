@@ -57,7 +57,8 @@ struct Server {
     hosts: Vec<String>,
     max_body_bytes: u64,
     time_limit: Duration,
-    /// Where uploaded bodies and drawn figures are written for the commands that read files.
+    /// Where uploaded bodies and drawn figures are written for the commands that read files
+    /// (`aerostat-serve-PID-N.*`, removed when request N is answered).
     scratch: PathBuf,
 }
 
@@ -125,9 +126,8 @@ pub fn run(a: ServeArgs) -> Result<u8> {
         .server_addr()
         .to_ip()
         .context("the server has no IP address")?;
-    let scratch = std::env::temp_dir().join(format!("aerostat-serve-{}", std::process::id()));
-    std::fs::create_dir_all(&scratch)
-        .with_context(|| format!("cannot create {}", scratch.display()))?;
+    // each request's files are named after this process and the request, and removed after it
+    let scratch = std::env::temp_dir();
     let server = Arc::new(Server {
         db: a.db.clone(),
         hosts: ["127.0.0.1", "localhost", "[::1]", a.host.as_str()]
@@ -145,7 +145,12 @@ pub fn run(a: ServeArgs) -> Result<u8> {
     );
     std::io::stdout().flush()?;
     if a.open {
-        if let Err(e) = std::process::Command::new("xdg-open").arg(&url).spawn() {
+        let opener = if cfg!(target_os = "macos") {
+            "open"
+        } else {
+            "xdg-open"
+        };
+        if let Err(e) = std::process::Command::new(opener).arg(&url).spawn() {
             eprintln!("aerostat serve: cannot open a browser ({e}); open {url}");
         }
     }
