@@ -290,6 +290,92 @@ macro_rules! not_table {
     };
 }
 
+/// The `Serializer` methods for what is not a table's or a document's shape, by name (each
+/// refuses with `NotTable`), so each serializer lists what it does not take.
+macro_rules! not_table_compound {
+    ($($m:tt),* $(,)?) => { $(not_table_compound!(@ $m);)* };
+    (@ some) => {
+        fn serialize_some<T: Serialize + ?Sized>(self, _: &T) -> Result<Self::Ok, NotTable> {
+            Err(NotTable)
+        }
+    };
+    (@ newtype_struct) => {
+        fn serialize_newtype_struct<T: Serialize + ?Sized>(
+            self,
+            _: &'static str,
+            _: &T,
+        ) -> Result<Self::Ok, NotTable> {
+            Err(NotTable)
+        }
+    };
+    (@ newtype_variant) => {
+        fn serialize_newtype_variant<T: Serialize + ?Sized>(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: &T,
+        ) -> Result<Self::Ok, NotTable> {
+            Err(NotTable)
+        }
+    };
+    (@ seq) => {
+        fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, NotTable> {
+            Err(NotTable)
+        }
+    };
+    (@ tuple) => {
+        fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, NotTable> {
+            Err(NotTable)
+        }
+    };
+    (@ tuple_struct) => {
+        fn serialize_tuple_struct(
+            self,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeTupleStruct, NotTable> {
+            Err(NotTable)
+        }
+    };
+    (@ tuple_variant) => {
+        fn serialize_tuple_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeTupleVariant, NotTable> {
+            Err(NotTable)
+        }
+    };
+    (@ map) => {
+        fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, NotTable> {
+            Err(NotTable)
+        }
+    };
+    (@ struct) => {
+        fn serialize_struct(
+            self,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeStruct, NotTable> {
+            Err(NotTable)
+        }
+    };
+    (@ struct_variant) => {
+        fn serialize_struct_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeStructVariant, NotTable> {
+            Err(NotTable)
+        }
+    };
+}
+
 impl<'a> ser::Serializer for TableSer<'a> {
     type Ok = ();
     type Error = NotTable;
@@ -325,63 +411,17 @@ impl<'a> ser::Serializer for TableSer<'a> {
         serialize_unit_struct(&'static str),
         serialize_unit_variant(&'static str, u32, &'static str),
     );
-    fn serialize_some<T: Serialize + ?Sized>(self, _: &T) -> Result<(), NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_newtype_struct<T: Serialize + ?Sized>(
-        self,
-        _: &'static str,
-        _: &T,
-    ) -> Result<(), NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_newtype_variant<T: Serialize + ?Sized>(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: &T,
-    ) -> Result<(), NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_tuple_struct(
-        self,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleStruct, NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleVariant, NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_struct(
-        self,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeStruct, NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeStructVariant, NotTable> {
-        Err(NotTable)
-    }
+    not_table_compound!(
+        some,
+        newtype_struct,
+        newtype_variant,
+        tuple,
+        tuple_struct,
+        tuple_variant,
+        map,
+        struct,
+        struct_variant
+    );
 }
 
 impl ser::SerializeSeq for TableSer<'_> {
@@ -445,56 +485,16 @@ impl<'a> ser::Serializer for RecordSer<'a> {
         serialize_unit_struct(&'static str),
         serialize_unit_variant(&'static str, u32, &'static str),
     );
-    fn serialize_some<T: Serialize + ?Sized>(self, _: &T) -> Result<(), NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_newtype_struct<T: Serialize + ?Sized>(
-        self,
-        _: &'static str,
-        _: &T,
-    ) -> Result<(), NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_newtype_variant<T: Serialize + ?Sized>(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: &T,
-    ) -> Result<(), NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_tuple_struct(
-        self,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleStruct, NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleVariant, NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeStructVariant, NotTable> {
-        Err(NotTable)
-    }
+    not_table_compound!(
+        some,
+        newtype_struct,
+        newtype_variant,
+        seq,
+        tuple,
+        tuple_struct,
+        tuple_variant,
+        struct_variant
+    );
 }
 
 impl ser::SerializeStruct for RowSer<'_> {
@@ -632,56 +632,16 @@ impl ser::Serializer for CellSer<'_> {
     ) -> Result<(), NotTable> {
         value.serialize(self)
     }
-    fn serialize_newtype_variant<T: Serialize + ?Sized>(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: &T,
-    ) -> Result<(), NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_tuple_struct(
-        self,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleStruct, NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleVariant, NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_struct(
-        self,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeStruct, NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeStructVariant, NotTable> {
-        Err(NotTable)
-    }
+    not_table_compound!(
+        newtype_variant,
+        seq,
+        tuple,
+        tuple_struct,
+        tuple_variant,
+        map,
+        struct,
+        struct_variant
+    );
 }
 
 impl Column {
@@ -791,46 +751,14 @@ impl<'a> ser::Serializer for DocSer<'a> {
     ) -> Result<(), NotTable> {
         value.serialize(self)
     }
-    fn serialize_newtype_variant<T: Serialize + ?Sized>(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: &T,
-    ) -> Result<(), NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_tuple_struct(
-        self,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleStruct, NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleVariant, NotTable> {
-        Err(NotTable)
-    }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeStructVariant, NotTable> {
-        Err(NotTable)
-    }
+    not_table_compound!(
+        newtype_variant,
+        seq,
+        tuple,
+        tuple_struct,
+        tuple_variant,
+        struct_variant
+    );
 }
 
 impl ser::SerializeStruct for DocFields<'_> {
