@@ -1,0 +1,103 @@
+//! Building a database: the sweep of a grid (or one shard of it, or at every speed of a wind
+//! axis) run and written as one Parquet file with its metadata.
+
+use std::path::Path;
+
+use super::{write, DbMetadata, SCHEMA_VERSION};
+use crate::config::Config;
+use crate::error::Result;
+use crate::sweep::{Shard, SweepGrid};
+
+/// What [`build`] wrote.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Built {
+    /// The file's metadata.
+    pub meta: DbMetadata,
+    /// Rows written.
+    pub rows: usize,
+    /// Rows whose cell failed.
+    pub failed: usize,
+    /// Rows in the grounded state (wind-axis databases).
+    pub grounded: usize,
+}
+
+/// Run the sweep of `grid` (or one `shard` of it) on the current rayon pool and write the
+/// database to `path`, atomically; `progress` is called once per finished diameter.
+///
+/// # Errors
+/// [`crate::Error::InvalidParameter`] for a bad grid or config, [`crate::Error::Io`] when the file cannot be
+/// written.
+pub fn build(
+    config: &Config,
+    grid: &SweepGrid,
+    shard: Option<Shard>,
+    path: &Path,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Built> {
+    build_in_winds(config, grid, None, shard, path, progress)
+}
+
+/// [`build`], or with `wind_axis_m_per_s` a database with a wind axis: every (D, L) cell at
+/// each of those reference wind speeds ([`crate::sweep::run_in_winds`]), one dataset with the
+/// [`crate::design::Column::WIND_AXIS`] columns and the speeds in its metadata.
+///
+/// # Errors
+/// As [`build`], and [`crate::Error::InvalidParameter`] for a bad speed.
+pub fn build_in_winds(
+    config: &Config,
+    grid: &SweepGrid,
+    wind_axis_m_per_s: Option<&[f64]>,
+    shard: Option<Shard>,
+    path: &Path,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Built> {
+    let never = std::sync::atomic::AtomicBool::new(false);
+    build_until(
+        config,
+        grid,
+        wind_axis_m_per_s,
+        shard,
+        path,
+        progress,
+        &never,
+    )
+}
+
+/// [`build_in_winds`], stopped once `cancel` is set: the sweep ends after the diameters in
+/// hand and nothing is written (the file is written only after the whole sweep).
+///
+/// # Errors
+/// As [`build_in_winds`], and [`crate::Error::Cancelled`] when `cancel` was set.
+pub fn build_until(
+    config: &Config,
+    grid: &SweepGrid,
+    wind_axis_m_per_s: Option<&[f64]>,
+    shard: Option<Shard>,
+    path: &Path,
+    progress: &(dyn Fn() + Sync),
+    cancel: &std::sync::atomic::AtomicBool,
+) -> Result<Built> {
+    use crate::sweep::{run_in_winds_until, run_until};
+    let start = std::time::Instant::now();
+    let rows = match wind_axis_m_per_s {
+        Some(speeds) => run_in_winds_until(config, grid, speeds, shard, progress, cancel)?,
+        None => run_until(config, grid, shard, progress, cancel)?,
+    };
+    let meta = DbMetadata {
+        parameters: config.clone(),
+        grid: grid.clone(),
+        method: crate::Method::Continuous.name().into(),
+        crate_version: env!("CARGO_PKG_VERSION").into(),
+        schema_version: SCHEMA_VERSION,
+        shard,
+        build_seconds: start.elapsed().as_secs_f64(),
+        wind_axis_m_per_s: wind_axis_m_per_s.map(<[f64]>::to_vec),
+    };
+    write(path, &rows, &meta)?;
+    Ok(Built {
+        meta,
+        rows: rows.len(),
+        failed: rows.iter().filter(|r| !r.is_ok()).count(),
+        grounded: rows.iter().filter(|r| r.status() == "grounded").count(),
+    })
+}
