@@ -45,6 +45,22 @@ use crate::Error;
 /// [`Error::AltitudeOutOfRange`] outside the troposphere; [`Error::NoConvergence`] if the
 /// integrator fails (step underflow, step limit).
 pub fn march_continuous(model: &Model, altitude_m: f64, node_spacing_m: f64) -> Result<March> {
+    march_landing(model, altitude_m, node_spacing_m, 0.0)
+}
+
+/// [`march_continuous`], with a tether whose vertical force vanishes within `land_within_m`
+/// of the ground taken as landed there tangentially (a grounded solution with F_z ≈ 0 at the
+/// anchor) rather than infeasible. Below H_max that is the integrator's error, not physics: a
+/// light, stiff tether lands within micrometres of tangency over the ascent's last millimetres.
+///
+/// # Errors
+/// As [`march_continuous`].
+pub(crate) fn march_landing(
+    model: &Model,
+    altitude_m: f64,
+    node_spacing_m: f64,
+    land_within_m: f64,
+) -> Result<March> {
     let b = model.balloon_at(altitude_m)?;
     let f = b.forces;
     if f.net_lift_n <= 0.0 {
@@ -126,6 +142,7 @@ pub fn march_continuous(model: &Model, altitude_m: f64, node_spacing_m: f64) -> 
     };
     match out.termination {
         Termination::Event(0) => {}
+        Termination::Event(_) if out.y[3] <= land_within_m => {}
         Termination::Event(_) => {
             return Ok(March::Infeasible(Infeasible::TetherOnGround {
                 height_m: out.y[3].max(0.0),

@@ -366,8 +366,11 @@ pub fn envelope(
     ascent::check_flies(&Model::new(config)?)?;
     let states = speeds_m_per_s
         .par_iter()
-        .map(|&v| state(config, length_m, v, node_spacing_m))
+        .map(crate::cancel::carry(|&v| {
+            state(config, length_m, v, node_spacing_m)
+        }))
         .collect();
+    crate::cancel::check()?;
     Ok(Envelope {
         diameter_m: config.balloon.diameter_m,
         tether_length_m: length_m,

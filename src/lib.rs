@@ -68,6 +68,7 @@
 pub mod ascent;
 pub mod atmosphere;
 pub mod balloon;
+pub mod cancel;
 pub mod config;
 pub mod continuum;
 pub mod design;

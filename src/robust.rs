@@ -257,11 +257,11 @@ impl Balloon {
     pub fn new(config: &Config, d: f64, winds: &[f64]) -> Self {
         let reaches = winds
             .par_iter()
-            .map(|&v| {
+            .map(crate::cancel::carry(|&v| {
                 let m = Model::new(&config.with_diameter_m(d).at_wind_speed(v).ok()?).ok()?;
                 let r = ascent::reach(&m, Method::Continuous, None).ok()?;
                 Some((m, r))
-            })
+            }))
             .collect();
         Self {
             diameter_m: d,
@@ -283,11 +283,11 @@ impl Balloon {
     pub fn at(&self, l: f64) -> Vec<Option<Quantities>> {
         self.reaches
             .par_iter()
-            .map(|r| {
+            .map(crate::cancel::carry(|r: &Option<(Model, Reach)>| {
                 let (m, reach) = r.as_ref()?;
                 let (_, s) = envelope::state_within(m, reach, l, 0.0).ok()?;
                 Some(quantities(m, &s, reach.top.max_length_m))
-            })
+            }))
             .collect()
     }
 
@@ -314,7 +314,7 @@ impl Balloon {
         let per_wind: Vec<Vec<Vec<f64>>> = self
             .reaches
             .par_iter()
-            .map(|r| {
+            .map(crate::cancel::carry(|r: &Option<(Model, Reach)>| {
                 let Some((m, reach)) = r.as_ref() else {
                     return vec![parts_of(active, None); ls.len()];
                 };
@@ -329,7 +329,7 @@ impl Balloon {
                     parts_of(active, Some(&quantities(m, &s, top)))
                 }));
                 out
-            })
+            }))
             .collect();
         (0..ls.len())
             .map(|k| per_wind.iter().flat_map(|w| w[k].iter().copied()).collect())
@@ -404,7 +404,7 @@ pub fn worst_over_range(
     let active = req.active();
     let at: Vec<Option<Quantities>> = samples
         .par_iter()
-        .map(|&v| quantities_at(config, d, l, v))
+        .map(crate::cancel::carry(|&v| quantities_at(config, d, l, v)))
         .collect();
     active
         .par_iter()

@@ -367,21 +367,24 @@ pub fn run_in_winds_until(
     let indices: Vec<usize> = (0..grid.diameter_count())
         .filter(|&i| (0..speeds_m_per_s.len()).any(|w| holds(w, i)))
         .collect();
+    let token = crate::cancel::current();
     let per_diameter: Vec<Vec<Option<Vec<DesignRow>>>> = indices
         .par_iter()
         .map(|&i| {
-            if cancel.load(Ordering::Relaxed) {
-                return Vec::new();
-            }
-            let rows = diameter_rows_in_winds(
-                config,
-                grid.diameter(i),
-                &fractions,
-                speeds_m_per_s,
-                &|w| holds(w, i),
-            );
-            progress();
-            rows
+            crate::cancel::within(token.as_ref(), || {
+                if cancel.load(Ordering::Relaxed) || crate::cancel::requested() {
+                    return Vec::new();
+                }
+                let rows = diameter_rows_in_winds(
+                    config,
+                    grid.diameter(i),
+                    &fractions,
+                    speeds_m_per_s,
+                    &|w| holds(w, i),
+                );
+                progress();
+                rows
+            })
         })
         .collect();
     cancelled(cancel)?;
@@ -427,24 +430,27 @@ pub fn run_until(
     let indices: Vec<usize> = (0..grid.diameter_count())
         .filter(|&i| shard.is_none_or(|s| s.holds(i)))
         .collect();
+    let token = crate::cancel::current();
     let blocks: Vec<Vec<DesignRow>> = indices
         .par_iter()
         .map(|&i| {
-            if cancel.load(Ordering::Relaxed) {
-                return Vec::new();
-            }
-            let rows = diameter_rows(config, grid.diameter(i), &fractions);
-            progress();
-            rows
+            crate::cancel::within(token.as_ref(), || {
+                if cancel.load(Ordering::Relaxed) || crate::cancel::requested() {
+                    return Vec::new();
+                }
+                let rows = diameter_rows(config, grid.diameter(i), &fractions);
+                progress();
+                rows
+            })
         })
         .collect();
     cancelled(cancel)?;
     Ok(blocks.into_iter().flatten().collect())
 }
 
-/// [`Error::Cancelled`] once `cancel` is set.
+/// [`Error::Cancelled`] once `cancel` (or this thread's [`crate::cancel`] token) is set.
 fn cancelled(cancel: &AtomicBool) -> Result<()> {
-    if cancel.load(Ordering::Relaxed) {
+    if cancel.load(Ordering::Relaxed) || crate::cancel::requested() {
         return Err(Error::Cancelled("the sweep was interrupted".into()));
     }
     Ok(())

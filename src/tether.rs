@@ -138,6 +138,34 @@ pub enum Infeasible {
     },
 }
 
+impl std::fmt::Display for Infeasible {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Infeasible::NoNetLift { net_lift_n } => {
+                write!(f, "the balloon has no net lift ({net_lift_n:.1} N)")
+            }
+            Infeasible::TetherOnGround {
+                height_m,
+                arc_length_m,
+                ..
+            } => write!(
+                f,
+                "the tether's vertical force vanished {} above the ground, {arc_length_m:.1} m \
+                 of tether below the balloon",
+                if height_m < 0.001 {
+                    "less than 1 mm".to_owned()
+                } else {
+                    format!("{height_m:.3} m")
+                }
+            ),
+            Infeasible::Overweight { margin_n } => write!(
+                f,
+                "the buoyancy does not carry balloon and tether ({margin_n:.1} N short)"
+            ),
+        }
+    }
+}
+
 /// Outcome of one march.
 #[derive(Debug, Clone, PartialEq)]
 pub enum March {
@@ -233,6 +261,9 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
         z -= ell * c;
         deformed += ell;
         n += 1;
+        if n % crate::cancel::MARCH_CHECK_EVERY == 0 {
+            crate::cancel::check()?;
+        }
         if fz <= 0.0 {
             return Ok(March::Infeasible(Infeasible::TetherOnGround {
                 height_m: z_upper.max(0.0),

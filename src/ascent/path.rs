@@ -24,6 +24,7 @@ pub(super) fn stepped_ascent(model: &Model) -> Result<PathResult> {
     let mut limit = AscentLimit::TetherOnGround;
     let (mut marches, mut evaluations) = (0, 0);
     while step >= n.min_step_m {
+        crate::cancel::check()?;
         let trial = h + step;
         let outcome = if trial > ceiling {
             limit = AscentLimit::Tropopause;
@@ -84,6 +85,20 @@ pub(super) fn continuous_ascent(model: &Model) -> Result<PathResult> {
                 evaluations += s.evaluations;
                 Ok(path_point(model, &s))
             }
+            // Below H_max a tether whose vertical force vanishes just above the ground is the
+            // integrator's error, not the physics: a light, stiff tether lands within
+            // micrometres of tangency over the ascent's last millimetres (72 km of it at
+            // 1 kg/m³, 1e12 Pa). Within 1 mm of the ground it is taken as landed there.
+            March::Infeasible(i @ Infeasible::TetherOnGround { .. }) => {
+                marches += 1;
+                match crate::continuum::march_landing(model, h, 0.0, 1e-3)? {
+                    March::Grounded(s) => {
+                        evaluations += s.evaluations;
+                        Ok(path_point(model, &s))
+                    }
+                    March::Infeasible(_) => Err(infeasible_on_path(h, &i)),
+                }
+            }
             March::Infeasible(i) => Err(infeasible_on_path(h, &i)),
         }
     };
@@ -107,6 +122,7 @@ pub(super) fn continuous_ascent(model: &Model) -> Result<PathResult> {
     // below 1/4.
     let mut i = 0;
     while i + 1 < samples.len() {
+        crate::cancel::check()?;
         let (ua, a, parent) = samples[i];
         let (ub, b, _) = samples[i + 1];
         if ub - ua < 1e-7 {
@@ -137,7 +153,7 @@ pub(super) fn continuous_ascent(model: &Model) -> Result<PathResult> {
 fn infeasible_on_path(h: f64, i: &Infeasible) -> Error {
     Error::NoConvergence {
         what: "continuous ascent path".into(),
-        detail: format!("no equilibrium at H = {h} m below the maximum altitude: {i:?}"),
+        detail: format!("no equilibrium at H = {h:.3} m below the maximum altitude: {i}"),
     }
 }
 

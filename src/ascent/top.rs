@@ -83,7 +83,7 @@ pub(super) fn top_by_root(
                 return Err(Error::NoConvergence {
                     what: "maximum altitude".into(),
                     detail: format!(
-                        "no equilibrium within 1 mm below the root H = {root_m} m: {i:?}"
+                        "no equilibrium within 1 mm below the root H = {root_m:.3} m: {i}"
                     ),
                 })
             }

@@ -194,7 +194,12 @@ impl Wind {
         }
         for (k, (&hk, &vk)) in h.iter().zip(v).enumerate() {
             non_negative(&format!("wind.heights_m[{k}]"), hk)?;
-            non_negative(&format!("wind.speeds_m_per_s[{k}]"), vk)?;
+            within(
+                &format!("wind.speeds_m_per_s[{k}]"),
+                vk,
+                0.0,
+                MAX_WIND_SPEED_M_PER_S,
+            )?;
             if k > 0 && hk <= h[k - 1] {
                 return Err(invalid(
                     format!("wind.heights_m[{k}]"),

@@ -132,6 +132,10 @@ impl Element {
         let mut f = start.unwrap_or_else(|| self.initial_guess(lx, lz));
         // near the f64 resolution of the chord: EA/L_e ≈ 1e5 N/m turns chord error into force
         let tol = 1e-13 * self.length_m.max(1.0);
+        // where the line search can no longer reduce the miss, it is round-off in the
+        // projections (asinh differences of a short, stiff element: a few hundred ulps of the
+        // chord); accepted when that small (EA/L_e ≤ 1e8 N/m keeps the force error ≤ 1 mN)
+        let stalled_tol = 1e-11 * self.length_m.max(1.0);
         let miss = |f: EndForces| {
             let (px, pz) = self.projections(f);
             (lx - px, lz - pz)
@@ -154,9 +158,12 @@ impl Element {
                     vertical_n: f.vertical_n + step * dv,
                 };
                 let rt = miss(trial);
-                if (rt.0.is_finite() && rt.1.is_finite() && norm(rt.0, rt.1) < norm(r.0, r.1))
-                    || step < 1e-6
-                {
+                let reduced =
+                    rt.0.is_finite() && rt.1.is_finite() && norm(rt.0, rt.1) < norm(r.0, r.1);
+                if !reduced && step < 1e-6 && norm(r.0, r.1) <= stalled_tol {
+                    return Ok((f, it));
+                }
+                if reduced || step < 1e-6 {
                     f = trial;
                     r = rt;
                     break;

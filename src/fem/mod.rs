@@ -330,6 +330,7 @@ fn vertical_start(
     let mut history = Vec::new();
     let mut failures = Vec::new();
     while done < 1.0 {
+        crate::cancel::check()?;
         let target = (done + step).min(1.0);
         let m = scaled(target)?;
         match newton(problem, &m, state.clone(), options) {

@@ -391,19 +391,28 @@ impl Targets {
 }
 
 /// Answer every row of `targets` on the current rayon pool, in input order; `defaults` are the
-/// limits of rows that set none, `metric` the distance of nearest answers.
+/// limits of rows that set none, `metric` the distance of nearest answers. Under a cancelled
+/// [`crate::cancel`] token the rows not yet answered fail at once; the caller checks the token
+/// after the chunk and drops them.
 pub fn run(
     engine: &Engine<'_>,
     targets: &Targets,
     defaults: Constraints,
     metric: Metric,
 ) -> Vec<BatchRow> {
+    let token = crate::cancel::current();
     (0..targets.len())
         .into_par_iter()
         .map(|k| {
             let (id, cells, query) = targets.parse(k, defaults, metric);
             let row = targets.first_row + k + 1;
-            let answer = query.and_then(|q| engine.answer(&q).map_err(|e| RowError::of(row, &e)));
+            // a cancelled batch answers its remaining rows at once (the caller drops them)
+            let answer = query.and_then(|q| {
+                crate::cancel::within(token.as_ref(), || {
+                    crate::cancel::check().and_then(|()| engine.answer(&q))
+                })
+                .map_err(|e| RowError::of(row, &e))
+            });
             BatchRow::new(id, cells, answer)
         })
         .collect()

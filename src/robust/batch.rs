@@ -149,7 +149,7 @@ pub fn run<'s>(
     seeds: &(dyn Fn(f64, f64) -> Option<&'s Seeds> + Sync),
 ) -> Vec<std::result::Result<RobustDesign, String>> {
     sets.par_iter()
-        .map(|set| {
+        .map(crate::cancel::carry(|set: &RequirementSet| {
             let req = set.requirements.as_ref().map_err(Clone::clone)?;
             let s = seeds(req.wind_min_m_per_s, req.wind_max_m_per_s).ok_or_else(|| {
                 format!(
@@ -158,6 +158,6 @@ pub fn run<'s>(
                 )
             })?;
             super::design(config, req, s).map_err(|e| e.to_string())
-        })
+        }))
         .collect()
 }

@@ -154,6 +154,8 @@ pub fn design(config: &Config, req: &Requirements, seeds: &Seeds) -> Result<Robu
     let mut rounds = 0;
     let mut last_worst;
     loop {
+        // a cancelled search sees every design unsolved: stop rather than answer that
+        crate::cancel::check()?;
         // hi feasible, lo not (widen either end until so)
         let mut at_hi = best(hi, &winds);
         let limit = match req.objective {
@@ -241,6 +243,7 @@ pub fn design(config: &Config, req: &Requirements, seeds: &Seeds) -> Result<Robu
         winds.extend(missed);
         winds.sort_by(f64::total_cmp);
     }
+    crate::cancel::check()?;
     let (d, l) = point(req, p, s);
     Ok(answer(
         config,
