@@ -722,7 +722,7 @@ mod wind_profile {
             ),
             (
                 flag("neg.csv", "height_m,speed_m_per_s\n0,2\n100,-4\n"),
-                "wind.speeds_m_per_s[1] = -4 is invalid: must be finite and ≥ 0",
+                "wind.speeds_m_per_s[1] = -4 is invalid: must be finite and within [0, 100]",
             ),
             (
                 flag("nan.csv", "height_m,speed_m_per_s\n0,NaN\n100,4\n"),
@@ -734,7 +734,16 @@ mod wind_profile {
             ),
             (
                 flag("one.csv", "height_m,speed_m_per_s\n0,2\n"),
-                "wind.heights_m = 1 is invalid: must be at least two points",
+                "wind profile points = 1 is invalid: must be at least 2 (rows of height_m, \
+                 speed_m_per_s)",
+            ),
+            (
+                flag("empty.csv", "height_m,speed_m_per_s\n"),
+                "wind profile points = 0 is invalid: must be at least 2",
+            ),
+            (
+                flag("huge.csv", "height_m,speed_m_per_s\n0,2\n100,1e308\n"),
+                "wind.speeds_m_per_s[1] = 1e308 is invalid: must be finite and within [0, 100]",
             ),
             (
                 flag("cols.csv", "h,v\n0,2\n1,3\n"),

@@ -12,6 +12,17 @@ use std::process::{Child, Command, Stdio};
 struct Served {
     child: Child,
     port: u16,
+    /// The server's temporary folder (its TMPDIR), where its requests' scratch folders go.
+    tmp: tempfile::TempDir,
+    /// Its standard error (AEROSTAT_SERVE_LOG is set: a line per request).
+    log: tempfile::NamedTempFile,
+}
+
+impl Served {
+    /// What the server has written to its standard error so far.
+    fn log(&self) -> String {
+        std::fs::read_to_string(self.log.path()).unwrap()
+    }
 }
 
 impl Drop for Served {
@@ -22,14 +33,18 @@ impl Drop for Served {
 }
 
 fn serve(db: &std::path::Path, extra: &[&str]) -> Served {
+    let tmp = tempfile::tempdir().unwrap();
+    let log = tempfile::NamedTempFile::new().unwrap();
     let mut child = Command::new(assert_cmd::cargo::cargo_bin("aerostat"))
+        .env("TMPDIR", tmp.path())
+        .env("AEROSTAT_SERVE_LOG", "1")
         .args(["serve", "--port", "0", "--db"])
         .arg(db)
         .args(extra)
-        // where `design` builds its wind database: the test's own folder
+        // the test's own folder (a relative --seed-cache is there)
         .current_dir(db.parent().unwrap())
         .stdout(Stdio::piped())
-        .stderr(Stdio::null())
+        .stderr(log.reopen().unwrap())
         .spawn()
         .unwrap();
     let mut line = String::new();
@@ -48,6 +63,8 @@ fn serve(db: &std::path::Path, extra: &[&str]) -> Served {
     Served {
         child,
         port: addr.rsplit(':').next().unwrap().parse().unwrap(),
+        tmp,
+        log,
     }
 }
 
@@ -122,7 +139,8 @@ fn cli_error(args: &[&str]) -> String {
 fn every_endpoint_answers_as_the_cli() {
     let db = common::build_small_db("serve");
     let dbs = db.to_str().unwrap();
-    let s = serve(&db, &[]);
+    // seed databases in the folder the CLI run below caches them in (`data/` beside the db)
+    let s = serve(&db, &["--seed-cache", "data"]);
     let cases: [(&str, Vec<&str>); 6] = [
         (
             "/api/ascent?diameter_m=6&wind_speed_m_per_s=4",
@@ -173,8 +191,8 @@ fn every_endpoint_answers_as_the_cli() {
         assert_eq!(status, 200, "{target}: {doc}");
         assert_eq!(doc, cli_json(&args), "{target}");
     }
-    // a robust design: its wind database is built once, in the server's folder, and read by the
-    // CLI there
+    // a robust design: its wind database is built once, in the server's --seed-cache, and read
+    // by the CLI from there
     let (status, doc) = get_json(
         s.port,
         "/api/design?wind_m_per_s=2%3A4&min_altitude_m=3000&max_drift_m=4500",
@@ -266,11 +284,10 @@ fn every_endpoint_answers_as_the_cli() {
     assert_eq!((status, content_type.as_str()), (200, "image/png"));
     assert_eq!(&png[1..4], b"PNG");
     // every uploaded body and drawn figure was removed once answered
-    let mine = format!("aerostat-serve-{}-", s.child.id());
-    let left: Vec<_> = std::fs::read_dir(std::env::temp_dir())
+    let left: Vec<_> = std::fs::read_dir(s.tmp.path())
         .unwrap()
         .filter_map(|e| e.ok())
-        .filter(|e| e.file_name().to_string_lossy().starts_with(&mine))
+        .map(|e| e.path())
         .collect();
     assert!(left.is_empty(), "{left:?}");
 }
@@ -298,7 +315,7 @@ fn bad_input_is_a_400_with_the_cli_message() {
         assert_eq!(doc["error"], cli_error(&args).as_str(), "{target}");
     }
     for (target, part) in [
-        ("/api/ascent?diamter_m=5", "'--diamter-m'"),
+        ("/api/ascent?diamter_m=5", "diamter_m is not a parameter"),
         (
             "/api/profile?length_m=100&out=/tmp/x.csv",
             "out cannot be given",
@@ -307,7 +324,6 @@ fn bad_input_is_a_400_with_the_cli_message() {
         ("/api/query?x_m=1&h_m=1&db=/etc", "db cannot be given"),
         ("/api/plot/map?format=gif", "format = \"gif\""),
         ("/api/ascent?--x=1", "query parameter"),
-        ("/api/nothing", "no endpoint /api/nothing"),
     ] {
         let (status, doc) = get_json(s.port, target);
         assert_eq!(status, 400, "{target}");
@@ -327,6 +343,13 @@ fn bad_input_is_a_400_with_the_cli_message() {
     assert!(String::from_utf8(body).unwrap().contains("at most 1000"));
     let (status, _, _) = request(s.port, "GET", "/nowhere", b"");
     assert_eq!(status, 404);
+    // an endpoint that does not exist is a 404 too (README), naming the ones that do
+    let (status, doc) = get_json(s.port, "/api/nothing");
+    assert_eq!(status, 404);
+    assert!(doc["error"]
+        .as_str()
+        .unwrap()
+        .contains("no endpoint /api/nothing"));
     // the server still answers after all that
     let (status, _) = get_json(s.port, "/api/profile?length_m=100");
     assert_eq!(status, 200);
@@ -376,7 +399,11 @@ fn another_interface_is_warned_about() {
         .unwrap();
     // a bad flag stops it before it listens; the warning is for a valid start only
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--time-limit-s = 0 is invalid"));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--time-limit-s") && err.contains("must be within (0, 86400] s"),
+        "{err}"
+    );
     let mut child = Command::new(assert_cmd::cargo::cargo_bin("aerostat"))
         .args(["serve", "--host", "0.0.0.0", "--port", "0"])
         .stdout(Stdio::null())
@@ -577,4 +604,532 @@ fn work_is_bounded_in_time() {
     // the one worker is free again for the next request
     let (status, _, _) = request(s.port, "GET", "/api/flags", b"");
     assert_eq!(status, 200);
+}
+
+// ------------------------------------------------------------------- security (issue 23)
+
+/// (status, head, body) of a request written as `head` (the request line and headers, without
+/// the blank line) and `body`.
+fn raw_request(port: u16, head: &str, body: &[u8]) -> (u16, String, Vec<u8>) {
+    let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
+    write!(s, "{head}\r\n\r\n").unwrap();
+    s.write_all(body).ok();
+    let mut raw = Vec::new();
+    s.read_to_end(&mut raw).ok();
+    let split = raw.windows(4).position(|w| w == b"\r\n\r\n").unwrap();
+    let head = String::from_utf8_lossy(&raw[..split]).to_string();
+    let status = head.split(' ').nth(1).unwrap().parse().unwrap();
+    (status, head, raw[split + 4..].to_vec())
+}
+
+/// The switches (flags without a value) of `aerostat WORDS`, from its help, as parameter names.
+fn switches(words: &[&str]) -> Vec<String> {
+    let out = Command::new(assert_cmd::cargo::cargo_bin("aerostat"))
+        .args(words)
+        .arg("--help")
+        .output()
+        .unwrap();
+    String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .filter_map(|l| {
+            let flag = l.trim().rsplit(", ").next()?.strip_prefix("--")?;
+            (!flag.contains(' ') && !["help", "json"].contains(&flag))
+                .then(|| flag.replace('-', "_"))
+        })
+        .collect()
+}
+
+/// The file flags of `aerostat WORDS` (long names, and the short one if any), from its help.
+fn file_flags(words: &[&str]) -> Vec<(String, Option<char>)> {
+    let out = Command::new(assert_cmd::cargo::cargo_bin("aerostat"))
+        .args(words)
+        .arg("--help")
+        .output()
+        .unwrap();
+    String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .filter_map(|l| {
+            let l = l.trim();
+            let (flags, value) = l.split_once(" <")?;
+            if !["FILE", "FILE.csv", "PATH", "DIR"].contains(&value.trim_end_matches('>')) {
+                return None;
+            }
+            let long = flags.rsplit("--").next()?.to_owned();
+            let short = flags
+                .strip_prefix('-')
+                .and_then(|f| f.chars().next())
+                .filter(|c| *c != '-');
+            Some((long, short))
+        })
+        .collect()
+}
+
+/// Percent-encode everything but unreserved characters.
+fn encode(v: &str) -> String {
+    v.bytes()
+        .map(|b| {
+            if b.is_ascii_alphanumeric() || b"-_.~".contains(&b) {
+                (b as char).to_string()
+            } else {
+                format!("%{b:02X}")
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn no_parameter_reaches_a_file_in_any_spelling() {
+    let db = common::build_small_db("serve-injection");
+    let s = serve(&db, &[]);
+    let dir = tempfile::tempdir().unwrap();
+    let victim = dir.path().join("victim");
+    std::fs::write(&victim, "SECRET-FIRST-LINE\nsecond\n").unwrap();
+    let v = victim.to_str().unwrap();
+    // (endpoint, the command's words, the parameters it needs, a value-taking parameter)
+    let endpoints: [(&str, &[&str], &str, &str); 8] = [
+        ("ascent", &["ascent"], "", "method"),
+        ("profile", &["profile"], "length_m=1000&", "method"),
+        (
+            "verify",
+            &["verify"],
+            "length_m=800&elements=4&",
+            "elements",
+        ),
+        (
+            "envelope",
+            &["envelope"],
+            "l_m=1000&wind_m_per_s=1%3A3&samples=3&",
+            "samples",
+        ),
+        ("query", &["query"], "x_m=4000&h_m=4000&", "metric"),
+        ("design", &["design"], "wind_m_per_s=2%3A3&", "objective"),
+        ("plot/map", &["plot", "map"], "", "wind_speed_m_per_s"),
+        ("plot/ascent", &["plot", "ascent"], "", "method"),
+    ];
+    let mut tried = 0;
+    for (endpoint, words, needed, valued) in endpoints {
+        let files = file_flags(words);
+        assert!(files.len() >= 2, "{endpoint}: {files:?}");
+        // every spelling of every file flag
+        let mut spellings = Vec::new();
+        for (long, short) in &files {
+            spellings.extend([
+                format!("--{long}={v}"),
+                format!("--{long} {v}"),
+                format!("--{long}"),
+            ]);
+            if let Some(c) = short {
+                spellings.extend([format!("-{c}{v}"), format!("-{c}={v}"), format!("-{c} {v}")]);
+            }
+        }
+        // as the value of every switch and of a value-taking parameter, and as a name
+        let mut holders = switches(words);
+        holders.push(valued.to_owned());
+        let mut targets = Vec::new();
+        for h in &holders {
+            for sp in &spellings {
+                targets.push(format!("/api/{endpoint}?{needed}{h}={}", encode(sp)));
+            }
+        }
+        for (long, _) in &files {
+            let name = long.replace('-', "_");
+            targets.push(format!("/api/{endpoint}?{needed}{name}={}", encode(v)));
+        }
+        targets.push(format!("/api/{endpoint}?{needed}o={}", encode(v)));
+        for t in targets {
+            let (status, _, body) = request(s.port, "GET", &t, b"");
+            let body = String::from_utf8_lossy(&body);
+            assert_eq!(status, 400, "{t}: {body}");
+            assert!(!body.contains("SECRET"), "{t} leaked the file: {body}");
+            tried += 1;
+        }
+    }
+    // and the batch, whose target list is the body
+    for h in switches(&["batch"]) {
+        for sp in [format!("--out={v}"), format!("-o{v}"), format!("--db={v}")] {
+            let t = format!("/api/batch?{h}={}", encode(&sp));
+            let (status, _, body) = request(s.port, "POST", &t, b"id,drift_m,altitude_m\na,1,1\n");
+            assert_eq!(status, 400, "{t}: {}", String::from_utf8_lossy(&body));
+            tried += 1;
+        }
+    }
+    assert_eq!(
+        std::fs::read_to_string(&victim).unwrap(),
+        "SECRET-FIRST-LINE\nsecond\n",
+        "the file was written"
+    );
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        1,
+        "a file appeared"
+    );
+    assert!(tried > 150, "{tried} requests");
+    // a switch is true, false or empty: false is the switch not given
+    let (status, doc) = get_json(s.port, "/api/profile?length_m=1000&nearest_step=false");
+    assert_eq!(status, 200, "{doc}");
+    assert_eq!(doc, cli_json(&["profile", "--length-m", "1000"]));
+    let (status, doc) = get_json(
+        s.port,
+        "/api/profile?length_m=1000&method=segments&nearest_step=true",
+    );
+    assert_eq!(status, 200, "{doc}");
+    assert_eq!(
+        doc,
+        cli_json(&[
+            "profile",
+            "--length-m",
+            "1000",
+            "--method",
+            "segments",
+            "--nearest-step"
+        ])
+    );
+    let (status, doc) = get_json(s.port, "/api/profile?length_m=1000&nearest_step=yes");
+    assert_eq!(status, 400);
+    assert!(
+        doc["error"]
+            .as_str()
+            .unwrap()
+            .contains("true, false or empty"),
+        "{doc}"
+    );
+}
+
+#[test]
+fn only_get_and_post_and_only_from_this_server_s_own_page() {
+    let db = common::build_small_db("serve-origin");
+    let s = serve(&db, &[]);
+    let port = s.port;
+    for method in ["PUT", "DELETE", "OPTIONS", "PATCH"] {
+        let (status, head, _) = raw_request(
+            port,
+            &format!("{method} /api/profile?length_m=1000 HTTP/1.1\r\nHost: localhost:{port}"),
+            b"",
+        );
+        assert_eq!(status, 405, "{method}");
+        assert!(head.contains("Allow: GET, POST"), "{head}");
+    }
+    let profile = format!("GET /api/profile?length_m=1000 HTTP/1.1\r\nHost: 127.0.0.1:{port}");
+    let batch = |extra: &str| {
+        let body = b"id,drift_m,altitude_m\na,1000,900\n";
+        raw_request(
+            port,
+            &format!(
+                "POST /api/batch HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nContent-Type: text/plain\
+                 \r\nContent-Length: {}{extra}",
+                body.len()
+            ),
+            body,
+        )
+        .0
+    };
+    // what Chromium sends for a fetch or a form from another site, and for its own page
+    for (headers, want) in [
+        (
+            "\r\nSec-Fetch-Site: cross-site\r\nOrigin: https://evil.example",
+            403,
+        ),
+        ("\r\nSec-Fetch-Site: same-site", 403),
+        ("\r\nOrigin: http://evil.example", 403),
+        ("\r\nOrigin: null", 403),
+        (
+            &format!("\r\nOrigin: http://127.0.0.1:{}", port + 1) as &str,
+            403,
+        ),
+        (
+            &format!("\r\nSec-Fetch-Site: same-origin\r\nOrigin: http://127.0.0.1:{port}"),
+            200,
+        ),
+        ("\r\nSec-Fetch-Site: none", 200),
+        ("", 200),
+    ] {
+        assert_eq!(
+            raw_request(port, &format!("{profile}{headers}"), b"").0,
+            want,
+            "{headers}"
+        );
+        assert_eq!(batch(headers), want, "batch {headers}");
+    }
+    // the page itself may be opened from a link elsewhere
+    let (status, _, _) = raw_request(
+        port,
+        &format!("GET / HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nSec-Fetch-Site: cross-site"),
+        b"",
+    );
+    assert_eq!(status, 200);
+    // the foreign Host of a rebound name
+    let (status, body) = {
+        let (st, _, b) = request_to(
+            port,
+            "evil.example:80",
+            "GET",
+            "/api/profile?length_m=1000",
+            b"",
+        );
+        (st, String::from_utf8(b).unwrap())
+    };
+    assert_eq!(status, 403);
+    assert!(body.contains("is not this server's"), "{body}");
+}
+
+#[test]
+fn slow_and_oversized_requests_hold_no_worker() {
+    let db = common::build_small_db("serve-slow");
+    let s = serve(&db, &["--read-timeout-s", "3", "--workers", "2"]);
+    let port = s.port;
+    // six clients that send a byte a second of a body they announce as 100 kB
+    let slow: Vec<_> = (0..6)
+        .map(|_| {
+            std::thread::spawn(move || {
+                let mut c = TcpStream::connect(("127.0.0.1", port)).unwrap();
+                write!(
+                    c,
+                    "POST /api/batch HTTP/1.1\r\nHost: localhost\r\nContent-Length: 100000\r\n\r\n"
+                )
+                .unwrap();
+                let started = std::time::Instant::now();
+                c.set_read_timeout(Some(std::time::Duration::from_millis(10)))
+                    .unwrap();
+                let mut got = Vec::new();
+                while started.elapsed() < std::time::Duration::from_secs(20) {
+                    if c.write_all(b"a").is_err() {
+                        break;
+                    }
+                    let mut buf = [0u8; 512];
+                    match c.read(&mut buf) {
+                        Ok(0) => break,
+                        Ok(n) => {
+                            got.extend_from_slice(&buf[..n]);
+                            break;
+                        }
+                        Err(_) => std::thread::sleep(std::time::Duration::from_millis(990)),
+                    }
+                }
+                (String::from_utf8_lossy(&got).to_string(), started.elapsed())
+            })
+        })
+        .collect();
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    // meanwhile every other request is answered at once
+    for _ in 0..5 {
+        let started = std::time::Instant::now();
+        let (status, _) = get_json(port, "/api/profile?length_m=1000");
+        assert_eq!(status, 200);
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(2),
+            "answered after {:?} behind slow clients",
+            started.elapsed()
+        );
+        std::thread::sleep(std::time::Duration::from_millis(200));
+    }
+    for t in slow {
+        let (answer, took) = t.join().unwrap();
+        assert!(answer.starts_with("HTTP/1.1 408"), "{answer}");
+        assert!(
+            took.as_secs_f64() < 6.0,
+            "the slow client was held {took:?}"
+        );
+    }
+    // a URL and a head beyond their limits
+    let long = format!("/api/profile?length_m=1000&x={}", "9".repeat(40 << 10));
+    let (status, _, body) = raw_request(
+        port,
+        &format!("GET {long} HTTP/1.1\r\nHost: localhost"),
+        b"",
+    );
+    assert_eq!(status, 414);
+    assert!(body.len() < 1000, "the URL was echoed back");
+    let fat = format!(
+        "GET / HTTP/1.1\r\nHost: localhost\r\nX-Pad: {}",
+        "p".repeat(40 << 10)
+    );
+    assert_eq!(raw_request(port, &fat, b"").0, 431);
+    // the server still answers
+    assert_eq!(get_json(port, "/api/profile?length_m=10").0, 200);
+}
+
+/// CPU time the process `pid` has used [s] (/proc/PID/stat: utime + stime).
+fn cpu_seconds(pid: u32) -> f64 {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap();
+    let after = stat.rsplit(')').next().unwrap();
+    let f: Vec<&str> = after.split_whitespace().collect();
+    let ticks: f64 = f[11].parse::<f64>().unwrap() + f[12].parse::<f64>().unwrap();
+    ticks / 100.0
+}
+
+#[test]
+fn the_time_limit_stops_the_work() {
+    let db = common::build_small_db("serve-cancel");
+    let s = serve(&db, &["--time-limit-s", "1"]);
+    let pid = s.child.id();
+    let started = std::time::Instant::now();
+    // minutes of segment marching, three at once
+    let long: Vec<_> = (0..3)
+        .map(|_| {
+            let port = s.port;
+            std::thread::spawn(move || {
+                get_json(port, "/api/ascent?method=segments&segment_length_m=0.0001")
+            })
+        })
+        .collect();
+    for t in long {
+        let (status, doc) = t.join().unwrap();
+        assert_eq!(status, 503, "{doc}");
+        assert!(doc["error"].as_str().unwrap().contains("stopped"), "{doc}");
+    }
+    assert!(
+        started.elapsed().as_secs_f64() < 5.0,
+        "{:?}",
+        started.elapsed()
+    );
+    // the work stopped with the answer: no CPU is spent after it
+    let before = cpu_seconds(pid);
+    std::thread::sleep(std::time::Duration::from_secs(2));
+    let spent = cpu_seconds(pid) - before;
+    assert!(spent < 0.2, "{spent} s of CPU after the 503s");
+    // a batch over the limit stops as well (20,000 rows: ~4 s of work on 2 cores)
+    let mut targets = String::from("id,drift_m,altitude_m\n");
+    for k in 0..20_000 {
+        targets.push_str(&format!("r{k},{},{}\n", 1000 + k % 2000, 900 + k % 1500));
+    }
+    let (status, _, body) = request(s.port, "POST", "/api/batch", targets.as_bytes());
+    assert_eq!(status, 503, "{}", String::from_utf8_lossy(&body));
+    let before = cpu_seconds(pid);
+    std::thread::sleep(std::time::Duration::from_secs(1));
+    let spent = cpu_seconds(pid) - before;
+    assert!(
+        spent < 0.2,
+        "the batch went on after its 503: {spent} s of CPU"
+    );
+}
+
+#[test]
+fn seed_databases_only_where_allowed_one_build_at_a_time_and_bounded() {
+    let db = common::build_small_db("serve-seeds");
+    let folder = db.parent().unwrap().to_path_buf();
+    std::fs::remove_dir_all(folder.join("data")).ok();
+    let s = serve(&db, &[]);
+    let (status, doc) = get_json(s.port, "/api/design?wind_m_per_s=2%3A3&min_altitude_m=2000");
+    assert_eq!(status, 400, "{doc}");
+    assert!(
+        doc["error"].as_str().unwrap().contains("--seed-cache DIR"),
+        "{doc}"
+    );
+    assert!(!folder.join("data").exists(), "a seed database was written");
+    drop(s);
+    let cache = folder.join("seeds");
+    std::fs::remove_dir_all(&cache).ok();
+    let s = serve(
+        &db,
+        &[
+            "--seed-cache",
+            cache.to_str().unwrap(),
+            "--seed-cache-entries",
+            "1",
+        ],
+    );
+    // two requests for one range at once: one build, both answered
+    let both: Vec<_> = (0..2)
+        .map(|_| {
+            let port = s.port;
+            std::thread::spawn(move || {
+                get_json(port, "/api/design?wind_m_per_s=2%3A3&min_altitude_m=2000")
+            })
+        })
+        .collect();
+    for t in both {
+        let (status, doc) = t.join().unwrap();
+        assert_eq!(status, 200, "{doc}");
+    }
+    assert_eq!(
+        s.log().matches("building the seed database").count(),
+        1,
+        "{}",
+        s.log()
+    );
+    // another range: still one database kept
+    let (status, doc) = get_json(s.port, "/api/design?wind_m_per_s=3%3A4&min_altitude_m=2000");
+    assert_eq!(status, 200, "{doc}");
+    let kept: Vec<_> = std::fs::read_dir(&cache)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name())
+        .collect();
+    assert_eq!(kept.len(), 1, "{kept:?}");
+}
+
+#[test]
+fn the_server_s_files_are_private_and_never_named() {
+    let db = common::build_small_db("serve-scratch");
+    let s = serve(&db, &[]);
+    // a target list the batch refuses: the message speaks of the body, not of a file
+    let (status, _, body) = request(s.port, "POST", "/api/batch", b"id,nonsense\na,1\n");
+    assert_eq!(status, 400);
+    let text = String::from_utf8(body).unwrap();
+    assert!(text.contains("the request body"), "{text}");
+    let tmp = s.tmp.path().to_str().unwrap();
+    assert!(
+        !text.contains(tmp) && !text.contains("aerostat-serve"),
+        "{text}"
+    );
+    let (status, _, body) = request(
+        s.port,
+        "POST",
+        "/api/ascent",
+        b"height_m,speed_m_per_s\n0,x\n",
+    );
+    assert_eq!(status, 400);
+    let text = String::from_utf8(body).unwrap();
+    assert!(
+        !text.contains(tmp) && text.contains("wind profile"),
+        "{text}"
+    );
+    // nothing left behind
+    assert_eq!(std::fs::read_dir(s.tmp.path()).unwrap().count(), 0);
+}
+
+#[test]
+fn the_server_s_own_limits_are_bounded() {
+    for (args, part) in [
+        (
+            ["--max-body-bytes", "18446744073709551615"],
+            "--max-body-bytes",
+        ),
+        (["--max-body-bytes", "0"], "--max-body-bytes"),
+        (["--time-limit-s", "1e20"], "must be within (0, 86400] s"),
+        (["--time-limit-s", "NaN"], "must be within (0, 86400] s"),
+        (["--read-timeout-s", "-1"], "--read-timeout-s"),
+        (["--workers", "0"], "--workers"),
+    ] {
+        let out = Command::new(assert_cmd::cargo::cargo_bin("aerostat"))
+            .args(["serve", "--port", "0"])
+            .args(args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(part) && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
+    }
+    // a wind speed no sounding has is refused with its range, not computed into a 500
+    let db = common::build_small_db("serve-limits");
+    let s = serve(&db, &[]);
+    let (status, _, body) = request(
+        s.port,
+        "POST",
+        "/api/ascent",
+        b"height_m,speed_m_per_s\n0,1\n100,1e308\n",
+    );
+    let text = String::from_utf8(body).unwrap();
+    assert_eq!(status, 400, "{text}");
+    assert!(
+        text.contains(
+            "wind.speeds_m_per_s[1] = 1e308 is invalid: must be finite and within [0, 100]"
+        ),
+        "{text}"
+    );
 }

@@ -95,19 +95,61 @@ pub struct DesignBatchArgs {
 /// Speeds of a seed database's wind axis.
 pub const SEED_WINDS: usize = 9;
 
-/// The default seed database of a wind range.
-fn seed_path(a: f64, b: f64) -> PathBuf {
-    PathBuf::from(format!("data/design-wind-{a}-{b}.parquet"))
+/// The seed database of wind range [a, b] in folder `dir`.
+fn seed_path(dir: &Path, a: f64, b: f64) -> PathBuf {
+    dir.join(format!("design-wind-{a}-{b}.parquet"))
 }
+
+/// Where the seed databases a robust design needs are kept between runs.
+#[derive(Debug, Clone, Copy)]
+pub enum SeedStore<'a> {
+    /// The CLI's: `data/`, one file per wind range.
+    Data,
+    /// A server's folder (`aerostat serve --seed-cache DIR`): at most `entries` databases, the
+    /// least recently built removed beyond, one build at a time.
+    Bounded {
+        /// The folder.
+        dir: &'a Path,
+        /// Databases kept at most.
+        entries: usize,
+    },
+    /// None may be written (a server started without `--seed-cache`).
+    Refused,
+}
+
+/// One seed build at a time in this process (a server's requests for one range wait for the
+/// first and then read its file; two ranges are built one after the other).
+static SEED_BUILD: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// The seeds for range [a, b]: the given database, or the cached default one (built when
 /// missing or made with other parameters, said on stderr).
 pub fn seeds(config: &Config, db: Option<&Path>, a: f64, b: f64) -> Result<Seeds> {
+    seeds_in(config, db, a, b, SeedStore::Data)
+}
+
+/// [`seeds`], cached in `store`.
+pub fn seeds_in(
+    config: &Config,
+    db: Option<&Path>,
+    a: f64,
+    b: f64,
+    store: SeedStore<'_>,
+) -> Result<Seeds> {
     let matches = |p: &Path| -> Result<Seeds> { Ok(Seeds::load(p, config, a, b)?) };
     if let Some(p) = db {
         return matches(p);
     }
-    let path = seed_path(a, b);
+    let (dir, entries) = match store {
+        SeedStore::Data => (Path::new("data"), None),
+        SeedStore::Bounded { dir, entries } => (dir, Some(entries)),
+        SeedStore::Refused => bail!(
+            "a robust design over {a}:{b} m/s needs a seed database of that wind range, and \
+             this server keeps none: start it with --seed-cache DIR (a folder it may write; \
+             --seed-cache-entries bounds how many it keeps)"
+        ),
+    };
+    let path = seed_path(dir, a, b);
+    let _one_build = SEED_BUILD.lock().unwrap_or_else(|e| e.into_inner());
     if path.exists() {
         match matches(&path) {
             Ok(s) => return Ok(s),
@@ -127,7 +169,32 @@ pub fn seeds(config: &Config, db: Option<&Path>, a: f64, b: f64) -> Result<Seeds
     let speeds = parse_wind_speeds("--wind-m-per-s", &format!("{a}:{b}"), SEED_WINDS)?;
     let summary = database::build(config, &grid, Some(&speeds), None, None, &path)?;
     eprintln!("{summary}");
+    if let Some(entries) = entries {
+        evict(dir, entries, &path);
+    }
     matches(&path)
+}
+
+/// Remove the oldest seed databases in `dir` beyond `entries` (never `keep`).
+fn evict(dir: &Path, entries: usize, keep: &Path) {
+    let Ok(read) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let mut seeds: Vec<(std::time::SystemTime, PathBuf)> = read
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("design-wind-") && n.ends_with(".parquet"))
+        })
+        .filter_map(|p| Some((p.metadata().ok()?.modified().ok()?, p)))
+        .collect();
+    seeds.sort();
+    let excess = seeds.len().saturating_sub(entries);
+    for (_, p) in seeds.into_iter().filter(|(_, p)| p != keep).take(excess) {
+        std::fs::remove_file(&p).ok();
+    }
 }
 
 impl RequirementArgs {
@@ -163,12 +230,12 @@ pub fn wind_range(spec: &str) -> Result<(f64, f64)> {
 }
 
 /// The robust design of `a`.
-fn compute(a: &DesignCommandArgs) -> Result<DesignDoc> {
+fn compute(a: &DesignCommandArgs, store: SeedStore<'_>) -> Result<DesignDoc> {
     let config = a.design.swept_config("design")?;
     let (lo, hi) = wind_range(&a.wind_m_per_s)?;
     let req = a.requirements.resolve(lo, hi);
     req.validate()?;
-    let seeds = seeds(&config, a.db.as_deref(), lo, hi)?;
+    let seeds = seeds_in(&config, a.db.as_deref(), lo, hi, store)?;
     let answer: RobustDesign = robust::design(&config, &req, &seeds)?;
     let speeds = parse_wind_speeds("--wind-m-per-s", &a.wind_m_per_s, robust::ENVELOPE_SPEEDS)?;
     Ok(DesignDoc::new(&config, &answer, &speeds))
@@ -182,13 +249,13 @@ fn exit_code(doc: &DesignDoc) -> u8 {
 }
 
 /// The `--json` document and the exit code.
-pub fn json(a: &DesignCommandArgs) -> Result<(Vec<u8>, u8)> {
-    let doc = compute(a)?;
+pub fn json(a: &DesignCommandArgs, store: SeedStore<'_>) -> Result<(Vec<u8>, u8)> {
+    let doc = compute(a, store)?;
     Ok((serde_json::to_vec(&doc)?, exit_code(&doc)))
 }
 
 pub fn run(a: DesignCommandArgs) -> Result<u8> {
-    let doc = compute(&a)?;
+    let doc = compute(&a, SeedStore::Data)?;
     let mut out = std::io::stdout().lock();
     if a.json {
         serde_json::to_writer(&mut out, &doc)?;

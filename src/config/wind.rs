@@ -182,14 +182,18 @@ impl Wind {
             return Ok(());
         }
         let (h, v) = (&self.heights_m, &self.speeds_m_per_s);
-        if h.len() != v.len() || h.len() < 2 {
+        if h.len() != v.len() {
             return Err(invalid(
-                "wind.heights_m".into(),
+                "wind.speeds_m_per_s (count)".into(),
+                v.len() as f64,
+                format!("{}, one speed per height", h.len()),
+            ));
+        }
+        if h.len() < 2 {
+            return Err(invalid(
+                "wind profile points".into(),
                 h.len() as f64,
-                format!(
-                    "at least two points, with as many speeds ({} given) as heights (that many given)",
-                    v.len()
-                ),
+                "at least 2 (rows of height_m, speed_m_per_s)".into(),
             ));
         }
         for (k, (&hk, &vk)) in h.iter().zip(v).enumerate() {

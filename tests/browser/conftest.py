@@ -60,11 +60,12 @@ def database(binary, tmp_path_factory) -> Path:
 def server(binary, database):
     """`aerostat serve` on a free port: its base URL."""
     p = subprocess.Popen(
-        [str(binary), "serve", "--port", "0", "--db", str(database)],
+        [str(binary), "serve", "--port", "0", "--db", str(database),
+         "--seed-cache", str(database.parent / "seeds")],
         stdout=subprocess.PIPE,
         stderr=subprocess.DEVNULL,
         text=True,
-        cwd=database.parent,  # where `design` builds its wind database
+        cwd=database.parent,
     )
     line = p.stdout.readline()  # "aerostat serve: http://127.0.0.1:PORT/ (…)"
     assert "http://127.0.0.1:" in line, line

@@ -204,6 +204,8 @@ fn answer_all(
 ) -> Result<()> {
     while let Some(chunk) = stream.next_chunk(CHUNK_ROWS) {
         let rows = batch::run(engine, &chunk, defaults, metric);
+        // a cancelled batch (the server's time limit) stops here, its rows not written
+        aerostat::cancel::check()?;
         tally.add(&rows);
         sink.rows(&rows)?;
         sink.flush()?;

@@ -3,8 +3,8 @@
 //! helpers (`/api/flags`, `/api/map`).
 
 use anyhow::{anyhow, bail, Context, Result};
-use clap::{CommandFactory, Parser};
-use std::path::PathBuf;
+use clap::{CommandFactory, FromArgMatches};
+use std::path::{Path, PathBuf};
 
 use super::{Reply, Server};
 use crate::cli::args::{Cli, Command, PlotCommand};
@@ -40,43 +40,129 @@ enum Output {
     Map(Option<(f64, f64)>),
 }
 
+/// The work of one request, run by a worker.
+pub(super) type Job = Box<dyn FnOnce() -> Reply + Send>;
+
+/// Whether `/api/NAME` is an endpoint that runs a command.
+pub(super) fn is_endpoint(name: &str) -> bool {
+    COMMANDS.contains(&name)
+        || matches!(name, "batch" | "map")
+        || name
+            .strip_prefix("plot/")
+            .is_some_and(|kind| plot_kinds().iter().any(|k| k == kind))
+}
+
+/// The 404 message for `/api/NAME`.
+pub(super) fn no_endpoint(name: &str) -> String {
+    format!(
+        "no endpoint /api/{name} (endpoints: {}, batch, map, flags, plot/KIND with KIND one of {})",
+        COMMANDS.join(", "),
+        plot_kinds().join(", ")
+    )
+}
+
+/// The subcommands of `aerostat plot`.
+fn plot_kinds() -> Vec<String> {
+    Cli::command()
+        .find_subcommand("plot")
+        .map(|p| {
+            p.get_subcommands()
+                .map(|c| c.get_name().to_owned())
+                .filter(|n| n != "help")
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// Whether `arg` names a file (its value is a path).
+fn names_a_file(arg: &clap::Arg) -> bool {
+    arg.get_value_parser().type_id() == clap::value_parser!(PathBuf).type_id()
+}
+
+/// A request's private folder (0700, a random name, created exclusively) and its files,
+/// removed with it.
+struct Scratch {
+    dir: tempfile::TempDir,
+}
+
+impl Scratch {
+    fn new() -> Result<Self> {
+        let mut builder = tempfile::Builder::new();
+        builder.prefix("aerostat-serve-");
+        #[cfg(unix)]
+        builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o700));
+        let dir = builder
+            .tempdir()
+            .context("cannot create the request's scratch folder")?;
+        Ok(Self { dir })
+    }
+
+    fn path(&self, name: &str) -> PathBuf {
+        self.dir.path().join(name)
+    }
+
+    /// Write `bytes` to a new file `name` (0600, created exclusively).
+    fn write(&self, name: &str, bytes: &[u8]) -> Result<PathBuf> {
+        use std::io::Write;
+        let path = self.path(name);
+        let mut options = std::fs::OpenOptions::new();
+        options.write(true).create_new(true);
+        #[cfg(unix)]
+        std::os::unix::fs::OpenOptionsExt::mode(&mut options, 0o600);
+        let mut f = options
+            .open(&path)
+            .context("cannot store the request body")?;
+        f.write_all(bytes)
+            .context("cannot store the request body")?;
+        Ok(path)
+    }
+
+    /// `message` with the scratch files' names replaced by what they hold.
+    fn hide(&self, message: &str) -> String {
+        let mut m = message.to_owned();
+        for (name, what) in [
+            (TARGETS_FILE, "the request body (target list)"),
+            (WIND_FILE, "the request body (wind profile)"),
+        ] {
+            m = m.replace(&self.path(name).display().to_string(), what);
+        }
+        m.replace(
+            &self.dir.path().display().to_string(),
+            "(the request's folder)",
+        )
+    }
+}
+
+const TARGETS_FILE: &str = "targets.csv";
+const WIND_FILE: &str = "wind.csv";
+
 impl Server {
     /// The work of `/api/NAME`: the command line it stands for, parsed now (a bad flag is an
-    /// error before any work), run by the returned closure.
+    /// error before any work) and checked to name no file but the server's, run by the
+    /// returned closure.
     pub(super) fn job(
         &self,
         name: &str,
         pairs: &[(String, String)],
-        body: Option<Vec<u8>>,
-    ) -> Result<Box<dyn FnOnce() -> Reply + Send>> {
-        let mut argv: Vec<String> = vec!["aerostat".into()];
-        let scratch = self.scratch.join(format!(
-            "aerostat-serve-{}-{}",
-            std::process::id(),
-            REQUEST.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
-        ));
-        let mut files = Vec::new();
+        body: Option<&[u8]>,
+    ) -> Result<Job> {
+        let scratch = Scratch::new()?;
         let value = |key: &str| {
             pairs
                 .iter()
                 .find(|(k, _)| k == key)
                 .map(|(_, v)| v.as_str())
         };
-        // parameters the endpoint consumes itself rather than passing on as flags
-        let mut own: &[&str] = &[];
-        let output = match name.strip_prefix("plot/") {
+        // the command words, and the parameters the endpoint consumes itself
+        let (words, output, own): (Vec<&str>, Output, &[&str]) = match name.strip_prefix("plot/") {
             Some(kind) => {
                 let format: &'static str = match value("format").unwrap_or("svg") {
                     "svg" => "svg",
                     "png" => "png",
                     other => bail!("format = {other:?} is invalid: must be svg or png"),
                 };
-                let out = scratch.with_extension(format);
-                argv.extend(["plot".into(), kind.into(), "-o".into()]);
-                argv.push(out.display().to_string());
-                files.push(out.clone());
-                own = &["format"];
-                Output::Figure(out, format)
+                let out = scratch.path(&format!("figure.{format}"));
+                (vec!["plot", kind], Output::Figure(out, format), &["format"])
             }
             None if name == "map" => {
                 let number = |key: &str| -> Result<Option<f64>> {
@@ -98,60 +184,81 @@ impl Server {
                         "give both x_m and h_m (the targets whose isolines are drawn), or neither"
                     ),
                 };
-                argv.extend(["plot".into(), "map".into()]);
-                own = &["x_m", "h_m"];
-                Output::Map(targets)
+                (vec!["plot", "map"], Output::Map(targets), &["x_m", "h_m"])
             }
-            None if name == "batch" => {
-                let targets = scratch.with_extension("csv");
-                let body = body.clone().unwrap_or_default();
-                std::fs::write(&targets, &body)
-                    .with_context(|| format!("cannot write {}", targets.display()))?;
-                argv.extend(["batch".into(), targets.display().to_string()]);
-                files.push(targets);
-                Output::Json
-            }
-            None if COMMANDS.contains(&name) => {
-                argv.push(name.into());
-                Output::Json
-            }
-            None => bail!(
-                "no endpoint /api/{name} (endpoints: {}, batch, map, flags, plot/KIND)",
-                COMMANDS.join(", ")
-            ),
+            None => (vec![name], Output::Json, &[]),
         };
-        for (key, value) in pairs {
-            if own.contains(&key.as_str()) {
-                continue;
-            }
+        let root = Cli::command();
+        let mut leaf = &root;
+        for w in &words {
+            leaf = leaf
+                .find_subcommand(w)
+                .ok_or_else(|| anyhow!("{}", no_endpoint(name)))?;
+        }
+        let mut argv: Vec<String> = std::iter::once("aerostat")
+            .chain(words.iter().copied())
+            .map(String::from)
+            .collect();
+        // every parameter one argument, `--name=value`, or a bare `--name` for a switch: a
+        // value can never become a flag of its own
+        for (key, value) in pairs.iter().filter(|(k, _)| !own.contains(&k.as_str())) {
+            let long = key.replace('_', "-");
+            let Some(arg) = leaf.get_arguments().find(|a| a.get_long() == Some(&long)) else {
+                bail!(
+                    "{key} is not a parameter of /api/{name} (parameters are the flags of \
+                     `aerostat {}` with _ for -)",
+                    words.join(" ")
+                );
+            };
             anyhow::ensure!(
-                !REFUSED.contains(&key.as_str()),
+                !REFUSED.contains(&key.as_str()) && !names_a_file(arg),
                 "{key} cannot be given to the server (it reads or writes files of the server's machine, or is fixed by the API)"
             );
-            argv.push(format!("--{}", key.replace('_', "-")));
-            match value.as_str() {
-                // a switch: ?nearest_step or ?nearest_step=true
-                "" | "true" => {}
-                v => argv.push(v.into()),
+            if arg.get_action().takes_values() {
+                argv.push(format!("--{long}={value}"));
+            } else {
+                match value.as_str() {
+                    "" | "true" => argv.push(format!("--{long}")),
+                    "false" => {}
+                    v => bail!("{key} = {v:?} is invalid: a switch is true, false or empty"),
+                }
             }
+        }
+        // the files the server gives the command itself
+        let mut given: Vec<String> = Vec::new();
+        let give = |argv: &mut Vec<String>, given: &mut Vec<String>, flag: &str, path: &Path| {
+            let p = path.display().to_string();
+            argv.push(format!("{flag}={p}"));
+            given.push(p);
+        };
+        let mut trailing = None;
+        match (&output, name) {
+            (Output::Figure(out, _), _) => give(&mut argv, &mut given, "--out", out),
+            (_, "batch") => {
+                let targets = scratch.write(TARGETS_FILE, body.unwrap_or_default())?;
+                given.push(targets.display().to_string());
+                trailing = Some(targets.display().to_string());
+            }
+            _ => {}
         }
         // a measured wind profile given as the body of a model request
         if name != "batch" {
             if let Some(b) = body.filter(|b| !b.is_empty()) {
-                let profile = scratch.with_extension("wind.csv");
-                std::fs::write(&profile, &b)
-                    .with_context(|| format!("cannot write {}", profile.display()))?;
-                argv.extend(["--wind-profile".into(), profile.display().to_string()]);
-                files.push(profile);
+                let profile = scratch.write(WIND_FILE, b)?;
+                give(&mut argv, &mut given, "--wind-profile", &profile);
             }
         }
         if matches!(name, "query" | "batch" | "map" | "plot/map" | "plot/query") {
-            argv.extend(["--db".into(), self.db.display().to_string()]);
+            give(&mut argv, &mut given, "--db", &self.db);
         }
         if matches!(output, Output::Json) {
             argv.push("--json".into());
         }
-        let cli = Cli::try_parse_from(&argv).map_err(|e| {
+        // the positional target list last, after `--` (a path starting with - stays a path)
+        if let Some(t) = trailing {
+            argv.extend(["--".into(), t]);
+        }
+        let matches = root.try_get_matches_from(&argv).map_err(|e| {
             // clap's message without its usage and help lines
             let text = e.render().to_string();
             let first = text
@@ -160,32 +267,88 @@ impl Server {
                 .take_while(|l| !l.starts_with("Usage:"))
                 .collect::<Vec<_>>()
                 .join(" ");
-            anyhow!("{}", first.trim_start_matches("error: "))
+            anyhow!("{}", scratch.hide(first.trim_start_matches("error: ")))
         })?;
+        check_files(&matches, &words, &given)?;
+        let cli = Cli::from_arg_matches(&matches).map_err(|e| anyhow!("{e}"))?;
+        let seeds = match &self.seed_cache {
+            Some((dir, entries)) => Seeds::Bounded(dir.clone(), *entries),
+            None => Seeds::Refused,
+        };
         Ok(Box::new(move || {
-            let reply = match run_parsed(cli.command, output) {
+            let reply = match run_parsed(cli.command, output, &seeds) {
                 Ok(r) => r,
-                Err(e) => Reply::error(status_of(&e), &format!("{e:#}")),
+                Err(e) => Reply::error(status_of(&e), &scratch.hide(&format!("{e:#}"))),
             };
-            for f in files {
-                std::fs::remove_file(f).ok();
-            }
+            drop(scratch); // the request's files, with their folder
             reply
         }))
     }
 }
 
-static REQUEST: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+/// The parsed command names no file but `given` (the server's own) and sets no switch that
+/// writes one, whatever spelling reached the parser.
+fn check_files(matches: &clap::ArgMatches, words: &[&str], given: &[String]) -> Result<()> {
+    let root = Cli::command();
+    let (mut m, mut cmd) = (matches, &root);
+    for w in words {
+        m = m
+            .subcommand_matches(w)
+            .ok_or_else(|| anyhow!("not the command asked for"))?;
+        cmd = cmd
+            .find_subcommand(w)
+            .ok_or_else(|| anyhow!("not the command asked for"))?;
+    }
+    for arg in cmd.get_arguments() {
+        let id = arg.get_id().as_str();
+        if m.value_source(id) != Some(clap::parser::ValueSource::CommandLine) {
+            continue;
+        }
+        let raw: Vec<String> = m
+            .get_raw(id)
+            .into_iter()
+            .flatten()
+            .map(|v| v.to_string_lossy().into_owned())
+            .collect();
+        let file = names_a_file(arg) && raw.iter().any(|v| !given.contains(v));
+        if file || WRITING_SWITCHES.contains(&id) {
+            bail!(
+                "{} cannot be given to the server (it reads or writes files of the server's machine)",
+                id
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Switches that make a command write files.
+const WRITING_SWITCHES: [&str; 2] = ["rebuild", "resume"];
+
+/// Where `/api/design` keeps seed databases.
+enum Seeds {
+    Bounded(PathBuf, usize),
+    Refused,
+}
 
 /// The answer of a parsed command: its `--json` document, the figure drawn, or the map's data.
-fn run_parsed(command: Command, output: Output) -> Result<Reply> {
+fn run_parsed(command: Command, output: Output, seeds: &Seeds) -> Result<Reply> {
     let (body, code) = match command {
         Command::Ascent(a) => crate::cli::ascent::json(&a)?,
         Command::Profile(p) => crate::cli::profile::json(&p)?,
         Command::Verify(v) => crate::cli::verify::json(&v)?,
         Command::Envelope(e) => crate::cli::envelope::json(&e)?,
         Command::Query(q) => crate::cli::query::json(&q)?,
-        Command::Design(d) => crate::cli::design::json(&d)?,
+        Command::Design(d) => {
+            use crate::cli::design::SeedStore;
+            let store = match seeds {
+                Seeds::Bounded(dir, entries) => SeedStore::Bounded {
+                    dir,
+                    entries: *entries,
+                },
+                Seeds::Refused => SeedStore::Refused,
+            };
+            crate::cli::design::json(&d, store)?
+        }
         Command::Batch(b) => {
             let mut out = Vec::new();
             let code = crate::cli::batch::run_into(b, &mut out)?;
@@ -353,4 +516,68 @@ fn help_default(help: &str) -> Option<String> {
     let inner = help[open + 1..].split(')').next()?;
     let inner = inner.trim_start_matches("Table 1:").trim();
     inner.parse::<f64>().is_ok().then(|| inner.to_owned())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parsed(argv: &[&str]) -> clap::ArgMatches {
+        Cli::command().try_get_matches_from(argv).unwrap()
+    }
+
+    #[test]
+    fn the_parsed_command_may_name_only_the_server_s_files() {
+        let given = vec!["/srv/figure.svg".to_owned()];
+        let ok = parsed(&["aerostat", "plot", "ascent", "--out=/srv/figure.svg"]);
+        assert!(check_files(&ok, &["plot", "ascent"], &given).is_ok());
+        // whatever the spelling, a file the server did not give is refused after parsing
+        for argv in [
+            ["aerostat", "plot", "ascent", "-o/etc/passwd"],
+            ["aerostat", "plot", "ascent", "--out=/etc/passwd"],
+            ["aerostat", "plot", "ascent", "--config=/etc/shadow"],
+            ["aerostat", "plot", "ascent", "--wind-profile=/x"],
+        ] {
+            let m = parsed(&argv);
+            let e = check_files(&m, &["plot", "ascent"], &given).unwrap_err();
+            assert!(e.to_string().contains("cannot be given"), "{argv:?}: {e}");
+        }
+        // and so is a switch that writes
+        let m = parsed(&["aerostat", "query", "--x-m=1", "--h-m=1", "--rebuild"]);
+        assert!(check_files(&m, &["query"], &[]).is_err());
+    }
+
+    #[test]
+    fn a_request_s_files_are_private_exclusive_and_go_with_it() {
+        use std::os::unix::fs::PermissionsExt;
+        let scratch = Scratch::new().unwrap();
+        let dir = scratch.dir.path().to_path_buf();
+        let p = scratch.write(TARGETS_FILE, b"id\n").unwrap();
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&dir), 0o700);
+        assert_eq!(mode(&p), 0o600);
+        // never written through an existing name (a link planted there stays untouched)
+        assert!(scratch.write(TARGETS_FILE, b"again").is_err());
+        assert_eq!(std::fs::read(&p).unwrap(), b"id\n");
+        let message = format!("cannot read {}: row 2", p.display());
+        assert_eq!(
+            scratch.hide(&message),
+            "cannot read the request body (target list): row 2"
+        );
+        drop(scratch);
+        assert!(!dir.exists());
+    }
+
+    #[test]
+    fn every_endpoint_is_known_and_no_other() {
+        for e in COMMANDS
+            .iter()
+            .chain(&["batch", "map", "plot/map", "plot/ascent"])
+        {
+            assert!(is_endpoint(e), "{e}");
+        }
+        for e in ["nope", "plot/nope", "build", "sql", "serve", "plot"] {
+            assert!(!is_endpoint(e), "{e}");
+        }
+    }
 }

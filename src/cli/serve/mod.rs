@@ -1,27 +1,37 @@
 //! `aerostat serve`: the CLI over HTTP on this machine. `GET /api/COMMAND?flag=value&…` runs
-//! `aerostat COMMAND --flag value … --json` in-process — the same argument parser, the same code,
-//! the same JSON — and answers with its document; `POST /api/batch` takes a target list as the
-//! body; `GET /api/plot/KIND?…` returns the figure `aerostat plot KIND` draws (SVG or PNG).
+//! `aerostat COMMAND --flag=value … --json` in-process — the same argument parser, the same
+//! code, the same JSON — and answers with its document; `POST /api/batch` takes a target list as
+//! the body; `GET /api/plot/KIND?…` returns the figure `aerostat plot KIND` draws (SVG or PNG).
 //!
-//! Bound to 127.0.0.1 unless `--host` says otherwise (with a warning); a body size limit; each
-//! request's work bounded in time (the worker gives up waiting and answers 503; the computation
-//! finishes in the background); flags that would read or write files of the server's machine are
-//! refused; a request whose `Host` is not this server's name is refused (a web page elsewhere that
-//! rebinds its own name to 127.0.0.1 cannot use the API). tiny_http serves (a few small crates, no
-//! async runtime: BENCHMARKS.md "aerostat serve").
+//! What keeps it a local tool (README, "Security"): bound to 127.0.0.1 unless `--host` says
+//! otherwise (with a warning); a request whose `Host` is not this server's name is refused (DNS
+//! rebinding), and so is an API request that a browser marks as coming from another site
+//! (`Sec-Fetch-Site`, `Origin`: any web page can send a GET, so none may start work here); GET
+//! and POST only; a parameter becomes one `--name=value` argument (a switch only `--name`), and
+//! the parsed command is checked to name no file but the ones the server gave it; request
+//! heads, bodies and reading time bounded (`http.rs`); the model's work on `--workers` threads,
+//! each request cancelled at `--time-limit-s` (the 503 means its work stopped); a request's
+//! files in a private folder of its own, removed with it; seed databases only in
+//! `--seed-cache`.
 
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{anyhow, Context, Result};
 use clap::Args;
 #[cfg(test)]
 use clap::Parser;
-use std::io::{Read, Write};
+use std::io::Write;
+use std::net::{TcpListener, TcpStream};
 use std::path::PathBuf;
-use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
 use super::database::DEFAULT_DB;
 
 mod api;
+mod http;
+
+/// Longest `--time-limit-s` and `--read-timeout-s` [s] (a day).
+const MAX_SECONDS: f64 = 86_400.0;
 
 /// `aerostat serve`.
 #[derive(Debug, Args)]
@@ -39,27 +49,66 @@ pub struct ServeArgs {
     /// Open the page in the default browser once listening.
     #[arg(long)]
     pub open: bool,
-    /// Requests answered at once.
-    #[arg(long, value_name = "N", default_value_t = 4)]
-    pub workers: usize,
-    /// Largest request body [bytes] (a batch's target list, a wind profile).
-    #[arg(long, value_name = "BYTES", default_value_t = 8 << 20)]
+    /// Requests computed at once (1–256).
+    #[arg(long, value_name = "N", default_value_t = 4,
+          value_parser = clap::value_parser!(u16).range(1..=256))]
+    pub workers: u16,
+    /// Connections open at once, computing or still being read (1–4096); beyond, 503.
+    #[arg(long, value_name = "N", default_value_t = 64,
+          value_parser = clap::value_parser!(u16).range(1..=4096))]
+    pub max_connections: u16,
+    /// Largest request body [bytes] (a batch's target list, a wind profile; 1 B – 1 GiB).
+    #[arg(long, value_name = "BYTES", default_value_t = 8 << 20,
+          value_parser = clap::value_parser!(u64).range(1..=(1 << 30)))]
     pub max_body_bytes: u64,
-    /// Longest a request may compute before the answer is 503 [s].
-    #[arg(long, value_name = "S", default_value_t = 120.0)]
+    /// Longest a request may compute [s] (0 < S ≤ 86400): its work is then stopped and the
+    /// answer is 503.
+    #[arg(long, value_name = "S", default_value_t = 120.0, value_parser = seconds,
+          allow_negative_numbers = true)]
     pub time_limit_s: f64,
+    /// Longest a client may take to send its request, head and body [s] (0 < S ≤ 86400):
+    /// then 408.
+    #[arg(long, value_name = "S", default_value_t = 10.0, value_parser = seconds,
+          allow_negative_numbers = true)]
+    pub read_timeout_s: f64,
+    /// A folder where robust designs (`/api/design`) may keep the seed database of each wind
+    /// range they are asked for (~12 MB each). Without it the server writes none and
+    /// `/api/design` says how to allow it.
+    #[arg(long, value_name = "DIR")]
+    pub seed_cache: Option<PathBuf>,
+    /// Seed databases kept in `--seed-cache` at most (1–1000; the oldest removed beyond).
+    #[arg(long, value_name = "N", default_value_t = 8,
+          value_parser = clap::value_parser!(u16).range(1..=1000))]
+    pub seed_cache_entries: u16,
 }
 
-/// What the server holds for its workers.
+/// A number of seconds within (0, 86400].
+fn seconds(text: &str) -> std::result::Result<f64, String> {
+    let s: f64 = text
+        .parse()
+        .map_err(|_| format!("{text:?} is not a number of seconds"))?;
+    if s.is_finite() && s > 0.0 && s <= MAX_SECONDS {
+        Ok(s)
+    } else {
+        Err(format!(
+            "{text} is invalid: must be within (0, {MAX_SECONDS}] s"
+        ))
+    }
+}
+
+/// What the server holds for its connections.
 struct Server {
     db: PathBuf,
     /// The names a request's `Host` may give (without the port): loopback's, and `--host`.
     hosts: Vec<String>,
-    max_body_bytes: u64,
+    /// The port it listens on (an `Origin` must name it).
+    port: u16,
+    read: http::ReadLimits,
     time_limit: Duration,
-    /// Where uploaded bodies and drawn figures are written for the commands that read files
-    /// (`aerostat-serve-PID-N.*`, removed when request N is answered).
-    scratch: PathBuf,
+    /// Free workers.
+    workers: Semaphore,
+    /// `--seed-cache` and `--seed-cache-entries`.
+    seed_cache: Option<(PathBuf, usize)>,
 }
 
 /// An HTTP answer.
@@ -90,18 +139,45 @@ impl Reply {
     }
 }
 
-pub fn run(a: ServeArgs) -> Result<u8> {
-    if !(a.time_limit_s.is_finite() && a.time_limit_s > 0.0) {
-        bail!(
-            "--time-limit-s = {} is invalid: must be finite and > 0",
-            a.time_limit_s
-        );
+/// A counting semaphore: the workers.
+struct Semaphore {
+    free: Mutex<usize>,
+    changed: Condvar,
+}
+
+impl Semaphore {
+    fn new(n: usize) -> Self {
+        Self {
+            free: Mutex::new(n),
+            changed: Condvar::new(),
+        }
     }
-    anyhow::ensure!(
-        (1..=256).contains(&a.workers),
-        "--workers = {} is invalid: must be within [1, 256]",
-        a.workers
-    );
+
+    /// Take one before `deadline`; false if none came free.
+    fn acquire_before(&self, deadline: Instant) -> bool {
+        let mut free = self.free.lock().unwrap_or_else(|e| e.into_inner());
+        while *free == 0 {
+            let left = deadline.saturating_duration_since(Instant::now());
+            if left.is_zero() {
+                return false;
+            }
+            free = self
+                .changed
+                .wait_timeout(free, left)
+                .unwrap_or_else(|e| e.into_inner())
+                .0;
+        }
+        *free -= 1;
+        true
+    }
+
+    fn release(&self) {
+        *self.free.lock().unwrap_or_else(|e| e.into_inner()) += 1;
+        self.changed.notify_one();
+    }
+}
+
+pub fn run(a: ServeArgs) -> Result<u8> {
     let loopback = a
         .host
         .parse::<std::net::IpAddr>()
@@ -114,29 +190,30 @@ pub fn run(a: ServeArgs) -> Result<u8> {
             a.host
         );
     }
-    let listener = std::net::TcpListener::bind((a.host.as_str(), a.port))
-        .map_err(|e| anyhow!("cannot listen on {}:{}: {e}", a.host, a.port))?;
-    #[cfg(unix)]
-    if let Err(e) = no_delay(&listener) {
-        eprintln!("aerostat serve: cannot set TCP_NODELAY ({e}): small answers may wait 40 ms");
+    if let Some(dir) = &a.seed_cache {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("--seed-cache {}: cannot create it", dir.display()))?;
     }
-    let http = tiny_http::Server::from_listener(listener, None)
-        .map_err(|e| anyhow!("cannot serve on {}:{}: {e}", a.host, a.port))?;
-    let addr = http
-        .server_addr()
-        .to_ip()
-        .context("the server has no IP address")?;
-    // each request's files are named after this process and the request, and removed after it
-    let scratch = std::env::temp_dir();
+    let listener = TcpListener::bind((a.host.as_str(), a.port))
+        .map_err(|e| anyhow!("cannot listen on {}:{}: {e}", a.host, a.port))?;
+    let addr = listener.local_addr().context("the server has no address")?;
     let server = Arc::new(Server {
         db: a.db.clone(),
         hosts: ["127.0.0.1", "localhost", "[::1]", a.host.as_str()]
             .iter()
             .map(|h| h.to_ascii_lowercase())
             .collect(),
-        max_body_bytes: a.max_body_bytes,
+        port: addr.port(),
+        read: http::ReadLimits {
+            max_body_bytes: a.max_body_bytes,
+            timeout: Duration::from_secs_f64(a.read_timeout_s),
+        },
         time_limit: Duration::from_secs_f64(a.time_limit_s),
-        scratch,
+        workers: Semaphore::new(usize::from(a.workers)),
+        seed_cache: a
+            .seed_cache
+            .clone()
+            .map(|d| (d, usize::from(a.seed_cache_entries))),
     });
     let url = format!("http://{addr}/");
     println!(
@@ -154,180 +231,231 @@ pub fn run(a: ServeArgs) -> Result<u8> {
             eprintln!("aerostat serve: cannot open a browser ({e}); open {url}");
         }
     }
-    let http = Arc::new(http);
-    let workers: Vec<_> = (0..a.workers)
-        .map(|_| {
-            let (http, server) = (http.clone(), server.clone());
-            std::thread::spawn(move || {
-                while let Ok(request) = http.recv() {
-                    server.answer(request);
-                }
-            })
-        })
-        .collect();
-    for w in workers {
-        w.join().ok();
+    let open = Arc::new(AtomicUsize::new(0));
+    let max_connections = usize::from(a.max_connections);
+    for stream in listener.incoming() {
+        let Ok(mut stream) = stream else { continue };
+        // each write goes at once: a small answer is one write (http::write_response)
+        stream.set_nodelay(true).ok();
+        stream.set_write_timeout(Some(server.read.timeout)).ok();
+        if open.fetch_add(1, Ordering::SeqCst) >= max_connections {
+            open.fetch_sub(1, Ordering::SeqCst);
+            let reply = Reply::error(
+                503,
+                &format!("{max_connections} connections are open (--max-connections): try again"),
+            );
+            http::write_response(&mut stream, 503, reply.content_type, &[], &reply.body).ok();
+            continue;
+        }
+        let (server, open) = (server.clone(), open.clone());
+        std::thread::spawn(move || {
+            server.connection(stream);
+            open.fetch_sub(1, Ordering::SeqCst);
+        });
     }
     Ok(0)
 }
 
 impl Server {
-    fn answer(&self, mut request: tiny_http::Request) {
+    /// Read one request from `stream`, answer it, close.
+    fn connection(&self, mut stream: TcpStream) {
         let started = Instant::now();
-        let reply = self.reply(&mut request);
-        let status = reply.status;
-        let header = tiny_http::Header::from_bytes(&b"Content-Type"[..], reply.content_type)
-            .unwrap_or_else(|_| {
-                tiny_http::Header::from_bytes(&b"Content-Type"[..], &b"text/plain"[..])
-                    .expect("a plain header")
-            });
-        let response = tiny_http::Response::from_data(reply.body)
-            .with_status_code(status)
-            .with_header(header);
-        let (method, url) = (request.method().to_string(), request.url().to_owned());
-        if request.respond(response).is_err() {
+        let (reply, line) = match http::read_request(&mut stream, self.read) {
+            Ok(request) => {
+                let line = format!("{} {}", request.method, request.target);
+                (self.reply(&request), line)
+            }
+            Err(http::ReadError::Closed) => return,
+            Err(http::ReadError::Reply(status, message)) => {
+                (Reply::error(status, &message), "(unread)".to_owned())
+            }
+        };
+        let allow: &[(&str, &str)] = if reply.status == 405 {
+            &[("Allow", "GET, POST")]
+        } else {
+            &[]
+        };
+        if http::write_response(
+            &mut stream,
+            reply.status,
+            reply.content_type,
+            allow,
+            &reply.body,
+        )
+        .is_err()
+        {
             return; // the client went away
         }
+        // what the client still sends (a refused body) is read and dropped for a moment, so
+        // that closing does not reset the connection before the answer is read
+        stream
+            .set_read_timeout(Some(Duration::from_millis(200)))
+            .ok();
+        std::io::copy(
+            &mut std::io::Read::take(&mut stream, 1 << 20),
+            &mut std::io::sink(),
+        )
+        .ok();
         if std::env::var_os("AEROSTAT_SERVE_LOG").is_some() {
             eprintln!(
-                "{method} {url} → {status} ({:.1} ms)",
+                "{line} → {} ({:.1} ms)",
+                reply.status,
                 started.elapsed().as_secs_f64() * 1e3
             );
         }
     }
 
-    fn reply(&self, request: &mut tiny_http::Request) -> Reply {
-        if let Some(host) = request
-            .headers()
-            .iter()
-            .find(|h| h.field.equiv("Host"))
-            .map(|h| h.value.as_str().to_ascii_lowercase())
-        {
-            // "name:port" or "[v6]:port" → the name
-            let name = match host.rsplit_once(':') {
-                Some((n, port)) if port.bytes().all(|b| b.is_ascii_digit()) => n,
-                _ => host.as_str(),
-            };
-            if !self.hosts.iter().any(|h| h == name) {
-                return Reply::error(
-                    403,
-                    &format!(
-                        "Host {host:?} is not this server's (it answers to {}, --host)",
-                        self.hosts.join(", ")
-                    ),
-                );
-            }
+    fn reply(&self, request: &http::Request) -> Reply {
+        if let Some(refusal) = self.foreign_host(request) {
+            return refusal;
         }
-        let url = request.url().to_owned();
-        let (path, query) = url.split_once('?').unwrap_or((url.as_str(), ""));
-        let body = match self.body(request) {
-            Ok(b) => b,
-            Err(reply) => return reply,
-        };
-        let pairs = match api::parse_query(query) {
-            Ok(p) => p,
-            Err(e) => return Reply::error(400, &e),
-        };
-        let post = *request.method() == tiny_http::Method::Post;
-        let get = *request.method() == tiny_http::Method::Get;
+        let get = request.method == "GET";
+        let post = request.method == "POST";
+        if !(get || post) {
+            return Reply::error(
+                405,
+                &format!("{} is not served: GET or POST", request.method),
+            );
+        }
+        let (path, query) = request
+            .target
+            .split_once('?')
+            .unwrap_or((request.target.as_str(), ""));
         let path = if path == "/index.html" { "/" } else { path };
-        if let Some(&(_, content_type, text)) = PAGE.iter().find(|(at, ..)| get && *at == path) {
+        if let Some(&(_, content_type, text)) = PAGE.iter().find(|(at, ..)| *at == path) {
+            if !get {
+                return Reply::error(405, &format!("{path} is a page: GET it"));
+            }
             return Reply {
                 status: 200,
                 content_type,
                 body: text.as_bytes().to_vec(),
             };
         }
-        match path {
-            "/api" | "/api/" if get => Reply::json(200, api::api_index()),
-            "/api/flags" if get => Reply::json(200, api::flags_doc()),
-            p if p.starts_with("/api/") => {
-                let name = &p["/api/".len()..];
-                let job = match self.job(name, &pairs, post.then_some(body)) {
-                    Ok(job) => job,
-                    Err(e) => return Reply::error(400, &format!("{e:#}")),
-                };
-                self.within_time_limit(job)
-            }
-            _ => Reply::error(
+        let Some(name) = path
+            .strip_prefix("/api/")
+            .or((path == "/api").then_some(""))
+        else {
+            return Reply::error(
                 404,
                 &format!("no page {path} (the page is /, the API under /api/)"),
-            ),
-        }
-    }
-
-    /// The request's body, refused beyond the limit.
-    fn body(&self, request: &mut tiny_http::Request) -> std::result::Result<Vec<u8>, Reply> {
-        let limit = self.max_body_bytes;
-        let too_big = |n: u64| {
-            Reply::error(
-                413,
-                &format!("the request body is {n} bytes: at most {limit} are accepted (--max-body-bytes)"),
-            )
+            );
         };
-        if let Some(n) = request.body_length() {
-            if n as u64 > limit {
-                return Err(too_big(n as u64));
-            }
+        if let Some(refusal) = self.cross_site(request) {
+            return refusal;
         }
-        let mut body = Vec::new();
-        let read = request.as_reader().take(limit + 1).read_to_end(&mut body);
-        match read {
-            Ok(n) if n as u64 > limit => Err(too_big(n as u64)),
-            Ok(_) => Ok(body),
-            Err(e) => Err(Reply::error(
-                400,
-                &format!("cannot read the request body: {e}"),
-            )),
+        match name {
+            "" if get => return Reply::json(200, api::api_index()),
+            "flags" if get => return Reply::json(200, api::flags_doc()),
+            "" | "flags" => return Reply::error(405, &format!("{path}: GET it")),
+            _ => {}
         }
+        if !api::is_endpoint(name) {
+            return Reply::error(404, &api::no_endpoint(name));
+        }
+        let pairs = match api::parse_query(query) {
+            Ok(p) => p,
+            Err(e) => return Reply::error(400, &e),
+        };
+        let body = post.then_some(request.body.as_slice());
+        let job = match self.job(name, &pairs, body) {
+            Ok(job) => job,
+            Err(e) => return Reply::error(400, &format!("{e:#}")),
+        };
+        self.within_time_limit(job)
     }
 
-    /// Run `job` on its own thread and wait for it at most the time limit.
-    fn within_time_limit(&self, job: Box<dyn FnOnce() -> Reply + Send>) -> Reply {
-        let (tx, rx) = std::sync::mpsc::channel();
-        std::thread::spawn(move || {
-            let reply =
-                std::panic::catch_unwind(std::panic::AssertUnwindSafe(job)).unwrap_or_else(|_| {
-                    Reply::error(500, "internal error (a panic; please report it)")
-                });
-            tx.send(reply).ok();
-        });
-        rx.recv_timeout(self.time_limit).unwrap_or_else(|_| {
+    /// 403 for a `Host` that is not this server's name (a page elsewhere whose name was
+    /// rebound to 127.0.0.1).
+    fn foreign_host(&self, request: &http::Request) -> Option<Reply> {
+        let host = request.header("host")?.to_ascii_lowercase();
+        // "name:port" or "[v6]:port" → the name
+        let name = match host.rsplit_once(':') {
+            Some((n, port)) if port.bytes().all(|b| b.is_ascii_digit()) => n,
+            _ => host.as_str(),
+        };
+        (!self.hosts.iter().any(|h| h == name)).then(|| {
             Reply::error(
-                503,
+                403,
                 &format!(
-                    "the request took longer than {} s (--time-limit-s); ask for less work",
-                    self.time_limit.as_secs_f64()
+                    "Host {host:?} is not this server's (it answers to {}, --host)",
+                    self.hosts.join(", ")
                 ),
             )
         })
     }
-}
 
-/// Send each write at once (TCP_NODELAY; Linux's accepted connections inherit it from the
-/// listening socket). tiny_http writes a response's head and its body separately, and with
-/// Nagle's algorithm the body waits for the client's ACK of the head, which a client that has
-/// nothing more to send delays by 40 ms: every call took 44 ms from Python's http.client
-/// (BENCHMARKS.md "aerostat serve").
-#[cfg(unix)]
-fn no_delay(listener: &std::net::TcpListener) -> std::io::Result<()> {
-    use std::os::fd::AsRawFd;
-    let one: libc::c_int = 1;
-    // SAFETY: a valid socket descriptor (borrowed for the call), a pointer to a c_int that
-    // lives across it and that int's size: setsockopt's contract for TCP_NODELAY.
-    let r = unsafe {
-        libc::setsockopt(
-            listener.as_raw_fd(),
-            libc::IPPROTO_TCP,
-            libc::TCP_NODELAY,
-            (&one as *const libc::c_int).cast(),
-            std::mem::size_of::<libc::c_int>() as libc::socklen_t,
-        )
-    };
-    if r == 0 {
-        Ok(())
-    } else {
-        Err(std::io::Error::last_os_error())
+    /// 403 for an API request a browser sent from another site: `Sec-Fetch-Site` other than
+    /// `same-origin` or `none` (typed by the user), or an `Origin` that is not this server.
+    /// Clients that are no browser (curl, Python) send neither and are served.
+    fn cross_site(&self, request: &http::Request) -> Option<Reply> {
+        let refuse = |what: String| {
+            Some(Reply::error(
+                403,
+                &format!(
+                    "{what}: the API answers this server's own page and programs on this \
+                     machine, not other web sites"
+                ),
+            ))
+        };
+        if let Some(site) = request.header("sec-fetch-site") {
+            if !matches!(site, "same-origin" | "none") {
+                return refuse(format!("Sec-Fetch-Site: {site}"));
+            }
+        }
+        if let Some(origin) = request.header("origin") {
+            let own = origin
+                .strip_prefix("http://")
+                .and_then(|rest| rest.rsplit_once(':'))
+                .is_some_and(|(host, port)| {
+                    port.parse() == Ok(self.port)
+                        && self.hosts.iter().any(|h| *h == host.to_ascii_lowercase())
+                });
+            if !own {
+                return refuse(format!("Origin: {origin}"));
+            }
+        }
+        None
+    }
+
+    /// Run `job` on a worker, and stop it at the time limit (503). Waiting for a free worker
+    /// counts toward the limit.
+    fn within_time_limit(&self, job: api::Job) -> Reply {
+        let deadline = Instant::now() + self.time_limit;
+        let over = |what: &str| {
+            Reply::error(
+                503,
+                &format!(
+                    "{what} {} s (--time-limit-s); ask for less work",
+                    self.time_limit.as_secs_f64()
+                ),
+            )
+        };
+        if !self.workers.acquire_before(deadline) {
+            return over("every worker was busy for");
+        }
+        let token = aerostat::cancel::Token::new();
+        let (tx, rx) = std::sync::mpsc::channel();
+        let (work_token, workers) = (token.clone(), &self.workers);
+        std::thread::scope(|scope| {
+            scope.spawn(move || {
+                let reply = aerostat::cancel::scope(&work_token, || {
+                    std::panic::catch_unwind(std::panic::AssertUnwindSafe(job)).unwrap_or_else(
+                        |_| Reply::error(500, "internal error (a panic; please report it)"),
+                    )
+                });
+                tx.send(reply).ok();
+            });
+            let reply = rx
+                .recv_timeout(deadline.saturating_duration_since(Instant::now()))
+                .unwrap_or_else(|_| {
+                    // the work stops at its next check (the scope waits for it to end)
+                    token.cancel();
+                    over("the request was stopped after")
+                });
+            workers.release();
+            reply
+        })
     }
 }
 

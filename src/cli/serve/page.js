@@ -184,7 +184,10 @@ async function api(name, params, { body, wind = true } = {}) {
   const profile = wind && $("wind-kind-profile")?.checked && page.windProfile;
   const payload = body ?? (profile ? page.windProfile.text : undefined);
   const started = performance.now();
-  const r = await fetch(`/api/${name}?${query(params)}`, payload === undefined ? {} : { method: "POST", body: payload });
+  // same-origin only: the browser then marks every call Sec-Fetch-Site: same-origin (and a POST
+  // with this server's Origin), which is what the server accepts (README, "Security")
+  const init = { mode: "same-origin", credentials: "omit" };
+  const r = await fetch(`/api/${name}?${query(params)}`, payload === undefined ? init : { ...init, method: "POST", body: payload });
   const text = await r.text();
   const doc = JSON.parse(text);
   if (!r.ok) throw new ApiError(r.status, doc.error || text);
@@ -956,7 +959,7 @@ async function copyCli() {
 
 async function start() {
   try {
-    page.flags = await (await fetch("/api/flags")).json();
+    page.flags = await (await fetch("/api/flags", { mode: "same-origin", credentials: "omit" })).json();
   } catch (e) {
     status(`Cannot reach the server: ${e.message}`, true);
     return;
