@@ -1,7 +1,8 @@
 //! Stopping work on request: a [`Token`] that an interrupt (Ctrl-C in Python, a server's time
 //! limit) sets, and [`check`], which the long loops call — the segment march every
-//! [`MARCH_CHECK_EVERY`] segments, the ascent path per sample, the sweeps per diameter, the
-//! envelope per wind speed, the robust search per evaluation, a batch per row.
+//! [`MARCH_CHECK_EVERY`] segments, every continuous march, the ascent path per sample, the FE
+//! check per load step, the sweeps per diameter, the envelope per wind speed, the robust search
+//! per round, a batch per row.
 //!
 //! The token of the work in hand is the calling thread's ([`scope`]): the model's functions keep
 //! their signatures (a cancel argument would thread through every physics call for one flag),

@@ -61,6 +61,7 @@ pub(crate) fn march_landing(
     node_spacing_m: f64,
     land_within_m: f64,
 ) -> Result<March> {
+    crate::cancel::check()?;
     let b = model.balloon_at(altitude_m)?;
     let f = b.forces;
     if f.net_lift_n <= 0.0 {

@@ -95,6 +95,7 @@ pub fn state(
     wind_speed_m_per_s: f64,
     node_spacing_m: f64,
 ) -> Result<WindState> {
+    crate::cancel::check()?;
     non_negative("tether_length_m", length_m)?;
     let model = Model::new(&config.at_wind_speed(wind_speed_m_per_s)?)?;
     let reach = ascent::reach(&model, Method::Continuous, None)?;

@@ -29,7 +29,7 @@ from __future__ import annotations
 import math
 import os
 import sys
-from typing import TYPE_CHECKING, Any, Callable, Dict, Iterable, List, Mapping, Optional, Tuple, Union
+from typing import TYPE_CHECKING, Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -292,6 +292,22 @@ def _number(v: Any, what: str) -> str:
     return str(int(f)) if f.is_integer() and abs(f) < 1e15 else repr(f)
 
 
+def _switch(v: Any, name: str) -> bool:
+    """A switch: True or False only (a string such as "no" is not a switch)."""
+    if isinstance(v, (bool, np.bool_)):
+        return bool(v)
+    raise ValueError(f"{name} = {v!r} is invalid: must be True or False")
+
+
+def _whole(v: Any, name: str) -> int:
+    """A count: an int only (40.7 is not truncated, True is not 1), not negative."""
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer)):
+        raise ValueError(f"{name} = {v!r} is invalid: must be a whole number (an int)")
+    if v < 0:
+        raise ValueError(f"{name} = {v} is invalid: must be a whole number ≥ 0")
+    return int(v)
+
+
 def _design(design: Mapping[str, Any]) -> Dict[str, Any]:
     return {k: (os.fspath(v) if k in ("config", "wind_profile") and v is not None else v) for k, v in design.items()}
 
@@ -358,7 +374,7 @@ def profile(
         tension_n, angle_rad, stress_pa, from the balloon down to the anchor.
     """
     return _result(
-        _native.profile_doc(_design(design), float(length_m), method, bool(nearest_step), float(node_spacing_m)),
+        _native.profile_doc(_design(design), float(length_m), method, _switch(nearest_step, "nearest_step"), float(node_spacing_m)),
         "nodes",
     )
 
@@ -379,7 +395,9 @@ def verify(length_m: float, *, elements: int = 40, vertical_start: bool = False,
         drift_m, tension_top_n, tension_ground_n, …), ``gaps`` between each pair (shape_m,
         tension_percent), max_shape_gap_m, max_tension_gap_percent.
     """
-    return _result(_native.verify_doc(_design(design), float(length_m), int(elements), bool(vertical_start)))
+    return _result(
+        _native.verify_doc(_design(design), float(length_m), _whole(elements, "elements"), _switch(vertical_start, "vertical_start"))
+    )
 
 
 @_document
@@ -412,7 +430,7 @@ def envelope(
     d = _design(design)
     if diameter_m is not None:
         d["diameter_m"] = diameter_m
-    return _result(_native.envelope_doc(d, float(tether_length_m), _winds(wind_m_per_s), int(samples)), "rows")
+    return _result(_native.envelope_doc(d, float(tether_length_m), _winds(wind_m_per_s), _whole(samples, "samples")), "rows")
 
 
 # --- databases -----------------------------------------------------------------------------
@@ -479,10 +497,10 @@ def build(
         None if d_min_m is None else float(d_min_m),
         float(d_max_m),
         float(d_step_m),
-        int(length_samples),
+        _whole(length_samples, "length_samples"),
         winds,
-        int(wind_samples),
-        None if threads is None else int(threads),
+        _whole(wind_samples, "wind_samples"),
+        None if threads is None else _whole(threads, "threads"),
         _progress(progress, "diameters"),
     )
 
@@ -589,6 +607,7 @@ class Database:
         metric: str = "euclidean",
         wind_speed_m_per_s: Optional[float] = None,
         progress: Union[bool, Callable[[int, int], Any]] = False,
+        keep: Sequence[str] = (),
     ) -> Result:
         """Inverse design for every row of a target list (``aerostat batch --json``), in
         parallel, in input order. One bad row is that row's error; the rest still run.
@@ -597,11 +616,15 @@ class Database:
             targets: a pandas or polars DataFrame, a dict of columns, or the path of a CSV file,
                 with columns drift_m, altitude_m, diameter_m, tether_length_m (two per row),
                 optional id and per-row limits max_stress_pa, min_safety_factor, max_diameter_m,
-                max_length_m. Other columns are the caller's: they are kept, after the results.
+                max_length_m; any other column is refused (as the CLI refuses it: a typo such as
+                drift for drift_m would fail every row) unless named in ``keep``. Every column
+                has as many rows.
             max_stress_pa, min_safety_factor, max_diameter_m, max_length_m: limits for rows
                 that give none.
             metric, wind_speed_m_per_s: as in :meth:`query`.
             progress: True to print progress on stderr, or a callable ``progress(done, total)``.
+            keep: the caller's own columns of ``targets`` to carry into the result, after the
+                results' columns (a name that is also a result column gets ``input_`` before it).
 
         Returns:
             Table ``rows`` (main), one per target row: id, target_drift_m, …, status (exact,
@@ -611,7 +634,7 @@ class Database:
 
         Ctrl-C (KeyboardInterrupt) stops it within a chunk of rows.
         """
-        header, rows, extras = _target_cells(targets)
+        header, rows, extras = _target_cells(targets, keep)
         limits = [_limit(v, n) for v, n in zip((max_stress_pa, min_safety_factor, max_diameter_m, max_length_m), _LIMITS)]
         result = _result(
             self._db.batch_doc(
@@ -675,7 +698,7 @@ class Database:
         names = ("min_altitude_m", "max_altitude_m", "min_drift_m", "max_drift_m", "max_stress_pa", "min_safety_factor", "max_diameter_m", "max_length_m")
         values = (min_altitude_m, max_altitude_m, min_drift_m, max_drift_m, max_stress_pa, min_safety_factor, max_diameter_m, max_length_m)
         limits = [_limit(v, n) for v, n in zip(values, names)]
-        return _result(self._db.design_doc(lo, hi, limits, bool(allow_grounded), objective), "envelope")
+        return _result(self._db.design_doc(lo, hi, limits, _switch(allow_grounded, "allow_grounded"), objective), "envelope")
 
 
 # --- target lists --------------------------------------------------------------------------
@@ -732,11 +755,28 @@ def _text_column(cells: List[str]) -> np.ndarray:
     return np.array(values)
 
 
-def _target_cells(targets: Any) -> Tuple[List[str], List[List[str]], Dict[str, np.ndarray]]:
-    """(header, rows of cells, the caller's other columns) of a target list."""
+def _refuse_unknown(names: List[str], known: set, keep: Sequence[str]) -> None:
+    """The CLI's refusal of a column it does not know, unless the caller keeps it."""
+    kept = [str(k) for k in keep]
+    for k in kept:
+        if k not in names:
+            raise ValueError(f"keep: no column {k!r} in the targets (their columns: {', '.join(names)})")
+    for n in names:
+        if n not in known and n not in kept:
+            raise ValueError(
+                f'targets: unknown column "{n}" (known: {", ".join(_native.batch_columns())}; '
+                f"keep=[{n!r}] carries a column of your own into the result)"
+            )
+
+
+def _target_cells(targets: Any, keep: Sequence[str] = ()) -> Tuple[List[str], List[List[str]], Dict[str, np.ndarray]]:
+    """(header, rows of cells, the caller's kept columns) of a target list."""
     known = set(_native.batch_columns())
+    if isinstance(keep, str):
+        keep = [keep]
     if isinstance(targets, (str, os.PathLike)):
         header, rows = _native.read_csv_cells(os.fspath(targets))
+        _refuse_unknown(header, known, keep)
         extras = {
             h: _text_column([r[k] if k < len(r) else "" for r in rows])
             for k, h in enumerate(header)
@@ -744,6 +784,14 @@ def _target_cells(targets: Any) -> Tuple[List[str], List[List[str]], Dict[str, n
         }
         return header, rows, extras
     names, cells, array = _columns_of(targets)
+    _refuse_unknown(names, known, keep)
+    lengths = {n: len(cells(n)) for n in names}
+    if len(set(lengths.values())) > 1:
+        raise ValueError(
+            "targets: the columns have different lengths ("
+            + ", ".join(f"{n}: {k}" for n, k in lengths.items())
+            + "): every column needs one value per row"
+        )
     used = [n for n in names if n in known]
     columns = [[_cell(v) for v in cells(n)] for n in used]
     n_rows = len(columns[0]) if columns else (len(cells(names[0])) if names else 0)

@@ -32,5 +32,5 @@ print(q.summary["status"], round(best["diameter_m"], 4), round(best["tether_leng
 # %% A batch from a DataFrame: the caller's columns come back beside the answers
 targets = pd.DataFrame({"site": ["ridge", "valley", "coast"],
                         "drift_m": [4000, 2000, 3000], "altitude_m": [4000, 1500, 2500]})
-answers = db.batch(targets).to_pandas()  # your columns kept, your row order
+answers = db.batch(targets, keep=["site"]).to_pandas()  # your site column kept, your row order
 print(answers[["site", "status", "diameter_m", "tether_length_m", "distance_m"]].to_string(index=False))

@@ -46,6 +46,13 @@ pub fn overrides(design: &Bound<'_, PyDict>) -> PyResult<Overrides> {
             continue;
         }
         let number = |slot: &mut Option<f64>| -> PyResult<()> {
+            // True is an int to Python, not a diameter
+            if value.is_instance_of::<pyo3::types::PyBool>() {
+                return Err(PyValueError::new_err(format!(
+                    "{key} = {} is invalid: must be a number, not a bool",
+                    value.repr().map(|r| r.to_string()).unwrap_or_default()
+                )));
+            }
             let v: f64 = value.extract().map_err(|_| {
                 PyTypeError::new_err(format!(
                     "{key} = {} is invalid: must be a number",

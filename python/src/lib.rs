@@ -79,12 +79,10 @@ fn py_err(e: aerostat::Error) -> PyErr {
     }
 }
 
-/// Run `f` (without the GIL), turning a panic into `AerostatError`.
+/// Run `f` (without the GIL), turning a panic into `AerostatError`; Ctrl-C stops it at the
+/// library's next cancellation check ([`interruptible`]).
 fn guarded<T: Send>(py: Python<'_>, f: impl FnOnce() -> aerostat::Result<T> + Send) -> PyResult<T> {
-    match py.detach(|| catch_unwind(AssertUnwindSafe(f))) {
-        Ok(r) => r.map_err(py_err),
-        Err(panic) => Err(panic_err(panic)),
-    }
+    interruptible(py, None, 0, |_, _| f())
 }
 
 fn panic_err(panic: Box<dyn std::any::Any + Send>) -> PyErr {
@@ -99,21 +97,24 @@ fn panic_err(panic: Box<dyn std::any::Any + Send>) -> PyErr {
 }
 
 /// Run `work` on a worker thread while this thread waits without the GIL, checks for signals
-/// and reports progress every 50 ms. On a signal (KeyboardInterrupt) `cancel` is set, the worker
-/// stops at its next check and the signal's exception is raised.
+/// and reports progress every 50 ms. On a signal (KeyboardInterrupt) the worker's
+/// [`aerostat::cancel`] token is cancelled (the flag `work` is given is the same token's), the
+/// worker stops at its next check and the signal's exception is raised.
 fn interruptible<T: Send>(
     py: Python<'_>,
     progress: Option<&Bound<'_, PyAny>>,
     total: usize,
     work: impl FnOnce(&AtomicBool, &AtomicUsize) -> aerostat::Result<T> + Send,
 ) -> PyResult<T> {
-    let cancel = AtomicBool::new(false);
+    let token = aerostat::cancel::Token::new();
     let done = AtomicUsize::new(0);
     // the worker's "finished", which the waiting thread sleeps on
     let finished = (Mutex::new(false), Condvar::new());
     std::thread::scope(|s| {
         let worker = s.spawn(|| {
-            let r = catch_unwind(AssertUnwindSafe(|| work(&cancel, &done)));
+            let r = catch_unwind(AssertUnwindSafe(|| {
+                aerostat::cancel::scope(&token, || work(token.flag(), &done))
+            }));
             *finished.0.lock().unwrap_or_else(|p| p.into_inner()) = true;
             finished.1.notify_all();
             r
@@ -145,7 +146,7 @@ fn interruptible<T: Send>(
             }
         };
         if stop.is_some() {
-            cancel.store(true, Ordering::Relaxed);
+            token.cancel();
         }
         let joined = py.detach(|| worker.join());
         if let Some(e) = stop {

@@ -1,5 +1,6 @@
 """A batch takes a pandas or polars DataFrame, a dict of columns or a CSV path, answers every row
-in input order, keeps the caller's other columns, and reports a bad row in its place."""
+in input order, keeps the caller's columns named in keep= (refuses any other unknown column, as
+the CLI does), and reports a bad row in its place."""
 
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ TARGETS = {
     "altitude_m": [4000.0, 1500.0, 900.0, 864.0],
     "priority": [3, 1, 2, 5],
 }
+KEEP = ["site", "priority"]
 
 
 def check(result: aerostat.Result, site_column: np.ndarray | list) -> None:
@@ -33,7 +35,7 @@ def check(result: aerostat.Result, site_column: np.ndarray | list) -> None:
 
 
 def test_from_pandas(small_db):
-    r = aerostat.open(small_db).batch(pd.DataFrame(TARGETS))
+    r = aerostat.open(small_db).batch(pd.DataFrame(TARGETS), keep=KEEP)
     check(r, TARGETS["site"])
     frame = r.to_pandas()
     assert frame["diameter_m"].isna().tolist() == [False, False, True, False]
@@ -41,7 +43,7 @@ def test_from_pandas(small_db):
 
 
 def test_from_polars(small_db):
-    r = aerostat.open(small_db).batch(pl.DataFrame(TARGETS))
+    r = aerostat.open(small_db).batch(pl.DataFrame(TARGETS), keep=KEEP)
     check(r, TARGETS["site"])
     frame = r.to_polars()
     assert frame["diameter_m"].null_count() == 1 and frame["diameter_m"].dtype == pl.Float64
@@ -49,23 +51,23 @@ def test_from_polars(small_db):
 
 
 def test_from_a_dict_and_from_a_csv_path(small_db, tmp_path):
-    check(aerostat.open(small_db).batch(TARGETS), TARGETS["site"])
+    check(aerostat.open(small_db).batch(TARGETS, keep=KEEP), TARGETS["site"])
     path = tmp_path / "targets.csv"
     pd.DataFrame(TARGETS).to_csv(path, index=False)
-    r = aerostat.open(small_db).batch(str(path))
+    r = aerostat.open(small_db).batch(str(path), keep=KEEP)
     check(r, TARGETS["site"])
     assert r.rows["priority"].dtype.kind == "f"  # a CSV column of numbers reads back as numbers
 
 
 def test_pandas_and_polars_give_the_same_rows(small_db):
     db = aerostat.open(small_db)
-    a = db.batch(pd.DataFrame(TARGETS)).records()
-    b = db.batch(pl.DataFrame(TARGETS)).records()
+    a = db.batch(pd.DataFrame(TARGETS), keep=KEEP).records()
+    b = db.batch(pl.DataFrame(TARGETS), keep=KEEP).records()
     assert a == b
 
 
 def test_a_column_named_like_a_result_is_kept_under_another_name(small_db):
-    r = aerostat.open(small_db).batch({"drift_m": [478.0], "altitude_m": [864.0], "status": ["planned"]})
+    r = aerostat.open(small_db).batch({"drift_m": [478.0], "altitude_m": [864.0], "status": ["planned"]}, keep=["status"])
     assert r.rows["status"][0] == "exact" and r.rows["input_status"][0] == "planned"
 
 
@@ -84,3 +86,26 @@ def test_not_a_target_list(small_db):
         aerostat.open(small_db).batch([1, 2, 3])
     with pytest.raises(aerostat.AerostatError, match="cannot read"):
         aerostat.open(small_db).batch("/nonexistent/targets.csv")
+
+
+def test_an_unknown_column_is_refused_as_the_cli_refuses_it(small_db, tmp_path):
+    db = aerostat.open(small_db)
+    # a typo: every row would have failed for want of a second target
+    with pytest.raises(ValueError, match='unknown column "drift"'):
+        db.batch({"drift": [4000.0], "altitude_m": [4000.0]})
+    with pytest.raises(ValueError, match=r"keep=\['site'\]"):
+        db.batch(pd.DataFrame(TARGETS), keep=["priority"])
+    path = tmp_path / "t.csv"
+    path.write_text("drift,altitude_m\n4000,4000\n")
+    with pytest.raises(ValueError, match='unknown column "drift"'):
+        db.batch(str(path))
+    with pytest.raises(ValueError, match="keep: no column 'nope'"):
+        db.batch({"drift_m": [4000.0], "altitude_m": [4000.0]}, keep=["nope"])
+
+
+def test_columns_of_unequal_length_are_refused_naming_them(small_db):
+    db = aerostat.open(small_db)
+    with pytest.raises(ValueError, match=r"drift_m: 3, altitude_m: 1"):
+        db.batch({"drift_m": [4000, 2000, 1000], "altitude_m": [4000]})
+    with pytest.raises(ValueError, match=r"note: 1"):
+        db.batch({"drift_m": [4000, 2000], "altitude_m": [4000, 1500], "note": ["a"]}, keep=["note"])

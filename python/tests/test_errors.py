@@ -67,6 +67,28 @@ def test_wrong_types_and_names():
         aerostat.envelope(5)
 
 
+def test_switches_only_from_bools_and_counts_only_from_ints(small_db):
+    # a string is no switch: "no" ran *with* nearest_step before
+    with pytest.raises(ValueError, match="nearest_step = 'no' is invalid: must be True or False"):
+        aerostat.profile(1000, method="segments", nearest_step="no")
+    with pytest.raises(ValueError, match="vertical_start = 1 is invalid"):
+        aerostat.verify(1000, vertical_start=1)
+    # a count is an int: 40.7 was truncated, -1 an OverflowError naming nothing
+    with pytest.raises(ValueError, match=r"elements = 40\.7 is invalid: must be a whole number"):
+        aerostat.verify(1000, elements=40.7)
+    with pytest.raises(ValueError, match="elements = -1 is invalid"):
+        aerostat.verify(1000, elements=-1)
+    with pytest.raises(ValueError, match="samples = True is invalid"):
+        aerostat.envelope(5, 1000, samples=True)
+    # a bool is no number either
+    with pytest.raises(ValueError, match="diameter_m = True is invalid: must be a number, not a bool"):
+        aerostat.ascent(diameter_m=True)
+    with pytest.raises(ValueError, match="allow_grounded = 'yes' is invalid"):
+        aerostat.open(small_db).design(wind_m_per_s=(2, 3), allow_grounded="yes")
+    # and the real ones still work
+    assert aerostat.verify(1000, elements=np.int64(20), vertical_start=np.bool_(False)).summary["tether_length_m"] == 1000
+
+
 def test_database_errors(tmp_path, small_db, cli):
     with pytest.raises(aerostat.DatabaseError):
         aerostat.open(tmp_path / "missing.parquet")

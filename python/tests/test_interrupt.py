@@ -1,4 +1,5 @@
-"""Ctrl-C during a long build or batch: KeyboardInterrupt within a second, nothing written.
+"""Ctrl-C during any long call (build, batch, ascent, envelope, verify): KeyboardInterrupt within a
+second, nothing written.
 The interrupt is what Ctrl-C delivers, a SIGINT to the main thread, sent from a timer thread."""
 
 from __future__ import annotations
@@ -72,3 +73,23 @@ def test_a_progress_callback_sees_the_build_and_can_stop_it(tmp_path):
     with pytest.raises(RuntimeError, match="enough"):
         aerostat.build(tmp_path / "b.parquet", d_step_m=0.005, progress=stop)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.parquet"]
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        # minutes of segment marching (0.1 mm segments)
+        lambda: aerostat.ascent(method="segments", segment_length_m=0.0001),
+        # 10,000 speeds at the tightest ODE tolerance: ~20 s
+        lambda: aerostat.envelope(5, 1000, wind_m_per_s=(1, 8), samples=10_000, ode_relative_tolerance=1e-14),
+        lambda: aerostat.profile(1500, method="segments", segment_length_m=0.0001),
+    ],
+    ids=["ascent", "envelope", "profile"],
+)
+def test_interrupting_a_long_model_call(call):
+    sent = interrupt_after(0.5)
+    with pytest.raises(KeyboardInterrupt):
+        call()
+    stopped = time.perf_counter()
+    assert sent, "the call finished before the interrupt: make it longer"
+    assert stopped - sent[0] < 1.0, f"stopped {stopped - sent[0]:.2f} s after the interrupt"

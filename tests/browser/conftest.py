@@ -57,15 +57,23 @@ def database(binary, tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="session")
-def server(binary, database):
+def server_log(database) -> Path:
+    """The server's standard error: a line per request ("GET /api/… → 200 (… ms)")."""
+    return database.parent / "serve.log"
+
+
+@pytest.fixture(scope="session")
+def server(binary, database, server_log):
     """`aerostat serve` on a free port: its base URL."""
+    log = open(server_log, "w")
     p = subprocess.Popen(
         [str(binary), "serve", "--port", "0", "--db", str(database),
          "--seed-cache", str(database.parent / "seeds")],
         stdout=subprocess.PIPE,
-        stderr=subprocess.DEVNULL,
+        stderr=log,
         text=True,
         cwd=database.parent,
+        env={**os.environ, "AEROSTAT_SERVE_LOG": "1"},
     )
     line = p.stdout.readline()  # "aerostat serve: http://127.0.0.1:PORT/ (…)"
     assert "http://127.0.0.1:" in line, line
@@ -73,6 +81,7 @@ def server(binary, database):
     yield url
     p.terminate()
     p.wait(timeout=10)
+    log.close()
 
 
 @pytest.fixture(scope="session")

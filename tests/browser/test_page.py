@@ -276,3 +276,58 @@ def test_readable_at_1280_by_800_and_on_a_narrow_window(page, screenshots):
     width = page.execute_script("return window.innerWidth")
     assert page.execute_script("return document.documentElement.scrollWidth") <= width
     page.save_screenshot(str(screenshots / "serve-narrow.png"))
+
+
+def test_another_site_cannot_make_the_browser_drive_the_server(browser, server, server_log, tmp_path):
+    """A page on another origin (here localhost on another port, as any site the user visits)
+    sends what a browser lets any page send — a no-cors fetch GET and text/plain POST, an image,
+    a form post — and the server refuses each with 403 from the headers Chromium adds; the
+    server's own page is served (its calls are 200)."""
+    import http.server
+    import threading
+
+    port = server.rstrip("/").rsplit(":", 1)[1]
+    target = f"http://127.0.0.1:{port}"
+    evil = f"""<!doctype html><html><body>
+<img src="{target}/api/ascent?diameter_m=5.0001">
+<form id="f" method="post" action="{target}/api/batch?max_stress_pa=90000002" enctype="text/plain">
+<input name="id,drift_m,altitude_m&#10;a,1000,900&#10;x" value="1"></form>
+<script>
+fetch("{target}/api/profile?length_m=1000.0001", {{mode: "no-cors"}});
+fetch("{target}/api/batch?max_stress_pa=90000001", {{method: "POST", mode: "no-cors", body: "id,drift_m,altitude_m\\na,1000,900\\n"}});
+setTimeout(() => document.getElementById("f").submit(), 300);
+</script></body></html>"""
+    (tmp_path / "index.html").write_text(evil)
+
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def __init__(self, *a, **k):
+            super().__init__(*a, directory=str(tmp_path), **k)
+
+        def log_message(self, *a):
+            pass
+
+    site = http.server.ThreadingHTTPServer(("127.0.0.1", 0), Quiet)
+    threading.Thread(target=site.serve_forever, daemon=True).start()
+    try:
+        before = server_log.read_text()
+        browser.get(f"http://localhost:{site.server_address[1]}/")
+        # each request its own parameters (valid ones: only the origin check can refuse them)
+        marks = ("diameter_m=5.0001", "max_stress_pa=90000002", "length_m=1000.0001", "max_stress_pa=90000001")
+        deadline = time.time() + WAIT_S
+        while time.time() < deadline:
+            new = server_log.read_text()[len(before):]
+            if all(m in new for m in marks):
+                break
+            time.sleep(0.1)
+        lines = [l for l in new.splitlines() if any(m in l for m in marks)]
+        for m in marks:
+            seen = [l for l in lines if m in l]
+            assert seen, f"{m} never reached the server: {lines}"
+            assert all("→ 403" in l for l in seen), seen
+    finally:
+        site.shutdown()
+    # and the server's own page still drives it
+    browser.get(server)
+    wait(browser, lambda d: value(d, "h-max") is not None, "the first ascent")
+    own = server_log.read_text()
+    assert "GET /api/flags → 200" in own and "GET /api/ascent" in own
