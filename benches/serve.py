@@ -1,6 +1,7 @@
 """`make bench-serve`: the latency of each `aerostat serve` API call (median and p99 over 200
-sequential calls from one client on a kept-alive connection), and in headless Chromium the time
-from a parameter change on the page to the redrawn ascent (30 changes).
+sequential calls from one client; the server answers one request per connection, so each call
+includes its TCP connect on loopback), and in headless Chromium the time from a parameter change
+on the page to the redrawn ascent (30 changes).
 
 Usage: python3 benches/serve.py [--binary target/release/aerostat] [--db data/design.parquet]
        [--calls 200] [--changes 30] [--no-browser]
@@ -42,7 +43,7 @@ def percentile(xs: list[float], p: float) -> float:
 
 
 def api_latency(port: int, calls: int) -> None:
-    print(f"API latency, {calls} sequential calls each, one client, kept-alive HTTP/1.1 connection:")
+    print(f"API latency, {calls} sequential calls each, one client, a connection per call:")
     print(f"  {'request':<100} {'median ms':>10} {'p99 ms':>9} {'bytes':>9}")
     for method, target, body in ENDPOINTS:
         conn = http.client.HTTPConnection("127.0.0.1", port)
@@ -108,7 +109,8 @@ def main() -> None:
     ap.add_argument("--no-browser", action="store_true")
     a = ap.parse_args()
     work = tempfile.mkdtemp(prefix="aerostat-bench-serve-")  # where `design` builds its database
-    p = subprocess.Popen([a.binary, "serve", "--port", "0", "--db", str(Path(a.db).resolve())],
+    p = subprocess.Popen([a.binary, "serve", "--port", "0", "--db", str(Path(a.db).resolve()),
+                          "--seed-cache", str(Path(work) / "seeds")],
                          stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, cwd=work)
     try:
         line = p.stdout.readline()

@@ -154,9 +154,9 @@ pub(crate) fn march_landing(
         }
         other => {
             return Err(Error::NoConvergence {
-                what: format!("continuous tether march at H = {altitude_m} m"),
+                what: format!("continuous tether march at H = {altitude_m:.3} m"),
                 detail: format!(
-                    "{other:?} after {} steps ({} rejected)",
+                    "{other} after {} steps ({} rejected)",
                     out.accepted, out.rejected
                 ),
             })

@@ -181,7 +181,7 @@ impl Model {
             .map(|r| r.x)
             .map_err(|e| Error::NoConvergence {
                 what: "smallest lifting diameter".into(),
-                detail: format!("{e:?}"),
+                detail: e.to_string(),
             })
     }
 
@@ -233,7 +233,7 @@ impl Model {
                             crate::error::number(self.diameter_m())
                         )
                     }
-                    other => format!("{other:?}"),
+                    other => other.to_string(),
                 },
             })
     }

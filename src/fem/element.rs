@@ -174,8 +174,8 @@ impl Element {
         Err(Error::NoConvergence {
             what: "catenary element".into(),
             detail: format!(
-                "chord ({lx}, {lz}) m: projection miss {:?} m after 100 iterations",
-                r
+                "chord ({lx:.4}, {lz:.4}) m: projection missed by {:.3e} m after 100 iterations",
+                norm(r.0, r.1)
             ),
         })
     }

@@ -69,6 +69,18 @@ pub enum Termination {
     NonFinite,
 }
 
+impl std::fmt::Display for Termination {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Termination::Event(i) => write!(f, "event {i} fired"),
+            Termination::End => write!(f, "the end was reached"),
+            Termination::MaxSteps => write!(f, "the step limit was reached"),
+            Termination::StepUnderflow => write!(f, "the step size fell below f64 resolution"),
+            Termination::NonFinite => write!(f, "the right-hand side was not finite"),
+        }
+    }
+}
+
 /// Final state and counts.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Outcome<const N: usize> {

@@ -22,6 +22,19 @@ pub enum SolveError<E> {
     Function(E),
 }
 
+impl<E: std::fmt::Display> std::fmt::Display for SolveError<E> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SolveError::NotBracketed { f_lo, f_hi } => write!(
+                f,
+                "no sign change to bracket a root (f = {f_lo:.4e} and {f_hi:.4e} at the ends)"
+            ),
+            SolveError::NotConverged(why) => write!(f, "{why}"),
+            SolveError::Function(e) => write!(f, "{e}"),
+        }
+    }
+}
+
 impl SolveError<crate::Error> {
     /// The library error: the function's own, or [`crate::Error::NoConvergence`] naming `what`
     /// failed to converge.
@@ -30,7 +43,7 @@ impl SolveError<crate::Error> {
             SolveError::Function(inner) => inner,
             other => crate::Error::NoConvergence {
                 what: what.into(),
-                detail: format!("{other:?}"),
+                detail: other.to_string(),
             },
         }
     }

@@ -77,7 +77,7 @@ impl<'a> Engine<'a> {
             .lines(&values, &[level])
             .map_err(|e| Error::NoConvergence {
                 what: format!("isoline {} = {level}", GRID_COLUMNS[which]),
-                detail: format!("{e:?}"),
+                detail: e.to_string(),
             })?;
         let (xa, xb) = (x0 - 0.49 * dx, x0 + (wx as f64 - 0.51) * dx);
         let (ya, yb) = (y0 - 0.49 * dy, y0 + (wy as f64 - 0.51) * dy);

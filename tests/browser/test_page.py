@@ -197,10 +197,10 @@ def test_the_wind_envelope_and_a_robust_design(page, cli, tmp_path):
 
 
 def robust_db(browser) -> str:
-    # the server answers `design` from its default wind database, built once in data/ of its
-    # working folder (the database's folder: conftest.py)
+    # the server answers `design` from the wind database it built once in its --seed-cache
+    # (seeds/ beside the database: conftest.py)
     folder = Path(browser.execute_script("return page.map.database")).parent
-    return str(folder / "data" / "design-wind-2-4.parquet")
+    return str(folder / "seeds" / "design-wind-2-4.parquet")
 
 
 def test_copy_as_cli_repeats_what_is_on_screen(page, binary):
