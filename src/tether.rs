@@ -248,55 +248,57 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
     // continuous length.
     let mut prev_stop = top;
     let continuous_fraction;
-    loop {
-        let (s, c) = (fx / t, fz / t);
-        let ell = k * (1.0 + t / ea);
-        let h_mid = z - 0.5 * ell * c;
-        let di = d * (k / ell).sqrt();
-        let dn = model.tether_normal_drag_n(h_mid, c, di, ell, balloon_air);
-        fx += dn * c;
-        fz -= seg_weight + dn * s;
-        x += ell * s;
-        let z_upper = z;
-        z -= ell * c;
-        deformed += ell;
-        n += 1;
-        if n % crate::cancel::MARCH_CHECK_EVERY == 0 {
-            crate::cancel::check()?;
-        }
-        if fz <= 0.0 {
-            return Ok(March::Infeasible(Infeasible::TetherOnGround {
-                height_m: z_upper.max(0.0),
-                arc_length_m: n as f64 * k,
-                drift_m: x,
-                horizontal_force_n: fx,
-            }));
-        }
-        t = norm(fx, fz);
-        tmax = tmax.max(t);
-        if record_nodes {
-            nodes.push(Node {
-                arc_length_m: n as f64 * k,
-                drift_m: x,
-                altitude_m: z,
-                tension_n: t,
-                angle_rad: fx.atan2(fz),
-            });
-        }
-        let stop = match rule {
-            StopRule::LowerNode => z,
-            StopRule::SegmentCentre => h_mid,
-        };
-        if stop <= eps && (rule == StopRule::LowerNode || stop < eps) {
-            let span = prev_stop - stop;
-            continuous_fraction = if span > 0.0 {
-                ((prev_stop - eps) / span).clamp(0.0, 1.0)
-            } else {
-                1.0
+    // whole blocks of segments between two cancellation checks: the check stays out of the
+    // inner loop (inside it, it cost 4 % of a march)
+    'march: loop {
+        for _ in 0..crate::cancel::MARCH_CHECK_EVERY {
+            let (s, c) = (fx / t, fz / t);
+            let ell = k * (1.0 + t / ea);
+            let h_mid = z - 0.5 * ell * c;
+            let di = d * (k / ell).sqrt();
+            let dn = model.tether_normal_drag_n(h_mid, c, di, ell, balloon_air);
+            fx += dn * c;
+            fz -= seg_weight + dn * s;
+            x += ell * s;
+            let z_upper = z;
+            z -= ell * c;
+            deformed += ell;
+            n += 1;
+            if fz <= 0.0 {
+                return Ok(March::Infeasible(Infeasible::TetherOnGround {
+                    height_m: z_upper.max(0.0),
+                    arc_length_m: n as f64 * k,
+                    drift_m: x,
+                    horizontal_force_n: fx,
+                }));
+            }
+            t = norm(fx, fz);
+            tmax = tmax.max(t);
+            if record_nodes {
+                nodes.push(Node {
+                    arc_length_m: n as f64 * k,
+                    drift_m: x,
+                    altitude_m: z,
+                    tension_n: t,
+                    angle_rad: fx.atan2(fz),
+                });
+            }
+            let stop = match rule {
+                StopRule::LowerNode => z,
+                StopRule::SegmentCentre => h_mid,
             };
-            break;
+            if stop <= eps && (rule == StopRule::LowerNode || stop < eps) {
+                let span = prev_stop - stop;
+                continuous_fraction = if span > 0.0 {
+                    ((prev_stop - eps) / span).clamp(0.0, 1.0)
+                } else {
+                    1.0
+                };
+                break 'march;
+            }
+            prev_stop = stop;
         }
-        prev_stop = stop;
+        crate::cancel::check()?;
     }
     let released = n as f64 * k;
     to_anchor_frame(&mut nodes, x);

@@ -989,9 +989,9 @@ fn the_time_limit_stops_the_work() {
     std::thread::sleep(std::time::Duration::from_secs(2));
     let spent = cpu_seconds(pid) - before;
     assert!(spent < 0.2, "{spent} s of CPU after the 503s");
-    // a batch over the limit stops as well (20,000 rows: ~4 s of work on 2 cores)
+    // a batch over the limit stops as well (40,000 rows: ~8 s of work on 2 cores)
     let mut targets = String::from("id,drift_m,altitude_m\n");
-    for k in 0..20_000 {
+    for k in 0..40_000 {
         targets.push_str(&format!("r{k},{},{}\n", 1000 + k % 2000, 900 + k % 1500));
     }
     let (status, _, body) = request(s.port, "POST", "/api/batch", targets.as_bytes());

@@ -63,7 +63,7 @@ pub(super) fn no_endpoint(name: &str) -> String {
 
 /// The subcommands of `aerostat plot`.
 fn plot_kinds() -> Vec<String> {
-    Cli::command()
+    cli()
         .find_subcommand("plot")
         .map(|p| {
             p.get_subcommands()
@@ -79,32 +79,41 @@ fn names_a_file(arg: &clap::Arg) -> bool {
     arg.get_value_parser().type_id() == clap::value_parser!(PathBuf).type_id()
 }
 
-/// A request's private folder (0700, a random name, created exclusively) and its files,
-/// removed with it.
+/// A request's private folder (0700, a random name, created exclusively, and only once a file
+/// is needed) and its files, removed with it.
 struct Scratch {
-    dir: tempfile::TempDir,
+    dir: std::cell::OnceCell<tempfile::TempDir>,
 }
 
 impl Scratch {
-    fn new() -> Result<Self> {
+    fn new() -> Self {
+        Self {
+            dir: std::cell::OnceCell::new(),
+        }
+    }
+
+    fn dir(&self) -> Result<&Path> {
+        if let Some(d) = self.dir.get() {
+            return Ok(d.path());
+        }
         let mut builder = tempfile::Builder::new();
         builder.prefix("aerostat-serve-");
         #[cfg(unix)]
         builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o700));
-        let dir = builder
+        let created = builder
             .tempdir()
             .context("cannot create the request's scratch folder")?;
-        Ok(Self { dir })
+        Ok(self.dir.get_or_init(|| created).path())
     }
 
-    fn path(&self, name: &str) -> PathBuf {
-        self.dir.path().join(name)
+    fn path(&self, name: &str) -> Result<PathBuf> {
+        Ok(self.dir()?.join(name))
     }
 
     /// Write `bytes` to a new file `name` (0600, created exclusively).
     fn write(&self, name: &str, bytes: &[u8]) -> Result<PathBuf> {
         use std::io::Write;
-        let path = self.path(name);
+        let path = self.path(name)?;
         let mut options = std::fs::OpenOptions::new();
         options.write(true).create_new(true);
         #[cfg(unix)]
@@ -119,18 +128,24 @@ impl Scratch {
 
     /// `message` with the scratch files' names replaced by what they hold.
     fn hide(&self, message: &str) -> String {
+        let Some(dir) = self.dir.get().map(|d| d.path()) else {
+            return message.to_owned();
+        };
         let mut m = message.to_owned();
         for (name, what) in [
             (TARGETS_FILE, "the request body (target list)"),
             (WIND_FILE, "the request body (wind profile)"),
         ] {
-            m = m.replace(&self.path(name).display().to_string(), what);
+            m = m.replace(&dir.join(name).display().to_string(), what);
         }
-        m.replace(
-            &self.dir.path().display().to_string(),
-            "(the request's folder)",
-        )
+        m.replace(&dir.display().to_string(), "(the request's folder)")
     }
+}
+
+/// The CLI's definition, built once (a few hundred microseconds each time).
+fn cli() -> &'static clap::Command {
+    static CLI: std::sync::OnceLock<clap::Command> = std::sync::OnceLock::new();
+    CLI.get_or_init(Cli::command)
 }
 
 const TARGETS_FILE: &str = "targets.csv";
@@ -146,7 +161,7 @@ impl Server {
         pairs: &[(String, String)],
         body: Option<&[u8]>,
     ) -> Result<Job> {
-        let scratch = Scratch::new()?;
+        let scratch = Scratch::new();
         let value = |key: &str| {
             pairs
                 .iter()
@@ -161,7 +176,7 @@ impl Server {
                     "png" => "png",
                     other => bail!("format = {other:?} is invalid: must be svg or png"),
                 };
-                let out = scratch.path(&format!("figure.{format}"));
+                let out = scratch.path(&format!("figure.{format}"))?;
                 (vec!["plot", kind], Output::Figure(out, format), &["format"])
             }
             None if name == "map" => {
@@ -188,8 +203,8 @@ impl Server {
             }
             None => (vec![name], Output::Json, &[]),
         };
-        let root = Cli::command();
-        let mut leaf = &root;
+        let root = cli();
+        let mut leaf = root;
         for w in &words {
             leaf = leaf
                 .find_subcommand(w)
@@ -258,7 +273,7 @@ impl Server {
         if let Some(t) = trailing {
             argv.extend(["--".into(), t]);
         }
-        let matches = root.try_get_matches_from(&argv).map_err(|e| {
+        let matches = root.clone().try_get_matches_from(&argv).map_err(|e| {
             // clap's message without its usage and help lines
             let text = e.render().to_string();
             let first = text
@@ -289,8 +304,7 @@ impl Server {
 /// The parsed command names no file but `given` (the server's own) and sets no switch that
 /// writes one, whatever spelling reached the parser.
 fn check_files(matches: &clap::ArgMatches, words: &[&str], given: &[String]) -> Result<()> {
-    let root = Cli::command();
-    let (mut m, mut cmd) = (matches, &root);
+    let (mut m, mut cmd) = (matches, cli());
     for w in words {
         m = m
             .subcommand_matches(w)
@@ -466,8 +480,7 @@ pub(super) fn api_index() -> Vec<u8> {
 /// its refusals name (`balloon.diameter_m`) — read from the CLI's
 /// own definition, so the page never lists a flag the CLI lacks.
 pub(super) fn flags_doc() -> Vec<u8> {
-    let cli = Cli::command();
-    let Some(ascent) = cli.find_subcommand("ascent") else {
+    let Some(ascent) = cli().find_subcommand("ascent") else {
         return b"[]".to_vec();
     };
     let flags: Vec<serde_json::Value> = ascent
@@ -550,9 +563,13 @@ mod tests {
     #[test]
     fn a_request_s_files_are_private_exclusive_and_go_with_it() {
         use std::os::unix::fs::PermissionsExt;
-        let scratch = Scratch::new().unwrap();
-        let dir = scratch.dir.path().to_path_buf();
+        let scratch = Scratch::new();
+        assert!(
+            scratch.dir.get().is_none(),
+            "no folder before a file is needed"
+        );
         let p = scratch.write(TARGETS_FILE, b"id\n").unwrap();
+        let dir = scratch.dir().unwrap().to_path_buf();
         let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
         assert_eq!(mode(&dir), 0o700);
         assert_eq!(mode(&p), 0o600);
