@@ -108,19 +108,32 @@ fn interruptible<T: Send>(
 ) -> PyResult<T> {
     let token = aerostat::cancel::Token::new();
     let done = AtomicUsize::new(0);
-    // the worker's "finished", which the waiting thread sleeps on
+    // the worker's answer and its "finished", which the waiting thread sleeps on
+    let answer = Mutex::new(None);
     let finished = (Mutex::new(false), Condvar::new());
-    std::thread::scope(|s| {
-        let worker = s.spawn(|| {
+    let quick = AtomicBool::new(false);
+    // the work runs as a task of rayon's pool, whose threads live on: a thread of its own per
+    // call cost ~100 µs on a 300 µs profile (BENCHMARKS.md, "Python API")
+    let stop: Option<PyErr> = rayon::in_place_scope(|s| {
+        s.spawn(|_| {
             let r = catch_unwind(AssertUnwindSafe(|| {
                 aerostat::cancel::scope(&token, || work(token.flag(), &done))
             }));
+            *answer.lock().unwrap_or_else(|p| p.into_inner()) = Some(r);
             *finished.0.lock().unwrap_or_else(|p| p.into_inner()) = true;
+            quick.store(true, Ordering::Release);
             finished.1.notify_all();
-            r
         });
         let mut reported = usize::MAX;
-        let stop: Option<PyErr> = loop {
+        // most calls take well under a millisecond: look for the answer for 300 µs before
+        // sleeping (waking a sleeping thread costs tens of microseconds here)
+        py.detach(|| {
+            let start = std::time::Instant::now();
+            while !quick.load(Ordering::Acquire) && start.elapsed() < Duration::from_micros(300) {
+                std::thread::yield_now();
+            }
+        });
+        let stop = loop {
             let over = py.detach(|| {
                 let guard = finished.0.lock().unwrap_or_else(|p| p.into_inner());
                 let (guard, _) = finished
@@ -146,17 +159,25 @@ fn interruptible<T: Send>(
             }
         };
         if stop.is_some() {
+            // the task stops at its next check; the scope waits for it (without the GIL)
             token.cancel();
+            py.detach(|| {
+                let guard = finished.0.lock().unwrap_or_else(|p| p.into_inner());
+                drop(finished.1.wait_while(guard, |f| !*f));
+            });
         }
-        let joined = py.detach(|| worker.join());
-        if let Some(e) = stop {
-            return Err(e);
-        }
-        match joined {
-            Ok(Ok(r)) => r.map_err(py_err),
-            Ok(Err(panic)) | Err(panic) => Err(panic_err(panic)),
-        }
-    })
+        stop
+    });
+    if let Some(e) = stop {
+        return Err(e);
+    }
+    match answer.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        Some(Ok(r)) => r.map_err(py_err),
+        Some(Err(panic)) => Err(panic_err(panic)),
+        None => Err(AerostatError::new_err(
+            "internal error: the work ended without an answer",
+        )),
+    }
 }
 
 fn method(name: &str) -> PyResult<Method> {
