@@ -950,6 +950,17 @@ fn slow_and_oversized_requests_hold_no_worker() {
     assert_eq!(get_json(port, "/api/profile?length_m=10").0, 200);
 }
 
+/// [`get_json`] of `target` sent `n` times at once (a thread each), the answers in order.
+fn get_json_at_once(port: u16, target: &str, n: usize) -> Vec<(u16, serde_json::Value)> {
+    let threads: Vec<_> = (0..n)
+        .map(|_| {
+            let target = target.to_owned();
+            std::thread::spawn(move || get_json(port, &target))
+        })
+        .collect();
+    threads.into_iter().map(|t| t.join().unwrap()).collect()
+}
+
 /// CPU time the process `pid` has used [s] (/proc/PID/stat: utime + stime).
 fn cpu_seconds(pid: u32) -> f64 {
     let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap();
@@ -966,16 +977,12 @@ fn the_time_limit_stops_the_work() {
     let pid = s.child.id();
     let started = std::time::Instant::now();
     // minutes of segment marching, three at once
-    let long: Vec<_> = (0..3)
-        .map(|_| {
-            let port = s.port;
-            std::thread::spawn(move || {
-                get_json(port, "/api/ascent?method=segments&segment_length_m=0.0001")
-            })
-        })
-        .collect();
-    for t in long {
-        let (status, doc) = t.join().unwrap();
+    let long = get_json_at_once(
+        s.port,
+        "/api/ascent?method=segments&segment_length_m=0.0001",
+        3,
+    );
+    for (status, doc) in long {
         assert_eq!(status, 503, "{doc}");
         assert!(doc["error"].as_str().unwrap().contains("stopped"), "{doc}");
     }
@@ -1031,16 +1038,12 @@ fn seed_databases_only_where_allowed_one_build_at_a_time_and_bounded() {
         ],
     );
     // two requests for one range at once: one build, both answered
-    let both: Vec<_> = (0..2)
-        .map(|_| {
-            let port = s.port;
-            std::thread::spawn(move || {
-                get_json(port, "/api/design?wind_m_per_s=2%3A3&min_altitude_m=2000")
-            })
-        })
-        .collect();
-    for t in both {
-        let (status, doc) = t.join().unwrap();
+    let both = get_json_at_once(
+        s.port,
+        "/api/design?wind_m_per_s=2%3A3&min_altitude_m=2000",
+        2,
+    );
+    for (status, doc) in both {
         assert_eq!(status, 200, "{doc}");
     }
     assert_eq!(

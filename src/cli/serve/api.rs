@@ -335,7 +335,8 @@ fn check_files(matches: &clap::ArgMatches, words: &[&str], given: &[String]) -> 
     Ok(())
 }
 
-/// Switches that make a command write files.
+/// Switches that make a command write files (refused by name too, in [`REFUSED`]; checked again
+/// here on what was parsed).
 const WRITING_SWITCHES: [&str; 2] = ["rebuild", "resume"];
 
 /// Where `/api/design` keeps seed databases.
