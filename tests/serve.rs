@@ -622,15 +622,19 @@ fn raw_request(port: u16, head: &str, body: &[u8]) -> (u16, String, Vec<u8>) {
     (status, head, raw[split + 4..].to_vec())
 }
 
-/// The switches (flags without a value) of `aerostat WORDS`, from its help, as parameter names.
-fn switches(words: &[&str]) -> Vec<String> {
+/// The help of `aerostat WORDS`.
+fn help_of(words: &[&str]) -> String {
     let out = Command::new(assert_cmd::cargo::cargo_bin("aerostat"))
         .args(words)
         .arg("--help")
         .output()
         .unwrap();
-    String::from_utf8(out.stdout)
-        .unwrap()
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// The switches (flags without a value) of `aerostat WORDS`, from its help, as parameter names.
+fn switches(words: &[&str]) -> Vec<String> {
+    help_of(words)
         .lines()
         .filter_map(|l| {
             let flag = l.trim().rsplit(", ").next()?.strip_prefix("--")?;
@@ -642,13 +646,7 @@ fn switches(words: &[&str]) -> Vec<String> {
 
 /// The file flags of `aerostat WORDS` (long names, and the short one if any), from its help.
 fn file_flags(words: &[&str]) -> Vec<(String, Option<char>)> {
-    let out = Command::new(assert_cmd::cargo::cargo_bin("aerostat"))
-        .args(words)
-        .arg("--help")
-        .output()
-        .unwrap();
-    String::from_utf8(out.stdout)
-        .unwrap()
+    help_of(words)
         .lines()
         .filter_map(|l| {
             let l = l.trim();

@@ -29,6 +29,7 @@ use super::database::DEFAULT_DB;
 
 mod api;
 mod http;
+mod scratch;
 
 /// Longest `--time-limit-s` and `--read-timeout-s` [s] (a day).
 const MAX_SECONDS: f64 = 86_400.0;

@@ -1,0 +1,106 @@
+//! A request's scratch files for `aerostat serve`: an uploaded body (a batch's target list, a
+//! wind profile) or a drawn figure, for the commands that read or write a file. They live in a
+//! folder of the request's own (random name, 0700, created only once a file is needed), each
+//! file created exclusively with mode 0600, all removed with the request; their names never
+//! reach the client ([`Scratch::hide`]).
+
+use anyhow::{Context, Result};
+use std::path::{Path, PathBuf};
+
+/// The name of an uploaded target list in the folder.
+pub(super) const TARGETS_FILE: &str = "targets.csv";
+/// The name of an uploaded wind profile in the folder.
+pub(super) const WIND_FILE: &str = "wind.csv";
+
+/// A request's private folder (0700, a random name, created exclusively, and only once a file
+/// is needed) and its files, removed with it.
+pub(super) struct Scratch {
+    dir: std::cell::OnceCell<tempfile::TempDir>,
+}
+
+impl Scratch {
+    pub(super) fn new() -> Self {
+        Self {
+            dir: std::cell::OnceCell::new(),
+        }
+    }
+
+    pub(super) fn dir(&self) -> Result<&Path> {
+        if let Some(d) = self.dir.get() {
+            return Ok(d.path());
+        }
+        let mut builder = tempfile::Builder::new();
+        builder.prefix("aerostat-serve-");
+        #[cfg(unix)]
+        builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o700));
+        let created = builder
+            .tempdir()
+            .context("cannot create the request's scratch folder")?;
+        Ok(self.dir.get_or_init(|| created).path())
+    }
+
+    pub(super) fn path(&self, name: &str) -> Result<PathBuf> {
+        Ok(self.dir()?.join(name))
+    }
+
+    /// Write `bytes` to a new file `name` (0600, created exclusively).
+    pub(super) fn write(&self, name: &str, bytes: &[u8]) -> Result<PathBuf> {
+        use std::io::Write;
+        let path = self.path(name)?;
+        let mut options = std::fs::OpenOptions::new();
+        options.write(true).create_new(true);
+        #[cfg(unix)]
+        std::os::unix::fs::OpenOptionsExt::mode(&mut options, 0o600);
+        let mut f = options
+            .open(&path)
+            .context("cannot store the request body")?;
+        f.write_all(bytes)
+            .context("cannot store the request body")?;
+        Ok(path)
+    }
+
+    /// `message` with the scratch files' names replaced by what they hold.
+    pub(super) fn hide(&self, message: &str) -> String {
+        let Some(dir) = self.dir.get().map(|d| d.path()) else {
+            return message.to_owned();
+        };
+        let mut m = message.to_owned();
+        for (name, what) in [
+            (TARGETS_FILE, "the request body (target list)"),
+            (WIND_FILE, "the request body (wind profile)"),
+        ] {
+            m = m.replace(&dir.join(name).display().to_string(), what);
+        }
+        m.replace(&dir.display().to_string(), "(the request's folder)")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_request_s_files_are_private_exclusive_and_go_with_it() {
+        use std::os::unix::fs::PermissionsExt;
+        let scratch = Scratch::new();
+        assert!(
+            scratch.dir.get().is_none(),
+            "no folder before a file is needed"
+        );
+        let p = scratch.write(TARGETS_FILE, b"id\n").unwrap();
+        let dir = scratch.dir().unwrap().to_path_buf();
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&dir), 0o700);
+        assert_eq!(mode(&p), 0o600);
+        // never written through an existing name (a link planted there stays untouched)
+        assert!(scratch.write(TARGETS_FILE, b"again").is_err());
+        assert_eq!(std::fs::read(&p).unwrap(), b"id\n");
+        let message = format!("cannot read {}: row 2", p.display());
+        assert_eq!(
+            scratch.hide(&message),
+            "cannot read the request body (target list): row 2"
+        );
+        drop(scratch);
+        assert!(!dir.exists());
+    }
+}
