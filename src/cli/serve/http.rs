@@ -70,13 +70,21 @@ pub fn read_request(stream: &mut TcpStream, limits: ReadLimits) -> Result<Reques
     };
     let mut buf: Vec<u8> = Vec::with_capacity(1024);
     let mut chunk = [0u8; 4096];
-    // the head: up to the blank line
+    // the head: up to the blank line. Each read's bytes are searched once (from 3 bytes before
+    // them, for a terminator split across reads): a client sending a byte at a time must not
+    // make the server rescan its whole head on every byte.
+    let mut searched: usize = 0;
+    let mut line_end = None;
     let head_end = loop {
-        if let Some(p) = find(&buf, b"\r\n\r\n") {
-            break p;
+        let from = searched.saturating_sub(3);
+        if let Some(p) = find(&buf[from..], b"\r\n\r\n") {
+            break from + p;
         }
-        let line_end = find(&buf, b"\r\n");
-        if line_end.map_or(buf.len(), |e| e) > MAX_REQUEST_LINE_BYTES {
+        if line_end.is_none() {
+            line_end = find(&buf[from..], b"\r\n").map(|p| from + p);
+        }
+        searched = buf.len();
+        if line_end.unwrap_or(buf.len()) > MAX_REQUEST_LINE_BYTES {
             return Err(ReadError::Reply(
                 414,
                 format!("the request line is over {MAX_REQUEST_LINE_BYTES} bytes: ask with a shorter URL"),
