@@ -119,20 +119,50 @@ impl WindTable {
 
     /// Wind speed at `height_m` above ground [m/s].
     pub fn speed_m_per_s(&self, height_m: f64) -> f64 {
+        self.speed_on_piece_m_per_s(self.piece(height_m), height_m)
+    }
+
+    /// The piece of the profile that holds `height_m`: 0 below the first point, k between
+    /// points k − 1 and k (h[k−1] ≤ height < h[k]), n (the number of points) at and above the
+    /// last.
+    pub fn piece(&self, height_m: f64) -> usize {
+        self.heights_m.partition_point(|&x| x <= height_m)
+    }
+
+    /// The heights that bound piece `piece` (below, above; infinite past the ends) [m].
+    pub fn piece_bounds_m(&self, piece: usize) -> (f64, f64) {
+        let h = &self.heights_m;
+        let lo = piece
+            .checked_sub(1)
+            .and_then(|k| h.get(k))
+            .copied()
+            .unwrap_or(f64::NEG_INFINITY);
+        (lo, h.get(piece).copied().unwrap_or(f64::INFINITY))
+    }
+
+    /// The speed of piece `piece`'s formula at `height_m` [m/s], the piece extended past its
+    /// ends (constant below the first point and above the last, the line through its two
+    /// points between): what an integrator that keeps to one piece per step evaluates.
+    pub fn speed_on_piece_m_per_s(&self, piece: usize, height_m: f64) -> f64 {
         let (h, v) = (&self.heights_m, &self.speeds_m_per_s);
         let n = h.len();
         if n == 0 {
             return 0.0;
         }
-        if height_m <= h[0] {
+        if piece == 0 {
             return v[0];
         }
-        if height_m >= h[n - 1] {
+        if piece >= n {
             return v[n - 1];
         }
-        let k = h.partition_point(|&x| x <= height_m); // h[k-1] ≤ height < h[k]
+        let k = piece; // h[k-1] ≤ height < h[k]
         let w = (height_m - h[k - 1]) / (h[k] - h[k - 1]);
         v[k - 1] + w * (v[k] - v[k - 1])
+    }
+
+    /// The profile's heights [m above ground, ascending]: where its slope jumps.
+    pub fn heights_m(&self) -> &[f64] {
+        &self.heights_m
     }
 
     /// The highest point of the profile [m above ground]: above it the wind is its speed there.
@@ -170,6 +200,32 @@ impl WindProfile {
             return 0.0;
         }
         self.reference_speed_m_per_s * (h / self.reference_height_m).powf(self.shear_exponent)
+    }
+
+    /// The piece of a measured profile that holds `height_m` (after the floor; see
+    /// [`WindTable::piece`]); 0 for the power law, one smooth piece above its floor.
+    pub fn piece(&self, height_m: f64) -> usize {
+        self.table
+            .as_ref()
+            .map_or(0, |t| t.piece(height_m.max(self.floor_m)))
+    }
+
+    /// The heights that bound piece `piece` [m above ground]; unbounded for the power law.
+    pub fn piece_bounds_m(&self, piece: usize) -> (f64, f64) {
+        self.table
+            .as_ref()
+            .map_or((f64::NEG_INFINITY, f64::INFINITY), |t| {
+                t.piece_bounds_m(piece)
+            })
+    }
+
+    /// [`Self::speed_m_per_s`] on piece `piece` of a measured profile, extended past its ends
+    /// ([`WindTable::speed_on_piece_m_per_s`]); the power law as always.
+    pub fn speed_on_piece_m_per_s(&self, piece: usize, height_m: f64) -> f64 {
+        match &self.table {
+            Some(t) => t.speed_on_piece_m_per_s(piece, height_m.max(self.floor_m)),
+            None => self.speed_m_per_s(height_m),
+        }
     }
 }
 
@@ -272,5 +328,26 @@ mod tests {
         };
         assert_relative_eq!(w.speed_m_per_s(0.0), 0.1, max_relative = 1e-15);
         assert_relative_eq!(w.speed_m_per_s(0.5), 0.5, max_relative = 1e-15);
+    }
+
+    #[test]
+    fn a_table_piece_is_its_speed_inside_and_its_line_extended_outside() {
+        let t = WindTable::new(&[0.0, 100.0, 300.0], &[2.0, 4.0, 1.0]);
+        for h in [-5.0, 0.0, 50.0, 99.9, 100.0, 250.0, 300.0, 900.0] {
+            let p = t.piece(h);
+            let (lo, hi) = t.piece_bounds_m(p);
+            assert!(lo <= h && h < hi, "{h} in piece {p} = [{lo}, {hi})");
+            assert_eq!(t.speed_on_piece_m_per_s(p, h), t.speed_m_per_s(h), "{h}");
+        }
+        // piece 1 (0–100 m) extended: the line through (0, 2) and (100, 4)
+        assert_relative_eq!(
+            t.speed_on_piece_m_per_s(1, 150.0),
+            5.0,
+            max_relative = 1e-15
+        );
+        assert_eq!(t.speed_on_piece_m_per_s(0, 50.0), 2.0);
+        assert_eq!(t.speed_on_piece_m_per_s(3, 10.0), 1.0);
+        assert_eq!(t.piece_bounds_m(0), (f64::NEG_INFINITY, 0.0));
+        assert_eq!(t.piece_bounds_m(3), (300.0, f64::INFINITY));
     }
 }

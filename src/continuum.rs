@@ -27,11 +27,19 @@
 //!
 //! The model profile applies as for segments: air density and viscosity at the balloon or
 //! local, g, the atmosphere exponents, the wind height floor and the cylinder exponent.
-//! C_dn jumps at Re = 1, 100 and 2·10⁵; the integrator crosses those by step rejection
-//! (see [`crate::numerics::ode`]).
+//! The right-hand side is piecewise: C_dn jumps at Re = 1, 100 and 2·10⁵ (Eq 21), and a
+//! measured wind profile's slope jumps at every level. The march integrates one piece at a
+//! time — the wind of one profile piece and one formula of Eq 21, each extended smoothly past
+//! its ends — and switches where the tether leaves it (height at a level, Re at a break; see
+//! [`crate::numerics::ode`]), so no step straddles a kink or a jump: a 40-level sounding
+//! costs about as many evaluations as the power law, where stepping across the kinks cost 3×
+//! and left errors that made near-tangent landings fail.
 
 use crate::error::Result;
-use crate::model::Model;
+use std::cell::Cell;
+
+use crate::drag::{cylinder_piece, cylinder_piece_bounds};
+use crate::model::{FlowPieces, Model};
 use crate::numerics::ode::{self, Termination};
 use crate::tether::{norm, Infeasible, March, Method, Node, TetherSolution};
 use crate::Error;
@@ -74,23 +82,62 @@ pub(crate) fn march_landing(
     let w = model.tether_weight_n_per_m;
     let d = model.config.tether.diameter_m;
     let balloon_air = (b.air.density_kg_per_m3, b.air.viscosity_pa_s);
-    let rhs = |_s: f64, y: &[f64; 4]| -> [f64; 4] {
-        let (fx, fz, _, h) = (y[0], y[1], y[2], y[3]);
-        let t = norm(fx, fz);
-        let (sn, cs) = (fx / t, fz / t);
+    // The regime the right-hand side is evaluated in: one piece of the wind profile and one
+    // of the drag curve, switched where the tether leaves them (`switching` below), so that no
+    // step straddles a measured profile's level (a kink) or a jump of C_dn (Eq 21).
+    let local = |y: &[f64; 4]| {
+        let t = norm(y[0], y[1]);
         let stretch = 1.0 + t / ea;
         // per unstretched metre: a stretched length `stretch`, diameter d/√stretch
+        (t, stretch, d / stretch.sqrt())
+    };
+    let reynolds = |wind_piece: usize, y: &[f64; 4]| {
+        let (t, _, dd) = local(y);
+        model.tether_reynolds_on(wind_piece, y[3], (y[1] / t).max(0.0), dd, balloon_air)
+    };
+    let pieces = Cell::new(FlowPieces {
+        wind: model.tether_wind.piece(top),
+        drag: 0,
+    });
+    let rhs = |_s: f64, y: &[f64; 4]| -> [f64; 4] {
+        let (fx, fz, _, h) = (y[0], y[1], y[2], y[3]);
+        let (t, stretch, dd) = local(y);
+        let (sn, cs) = (fx / t, fz / t);
         let q =
-            model.tether_normal_drag_n(h, cs.max(0.0), d / stretch.sqrt(), stretch, balloon_air);
+            model.tether_normal_drag_on_n(pieces.get(), h, cs.max(0.0), dd, stretch, balloon_air);
         [q * cs, -w - q * sn, stretch * sn, -stretch * cs]
     };
+    // No tether can be longer than the one whose weight equals the net lift.
+    let s_max = 1.0001 * f.net_lift_n / w + 1.0;
+    // Terminal events, then the switching functions of the regime, positive inside it: the
+    // height within the wind piece's levels, the Reynolds number within the drag piece's.
+    let inside = |x: f64, (lo, hi): (f64, f64)| -> [f64; 2] {
+        [
+            if lo.is_finite() { x - lo } else { 1.0 },
+            if hi.is_finite() { hi - x } else { 1.0 },
+        ]
+    };
+    let drag_switches = model.options.tether_drag;
     let events = |_s: f64, y: &[f64; 4], g: &mut Vec<f64>| {
         g.clear();
         g.push(y[3]); // ground reached
         g.push(y[1]); // vertical force gone
+        let p = pieces.get();
+        g.extend(inside(y[3], model.tether_wind.piece_bounds_m(p.wind)));
+        if drag_switches {
+            g.extend(inside(reynolds(p.wind, y), cylinder_piece_bounds(p.drag)));
+        }
     };
-    // No tether can be longer than the one whose weight equals the net lift.
-    let s_max = 1.0001 * f.net_lift_n / w + 1.0;
+    let switch = |k: usize| {
+        let mut p = pieces.get();
+        match k {
+            2 => p.wind = p.wind.saturating_sub(1),
+            3 => p.wind += 1,
+            4 => p.drag = p.drag.saturating_sub(1),
+            _ => p.drag += 1,
+        }
+        pieces.set(p);
+    };
     let opts = ode::Options {
         rtol: model.config.numerics.ode_relative_tolerance,
         atol: model.config.numerics.ode_relative_tolerance * 1e-2,
@@ -98,6 +145,7 @@ pub(crate) fn march_landing(
         max_step: f64::INFINITY,
         max_steps: 200_000,
         event_tol: 1e-9,
+        terminal_events: 2,
     };
     let mut nodes: Vec<Node> = Vec::new();
     let mut deformed = 0.0;
@@ -110,6 +158,10 @@ pub(crate) fn march_landing(
         angle_rad: y[0].atan2(y[1]),
     };
     let y0 = [f.drag_n, f.net_lift_n, 0.0, top];
+    pieces.set(FlowPieces {
+        drag: cylinder_piece(reynolds(pieces.get().wind, &y0)),
+        ..pieces.get()
+    });
     if node_spacing_m > 0.0 {
         nodes.push(node(0.0, &y0));
     }
@@ -122,9 +174,13 @@ pub(crate) fn march_landing(
             accepted: 0,
             rejected: 0,
             evaluations: 0,
+            next_step: 0.0,
         }
     } else {
-        ode::integrate(rhs, 0.0, y0, s_max, events, &opts, |step| {
+        let on_step = |step: &ode::DenseStep<4>, switched: Option<usize>| {
+            if let Some(k) = switched {
+                switch(k);
+            }
             let a = step.at(step.t0);
             let e = step.at(step.t1);
             // Deformed length: integral of (1 + T/EA) ds by Simpson on the dense output.
@@ -139,7 +195,8 @@ pub(crate) fn march_landing(
                     next_node += node_spacing_m;
                 }
             }
-        })
+        };
+        ode::integrate(rhs, 0.0, y0, s_max, events, &opts, on_step)
     };
     match out.termination {
         Termination::Event(0) => {}

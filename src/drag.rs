@@ -66,10 +66,59 @@ pub fn sphere_drag_n(
     0.5 * density_kg_per_m3 * speed_m_per_s * speed_m_per_s * area_m2 * sphere_drag_coefficient(re)
 }
 
+/// The Reynolds numbers where the cylinder curve of Eq 21 changes formula: its pieces are
+/// 0 (Re ≤ 1), 1 (≤ 100), 2 (≤ 2·10⁵) and 3 (above).
+pub const CYLINDER_BREAKS: [f64; 3] = [1.0, 100.0, 2e5];
+
+/// The piece of the cylinder curve (Eq 21) that holds Reynolds number `re` (see
+/// [`CYLINDER_BREAKS`]).
+pub fn cylinder_piece(re: f64) -> usize {
+    CYLINDER_BREAKS.iter().filter(|&&b| re > b).count()
+}
+
+/// The Reynolds numbers that bound piece `piece` of the cylinder curve (below, above).
+pub fn cylinder_piece_bounds(piece: usize) -> (f64, f64) {
+    let lo = piece
+        .checked_sub(1)
+        .and_then(|k| CYLINDER_BREAKS.get(k))
+        .copied()
+        .unwrap_or(f64::NEG_INFINITY);
+    let hi = CYLINDER_BREAKS.get(piece).copied().unwrap_or(f64::INFINITY);
+    (lo, hi)
+}
+
 /// Normal drag per unit *stretched* length of a cylinder of (deformed) diameter d in a cross-flow
 /// of normal speed v_n = v cos θ: q = ½ ρ v_n² d C_dn(Re_d) (paper Eq 18 divided by K + ΔL) [N/m];
 /// 0 when v_n = 0.
 pub fn cylinder_normal_drag_n_per_m(
+    density_kg_per_m3: f64,
+    normal_speed_m_per_s: f64,
+    diameter_m: f64,
+    viscosity_pa_s: f64,
+    exponent: f64,
+) -> f64 {
+    let re = reynolds(
+        density_kg_per_m3,
+        normal_speed_m_per_s,
+        diameter_m,
+        viscosity_pa_s,
+    );
+    cylinder_normal_drag_on_piece_n_per_m(
+        cylinder_piece(re),
+        density_kg_per_m3,
+        normal_speed_m_per_s,
+        diameter_m,
+        viscosity_pa_s,
+        exponent,
+    )
+}
+
+/// [`cylinder_normal_drag_n_per_m`] with the formula of piece `piece` of Eq 21 whatever the
+/// Reynolds number: each piece extended smoothly past its ends, as an integrator that keeps to
+/// one piece per step needs (the Stokes piece only up to Re = e², where it is singular: NaN
+/// beyond, which the integrator answers with a shorter step).
+pub fn cylinder_normal_drag_on_piece_n_per_m(
+    piece: usize,
     density_kg_per_m3: f64,
     normal_speed_m_per_s: f64,
     diameter_m: f64,
@@ -85,16 +134,21 @@ pub fn cylinder_normal_drag_n_per_m(
         diameter_m,
         viscosity_pa_s,
     );
-    if re <= 1.0 {
-        // ½ ρ v² d·8π/(Re (2 − ln Re)) = 4π μ v/(2 − ln Re): finite (→ 0) as Re → 0
-        return 4.0 * std::f64::consts::PI * viscosity_pa_s * normal_speed_m_per_s
-            / (2.0 - re.ln());
+    let dynamic =
+        0.5 * density_kg_per_m3 * normal_speed_m_per_s * normal_speed_m_per_s * diameter_m;
+    match piece {
+        0 => {
+            // ½ ρ v² d·8π/(Re (2 − ln Re)) = 4π μ v/(2 − ln Re): finite (→ 0) as Re → 0
+            let denominator = 2.0 - re.ln();
+            if denominator <= 0.0 {
+                return f64::NAN;
+            }
+            4.0 * std::f64::consts::PI * viscosity_pa_s * normal_speed_m_per_s / denominator
+        }
+        1 => dynamic * (1.0 + 10.0 / re.powf(exponent)),
+        2 => dynamic * 1.2,
+        _ => dynamic * 0.3,
     }
-    0.5 * density_kg_per_m3
-        * normal_speed_m_per_s
-        * normal_speed_m_per_s
-        * diameter_m
-        * cylinder_normal_drag_coefficient(re, exponent)
 }
 
 #[cfg(test)]
@@ -191,6 +245,36 @@ mod tests {
             f,
             0.5 * 1.2 * 25.0 * std::f64::consts::PI * 25.0 / 4.0 * 0.2,
             max_relative = 1e-14
+        );
+    }
+
+    #[test]
+    fn each_cylinder_piece_is_the_curve_inside_it_and_smooth_past_its_ends() {
+        let (rho, d, mu) = (1.2, 0.004, 1.8e-5);
+        for v in [1e-4, 3e-3, 0.05, 0.3, 1.0, 5.0, 40.0, 900.0] {
+            let re = reynolds(rho, v, d, mu);
+            let p = cylinder_piece(re);
+            let (lo, hi) = cylinder_piece_bounds(p);
+            assert!(lo < re && re <= hi, "Re {re} in piece {p}");
+            assert_eq!(
+                cylinder_normal_drag_on_piece_n_per_m(p, rho, v, d, mu, 2.0 / 3.0),
+                cylinder_normal_drag_n_per_m(rho, v, d, mu, 2.0 / 3.0),
+                "v {v}"
+            );
+        }
+        // piece 1 at Re = 150 is 1 + 10/150^(2/3), not the 1.2 of piece 2
+        let v = 150.0 * mu / (rho * d);
+        let q1 = cylinder_normal_drag_on_piece_n_per_m(1, rho, v, d, mu, 2.0 / 3.0);
+        let q2 = cylinder_normal_drag_on_piece_n_per_m(2, rho, v, d, mu, 2.0 / 3.0);
+        assert_relative_eq!(
+            q1 / q2,
+            (1.0 + 10.0 / 150f64.powf(2.0 / 3.0)) / 1.2,
+            max_relative = 1e-12
+        );
+        // the Stokes piece past Re = e² has no value
+        assert!(
+            cylinder_normal_drag_on_piece_n_per_m(0, rho, 10.0 * mu / (rho * d), d, mu, 0.667)
+                .is_nan()
         );
     }
 }

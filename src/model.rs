@@ -31,6 +31,16 @@ pub struct Model {
     pub tether_area_m2: f64,
 }
 
+/// Which piece of the measured wind profile and of the cylinder drag curve (Eq 21) a point of
+/// tether is in: the regime in which the continuum march evaluates its right-hand side.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FlowPieces {
+    /// [`crate::atmosphere::WindProfile::piece`].
+    pub wind: usize,
+    /// [`crate::drag::cylinder_piece`].
+    pub drag: usize,
+}
+
 /// Balloon forces together with the air they were computed in.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BalloonState {
@@ -132,6 +142,55 @@ impl Model {
         let (rho, mu) = crate::tether::tether_air(self, balloon_air, height_m);
         let vn = self.tether_wind.speed_m_per_s(height_m) * normal_fraction;
         crate::drag::cylinder_normal_drag_n_per_m(
+            rho,
+            vn,
+            deformed_diameter_m,
+            mu,
+            self.options.cylinder_exponent,
+        ) * stretched_length_m
+    }
+
+    /// The Reynolds number of the wind's normal component on the tether (Eq 22) at
+    /// `height_m`, the wind taken on piece `wind_piece` of the profile (extended past its ends:
+    /// [`crate::atmosphere::WindProfile::speed_on_piece_m_per_s`]) [-].
+    pub fn tether_reynolds_on(
+        &self,
+        wind_piece: usize,
+        height_m: f64,
+        normal_fraction: f64,
+        deformed_diameter_m: f64,
+        balloon_air: (f64, f64),
+    ) -> f64 {
+        let (rho, mu) = crate::tether::tether_air(self, balloon_air, height_m);
+        let vn = self
+            .tether_wind
+            .speed_on_piece_m_per_s(wind_piece, height_m)
+            * normal_fraction;
+        crate::drag::reynolds(rho, vn, deformed_diameter_m, mu)
+    }
+
+    /// [`Self::tether_normal_drag_n`] with the wind and the cylinder curve each kept to one
+    /// piece (`pieces`), extended past its ends: the continuum march integrates one piece at a
+    /// time and switches at their ends (see [`crate::numerics::ode`]) [N].
+    pub fn tether_normal_drag_on_n(
+        &self,
+        pieces: FlowPieces,
+        height_m: f64,
+        normal_fraction: f64,
+        deformed_diameter_m: f64,
+        stretched_length_m: f64,
+        balloon_air: (f64, f64),
+    ) -> f64 {
+        if !self.options.tether_drag {
+            return 0.0;
+        }
+        let (rho, mu) = crate::tether::tether_air(self, balloon_air, height_m);
+        let vn = self
+            .tether_wind
+            .speed_on_piece_m_per_s(pieces.wind, height_m)
+            * normal_fraction;
+        crate::drag::cylinder_normal_drag_on_piece_n_per_m(
+            pieces.drag,
             rho,
             vn,
             deformed_diameter_m,

@@ -479,15 +479,20 @@ mod measured_wind {
 
     #[test]
     fn a_uniform_two_point_table_is_the_power_law_without_shear() {
+        // Tight tolerance: the continuum march restarts at the table's level (100 m), so the
+        // two runs differ by the integrator's error, and L_max (where the tether meets the
+        // ground tangentially) amplifies it to ~4e-7 at the default 1e-8.
         let mut flat = Config::default();
         flat.wind.shear_exponent = 0.0;
-        let mut table = Config::default();
+        flat.numerics.ode_relative_tolerance = 1e-12;
+        let mut table = flat.clone();
+        table.wind.shear_exponent = 0.2;
         table.wind.profile = WindProfileKind::Table;
         table.wind.heights_m = vec![0.0, 100.0];
         table.wind.speeds_m_per_s = vec![3.0, 3.0];
         let (a, b) = (answers(&flat), answers(&table));
         for (x, y) in a.iter().zip(&b) {
-            assert_relative_eq!(*x, *y, max_relative = 1e-12);
+            assert_relative_eq!(*x, *y, max_relative = 1e-9);
         }
         // and a table is not the power law: the sheared wind drifts the balloon farther
         assert!(answers(&Config::default())[4] > a[4]);

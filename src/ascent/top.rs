@@ -10,6 +10,10 @@ use crate::tether::{Infeasible, March, Method, TetherSolution};
 
 use super::{ceiling_m, march, too_heavy, AscentLimit, MaxAltitude};
 
+/// Altitudes between the ground and a root of φ at which a measured profile's H_max is checked
+/// for a lower root (a fold of the ascent path).
+const FOLD_SAMPLES: usize = 32;
+
 /// Signed squared anchor force φ(H) (see the module doc) with the march it came from.
 fn anchor_force_signed(model: &Model, method: Method, altitude_m: f64) -> Result<(f64, March)> {
     let m = march(model, method, altitude_m, false, 0.0)?;
@@ -63,15 +67,36 @@ pub(super) fn top_by_root(
             half *= 20.0;
         }
     }
-    let (root_m, limit) = if b >= hi && phi(hi)? > 0.0 {
+    let brent = |a: f64, b: f64| {
+        root::brent(phi, a, b, 1e-9, 200)
+            .map(|r| r.x)
+            .map_err(|e| match e {
+                SolveError::NotBracketed { .. } => too_heavy(model),
+                other => other.into_error("maximum altitude"),
+            })
+    };
+    let (mut root_m, mut limit) = if b >= hi && phi(hi)? > 0.0 {
         (hi, AscentLimit::Tropopause) // still lifting at the top of the model
     } else {
-        let r = root::brent(phi, a, b, 1e-9, 200).map_err(|e| match e {
-            SolveError::NotBracketed { .. } => too_heavy(model),
-            other => other.into_error("maximum altitude"),
-        })?;
-        (r.x, AscentLimit::TetherOnGround)
+        (brent(a, b)?, AscentLimit::TetherOnGround)
     };
+    // A measured profile's jet can fold the ascent path: the tether meets the ground at a
+    // first altitude, has no equilibrium above it for a while, and has one again higher up.
+    // Paying out tether from the ground the balloon stops at the first, so H_max is the
+    // lowest root: look for a sign change below the one found (every 1/33 of the way up) and
+    // take the lowest. (The power law does not fold.)
+    if model.tether_wind.table.is_some() {
+        'lower: loop {
+            for k in 1..=FOLD_SAMPLES {
+                let h = lo + (root_m - lo) * k as f64 / (FOLD_SAMPLES + 1) as f64;
+                if phi(h)? <= 0.0 {
+                    (root_m, limit) = (brent(lo + 1e-9, h)?, AscentLimit::TetherOnGround);
+                    continue 'lower;
+                }
+            }
+            break;
+        }
+    }
     // The root is known to ~1e-9 m and may sit just beyond ground contact: take the highest
     // feasible altitude next to it, so that every altitude below H_max has an equilibrium.
     let mut h = root_m;

@@ -12,11 +12,18 @@
 //!   the integration stops there (all events here are terminal). At a fired event the other
 //!   functions are checked again, so one that dipped below zero inside the step and is still
 //!   below at the event is located too.
-//! - Discontinuous right-hand sides (piecewise drag curves) are handled by step rejection: the
-//!   error estimate of a step that straddles a jump is large, the step shrinks until the jump's
-//!   contribution is near tolerance, and integration continues at full order on the far side.
-//!   This costs a handful of rejected steps per jump and leaves a local error of ~100× the
-//!   tolerance at the jump (measured in the tests below: 1.2e-8 for rtol 1e-10).
+//! - Piecewise right-hand sides (a drag curve's pieces, a measured profile's levels) are
+//!   integrated one piece at a time when the caller says where the pieces end: f is then
+//!   evaluated in a *regime* the caller keeps (one piece's formula, extended smoothly past its
+//!   ends), the switching functions (positive inside the regime) are watched like events, and
+//!   a step ends where the first of them reaches zero; the caller switches regime there (told
+//!   by `on_step`) and the next step starts afresh. No step then straddles a jump or a kink,
+//!   so there is no cascade of rejected steps and the solution keeps full order.
+//! - A right-hand side with jumps the caller does not announce is handled by step rejection:
+//!   the error estimate of a step that straddles a jump is large, the step shrinks until the
+//!   jump's contribution is near tolerance, and integration continues at full order on the far
+//!   side. This costs a handful of rejected steps per jump and leaves a local error of ~100×
+//!   the tolerance at the jump (measured in the tests below: 1.2e-8 for rtol 1e-10).
 
 // The stage formulas index several arrays (k1…k7, y, r) in lockstep; index loops say that
 // more plainly than zipped iterators.
@@ -39,6 +46,9 @@ pub struct Options {
     pub max_steps: usize,
     /// Absolute tolerance in t of located events.
     pub event_tol: f64,
+    /// How many of the event functions are terminal (the first ones); the others are
+    /// switching functions (see [`integrate`]).
+    pub terminal_events: usize,
 }
 
 impl Default for Options {
@@ -50,6 +60,7 @@ impl Default for Options {
             max_step: f64::INFINITY,
             max_steps: 100_000,
             event_tol: 1e-10,
+            terminal_events: usize::MAX,
         }
     }
 }
@@ -96,6 +107,10 @@ pub struct Outcome<const N: usize> {
     pub rejected: usize,
     /// Right-hand-side evaluations.
     pub evaluations: usize,
+    /// The step size the controller would take next (after a last step cut short to reach
+    /// `t_end`, the step it had planned): a restart from (t, y) may begin with it instead of
+    /// probing for a first step.
+    pub next_step: f64,
 }
 
 /// One accepted step with its continuous extension, handed to the step observer.
@@ -123,6 +138,10 @@ impl<const N: usize> DenseStep<N> {
         y
     }
 }
+
+/// Switches in a row without progress after which one step is taken without switching (a
+/// state sliding along a boundary would otherwise switch back and forth on the spot).
+const MAX_STALLED_SWITCHES: usize = 8;
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -171,9 +190,15 @@ fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f6
     out
 }
 
-/// Integrate from (t0, y0) towards `t_end` (> t0), stopping at the first event of `events`
-/// (each g_k(t, y); fires when its sign changes from that at t0), calling `on_step` for every
-/// accepted step (the last one truncated at the event).
+/// Integrate from (t0, y0) towards `t_end` (> t0), stopping at the first terminal event of
+/// `events`, calling `on_step` for every accepted step (the last one truncated at the event).
+///
+/// `events` writes g_k(t, y) for every k. The first [`Options::terminal_events`] are terminal:
+/// one fires when its sign changes from that at t0. The others are switching functions,
+/// positive inside the caller's current regime: when one goes negative the step is ended
+/// there and handed to `on_step` with `Some(k)`; the caller changes the regime that `f` and
+/// `events` read (a `Cell`), and integration goes on from that point with f and the
+/// switching functions evaluated afresh. `on_step` gets `None` for every other step.
 pub fn integrate<const N: usize, F, G, S>(
     f: F,
     t0: f64,
@@ -186,7 +211,7 @@ pub fn integrate<const N: usize, F, G, S>(
 where
     F: Fn(f64, &[f64; N]) -> [f64; N],
     G: Fn(f64, &[f64; N], &mut Vec<f64>),
-    S: FnMut(&DenseStep<N>),
+    S: FnMut(&DenseStep<N>, Option<usize>),
 {
     let mut evaluations = 0usize;
     let mut eval = |t: f64, y: &[f64; N]| {
@@ -223,19 +248,31 @@ where
     .min(options.max_step);
     let (mut accepted, mut rejected) = (0usize, 0usize);
     let mut just_rejected = false;
-    let finish = |t, y, termination, accepted, rejected, evaluations| Outcome {
+    // Switches in a row that made no progress (a state sliding along a boundary).
+    let mut stalled_switches = 0usize;
+    let finish = |t, y, termination, accepted, rejected, evaluations, next_step| Outcome {
         t,
         y,
         termination,
         accepted,
         rejected,
         evaluations,
+        next_step,
     };
     loop {
         if accepted + rejected >= options.max_steps {
-            return finish(t, y, Termination::MaxSteps, accepted, rejected, evaluations);
+            return finish(
+                t,
+                y,
+                Termination::MaxSteps,
+                accepted,
+                rejected,
+                evaluations,
+                h,
+            );
         }
         let last = t + h >= t_end;
+        let planned = h;
         if last {
             h = t_end - t;
         }
@@ -247,6 +284,7 @@ where
                 accepted,
                 rejected,
                 evaluations,
+                h,
             );
         }
         let k2 = eval(t + C2 * h, &axpy(&y, h, &[(A21, &k1)]));
@@ -294,6 +332,7 @@ where
                     accepted,
                     rejected,
                     evaluations,
+                    h,
                 );
             }
             continue;
@@ -305,8 +344,6 @@ where
             h *= factor.min(0.9);
             continue;
         }
-        accepted += 1;
-        just_rejected = false;
         let mut r = [[0.0; N]; 5];
         for i in 0..N {
             let dy = y1[i] - y[i];
@@ -331,9 +368,10 @@ where
             let (g_lo, g_hi) = (g(lo), g(hi));
             root::zero(g, lo, hi, g_lo, g_hi, options.event_tol, 200).map_or(hi, |r| r.0)
         };
+        let terminal = options.terminal_events.min(g_new.len());
         // First event (in t) whose sign changed over the step.
         let mut hit: Option<(usize, f64)> = None;
-        for (k, (&a, &b)) in g_old.iter().zip(&g_new).enumerate() {
+        for (k, (&a, &b)) in g_old.iter().zip(&g_new).enumerate().take(terminal) {
             if a == 0.0 || a.signum() == b.signum() && b != 0.0 {
                 continue;
             }
@@ -350,7 +388,7 @@ where
         if let Some((k0, te)) = hit {
             let mut at_te = Vec::new();
             events(te, &step.at(te), &mut at_te);
-            for (j, (&a, &c)) in g_old.iter().zip(&at_te).enumerate() {
+            for (j, (&a, &c)) in g_old.iter().zip(&at_te).enumerate().take(terminal) {
                 if j == k0 || a == 0.0 || a.signum() == c.signum() && c != 0.0 {
                     continue;
                 }
@@ -360,10 +398,40 @@ where
                 }
             }
         }
+        accepted += 1;
+        just_rejected = false;
+        let next = if last { planned } else { h * factor };
+        // The first switching function to go negative, located on the dense output; one that
+        // was ≤ 0 already at the start switches there (the state went back across).
+        let mut switch: Option<(usize, f64)> = None;
+        if stalled_switches < MAX_STALLED_SWITCHES {
+            for k in terminal..g_new.len() {
+                if g_new[k] < 0.0 {
+                    let located = if g_old[k] <= 0.0 { t } else { locate(k, t, t1) };
+                    if switch.is_none_or(|(_, ts)| located < ts) {
+                        switch = Some((k, located));
+                    }
+                }
+            }
+        }
+        if let Some((k, ts)) = switch.filter(|&(_, ts)| hit.is_none_or(|(_, te)| ts < te)) {
+            // End the step at the switch; the caller changes its regime in `on_step`, and
+            // the next step starts there with f and the switching functions of the new one.
+            let ys = step.at(ts);
+            step.t1 = ts;
+            on_step(&step, Some(k));
+            stalled_switches = if ts > t { 0 } else { stalled_switches + 1 };
+            t = ts;
+            y = ys;
+            k1 = eval(t, &y);
+            events(t, &y, &mut g_old);
+            h = next.min(options.max_step);
+            continue;
+        }
         if let Some((k, te)) = hit {
             let ye = step.at(te);
             step.t1 = te;
-            on_step(&step);
+            on_step(&step, None);
             return finish(
                 te,
                 ye,
@@ -371,17 +439,27 @@ where
                 accepted,
                 rejected,
                 evaluations,
+                next,
             );
         }
-        on_step(&step);
+        on_step(&step, None);
+        stalled_switches = 0;
         t = t1;
         y = y1;
         k1 = k7;
         std::mem::swap(&mut g_old, &mut g_new);
         if last {
-            return finish(t, y, Termination::End, accepted, rejected, evaluations);
+            return finish(
+                t,
+                y,
+                Termination::End,
+                accepted,
+                rejected,
+                evaluations,
+                planned,
+            );
         }
-        h = (h * factor).min(options.max_step);
+        h = next.min(options.max_step);
     }
 }
 
@@ -406,7 +484,7 @@ mod tests {
             2.0,
             no_events,
             &opt,
-            |_| {},
+            |_, _| {},
         );
         assert_eq!(out.termination, Termination::End);
         assert_relative_eq!(out.y[0], 2f64.exp(), max_relative = 1e-9);
@@ -428,7 +506,7 @@ mod tests {
             10.0,
             no_events,
             &opt,
-            |s| {
+            |s, _| {
                 for j in 0..=10 {
                     let t = s.t0 + (s.t1 - s.t0) * j as f64 / 10.0;
                     worst = worst.max((s.at(t)[0] - t.sin()).abs());
@@ -460,7 +538,7 @@ mod tests {
                 v.push(y[0]);
             },
             &opt,
-            |_| {},
+            |_, _| {},
         );
         assert_eq!(out.termination, Termination::Event(0));
         assert_relative_eq!(out.t, (200.0 / g).sqrt(), epsilon = 1e-10);
@@ -491,7 +569,7 @@ mod tests {
                 v.push(y[1]);
             },
             &opt,
-            |_| {},
+            |_, _| {},
         );
         assert_eq!(out.termination, Termination::Event(0));
         assert_relative_eq!(out.t, 0.99, epsilon = 1e-9);
@@ -512,12 +590,92 @@ mod tests {
             2.0,
             no_events,
             &opt,
-            |_| {},
+            |_, _| {},
         );
         assert_eq!(out.termination, Termination::End);
         // The embedded estimate sees a jump only partly: the step straddling it keeps an error
         // of ~100 rtol (measured 1.2e-8 here), still far below any physical resolution.
         assert_relative_eq!(out.y[0], 4.0, epsilon = 5e-8);
         assert!(out.rejected < 40, "rejected {}", out.rejected);
+    }
+
+    #[test]
+    fn switching_at_the_pieces_of_a_piecewise_right_hand_side_keeps_full_order_without_rejections()
+    {
+        // y' = p(t), p piecewise linear through (t_k, v_k) with a kink at every t_k and a jump
+        // at t = 1.05: y(2) is the exact integral (trapezoids), and no step straddles a piece.
+        let knots: Vec<f64> = (0..=20).map(|k| 0.1 * k as f64).collect();
+        let values: Vec<f64> = (0..=20).map(|k| ((k * 7) % 5) as f64 - 1.5).collect();
+        let jump = 1.05;
+        let piece = std::cell::Cell::new(0usize); // knots[piece] ≤ t < knots[piece + 1]
+        let extra = std::cell::Cell::new(0.0); // +2 after the jump
+        let p = |t: f64| {
+            let k = piece.get().min(19);
+            let w = (t - knots[k]) / (knots[k + 1] - knots[k]);
+            values[k] + w * (values[k + 1] - values[k]) + extra.get()
+        };
+        let mut exact = 0.0;
+        for k in 0..20 {
+            exact += 0.05 * (values[k] + values[k + 1]);
+        }
+        exact += 2.0 * (2.0 - jump);
+        let opt = Options {
+            rtol: 1e-12,
+            atol: 1e-12,
+            terminal_events: 0,
+            ..Options::default()
+        };
+        let mut switches = 0;
+        let out = integrate(
+            |t, _: &[f64; 1]| [p(t)],
+            0.0,
+            [0.0],
+            2.0,
+            |t, _, g| {
+                g.clear();
+                g.push(knots[(piece.get() + 1).min(20)] - t); // the piece's end
+                g.push(if extra.get() == 0.0 { jump - t } else { 1.0 });
+            },
+            &opt,
+            |_, switched| match switched {
+                Some(0) => {
+                    piece.set(piece.get() + 1);
+                    switches += 1;
+                }
+                Some(_) => {
+                    extra.set(2.0);
+                    switches += 1;
+                }
+                None => {}
+            },
+        );
+        assert_eq!(out.termination, Termination::End);
+        assert_eq!(switches, 20, "19 knots inside (0, 2) and the jump");
+        assert_eq!(out.rejected, 0);
+        assert_relative_eq!(out.y[0], exact, epsilon = 1e-12);
+        // the same function without switching: rejections, and a larger error
+        piece.set(0);
+        extra.set(0.0);
+        let plain = |t: f64| {
+            let k = ((t / 0.1) as usize).min(19);
+            let w = (t - knots[k]) / 0.1;
+            values[k] + w * (values[k + 1] - values[k]) + if t < jump { 0.0 } else { 2.0 }
+        };
+        let rough = integrate(
+            |t, _: &[f64; 1]| [plain(t)],
+            0.0,
+            [0.0],
+            2.0,
+            no_events,
+            &opt,
+            |_, _| {},
+        );
+        assert!(rough.rejected > 10, "{}", rough.rejected);
+        assert!(
+            rough.evaluations > out.evaluations,
+            "{} vs {}",
+            rough.evaluations,
+            out.evaluations
+        );
     }
 }
