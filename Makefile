@@ -1,7 +1,7 @@
 # Thin wrappers over cargo and the binary. `make` = `make check` = what CI runs.
 CARGO ?= cargo
 
-.PHONY: test-browser screenshots bench-serve check check-polars lint-polars test-polars check-python lint-python test-python python python-example sql-examples fmt fmt-check lint test test-unit test-cli fuzz proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc equivalence equivalence-record bench-db bench-query clean
+.PHONY: test-browser screenshots bench-serve check check-polars lint-polars test-polars check-python lint-python test-python python python-example sql-examples fmt fmt-check lint test test-unit test-cli fuzz proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc equivalence equivalence-record bench-db bench-query bench-soundings clean
 
 check: fmt-check lint test
 
@@ -121,6 +121,9 @@ bench-db:
 
 bench-batch:
 	bash benches/scaling.sh batch
+
+bench-soundings:
+	bash benches/soundings.sh
 
 bench-query:
 	bash benches/scaling.sh query

@@ -722,7 +722,7 @@ mod wind_profile {
             ),
             (
                 flag("neg.csv", "height_m,speed_m_per_s\n0,2\n100,-4\n"),
-                "wind.speeds_m_per_s[1] = -4 is invalid: must be finite and within [0, 100]",
+                "wind.speeds_m_per_s[1] = -4 is invalid: must be finite and within [0, 150]",
             ),
             (
                 flag("nan.csv", "height_m,speed_m_per_s\n0,NaN\n100,4\n"),
@@ -743,11 +743,11 @@ mod wind_profile {
             ),
             (
                 flag("huge.csv", "height_m,speed_m_per_s\n0,2\n100,1e308\n"),
-                "wind.speeds_m_per_s[1] = 1e308 is invalid: must be finite and within [0, 100]",
+                "wind.speeds_m_per_s[1] = 1e308 is invalid: must be finite and within [0, 150]",
             ),
             (
                 flag("cols.csv", "h,v\n0,2\n1,3\n"),
-                "no column height_m (the columns are height_m,speed_m_per_s)",
+                "no column height_m (the columns are height_m,speed_m_per_s and optionally direction_deg",
             ),
         ];
         for (path, message) in &cases {

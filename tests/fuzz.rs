@@ -333,3 +333,34 @@ fn the_wind_profile_reader_survives_mutated_tables() {
         },
     );
 }
+
+#[test]
+fn the_sounding_readers_survive_mutated_wyoming_and_spc_files() {
+    let dir = scratch("fuzz-sounding");
+    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures");
+    for (k, name) in ["sounding-wyoming.html", "sounding-spc.txt"]
+        .iter()
+        .enumerate()
+    {
+        let base = std::fs::read(fixtures.join(name)).unwrap();
+        let read = |p: &Path| {
+            let mut w = Wind::default();
+            if w.load_profile_file(p).is_err() {
+                return false;
+            }
+            let c = Config {
+                wind: w,
+                ..Config::default()
+            };
+            c.validate().is_ok()
+                && aerostat::Model::new(&c).is_ok_and(|m| {
+                    aerostat::ascent::max_altitude(&m, aerostat::Method::Continuous)
+                        .is_ok_and(|t| t.max_altitude_m.is_finite() && t.max_length_m.is_finite())
+                })
+        };
+        let path = dir.join(name);
+        std::fs::write(&path, &base).unwrap();
+        assert!(read(&path), "{name} unmutated is read");
+        fuzz(name, &base, &path, 40 + k as u64, read);
+    }
+}

@@ -1129,7 +1129,7 @@ fn the_server_s_own_limits_are_bounded() {
     assert_eq!(status, 400, "{text}");
     assert!(
         text.contains(
-            "wind.speeds_m_per_s[1] = 1e308 is invalid: must be finite and within [0, 100]"
+            "wind.speeds_m_per_s[1] = 1e308 is invalid: must be finite and within [0, 150]"
         ),
         "{text}"
     );

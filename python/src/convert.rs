@@ -13,7 +13,7 @@ use aerostat::config::{ModelProfile, Overrides};
 use crate::columns::{Column, Document, Table, Values};
 
 /// The design keywords, every one of them a CLI design flag without its dashes.
-pub const DESIGN_KEYWORDS: [&str; 21] = [
+pub const DESIGN_KEYWORDS: [&str; 22] = [
     "config",
     "model",
     "diameter_m",
@@ -27,6 +27,7 @@ pub const DESIGN_KEYWORDS: [&str; 21] = [
     "reference_height_m",
     "shear_exponent",
     "wind_profile",
+    "wind_format",
     "ground_altitude_m",
     "segment_length_m",
     "initial_step_m",
@@ -65,6 +66,13 @@ pub fn overrides(design: &Bound<'_, PyDict>) -> PyResult<Overrides> {
         match key.as_str() {
             "config" => o.config_file = Some(value.extract::<PathBuf>()?),
             "wind_profile" => o.wind_profile = Some(value.extract::<PathBuf>()?),
+            "wind_format" => {
+                let name: String = value.extract()?;
+                o.wind_format = Some(
+                    name.parse()
+                        .map_err(|e: aerostat::Error| PyValueError::new_err(e.to_string()))?,
+                );
+            }
             "model" => {
                 let name: String = value.extract()?;
                 o.model = Some(match name.as_str() {

@@ -223,10 +223,16 @@ pub struct DesignArgs {
     /// Wind shear exponent α [-] (Table 1: 0.2).
     #[arg(long, value_name = "ALPHA", allow_negative_numbers = true)]
     pub shear_exponent: Option<f64>,
-    /// A measured wind profile: CSV with columns height_m,speed_m_per_s (heights above
-    /// ground); linear between points, the end speeds beyond them. Replaces the power law.
-    #[arg(long, value_name = "FILE.csv")]
+    /// A measured wind profile, replacing the power law: a CSV with columns
+    /// height_m,speed_m_per_s[,direction_deg] (heights above ground), a University of Wyoming
+    /// TEXT:LIST sounding (the page or its table) or an SPC/SHARPpy %RAW% sounding (heights
+    /// above sea level, knots: converted; the station elevation becomes the ground altitude).
+    /// Linear between levels, the end speeds beyond them.
+    #[arg(long, value_name = "FILE")]
     pub wind_profile: Option<PathBuf>,
+    /// The format of --wind-profile (default: detected from its content).
+    #[arg(long, value_name = "FORMAT", value_parser = aerostat::config::WindFormat::NAMES)]
+    pub wind_format: Option<String>,
     /// Ground altitude above sea level [m] (Table 1: 0).
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub ground_altitude_m: Option<f64>,
@@ -278,6 +284,7 @@ impl DesignArgs {
             reference_height_m: self.reference_height_m,
             shear_exponent: self.shear_exponent,
             wind_profile: self.wind_profile.clone(),
+            wind_format: self.wind_format.as_deref().and_then(|f| f.parse().ok()),
             ground_altitude_m: self.ground_altitude_m,
             segment_length_m: self.segment_length_m,
             initial_step_m: self.initial_step_m,

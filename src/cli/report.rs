@@ -10,6 +10,7 @@ use aerostat::query::{Answer, Status};
 use aerostat::verify::{Comparison, MethodResult};
 
 use aerostat::ascent::ProfileSummary;
+use aerostat::config::WindRecord;
 
 pub fn limit_text(limit: AscentLimit) -> &'static str {
     match limit {
@@ -34,6 +35,34 @@ fn above_profile(out: &mut Formatter<'_>, altitude_m: f64, wind_top: Option<f64>
         ),
         _ => Ok(()),
     }
+}
+
+/// The line naming a sounding's source (format, station, time, levels, cut), if the wind is
+/// one read from a sounding or a CSV.
+fn wind_source(out: &mut Formatter<'_>, wind: Option<&WindRecord>) -> fmt::Result {
+    let Some(src) = wind.and_then(|w| w.source.as_ref()) else {
+        return Ok(());
+    };
+    let mut line = format!("  wind: {} profile", src.format);
+    for part in [&src.station, &src.time].into_iter().flatten() {
+        line.push_str(&format!(" {part}"));
+    }
+    line.push_str(&format!(", {} levels", src.levels_used));
+    if src.levels_skipped > 0 {
+        line.push_str(&format!(
+            " ({} skipped: missing or below ground)",
+            src.levels_skipped
+        ));
+    }
+    if let Some(e) = src.station_elevation_m {
+        line.push_str(&format!(", station at {e} m above sea level"));
+    }
+    if let Some(c) = src.cut_above_m {
+        line.push_str(&format!(
+            ", cut at 11 km above sea level ({c:.0} m above ground)"
+        ));
+    }
+    writeln!(out, "{line}")
 }
 
 impl Display for AscentReport<'_> {
@@ -89,6 +118,7 @@ impl Display for AscentReport<'_> {
             s.marches,
             s.evaluations
         )?;
+        wind_source(out, s.wind_profile.as_ref())?;
         above_profile(out, s.max_altitude_m, self.2)?;
         if let Some(path) = self.1 {
             writeln!(out, "  path written to {}", path.display())?;
@@ -158,6 +188,7 @@ impl Display for ProfileReport<'_> {
             m.net_lift_n, m.balloon_drag_n
         )?;
         writeln!(out, "  nodes: {}", self.nodes)?;
+        wind_source(out, m.wind_profile.as_ref())?;
         above_profile(out, m.altitude_m, self.wind_top)?;
         if let Some(path) = self.written {
             writeln!(out, "  nodes written to {}", path.display())?;

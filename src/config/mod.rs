@@ -17,9 +17,11 @@ use crate::error::{non_negative, within, within_open, Error, Result};
 use crate::units;
 
 mod overrides;
+pub mod sounding;
 mod wind;
 
 pub use overrides::{Overrides, CONFIG_FIELDS};
+pub use sounding::{ProfileSource, WindFormat};
 
 pub use wind::{
     parse_wind_speeds, Wind, WindProfileKind, WindRecord, MAX_WIND_SPEEDS, MAX_WIND_SPEED_M_PER_S,
@@ -319,8 +321,16 @@ impl Config {
             }
             // relative to the config file
             let resolved = path.parent().map_or(file.clone(), |dir| dir.join(&file));
-            config.wind.load_profile_file(&resolved)?;
+            let elevation = config.wind.load_profile_file(&resolved)?;
             config.wind.profile_file = Some(file);
+            // a sounding's station elevation is the ground, unless the file sets one
+            let ground_given = toml::from_str::<toml::Table>(&text)
+                .ok()
+                .and_then(|t| t.get("site")?.get("ground_altitude_m").cloned())
+                .is_some();
+            if let (Some(e), false) = (elevation, ground_given) {
+                config.site.ground_altitude_m = e;
+            }
         }
         Ok(config)
     }

@@ -35,8 +35,11 @@ pub struct Overrides {
     pub reference_height_m: Option<f64>,
     /// Wind shear exponent α [-].
     pub shear_exponent: Option<f64>,
-    /// A measured wind profile (CSV `height_m,speed_m_per_s`), replacing the power law.
+    /// A measured wind profile (CSV `height_m,speed_m_per_s[,direction_deg]`, a Wyoming or
+    /// an SPC sounding), replacing the power law.
     pub wind_profile: Option<PathBuf>,
+    /// The format of `wind_profile` (detected from its content when not given).
+    pub wind_format: Option<super::WindFormat>,
     /// Ground altitude above sea level [m].
     pub ground_altitude_m: Option<f64>,
     /// Segment length K of the segment method [m].
@@ -111,8 +114,17 @@ impl Overrides {
         set(&mut c.wind.reference_speed_m_per_s, self.wind_speed_m_per_s);
         set(&mut c.wind.reference_height_m, self.reference_height_m);
         set(&mut c.wind.shear_exponent, self.shear_exponent);
+        if self.wind_format.is_some() {
+            c.wind.profile_format = self.wind_format;
+        }
         if let Some(path) = &self.wind_profile {
-            c.wind.load_profile_file(path)?;
+            // a sounding's station elevation is the ground, unless one was set (here, or a
+            // ground altitude other than 0 in the config)
+            if let Some(e) = c.wind.load_profile_file(path)? {
+                if c.site.ground_altitude_m == 0.0 {
+                    c.site.ground_altitude_m = e;
+                }
+            }
         }
         set(&mut c.site.ground_altitude_m, self.ground_altitude_m);
         set(&mut c.numerics.segment_length_m, self.segment_length_m);

@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+use super::sounding::{ProfileSource, WindFormat};
 use crate::error::{non_negative, within, Error, Result};
 
 /// Which wind profile a design flies in.
@@ -46,9 +47,27 @@ pub struct Wind {
     /// height between points; below the first point its speed, above the last the last speed.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub heights_m: Vec<f64>,
-    /// The speeds at `heights_m`, finite and ≥ 0 [m/s].
+    /// The speeds at `heights_m`, finite and within [0, 150] [m/s].
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub speeds_m_per_s: Vec<f64>,
+    /// The directions the wind blows from at `heights_m` [deg clockwise from north, within
+    /// [0, 360]], when the profile gives them (read and recorded; the planar model uses the
+    /// speeds only).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub directions_deg: Vec<f64>,
+    /// The format of `profile_file`: `csv`, `wyoming` or `spc`; detected from its content
+    /// when not given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub profile_format: Option<WindFormat>,
+    /// Where a profile read from a file came from (format, checksum, station, time, levels).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub source: Option<ProfileSource>,
+    /// Whether `speeds_m_per_s` were scaled to a wind axis's speed
+    /// ([`Wind::at_reference_speed`]): then only the reference speed is held to
+    /// [`MAX_WIND_SPEED_M_PER_S`], and the levels far above the balloon (a jet at 10 km scaled
+    /// up with the surface wind) need only be finite.
+    #[serde(skip)]
+    pub scaled: bool,
 }
 
 impl Default for Wind {
@@ -61,6 +80,10 @@ impl Default for Wind {
             profile_file: None,
             heights_m: Vec::new(),
             speeds_m_per_s: Vec::new(),
+            directions_deg: Vec::new(),
+            profile_format: None,
+            source: None,
+            scaled: false,
         }
     }
 }
@@ -77,6 +100,12 @@ pub struct WindRecord {
     pub heights_m: Vec<f64>,
     /// Speeds [m/s].
     pub speeds_m_per_s: Vec<f64>,
+    /// Directions the wind blows from [deg], when the profile gives them.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub directions_deg: Vec<f64>,
+    /// Where a profile read from a file came from.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub source: Option<ProfileSource>,
 }
 
 impl WindRecord {
@@ -84,14 +113,21 @@ impl WindRecord {
     /// `table <file> <n> points fnv1a64=<hex>`, the checksum over the points' bits, so two
     /// outputs can be told to come from the same profile.
     pub fn label(&self) -> String {
-        let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
-        for v in self.heights_m.iter().chain(&self.speeds_m_per_s) {
-            for b in v.to_bits().to_le_bytes() {
-                hash = (hash ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+        let hash = super::sounding::fnv1a64(
+            self.heights_m
+                .iter()
+                .chain(&self.speeds_m_per_s)
+                .flat_map(|v| v.to_bits().to_le_bytes()),
+        );
+        let from = self.source.as_ref().map_or(String::new(), |s| {
+            let mut t = format!("{} ", s.format);
+            for part in [&s.station, &s.time].into_iter().flatten() {
+                t.push_str(&format!("{part} "));
             }
-        }
+            t
+        });
         format!(
-            "table {}{} points fnv1a64={hash:016x}",
+            "table {}{from}{} points fnv1a64={hash:016x}",
             self.profile_file
                 .as_ref()
                 .map_or(String::new(), |f| format!("{} ", f.display())),
@@ -108,6 +144,8 @@ impl Wind {
             profile_file: self.profile_file.clone(),
             heights_m: self.heights_m.clone(),
             speeds_m_per_s: self.speeds_m_per_s.clone(),
+            directions_deg: self.directions_deg.clone(),
+            source: self.source.clone(),
         })
     }
 
@@ -117,46 +155,24 @@ impl Wind {
             .then(|| crate::atmosphere::WindTable::new(&self.heights_m, &self.speeds_m_per_s))
     }
 
-    /// Use the measured profile in the CSV file `path` (columns `height_m,speed_m_per_s`).
+    /// Use the measured profile in the file `path`: a CSV (`height_m,speed_m_per_s`, optionally
+    /// `direction_deg`), a Wyoming or an SPC sounding, in `profile_format` or the format
+    /// detected from the content ([`super::sounding`]). Returns the station elevation of a
+    /// sounding [m above sea level], for the site's ground altitude.
     ///
     /// # Errors
     /// [`Error::Config`] for a file that cannot be read, lacks a column or has a cell that is
-    /// not a number, naming the file and the row.
-    pub fn load_profile_file(&mut self, path: &Path) -> Result<()> {
-        let bad = |why: String| Error::Config(format!("wind profile {}: {why}", path.display()));
-        let mut reader = csv::ReaderBuilder::new()
-            .trim(csv::Trim::All)
-            .from_path(path)
-            .map_err(|e| bad(format!("cannot read ({e})")))?;
-        let header = reader
-            .headers()
-            .map_err(|e| bad(format!("no header ({e})")))?
-            .clone();
-        let column = |name: &str| {
-            header.iter().position(|h| h == name).ok_or_else(|| {
-                bad(format!(
-                    "no column {name} (the columns are height_m,speed_m_per_s)"
-                ))
-            })
-        };
-        let (hc, vc) = (column("height_m")?, column("speed_m_per_s")?);
-        let (mut heights, mut speeds) = (Vec::new(), Vec::new());
-        for (k, record) in reader.records().enumerate() {
-            let row = k + 1;
-            let record = record.map_err(|e| bad(format!("row {row}: {e}")))?;
-            let cell = |c: usize, name: &str| -> Result<f64> {
-                let text = record.get(c).unwrap_or("");
-                text.parse::<f64>()
-                    .map_err(|_| bad(format!("row {row}: {name} = \"{text}\" is not a number")))
-            };
-            heights.push(cell(hc, "height_m")?);
-            speeds.push(cell(vc, "speed_m_per_s")?);
-        }
+    /// not a number, naming the file and the row; a sounding with fewer than 2 usable levels.
+    pub fn load_profile_file(&mut self, path: &Path) -> Result<Option<f64>> {
+        let s = super::sounding::read(path, self.profile_format)?;
         self.profile = WindProfileKind::Table;
         self.profile_file = Some(path.to_path_buf());
-        self.heights_m = heights;
-        self.speeds_m_per_s = speeds;
-        Ok(())
+        self.heights_m = s.heights_m;
+        self.speeds_m_per_s = s.speeds_m_per_s;
+        self.directions_deg = s.directions_deg;
+        let elevation = s.source.station_elevation_m;
+        self.source = Some(s.source);
+        Ok(elevation)
     }
 
     /// Check a measured profile: at least two points, as many speeds as heights, heights
@@ -189,6 +205,13 @@ impl Wind {
                 format!("{}, one speed per height", h.len()),
             ));
         }
+        if !self.directions_deg.is_empty() && self.directions_deg.len() != h.len() {
+            return Err(invalid(
+                "wind.directions_deg (count)".into(),
+                self.directions_deg.len() as f64,
+                format!("{}, one direction per height (or none)", h.len()),
+            ));
+        }
         if h.len() < 2 {
             return Err(invalid(
                 "wind profile points".into(),
@@ -198,12 +221,15 @@ impl Wind {
         }
         for (k, (&hk, &vk)) in h.iter().zip(v).enumerate() {
             non_negative(&format!("wind.heights_m[{k}]"), hk)?;
-            within(
-                &format!("wind.speeds_m_per_s[{k}]"),
-                vk,
-                0.0,
-                MAX_WIND_SPEED_M_PER_S,
-            )?;
+            let top = if self.scaled {
+                f64::MAX
+            } else {
+                MAX_PROFILE_SPEED_M_PER_S
+            };
+            within(&format!("wind.speeds_m_per_s[{k}]"), vk, 0.0, top)?;
+            if let Some(&dk) = self.directions_deg.get(k) {
+                within(&format!("wind.directions_deg[{k}]"), dk, 0.0, 360.0)?;
+            }
             if k > 0 && hk <= h[k - 1] {
                 return Err(invalid(
                     format!("wind.heights_m[{k}]"),
@@ -263,10 +289,15 @@ impl Wind {
             for v in &mut wind.speeds_m_per_s {
                 *v *= scale;
             }
+            wind.scaled = true;
         }
         Ok(wind)
     }
 }
+
+/// The highest speed accepted at a level of a measured profile [m/s]: above the fastest
+/// jet streams measured (~130 m/s near the tropopause).
+pub const MAX_PROFILE_SPEED_M_PER_S: f64 = 150.0;
 
 /// Most speeds a wind axis may hold.
 pub const MAX_WIND_SPEEDS: usize = 10_000;
