@@ -301,6 +301,30 @@ fn the_config_reader_survives_mutated_toml() {
     );
 }
 
+/// Whether the wind profile file `p` is read, valid, and gives a finite maximum altitude (an
+/// error is a refusal; a panic or a non-finite answer fails the fuzz test).
+fn wind_file_flies(p: &Path) -> bool {
+    let mut w = Wind::default();
+    if w.load_profile_file(p).is_err() {
+        return false;
+    }
+    let c = Config {
+        wind: w,
+        ..Config::default()
+    };
+    if c.validate().is_err() {
+        return false;
+    }
+    let m = aerostat::Model::new(&c).unwrap();
+    match aerostat::ascent::max_altitude(&m, aerostat::Method::Continuous) {
+        Ok(top) => {
+            assert!(top.max_altitude_m.is_finite() && top.max_length_m.is_finite());
+            true
+        }
+        Err(_) => false,
+    }
+}
+
 #[test]
 fn the_wind_profile_reader_survives_mutated_tables() {
     let dir = scratch("fuzz-wind");
@@ -310,27 +334,7 @@ fn the_wind_profile_reader_survives_mutated_tables() {
         base.as_bytes(),
         &dir.join("w.csv"),
         4,
-        |p| {
-            let mut w = Wind::default();
-            if w.load_profile_file(p).is_err() {
-                return false;
-            }
-            let c = Config {
-                wind: w,
-                ..Config::default()
-            };
-            if c.validate().is_err() {
-                return false;
-            }
-            let m = aerostat::Model::new(&c).unwrap();
-            match aerostat::ascent::max_altitude(&m, aerostat::Method::Continuous) {
-                Ok(top) => {
-                    assert!(top.max_altitude_m.is_finite() && top.max_length_m.is_finite());
-                    true
-                }
-                Err(_) => false,
-            }
-        },
+        wind_file_flies,
     );
 }
 
@@ -343,24 +347,9 @@ fn the_sounding_readers_survive_mutated_wyoming_and_spc_files() {
         .enumerate()
     {
         let base = std::fs::read(fixtures.join(name)).unwrap();
-        let read = |p: &Path| {
-            let mut w = Wind::default();
-            if w.load_profile_file(p).is_err() {
-                return false;
-            }
-            let c = Config {
-                wind: w,
-                ..Config::default()
-            };
-            c.validate().is_ok()
-                && aerostat::Model::new(&c).is_ok_and(|m| {
-                    aerostat::ascent::max_altitude(&m, aerostat::Method::Continuous)
-                        .is_ok_and(|t| t.max_altitude_m.is_finite() && t.max_length_m.is_finite())
-                })
-        };
         let path = dir.join(name);
         std::fs::write(&path, &base).unwrap();
-        assert!(read(&path), "{name} unmutated is read");
-        fuzz(name, &base, &path, 40 + k as u64, read);
+        assert!(wind_file_flies(&path), "{name} unmutated is read");
+        fuzz(name, &base, &path, 40 + k as u64, wind_file_flies);
     }
 }
