@@ -160,11 +160,6 @@ impl WindTable {
         v[k - 1] + w * (v[k] - v[k - 1])
     }
 
-    /// The profile's heights [m above ground, ascending]: where its slope jumps.
-    pub fn heights_m(&self) -> &[f64] {
-        &self.heights_m
-    }
-
     /// The highest point of the profile [m above ground]: above it the wind is its speed there.
     pub fn top_m(&self) -> f64 {
         self.heights_m.last().copied().unwrap_or(0.0)

@@ -1,10 +1,11 @@
 //! Command-line arguments ("low" args: parse and validate only). Every dimensional flag
 //! carries its SI unit in its name.
 
+use clap::builder::TypedValueParser as _;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
-use aerostat::config::{Config, ModelProfile, Overrides};
+use aerostat::config::{Config, ModelProfile, Overrides, WindFormat};
 use aerostat::query::{Constraints, Metric};
 use aerostat::Method;
 
@@ -231,8 +232,13 @@ pub struct DesignArgs {
     #[arg(long, value_name = "FILE")]
     pub wind_profile: Option<PathBuf>,
     /// The format of --wind-profile (default: detected from its content).
-    #[arg(long, value_name = "FORMAT", value_parser = aerostat::config::WindFormat::NAMES)]
-    pub wind_format: Option<String>,
+    #[arg(
+        long,
+        value_name = "FORMAT",
+        value_parser = clap::builder::PossibleValuesParser::new(WindFormat::NAMES)
+            .try_map(|name| name.parse::<WindFormat>())
+    )]
+    pub wind_format: Option<WindFormat>,
     /// Ground altitude above sea level [m] (Table 1: 0).
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub ground_altitude_m: Option<f64>,
@@ -284,7 +290,7 @@ impl DesignArgs {
             reference_height_m: self.reference_height_m,
             shear_exponent: self.shear_exponent,
             wind_profile: self.wind_profile.clone(),
-            wind_format: self.wind_format.as_deref().and_then(|f| f.parse().ok()),
+            wind_format: self.wind_format,
             ground_altitude_m: self.ground_altitude_m,
             segment_length_m: self.segment_length_m,
             initial_step_m: self.initial_step_m,

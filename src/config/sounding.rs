@@ -166,16 +166,24 @@ pub fn parse(text: &str, format: Option<WindFormat>, name: &str) -> Result<Sound
     Ok(sounding)
 }
 
-fn empty_source() -> ProfileSource {
-    ProfileSource {
-        format: WindFormat::Csv,
-        checksum_fnv1a64: String::new(),
-        station: None,
-        time: None,
-        station_elevation_m: None,
-        levels_used: 0,
-        levels_skipped: 0,
-        cut_above_m: None,
+impl Sounding {
+    /// No levels yet, and a source that [`parse`] completes.
+    fn empty() -> Self {
+        Sounding {
+            heights_m: Vec::new(),
+            speeds_m_per_s: Vec::new(),
+            directions_deg: Vec::new(),
+            source: ProfileSource {
+                format: WindFormat::Csv,
+                checksum_fnv1a64: String::new(),
+                station: None,
+                time: None,
+                station_elevation_m: None,
+                levels_used: 0,
+                levels_skipped: 0,
+                cut_above_m: None,
+            },
+        }
     }
 }
 
@@ -202,12 +210,7 @@ fn parse_csv(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Sounding> {
         need("speed_m_per_s")?,
         column("direction_deg"),
     );
-    let mut s = Sounding {
-        heights_m: Vec::new(),
-        speeds_m_per_s: Vec::new(),
-        directions_deg: Vec::new(),
-        source: empty_source(),
-    };
+    let mut s = Sounding::empty();
     for (k, record) in reader.records().enumerate() {
         let row = k + 1;
         let record = record.map_err(|e| bad(format!("row {row}: {e}")))?;
@@ -380,12 +383,7 @@ fn spc(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Raw> {
 
 /// A sounding's levels as a profile above ground (the module's conventions).
 fn levels_above_ground(raw: Raw, bad: &dyn Fn(String) -> Error) -> Result<Sounding> {
-    let mut s = Sounding {
-        heights_m: Vec::new(),
-        speeds_m_per_s: Vec::new(),
-        directions_deg: Vec::new(),
-        source: empty_source(),
-    };
+    let mut s = Sounding::empty();
     let mut surface: Option<f64> = None;
     let mut skipped = 0;
     for level in &raw.levels {
