@@ -57,6 +57,7 @@ if TYPE_CHECKING:  # pragma: no cover
         reference_height_m: float
         shear_exponent: float
         wind_profile: Union[str, "os.PathLike[str]"]
+        wind_format: str
         ground_altitude_m: float
         segment_length_m: float
         initial_step_m: float
@@ -99,8 +100,11 @@ DESIGN_DOC = """
         wind_speed_m_per_s: reference wind speed v_ref [m/s] (3).
         reference_height_m: height of v_ref [m above ground] (10).
         shear_exponent: power-law exponent alpha [-] (0.2).
-        wind_profile: a measured wind profile, CSV with columns height_m,speed_m_per_s (heights
-            above ground; linear between points), replacing the power law.
+        wind_profile: a measured wind profile, replacing the power law: a CSV with columns
+            height_m,speed_m_per_s[,direction_deg] (heights above ground; linear between
+            points), a University of Wyoming TEXT:LIST or an SPC/SHARPpy %RAW% sounding (heights
+            above sea level, knots; the station elevation becomes the ground altitude).
+        wind_format: "csv", "wyoming" or "spc" (default: detected from the file's content).
         ground_altitude_m: ground altitude above sea level [m] (0).
         segment_length_m: segment length K of the segment method [m] (0.1).
         initial_step_m, step_factor, min_step_m: the stepped ascent's altitude steps [m], [-], [m]
