@@ -256,6 +256,7 @@ pub(crate) fn march_landing(
         balloon_drag_n: f.drag_n,
         evaluations: out.evaluations,
         nodes,
+        other_equilibria: false,
     }))
 }
 

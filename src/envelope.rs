@@ -133,6 +133,11 @@ pub struct EnvelopeRow {
     pub max_length_m: Option<f64>,
     /// H_max of the balloon at this speed [m above ground].
     pub max_altitude_m: Option<f64>,
+    /// Other equilibria exist at this length and speed (a jet folds the ascent path); the
+    /// row is the one reached by paying out tether from the ground. Absent from JSON when
+    /// false.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub multiple_equilibria: bool,
 }
 
 impl EnvelopeRow {
@@ -150,6 +155,7 @@ impl EnvelopeRow {
                 safety_factor: Some(s.design.safety_factor),
                 max_length_m: Some(s.max_length_m),
                 max_altitude_m: Some(s.max_altitude_m),
+                multiple_equilibria: s.solution.other_equilibria,
             },
             Err(e) => Self {
                 wind_speed_m_per_s,
@@ -162,6 +168,7 @@ impl EnvelopeRow {
                 safety_factor: None,
                 max_length_m: None,
                 max_altitude_m: None,
+                multiple_equilibria: false,
             },
         }
     }

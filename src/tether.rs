@@ -102,6 +102,16 @@ pub struct TetherSolution {
     pub evaluations: usize,
     /// The tether shape, top to bottom (empty unless asked for), in the anchor frame.
     pub nodes: Vec<Node>,
+    /// Whether other equilibria exist at this released length: a jet in a measured profile
+    /// can fold the ascent path (L not increasing with H), and this one is then the branch
+    /// that paying out tether from the ground reaches ([`crate::ascent::at_length`]). Set only
+    /// by a lookup at a length; a march knows nothing of the path.
+    #[serde(skip_serializing_if = "is_false")]
+    pub other_equilibria: bool,
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 /// Nodes are accumulated as the offset from the attachment point towards the anchor; turn
@@ -328,6 +338,7 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
         balloon_drag_n: f.drag_n,
         evaluations: n,
         nodes,
+        other_equilibria: false,
     }))
 }
 

@@ -149,7 +149,7 @@ fn random_profile(rng: &mut Rng) -> (Vec<f64>, Vec<f64>) {
 }
 
 #[test]
-fn random_measured_profiles_always_answer_and_agree_with_a_tight_run() {
+fn random_measured_profiles_always_answer_and_agree_with_the_segments_and_a_tight_run() {
     use aerostat::{ascent, config::WindProfileKind, Config, Method, Model};
     let mut rng = Rng(0x2024_0824);
     let mut failures = Vec::new();
@@ -176,8 +176,23 @@ fn random_measured_profiles_always_answer_and_agree_with_a_tight_run() {
         if let Err(e) = ascent::ascent(&m, Method::Continuous) {
             failures.push(format!("case {case}: ascent: {e}"));
         }
-        // the same H_max at a tight tolerance. (Not yet checked against the segments: where a
-        // jet folds the ascent path the two methods can stop on different branches, issue 24.)
+        // the same H_max with the segments (stepped from the ground: the first tangency, as
+        // the continuous root on a folded path; O(K) apart) and at a tight tolerance
+        // (1 m segments, not Table 1's 0.1 m, to keep the test's time: within 5e-3 as they are)
+        let mut coarse = c.clone();
+        coarse.numerics.segment_length_m = 1.0;
+        match ascent::max_altitude(&Model::new(&coarse).unwrap(), Method::Segments) {
+            Ok(seg) => {
+                let rel = (seg.max_altitude_m - r.top.max_altitude_m).abs() / r.top.max_altitude_m;
+                if rel > 5e-3 {
+                    failures.push(format!(
+                        "case {case}: H_max {} (continuous) vs {} (segments)",
+                        r.top.max_altitude_m, seg.max_altitude_m
+                    ));
+                }
+            }
+            Err(e) => failures.push(format!("case {case}: segments: {e}")),
+        }
         let mut tight = c.clone();
         tight.numerics.ode_relative_tolerance = 1e-11;
         match ascent::max_altitude(&Model::new(&tight).unwrap(), Method::Continuous) {
@@ -195,4 +210,120 @@ fn random_measured_profiles_always_answer_and_agree_with_a_tight_run() {
     }
     eprintln!("{cases} random profiles, {} failures", failures.len());
     assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// The released length at which the path (rows in ascending altitude) first reaches `l`, and
+/// the altitude there (linear between rows): the branch that paying out tether reaches.
+fn first_on_path(path: &[serde_json::Value], l: f64) -> f64 {
+    let row = |r: &serde_json::Value| {
+        (
+            r["tether_length_m"].as_f64().unwrap(),
+            r["altitude_m"].as_f64().unwrap(),
+        )
+    };
+    for w in path.windows(2) {
+        let ((l0, h0), (l1, h1)) = (row(&w[0]), row(&w[1]));
+        if l0 < l && l1 >= l {
+            return h0 + (h1 - h0) * (l - l0) / (l1 - l0);
+        }
+    }
+    panic!("the path never reaches {l} m");
+}
+
+#[test]
+fn a_jet_that_folds_the_path_is_reported_and_answered_on_the_ascents_branch() {
+    let jet = fixture("wind-jet-fold.csv");
+    let jet = jet.to_str().unwrap();
+    let ascent = json(&["ascent", "--diameter-m", "8", "--wind-profile", jet]);
+    let folds = ascent["summary"]["multiple_equilibria_m"]
+        .as_array()
+        .unwrap()
+        .clone();
+    assert!(!folds.is_empty(), "{}", ascent["summary"]);
+    let [from, to] = [folds[0][0].as_f64().unwrap(), folds[0][1].as_f64().unwrap()];
+    assert!(from < to, "{from} {to}");
+    let path = ascent["path"].as_array().unwrap();
+    // a length inside the fold: several equilibria, and the one on the ascent's branch
+    let l = 0.5 * (from + to);
+    let p = json(&[
+        "profile",
+        "--diameter-m",
+        "8",
+        "--length-m",
+        &l.to_string(),
+        "--wind-profile",
+        jet,
+    ]);
+    assert_eq!(
+        p["summary"]["multiple_equilibria"], true,
+        "{}",
+        p["summary"]
+    );
+    let h = p["summary"]["altitude_m"].as_f64().unwrap();
+    let on_path = first_on_path(path, l);
+    assert!(
+        (h - on_path).abs() < 1.0,
+        "profile H {h} vs the path's first crossing {on_path}"
+    );
+    // and the database's row at that length is the same equilibrium
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("jet.parquet");
+    let out = Command::cargo_bin("aerostat")
+        .unwrap()
+        .args([
+            "build",
+            "--d-min-m",
+            "8",
+            "--d-max-m",
+            "8",
+            "--wind-profile",
+            jet,
+            "-o",
+        ])
+        .arg(&db)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table = aerostat::store::load(&db).unwrap();
+    let mut checked = 0;
+    for (k, &lk) in table.tether_length_m.iter().enumerate() {
+        if lk > from && lk < to {
+            let p = json(&[
+                "profile",
+                "--diameter-m",
+                "8",
+                "--length-m",
+                &lk.to_string(),
+                "--wind-profile",
+                jet,
+            ]);
+            let hp = p["summary"]["altitude_m"].as_f64().unwrap();
+            let hd = table.column(aerostat::Column::AltitudeM).unwrap()[k];
+            assert!(
+                (hd - hp).abs() <= 1e-6 * hp,
+                "L {lk}: database H {hd}, profile H {hp}"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 5, "{checked} rows in the fold");
+    // outside any fold the flag is absent
+    let p = json(&[
+        "profile",
+        "--diameter-m",
+        "8",
+        "--length-m",
+        &(0.5 * from).to_string(),
+        "--wind-profile",
+        jet,
+    ]);
+    assert!(
+        p["summary"].get("multiple_equilibria").is_none(),
+        "{}",
+        p["summary"]
+    );
 }

@@ -13,7 +13,7 @@ use crate::model::Model;
 use crate::numerics::root;
 use crate::tether::{March, TetherSolution};
 
-use super::{march, path_altitude, Reach};
+use super::{march, path_altitude, PathSamples, Reach};
 
 /// Tolerance of the root in u, as in [`super::at_length`].
 const U_TOLERANCE: f64 = 1e-13;
@@ -25,6 +25,23 @@ pub fn at_lengths(model: &Model, reach: &Reach, lengths_m: &[f64]) -> Vec<Result
     let top = &reach.top;
     // solved (l, u) pairs so far, for the prediction; L(0) = 0 and L(1) = L_max bound it
     let mut solved: Vec<(f64, f64)> = vec![(0.0, 0.0)];
+    let length_at = |u: f64| -> Result<f64> {
+        let h = path_altitude(lo, top.max_altitude_m, u);
+        Ok(match march(model, reach.method, h, false, 0.0)? {
+            March::Grounded(s) => s.continuous_length_m,
+            March::Infeasible(_) => top.max_length_m,
+        })
+    };
+    // a measured profile's jet can fold the path: each length's root is then the first one,
+    // the branch that paying out tether from the ground reaches
+    let samples = if model.tether_wind.table.is_some() {
+        match PathSamples::scan(&length_at, 0.0) {
+            Ok(s) => Some(s),
+            Err(e) => return lengths_m.iter().map(|_| Err(e.clone())).collect(),
+        }
+    } else {
+        None
+    };
     lengths_m
         .iter()
         .map(|&l| {
@@ -38,7 +55,12 @@ pub fn at_lengths(model: &Model, reach: &Reach, lengths_m: &[f64]) -> Vec<Result
             if l >= reach.reach_m {
                 return Ok(reach.top_solution.clone());
             }
-            let u_lo = solved.last().map_or(0.0, |p| p.1);
+            let mut u_lo = solved.last().map_or(0.0, |p| p.1);
+            let mut u_hi = 1.0;
+            let mut others = false;
+            if let Some((a, b, o)) = samples.as_ref().and_then(|s| s.bracket(l)) {
+                (u_lo, u_hi, others) = (a, b, o);
+            }
             let at = |u: f64| -> Result<(f64, Option<TetherSolution>)> {
                 let h = path_altitude(lo, top.max_altitude_m, u);
                 Ok(match march(model, reach.method, h, false, 0.0)? {
@@ -50,10 +72,14 @@ pub fn at_lengths(model: &Model, reach: &Reach, lengths_m: &[f64]) -> Vec<Result
                 (0.0, at(0.0)?.1)
             } else {
                 let (guess, slope) = predict(&solved, l, top.max_length_m);
-                solve(&at, l, guess.clamp(u_lo, 1.0), slope, u_lo)?
+                solve(&at, l, guess.clamp(u_lo, u_hi), slope, (u_lo, u_hi))?
             };
             solved.push((l, u));
-            s.ok_or_else(|| Error::NoConvergence {
+            s.map(|s| TetherSolution {
+                other_equilibria: others,
+                ..s
+            })
+            .ok_or_else(|| Error::NoConvergence {
                 what: format!("profile at tether_length_m = {l}"),
                 detail: format!(
                     "no equilibrium at H = {} m",
@@ -101,7 +127,7 @@ fn predict(solved: &[(f64, f64)], l: f64, max_length_m: f64) -> (f64, f64) {
 /// The root of `at` (residual L(u) − l and the march) from `guess`: secant steps, the first
 /// along the predicted slope du/dl, until the residual is below 1e-10 of the length (the
 /// sweep's rows then agree with a bracketed Brent search to ~5e-10, tested); a step that leaves the
-/// bracket [u_lo, 1] or a residual that will not shrink (the march's own noise) hands over to
+/// bracket [u_lo, u_hi] or a residual that will not shrink (the march's own noise) hands over to
 /// Brent–Dekker on the bracket of evaluated points, to the tolerance of
 /// [`super::at_length`]. The march at the root is the one evaluated there.
 fn solve(
@@ -109,7 +135,7 @@ fn solve(
     l: f64,
     guess: f64,
     slope: f64,
-    u_lo: f64,
+    (u_lo, u_hi): (f64, f64),
 ) -> Result<(f64, Option<TetherSolution>)> {
     let kept: RefCell<Vec<(f64, f64, Option<TetherSolution>)>> =
         RefCell::new(Vec::with_capacity(8));
@@ -137,8 +163,9 @@ fn solve(
     };
     let fail = || failure.borrow_mut().take();
     let close_enough = 1e-10 * l.max(1.0);
-    // the bracket: u_lo lies below the root (a shorter length's root), 1 at or above it
-    let (mut below, mut above) = ((u_lo, f64::NAN), (1.0, f64::NAN));
+    // the bracket: u_lo lies below the root (a shorter length's root), u_hi (1, or the end of
+    // the first crossing's bracket on a folded path) at or above it
+    let (mut below, mut above) = ((u_lo, f64::NAN), (u_hi, f64::NAN));
     let (mut u0, mut r0) = (guess, eval(guess));
     let mut u1 = guess - r0 * slope;
     for _ in 0..8 {

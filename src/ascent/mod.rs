@@ -122,9 +122,33 @@ pub struct AscentSummary {
     /// A measured wind's points (absent for the power law).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub wind_profile: Option<crate::config::WindRecord>,
+    /// The released lengths [m] at which the ascent path has several equilibria: each
+    /// `[from, to]` where a jet folds the path (L falls back from a local maximum `to` to a
+    /// local minimum `from` as H rises), found from the path's rows. Absent when none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub multiple_equilibria_m: Vec<[f64; 2]>,
 }
 
-/// An ascent: summary and path (sorted by released length).
+/// The length ranges of the folds of a path in ascending altitude: where L falls from a local
+/// maximum to the next local minimum, [minimum, maximum].
+fn folds(path: &[PathPoint]) -> Vec<[f64; 2]> {
+    let mut out = Vec::new();
+    let mut k = 1;
+    while k < path.len() {
+        if path[k].tether_length_m < path[k - 1].tether_length_m {
+            let peak = path[k - 1].tether_length_m;
+            while k + 1 < path.len() && path[k + 1].tether_length_m < path[k].tether_length_m {
+                k += 1;
+            }
+            out.push([path[k].tether_length_m, peak]);
+        }
+        k += 1;
+    }
+    out
+}
+
+/// An ascent: summary and path (in ascending altitude; in released length too unless a jet
+/// folds it, see [`AscentSummary::multiple_equilibria_m`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Ascent {
     /// Summary.
@@ -205,6 +229,7 @@ pub fn ascent(model: &Model, method: Method) -> Result<Ascent> {
             marches,
             evaluations,
             wind_profile: model.config.wind.record(),
+            multiple_equilibria_m: folds(&path),
         },
         path,
     })
@@ -315,6 +340,7 @@ pub fn at_length(
         });
     }
     let lo = 0.5 * model.diameter_m();
+    let mut other_equilibria = false;
     let u = if length_m == 0.0 {
         0.0
     } else if length_m >= reach.reach_m {
@@ -327,7 +353,14 @@ pub fn at_length(
                 March::Infeasible(_) => top.max_length_m - length_m,
             })
         };
-        root::brent(f, u_lo.clamp(0.0, 1.0), 1.0, 1e-13, 200)
+        let (mut a, mut b) = (u_lo.clamp(0.0, 1.0), 1.0);
+        if model.tether_wind.table.is_some() {
+            let samples = PathSamples::scan(&|u| f(u).map(|r| r + length_m), a)?;
+            if let Some(found) = samples.bracket(length_m) {
+                (a, b, other_equilibria) = found;
+            }
+        }
+        root::brent(f, a, b, 1e-13, 200)
             .map_err(|e| e.into_error(&format!("altitude for tether_length_m = {length_m}")))?
             .x
     };
@@ -339,13 +372,65 @@ pub fn at_length(
     } else {
         path_altitude(lo, top.max_altitude_m, u)
     };
-    let s = march(model, reach.method, altitude_m, true, node_spacing_m)?
+    let mut s = march(model, reach.method, altitude_m, true, node_spacing_m)?
         .grounded()
         .ok_or_else(|| Error::NoConvergence {
             what: format!("profile at tether_length_m = {length_m}"),
-            detail: format!("no equilibrium at H = {altitude_m} m"),
+            detail: format!("no equilibrium at H = {altitude_m:.3} m"),
         })?;
+    s.other_equilibria = other_equilibria;
     Ok((s, u))
+}
+
+/// Path samples a measured profile's length lookups start from.
+const FOLD_SAMPLES: usize = 32;
+
+/// The released length along the ascent path, sampled for a measured profile's lookups: a jet
+/// can fold the path (L falling back as H rises), and the equilibrium that paying out tether
+/// from the ground reaches is the *first* root of L(u) = l. `FOLD_SAMPLES` + 1 even steps of u,
+/// and where L falls between two samples the peak before the fall (which can rise above a
+/// length between samples: a narrow fold), found by a 1-D maximiser.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct PathSamples(Vec<(f64, f64)>);
+
+impl PathSamples {
+    /// Sample `length_at` (L(u), the reach's L_max where a march has no equilibrium) on
+    /// [`u_lo`, 1].
+    pub(crate) fn scan(length_at: &impl Fn(f64) -> Result<f64>, u_lo: f64) -> Result<Self> {
+        let at = |k: usize| u_lo + (1.0 - u_lo) * k as f64 / FOLD_SAMPLES as f64;
+        let mut points: Vec<(f64, f64)> = vec![(u_lo, length_at(u_lo)?)];
+        let mut last_two = [f64::NAN, points[0].1];
+        for k in 1..=FOLD_SAMPLES {
+            let lk = length_at(at(k))?;
+            if k >= 2 && lk < last_two[1] && last_two[1] >= last_two[0] {
+                // L fell between samples k−1 and k after rising: its peak is in (u_{k−2}, u_k)
+                let peak = crate::numerics::minimise::brent(
+                    |u| length_at(u).map(|v| -v),
+                    at(k - 2),
+                    at(k),
+                    1e-9,
+                    100,
+                )
+                .map_err(|e| e.into_error("the peak of a folded ascent path"))?;
+                let i = points.partition_point(|p| p.0 < peak.x);
+                if points.get(i).is_none_or(|p| p.0 != peak.x) {
+                    points.insert(i, (peak.x, -peak.value));
+                }
+            }
+            points.push((at(k), lk));
+            last_two = [last_two[1], lk];
+        }
+        Ok(Self(points))
+    }
+
+    /// The bracket [a, b] in u of the first root of L(u) = `length_m` (None if the samples
+    /// never reach it), and whether L falls below the length again above it (other equilibria).
+    pub(crate) fn bracket(&self, length_m: f64) -> Option<(f64, f64, bool)> {
+        let p = &self.0;
+        let i = (1..p.len()).find(|&i| p[i - 1].1 < length_m && p[i].1 >= length_m)?;
+        let others = p[i..].iter().any(|q| q.1 < length_m);
+        Some((p[i - 1].0, p[i].0, others))
+    }
 }
 
 /// The state of a balloon on more tether than it can lift (L > L_max): the **grounded**
@@ -436,6 +521,27 @@ mod tests {
     use super::*;
     use crate::config::Config;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn the_first_crossing_of_a_folded_path_is_found_even_between_samples() {
+        // L(u) = 10 u plus a narrow bump (peak 10 + 20 at u = 0.2, width 0.01) that no sample
+        // of 1/32 steps lands on: L = 15 is first reached on the bump's rising side.
+        let length =
+            |u: f64| -> Result<f64> { Ok(10.0 * u + 20.0 * (-((u - 0.2) / 0.01).powi(2)).exp()) };
+        let s = PathSamples::scan(&length, 0.0).unwrap();
+        let (a, b, others) = s.bracket(15.0).unwrap();
+        assert!(a > 0.15 && a < 0.2 && b < 0.201, "[{a}, {b}]");
+        assert!(others, "L is below 15 again after the bump");
+        let root = root::brent(|u| length(u).map(|v| v - 15.0), a, b, 1e-12, 200)
+            .unwrap()
+            .x;
+        assert_relative_eq!(length(root).unwrap(), 15.0, epsilon = 1e-9);
+        assert!(root < 0.2);
+        // above the bump's top (22) no length is reached; below the bump's foot only once
+        assert_eq!(s.bracket(25.0), None);
+        let (a, b, others) = s.bracket(1.5).unwrap();
+        assert!(!others && a >= 0.125 && b <= 0.15625, "[{a}, {b}] {others}");
+    }
 
     #[test]
     fn continuous_maximum_is_where_the_tether_meets_the_ground_tangentially() {

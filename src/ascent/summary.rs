@@ -44,6 +44,10 @@ pub struct ProfileSummary {
     /// The measured wind profile, when the wind is one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub wind_profile: Option<WindRecord>,
+    /// Other equilibria exist at this length (a jet folds the ascent path); this is the one
+    /// reached by paying out tether from the ground. Absent when false.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub multiple_equilibria: bool,
 }
 
 /// One tether node of a profile (the CSV/JSON `nodes` row).
@@ -84,6 +88,7 @@ impl ProfileSummary {
             method,
             model: model.options.profile.name(),
             wind_profile: config.wind.record(),
+            multiple_equilibria: solution.other_equilibria,
         }
     }
 }

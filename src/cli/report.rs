@@ -118,6 +118,13 @@ impl Display for AscentReport<'_> {
             s.marches,
             s.evaluations
         )?;
+        for [from, to] in &s.multiple_equilibria_m {
+            writeln!(
+                out,
+                "  fold: from L = {from:.1} m to {to:.1} m the path has several equilibria (a jet); \
+                 paid out from the ground the balloon stays on the lower branch up to {to:.1} m"
+            )?;
+        }
         wind_source(out, s.wind_profile.as_ref())?;
         above_profile(out, s.max_altitude_m, self.2)?;
         if let Some(path) = self.1 {
@@ -188,6 +195,13 @@ impl Display for ProfileReport<'_> {
             m.net_lift_n, m.balloon_drag_n
         )?;
         writeln!(out, "  nodes: {}", self.nodes)?;
+        if m.multiple_equilibria {
+            writeln!(
+                out,
+                "  several equilibria at this length (a jet folds the ascent path): this is \
+                 the one reached by paying out tether from the ground"
+            )?;
+        }
         wind_source(out, m.wind_profile.as_ref())?;
         above_profile(out, m.altitude_m, self.wind_top)?;
         if let Some(path) = self.written {
@@ -369,6 +383,20 @@ impl Display for EnvelopeReport<'_> {
         }
         for r in self.rows.iter().filter(|r| r.status.len() > 9) {
             writeln!(out, "  at {} m/s: {}", r.wind_speed_m_per_s, r.status)?;
+        }
+        let folded: Vec<String> = self
+            .rows
+            .iter()
+            .filter(|r| r.multiple_equilibria)
+            .map(|r| format!("{}", r.wind_speed_m_per_s))
+            .collect();
+        if !folded.is_empty() {
+            writeln!(
+                out,
+                "  several equilibria at this length at {} m/s (a jet folds the ascent path): \
+                 each row is the one reached by paying out tether from the ground",
+                folded.join(", ")
+            )?;
         }
         match self.worst {
             Some(w) => {
