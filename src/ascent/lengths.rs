@@ -13,7 +13,7 @@ use crate::model::Model;
 use crate::numerics::root;
 use crate::tether::{March, TetherSolution};
 
-use super::{march, path_altitude, PathSamples, Reach};
+use super::{march, path_altitude, Reach};
 
 /// Tolerance of the root in u, as in [`super::at_length`].
 const U_TOLERANCE: f64 = 1e-13;
@@ -25,23 +25,9 @@ pub fn at_lengths(model: &Model, reach: &Reach, lengths_m: &[f64]) -> Vec<Result
     let top = &reach.top;
     // solved (l, u) pairs so far, for the prediction; L(0) = 0 and L(1) = L_max bound it
     let mut solved: Vec<(f64, f64)> = vec![(0.0, 0.0)];
-    let length_at = |u: f64| -> Result<f64> {
-        let h = path_altitude(lo, top.max_altitude_m, u);
-        Ok(match march(model, reach.method, h, false, 0.0)? {
-            March::Grounded(s) => s.continuous_length_m,
-            March::Infeasible(_) => top.max_length_m,
-        })
-    };
     // a measured profile's jet can fold the path: each length's root is then the first one,
-    // the branch that paying out tether from the ground reaches
-    let samples = if model.tether_wind.table.is_some() {
-        match PathSamples::scan(&length_at, 0.0) {
-            Ok(s) => Some(s),
-            Err(e) => return lengths_m.iter().map(|_| Err(e.clone())).collect(),
-        }
-    } else {
-        None
-    };
+    // the branch that paying out tether from the ground reaches (from the reach's samples)
+    let samples = reach.samples.as_ref();
     lengths_m
         .iter()
         .map(|&l| {
@@ -58,8 +44,8 @@ pub fn at_lengths(model: &Model, reach: &Reach, lengths_m: &[f64]) -> Vec<Result
             let mut u_lo = solved.last().map_or(0.0, |p| p.1);
             let mut u_hi = 1.0;
             let mut others = false;
-            if let Some((a, b, o)) = samples.as_ref().and_then(|s| s.bracket(l)) {
-                (u_lo, u_hi, others) = (a, b, o);
+            if let Some((a, b, o)) = samples.and_then(|s| s.bracket(l)) {
+                (u_lo, u_hi, others) = (u_lo.max(a), b, o);
             }
             let at = |u: f64| -> Result<(f64, Option<TetherSolution>)> {
                 let h = path_altitude(lo, top.max_altitude_m, u);

@@ -298,6 +298,9 @@ pub struct Reach {
     pub top_solution: TetherSolution,
     /// Largest continuous length [m].
     pub reach_m: f64,
+    /// For a measured profile, the released length along the path, for the length lookups'
+    /// first crossings (a jet can fold the path).
+    pub(crate) samples: Option<PathSamples>,
 }
 
 /// The reach of the design with `method` (checks that it flies): H_max as the root of φ (see
@@ -309,12 +312,13 @@ pub struct Reach {
 /// [`Error::BalloonTooSmall`], [`Error::TetherTooHeavy`], or a solver failure.
 pub fn reach(model: &Model, method: Method, max_altitude_hint_m: Option<f64>) -> Result<Reach> {
     check_flies(model)?;
-    let (top, top_solution) = top_by_root(model, method, max_altitude_hint_m)?;
+    let (top, top_solution, samples) = top_by_root(model, method, max_altitude_hint_m)?;
     Ok(Reach {
         method,
         reach_m: top_solution.continuous_length_m,
         top,
         top_solution,
+        samples,
     })
 }
 
@@ -354,11 +358,13 @@ pub fn at_length(
             })
         };
         let (mut a, mut b) = (u_lo.clamp(0.0, 1.0), 1.0);
-        if model.tether_wind.table.is_some() {
-            let samples = PathSamples::scan(&|u| f(u).map(|r| r + length_m), a)?;
-            if let Some(found) = samples.bracket(length_m) {
-                (a, b, other_equilibria) = found;
-            }
+        let found = match &reach.samples {
+            Some(s) if a == 0.0 => s.bracket(length_m),
+            Some(_) => PathSamples::scan(&|u| f(u).map(|r| r + length_m), a)?.bracket(length_m),
+            None => None,
+        };
+        if let Some(found) = found {
+            (a, b, other_equilibria) = found;
         }
         root::brent(f, a, b, 1e-13, 200)
             .map_err(|e| e.into_error(&format!("altitude for tether_length_m = {length_m}")))?
@@ -397,28 +403,41 @@ impl PathSamples {
     /// Sample `length_at` (L(u), the reach's L_max where a march has no equilibrium) on
     /// [`u_lo`, 1].
     pub(crate) fn scan(length_at: &impl Fn(f64) -> Result<f64>, u_lo: f64) -> Result<Self> {
-        let at = |k: usize| u_lo + (1.0 - u_lo) * k as f64 / FOLD_SAMPLES as f64;
-        let mut points: Vec<(f64, f64)> = vec![(u_lo, length_at(u_lo)?)];
-        let mut last_two = [f64::NAN, points[0].1];
-        for k in 1..=FOLD_SAMPLES {
-            let lk = length_at(at(k))?;
-            if k >= 2 && lk < last_two[1] && last_two[1] >= last_two[0] {
-                // L fell between samples k−1 and k after rising: its peak is in (u_{k−2}, u_k)
+        let points = (0..=FOLD_SAMPLES)
+            .map(|k| {
+                let u = u_lo + (1.0 - u_lo) * k as f64 / FOLD_SAMPLES as f64;
+                Ok((u, length_at(u)?))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Self::refine(points, length_at)
+    }
+
+    /// The samples `points` ((u, L), ascending in u) with the peak inside every fall of L
+    /// between them added, found on `length_at`.
+    pub(crate) fn refine(
+        mut points: Vec<(f64, f64)>,
+        length_at: &impl Fn(f64) -> Result<f64>,
+    ) -> Result<Self> {
+        let mut k = 2;
+        while k < points.len() {
+            let (a, b, c) = (points[k - 2], points[k - 1], points[k]);
+            if c.1 < b.1 && b.1 >= a.1 {
+                // L fell between b and c after rising: its peak is in (a, c)
                 let peak = crate::numerics::minimise::brent(
                     |u| length_at(u).map(|v| -v),
-                    at(k - 2),
-                    at(k),
+                    a.0,
+                    c.0,
                     1e-9,
                     100,
                 )
                 .map_err(|e| e.into_error("the peak of a folded ascent path"))?;
                 let i = points.partition_point(|p| p.0 < peak.x);
-                if points.get(i).is_none_or(|p| p.0 != peak.x) {
+                if points.get(i).is_none_or(|p| p.0 != peak.x) && -peak.value > b.1 {
                     points.insert(i, (peak.x, -peak.value));
+                    k += 1;
                 }
             }
-            points.push((at(k), lk));
-            last_two = [last_two[1], lk];
+            k += 1;
         }
         Ok(Self(points))
     }

@@ -68,7 +68,7 @@ pub(super) fn path_altitude(lo: f64, top: f64, u: f64) -> f64 {
 }
 
 pub(super) fn continuous_ascent(model: &Model) -> Result<PathResult> {
-    let (top, top_solution) = top_by_root(model, Method::Continuous, None)?;
+    let (top, top_solution, _) = top_by_root(model, Method::Continuous, None)?;
     let lo = 0.5 * model.diameter_m();
     let tol = model.config.numerics.path_tolerance_m;
     let mut marches = top.marches;

@@ -8,11 +8,9 @@ use crate::numerics::recent::Recent;
 use crate::numerics::{root, SolveError};
 use crate::tether::{Infeasible, March, Method, TetherSolution};
 
-use super::{ceiling_m, march, too_heavy, AscentLimit, MaxAltitude};
-
-/// Altitudes between the ground and a root of φ at which a measured profile's H_max is checked
-/// for a lower root (a fold of the ascent path).
-const FOLD_SAMPLES: usize = 32;
+use super::{
+    ceiling_m, march, path_altitude, too_heavy, AscentLimit, MaxAltitude, PathSamples, FOLD_SAMPLES,
+};
 
 /// Signed squared anchor force φ(H) (see the module doc) with the march it came from.
 fn anchor_force_signed(model: &Model, method: Method, altitude_m: f64) -> Result<(f64, March)> {
@@ -38,12 +36,13 @@ fn anchor_force_signed(model: &Model, method: Method, altitude_m: f64) -> Result
 /// H_max as the root of φ with the grounded solution there, for either method; started from a
 /// bracket around `hint_m` (an estimate of H_max, e.g. interpolated between database columns)
 /// when given: a good hint halves the marches; a poor one only costs the few marches that find
-/// it wanting.
+/// it wanting. For a measured profile also the released length along the path
+/// ([`PathSamples`]), from the marches that checked for a lower root.
 pub(super) fn top_by_root(
     model: &Model,
     method: Method,
     hint_m: Option<f64>,
-) -> Result<(MaxAltitude, TetherSolution)> {
+) -> Result<(MaxAltitude, TetherSolution, Option<PathSamples>)> {
     let lo = 0.5 * model.diameter_m();
     let ceiling = ceiling_m(model);
     // With wind the anchor force is smaller than without, so the no-wind root (inextensible)
@@ -83,27 +82,70 @@ pub(super) fn top_by_root(
     // A measured profile's jet can fold the ascent path: the tether meets the ground at a
     // first altitude, has no equilibrium above it for a while, and has one again higher up.
     // Paying out tether from the ground the balloon stops at the first, so H_max is the
-    // lowest root: look for a sign change below the one found (every 1/33 of the way up) and
-    // take the lowest. (The power law does not fold.)
-    if model.tether_wind.table.is_some() {
-        'lower: loop {
-            for k in 1..=FOLD_SAMPLES {
-                let h = lo + (root_m - lo) * k as f64 / (FOLD_SAMPLES + 1) as f64;
-                if phi(h)? <= 0.0 {
-                    (root_m, limit) = (brent(lo + 1e-9, h)?, AscentLimit::TetherOnGround);
-                    continue 'lower;
+    // lowest root: look for a sign change below the one found, at the path's altitudes
+    // H(u_k), u_k = k/32 (the same marches give the released lengths that the reach keeps for
+    // its length lookups, [`PathSamples`]), and take the lowest. (The power law does not fold.)
+    let table = model.tether_wind.table.is_some();
+    let (top, points) = loop {
+        let top = highest_feasible(&at, root_m)?;
+        if !table {
+            break (top, None);
+        }
+        let mut points = vec![(0.0, 0.0)]; // u = 0: the balloon on the ground, no tether out
+        let mut lower = None;
+        for k in 1..FOLD_SAMPLES {
+            let u = k as f64 / FOLD_SAMPLES as f64;
+            let h = path_altitude(lo, top.altitude_m, u);
+            match at(h)? {
+                (_, March::Grounded(s)) => points.push((u, s.continuous_length_m)),
+                _ => {
+                    lower = Some(h);
+                    break;
                 }
             }
-            break;
         }
-    }
-    // The root is known to ~1e-9 m and may sit just beyond ground contact: take the highest
-    // feasible altitude next to it, so that every altitude below H_max has an equilibrium.
+        match lower {
+            Some(h) => (root_m, limit) = (brent(lo + 1e-9, h)?, AscentLimit::TetherOnGround),
+            None => {
+                points.push((1.0, top.continuous_length_m));
+                break (top, Some(points));
+            }
+        }
+    };
+    let max = MaxAltitude {
+        max_altitude_m: top.altitude_m,
+        max_length_m: top.released_length_m,
+        drift_at_max_length_m: top.drift_m,
+        limit,
+        marches: seen.evaluations() as usize,
+    };
+    let samples = match points {
+        Some(points) => {
+            let length_at = |u: f64| -> Result<f64> {
+                let h = path_altitude(lo, top.altitude_m, u);
+                Ok(match at(h)?.1 {
+                    March::Grounded(s) => s.continuous_length_m,
+                    March::Infeasible(_) => top.continuous_length_m,
+                })
+            };
+            Some(PathSamples::refine(points, &length_at)?)
+        }
+        None => None,
+    };
+    Ok((max, top, samples))
+}
+
+/// The highest feasible altitude next to a root of φ (known to ~1e-9 m, it may sit just
+/// beyond ground contact), so that every altitude below H_max has an equilibrium.
+fn highest_feasible(
+    at: &impl Fn(f64) -> Result<(f64, March)>,
+    root_m: f64,
+) -> Result<TetherSolution> {
     let mut h = root_m;
     let mut backoff = 1e-9;
-    let top = loop {
+    loop {
         match at(h)?.1 {
-            March::Grounded(s) => break s,
+            March::Grounded(s) => return Ok(s),
             March::Infeasible(i) if backoff > 1e-3 => {
                 return Err(Error::NoConvergence {
                     what: "maximum altitude".into(),
@@ -117,13 +159,5 @@ pub(super) fn top_by_root(
                 backoff *= 4.0;
             }
         }
-    };
-    let max = MaxAltitude {
-        max_altitude_m: top.altitude_m,
-        max_length_m: top.released_length_m,
-        drift_at_max_length_m: top.drift_m,
-        limit,
-        marches: seen.evaluations() as usize,
-    };
-    Ok((max, top))
+    }
 }
