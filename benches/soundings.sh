@@ -18,7 +18,7 @@ for f in "$dir"/*; do
   case "$f" in *.md) continue ;; esac
   files+=("$f")
 done
-printf '%-28s %10s %7s %8s %10s %10s %10s\n' profile "build s" failed ratio "ascent s" ratio "design s"
+printf '%-28s %10s %7s %8s %10s %10s %10s %6s\n' profile "build s" failed ratio "ascent s" ratio "design s" ratio
 for what in power "${files[@]}"; do
   if [ "$what" = power ]; then wind=(); name="power law"; else wind=(--wind-profile "$what"); name=$(basename "$what"); fi
   b=$(secs "$bin" build "${wind[@]}" --out "$out/db.parquet")

@@ -68,7 +68,7 @@ pub fn at_lengths(model: &Model, reach: &Reach, lengths_m: &[f64]) -> Vec<Result
             .ok_or_else(|| Error::NoConvergence {
                 what: format!("profile at tether_length_m = {l}"),
                 detail: format!(
-                    "no equilibrium at H = {} m",
+                    "no equilibrium at H = {:.3} m",
                     path_altitude(lo, top.max_altitude_m, u)
                 ),
             })

@@ -52,7 +52,7 @@ impl<'a> Engine<'a> {
             .map_err(|e| e.into_error("drift root in H"))?;
         let s = line.at(r.x)?.ok_or_else(|| Error::NoConvergence {
             what: "drift query".into(),
-            detail: format!("no equilibrium at H = {} m", r.x),
+            detail: format!("no equilibrium at H = {:.3} m", r.x),
         })?;
         Ok((
             Status::Exact,
