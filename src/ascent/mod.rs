@@ -423,18 +423,24 @@ impl PathSamples {
             let (a, b, c) = (points[k - 2], points[k - 1], points[k]);
             if c.1 < b.1 && b.1 >= a.1 {
                 // L fell between b and c after rising: its peak is in (a, c)
-                let peak = crate::numerics::minimise::brent(
+                // (a maximiser that does not converge leaves the samples as they are: the
+                // sample b is then the peak; a march's own error, e.g. a stop, is passed on)
+                match crate::numerics::minimise::brent(
                     |u| length_at(u).map(|v| -v),
                     a.0,
                     c.0,
                     1e-9,
                     100,
-                )
-                .map_err(|e| e.into_error("the peak of a folded ascent path"))?;
-                let i = points.partition_point(|p| p.0 < peak.x);
-                if points.get(i).is_none_or(|p| p.0 != peak.x) && -peak.value > b.1 {
-                    points.insert(i, (peak.x, -peak.value));
-                    k += 1;
+                ) {
+                    Ok(peak) => {
+                        let i = points.partition_point(|p| p.0 < peak.x);
+                        if points.get(i).is_none_or(|p| p.0 != peak.x) && -peak.value > b.1 {
+                            points.insert(i, (peak.x, -peak.value));
+                            k += 1;
+                        }
+                    }
+                    Err(crate::numerics::SolveError::Function(e)) => return Err(e),
+                    Err(_) => {}
                 }
             }
             k += 1;

@@ -112,13 +112,6 @@ pub(super) fn top_by_root(
             }
         }
     };
-    let max = MaxAltitude {
-        max_altitude_m: top.altitude_m,
-        max_length_m: top.released_length_m,
-        drift_at_max_length_m: top.drift_m,
-        limit,
-        marches: seen.evaluations() as usize,
-    };
     let samples = match points {
         Some(points) => {
             let length_at = |u: f64| -> Result<f64> {
@@ -131,6 +124,13 @@ pub(super) fn top_by_root(
             Some(PathSamples::refine(points, &length_at)?)
         }
         None => None,
+    };
+    let max = MaxAltitude {
+        max_altitude_m: top.altitude_m,
+        max_length_m: top.released_length_m,
+        drift_at_max_length_m: top.drift_m,
+        limit,
+        marches: seen.evaluations() as usize,
     };
     Ok((max, top, samples))
 }
