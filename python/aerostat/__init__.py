@@ -56,7 +56,7 @@ if TYPE_CHECKING:  # pragma: no cover
         wind_speed_m_per_s: float
         reference_height_m: float
         shear_exponent: float
-        wind_profile: Union[str, "os.PathLike[str]"]
+        wind_profile: Union[str, "os.PathLike[str]", Any]
         wind_format: str
         ground_altitude_m: float
         segment_length_m: float
@@ -103,7 +103,8 @@ DESIGN_DOC = """
         wind_profile: a measured wind profile, replacing the power law: a CSV with columns
             height_m,speed_m_per_s[,direction_deg] (heights above ground; linear between
             points), a University of Wyoming TEXT:LIST or an SPC/SHARPpy %RAW% sounding (heights
-            above sea level, knots; the station elevation becomes the ground altitude).
+            above sea level, knots; the station elevation becomes the ground altitude); or a
+            pandas / polars DataFrame with the CSV's columns.
         wind_format: "csv", "wyoming" or "spc" (default: detected from the file's content).
         ground_altitude_m: ground altitude above sea level [m] (0).
         segment_length_m: segment length K of the segment method [m] (0.1).
@@ -312,8 +313,43 @@ def _whole(v: Any, name: str) -> int:
     return int(v)
 
 
+_FRAMES: Optional[str] = None  # a folder for wind profiles given as data frames
+
+
+def _profile_file(frame: Any) -> str:
+    """A pandas or polars data frame (columns height_m, speed_m_per_s[, direction_deg]) as a CSV
+    file that the CLI's reader reads, named by a checksum of its content: the same reader and
+    checks as a file (the record names the file and its checksum)."""
+    global _FRAMES
+    if hasattr(frame, "write_csv"):  # polars
+        text = frame.write_csv()
+    else:  # pandas
+        text = frame.to_csv(index=False)
+    if _FRAMES is None:
+        import atexit
+        import shutil
+        import tempfile
+
+        _FRAMES = tempfile.mkdtemp(prefix="aerostat-profiles-")
+        atexit.register(shutil.rmtree, _FRAMES, True)
+    import hashlib
+
+    path = os.path.join(_FRAMES, "frame-" + hashlib.sha256(text.encode()).hexdigest()[:16] + ".csv")
+    if not os.path.exists(path):
+        from pathlib import Path  # (this module's `open` is the database's)
+
+        Path(path + ".part").write_text(text, encoding="utf-8")
+        os.replace(path + ".part", path)
+    return path
+
+
 def _design(design: Mapping[str, Any]) -> Dict[str, Any]:
-    return {k: (os.fspath(v) if k in ("config", "wind_profile") and v is not None else v) for k, v in design.items()}
+    def value(k: str, v: Any) -> Any:
+        if k == "wind_profile" and v is not None and (hasattr(v, "to_csv") or hasattr(v, "write_csv")):
+            return _profile_file(v)
+        return os.fspath(v) if k in ("config", "wind_profile") and v is not None else v
+
+    return {k: value(k, v) for k, v in design.items()}
 
 
 def _document(fn: Callable[..., Any], doc_extra: str = DESIGN_DOC) -> Callable[..., Any]:

@@ -144,3 +144,19 @@ def test_design(cli_json, wind_db):
 def test_query_in_a_wind_axis_database(cli_json, wind_db):
     r = aerostat.open(wind_db).query(drift_m=3000, altitude_m=3000, wind_speed_m_per_s=3)
     assert_same(r.to_dict(), cli_json("query", "--db", str(wind_db), "--x-m", "3000", "--h-m", "3000", "--wind-speed-m-per-s", "3"))
+
+
+def test_a_wind_profile_data_frame_is_the_same_as_its_file(tmp_path):
+    import pandas as pd
+    import polars as pl
+
+    rows = {"height_m": [0.0, 150.0, 800.0, 3000.0], "speed_m_per_s": [2.0, 5.5, 7.0, 11.0]}
+    path = tmp_path / "w.csv"
+    pd.DataFrame(rows).to_csv(path, index=False)
+    by_file = aerostat.ascent(wind_profile=path)
+    for frame in (pd.DataFrame(rows), pl.DataFrame(rows)):
+        by_frame = aerostat.ascent(wind_profile=frame)
+        assert by_frame.summary["max_altitude_m"] == by_file.summary["max_altitude_m"]
+        assert by_frame.summary["wind_profile"]["speeds_m_per_s"] == rows["speed_m_per_s"]
+    with pytest.raises(ValueError, match="no column height_m"):
+        aerostat.ascent(wind_profile=pd.DataFrame({"h": [0.0, 1.0], "speed_m_per_s": [1.0, 2.0]}))
