@@ -327,3 +327,65 @@ fn a_jet_that_folds_the_path_is_reported_and_answered_on_the_ascents_branch() {
         p["summary"]
     );
 }
+
+#[test]
+fn how_a_profile_was_read_is_not_a_parameter_of_the_database() {
+    // a database built from the Wyoming page answers a query given the same levels as a CSV
+    // (another file, format and checksum; the same points and ground), and a power-law
+    // database a query that names a format it does not use
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.parquet");
+    let wyoming = fixture("sounding-wyoming.html");
+    let build = Command::cargo_bin("aerostat")
+        .unwrap()
+        .args([
+            "build",
+            "--d-min-m",
+            "5",
+            "--d-max-m",
+            "6",
+            "--length-samples",
+            "11",
+        ])
+        .arg("--wind-profile")
+        .arg(&wyoming)
+        .arg("-o")
+        .arg(&db)
+        .output()
+        .unwrap();
+    assert!(
+        build.status.success(),
+        "{}",
+        String::from_utf8_lossy(&build.stderr)
+    );
+    let query = |extra: &[&str]| {
+        Command::cargo_bin("aerostat")
+            .unwrap()
+            .args(["query", "--x-m", "300", "--h-m", "500", "--db"])
+            .arg(&db)
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let by_hand = fixture("sounding-expected.csv");
+    let same = query(&[
+        "--wind-profile",
+        by_hand.to_str().unwrap(),
+        "--ground-altitude-m",
+        "300",
+    ]);
+    assert_ne!(
+        same.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&same.stderr)
+    );
+    // another ground is another wind: refused, naming it
+    let other = query(&["--wind-profile", by_hand.to_str().unwrap()]);
+    assert_eq!(other.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&other.stderr).contains("site.ground_altitude_m"),
+        "{}",
+        String::from_utf8_lossy(&other.stderr)
+    );
+}

@@ -335,8 +335,14 @@ pub fn check_matches(table: &DesignTable, config: &Config, path: &Path) -> Resul
     let diffs: Vec<String> = parameter_differences(&table.meta.parameters, config)
         .into_iter()
         .filter(|d| !d.starts_with("balloon.diameter_m "))
-        // a measured wind is its points: the file they came from may be named another way
-        .filter(|d| !d.starts_with("wind.profile_file "))
+        // a measured wind is its points: the file they came from may be named another way,
+        // be in another format, or have another checksum (a Wyoming page and the CSV of its
+        // levels are the same wind)
+        .filter(|d| {
+            !(d.starts_with("wind.profile_file ")
+                || d.starts_with("wind.profile_format ")
+                || d.starts_with("wind.source."))
+        })
         .collect();
     if diffs.is_empty() {
         Ok(())

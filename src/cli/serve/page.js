@@ -9,7 +9,7 @@
 const GROUPS = [
   ["Balloon", ["diameter_m", "envelope_mass_kg", "payload_mass_kg"]],
   ["Tether", ["tether_diameter_m", "tether_density_kg_per_m3", "elastic_modulus_pa", "failure_strength_pa"]],
-  ["Wind (power law) and site", ["wind_speed_m_per_s", "reference_height_m", "shear_exponent", "ground_altitude_m"]],
+  ["Wind (power law) and site", ["wind_speed_m_per_s", "reference_height_m", "shear_exponent", "ground_altitude_m", "wind_format"]],
   ["Model", ["model", "method"]],
 ];
 /** The flags of the database: everything but the diameter (the database sweeps it). */
@@ -84,12 +84,19 @@ function field(f) {
   let input;
   if (f.choices.length) {
     input = document.createElement("select");
+    if (f.default == null) {
+      // no default (e.g. --wind-format: detected from the file): not sent unless chosen
+      const o = document.createElement("option");
+      o.value = "";
+      o.textContent = "(default)";
+      input.append(o);
+    }
     for (const c of f.choices) {
       const o = document.createElement("option");
       o.value = o.textContent = c;
       input.append(o);
     }
-    input.value = f.default || f.choices[0];
+    input.value = f.default ?? "";
   } else {
     input = document.createElement("input");
     input.type = "text";
