@@ -160,6 +160,11 @@ impl WindTable {
         v[k - 1] + w * (v[k] - v[k - 1])
     }
 
+    /// The heights of the profile's points [m above ground], where its slope changes.
+    pub fn heights_m(&self) -> &[f64] {
+        &self.heights_m
+    }
+
     /// The highest point of the profile [m above ground]: above it the wind is its speed there.
     pub fn top_m(&self) -> f64 {
         self.heights_m.last().copied().unwrap_or(0.0)
@@ -212,6 +217,12 @@ impl WindProfile {
             .map_or((f64::NEG_INFINITY, f64::INFINITY), |t| {
                 t.piece_bounds_m(piece)
             })
+    }
+
+    /// The heights where a measured profile's slope changes [m above ground] (its points);
+    /// none for the power law, smooth above its floor.
+    pub fn levels_m(&self) -> &[f64] {
+        self.table.as_ref().map_or(&[], |t| t.heights_m())
     }
 
     /// [`Self::speed_m_per_s`] on piece `piece` of a measured profile, extended past its ends

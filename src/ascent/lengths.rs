@@ -5,6 +5,13 @@
 //! they stall; the march at the root is kept, not redone. A smooth L(u) makes the prediction
 //! good to a small part of the spacing, so a length costs about 2 marches instead of the ~11
 //! of a cold Brent search on [u_prev, 1].
+//!
+//! A measured profile's L(u) is smooth only between its levels: where the balloon passes one,
+//! the wind's slope at the balloon jumps and so does L's. A cubic through the lengths below a
+//! level predicts the next one beyond it with the old slope (metres off, 3–4 marches where 1–2
+//! do), so there each prediction keeps to the piece that holds the length, from the reach's
+//! fold samples and the lengths solved in that piece, the piece's lower end extrapolated from
+//! the one below ([`predict_on_pieces`]).
 
 use std::cell::RefCell;
 
@@ -28,6 +35,10 @@ pub fn at_lengths(model: &Model, reach: &Reach, lengths_m: &[f64]) -> Vec<Result
     // a measured profile's jet can fold the path: each length's root is then the first one,
     // the branch that paying out tether from the ground reaches (from the reach's samples)
     let samples = reach.samples.as_ref();
+    // a measured profile's levels kink L(u) where the balloon passes them: predictions keep
+    // to one piece, from the samples and solved lengths in it
+    let kinks = kinks(model, lo, top.max_altitude_m);
+    let mut known: Vec<(f64, f64)> = samples.map_or_else(Vec::new, |s| s.points().to_vec());
     lengths_m
         .iter()
         .map(|&l| {
@@ -57,10 +68,20 @@ pub fn at_lengths(model: &Model, reach: &Reach, lengths_m: &[f64]) -> Vec<Result
             let (u, s) = if l == 0.0 {
                 (0.0, at(0.0)?.1)
             } else {
-                let (guess, slope) = predict(&solved, l, top.max_length_m);
+                let u_prev = solved.last().map_or(0.0, |p| p.1);
+                let (guess, slope) = (!kinks.is_empty())
+                    .then(|| predict_on_pieces(&kinks, &known, l, u_prev))
+                    .flatten()
+                    .unwrap_or_else(|| predict(&solved, l, top.max_length_m));
                 solve(&at, l, guess.clamp(u_lo, u_hi), slope, (u_lo, u_hi))?
             };
             solved.push((l, u));
+            if !kinks.is_empty() {
+                let i = known.partition_point(|p| p.0 < u);
+                if known.get(i).is_none_or(|p| p.0 != u) {
+                    known.insert(i, (u, l));
+                }
+            }
             s.map(|s| TetherSolution {
                 other_equilibria: others,
                 ..s
@@ -74,6 +95,88 @@ pub fn at_lengths(model: &Model, reach: &Reach, lengths_m: &[f64]) -> Vec<Result
             })
         })
         .collect()
+}
+
+/// The path parameters u where the balloon's centre passes a level of a measured profile
+/// between the ground (`lo`, D/2) and H_max (`top_m`), ascending: the wind's slope there
+/// changes, and so does L(u)'s. None for the power law.
+fn kinks(model: &Model, lo: f64, top_m: f64) -> Vec<f64> {
+    model
+        .balloon_wind
+        .levels_m()
+        .iter()
+        .filter(|&&h| h > lo && h < top_m)
+        .map(|&h| 1.0 - (1.0 - (h - lo) / (top_m - lo)).max(0.0).sqrt())
+        .collect()
+}
+
+/// u at length `l` and du/dl there on the smooth piece of L(u) that holds it, from `known`
+/// (u, L) points (ascending in u; the reach's samples and the lengths solved so far) and the
+/// `kinks` between pieces: from the piece of `u_prev` (the last solved length's), each
+/// piece's upper end L(u_k) is extrapolated (cubic in u through its four points nearest the
+/// kink); past it the next piece starts from that end. Inside the piece, cubic inverse
+/// interpolation through the four points nearest `l`. None where a piece has fewer than two
+/// points or L does not rise through them (a fold): [`predict`] then, across kinks.
+fn predict_on_pieces(
+    kinks: &[f64],
+    known: &[(f64, f64)],
+    l: f64,
+    u_prev: f64,
+) -> Option<(f64, f64)> {
+    let mut p = kinks.partition_point(|&k| k <= u_prev);
+    let mut start: Option<(f64, f64)> = None;
+    while p <= kinks.len() {
+        let a = if p == 0 { 0.0 } else { kinks[p - 1] };
+        let b = kinks.get(p).copied().unwrap_or(1.0);
+        let mut pts: Vec<(f64, f64)> = start.into_iter().collect();
+        pts.extend(
+            known
+                .iter()
+                .filter(|q| q.0 >= a && q.0 <= b && start.is_none_or(|s| q.0 > s.0)),
+        );
+        if pts.len() < 2 || pts.windows(2).any(|w| w[1].1 <= w[0].1 || w[1].0 <= w[0].0) {
+            return None;
+        }
+        if p < kinks.len() {
+            let i = pts.len().saturating_sub(4);
+            let end = lagrange(&pts[i..], b);
+            if !end.0.is_finite() {
+                return None;
+            }
+            if l > end.0 {
+                start = Some((b, end.0));
+                p += 1;
+                continue;
+            }
+        }
+        let flipped: Vec<(f64, f64)> = pts.iter().map(|&(u, v)| (v, u)).collect();
+        let i = flipped
+            .partition_point(|q| q.0 < l)
+            .saturating_sub(2)
+            .min(flipped.len().saturating_sub(4));
+        let (u, slope) = lagrange(&flipped[i..(i + 4).min(flipped.len())], l);
+        return (u.is_finite() && slope.is_finite() && slope > 0.0)
+            .then_some((u.clamp(a, b), slope));
+    }
+    None
+}
+
+/// The Lagrange polynomial through `pts` (x, y) (distinct x) at `x`, and its derivative.
+fn lagrange(pts: &[(f64, f64)], x: f64) -> (f64, f64) {
+    let (mut y, mut dy) = (0.0, 0.0);
+    for (i, &(xi, yi)) in pts.iter().enumerate() {
+        let (mut w, mut dw) = (1.0, 0.0);
+        for (j, &(xj, _)) in pts.iter().enumerate() {
+            if i != j {
+                let f = (x - xj) / (xi - xj);
+                dw = dw * f + w / (xi - xj);
+                w *= f;
+            }
+        }
+        y += w * yi;
+        dy += dw * yi;
+    }
+    (y, dy)
 }
 
 /// u at length `l` and du/dl there, by inverse interpolation (cubic) through the last four
@@ -217,9 +320,20 @@ mod tests {
 
     #[test]
     fn lengths_solved_together_equal_each_solved_alone() {
-        // the sweep's walk against the bracketed Brent search of `at_length`, cell by cell
-        for d in [2.7, 5.0, 9.3] {
-            let m = Model::new(&Config::default().with_diameter_m(d)).unwrap();
+        // the sweep's walk against the bracketed Brent search of `at_length`, cell by cell, on
+        // the power law and on a measured table (levels 60–140 m apart, the predictions kept
+        // to one piece between them)
+        let mut table = Config::default();
+        table.wind.profile = crate::config::WindProfileKind::Table;
+        table.wind.heights_m = (0..40).map(|k| (100 * k + 40 * (k % 2)) as f64).collect();
+        table.wind.speeds_m_per_s = (0..40)
+            .map(|k| 2.0 + 0.3 * k as f64 + (k % 3) as f64)
+            .collect();
+        for (d, base) in [2.7, 5.0, 9.3]
+            .into_iter()
+            .flat_map(|d| [(d, Config::default()), (d, table.clone())])
+        {
+            let m = Model::new(&base.with_diameter_m(d)).unwrap();
             let reach = super::super::reach(&m, Method::Continuous, None).unwrap();
             let lengths: Vec<f64> = (0..=20)
                 .map(|j| reach.top.max_length_m * j as f64 / 20.0)
@@ -242,6 +356,51 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_prediction_past_a_kink_keeps_to_the_piece_beyond_it() {
+        // L(u) smooth on either side of a kink at u = 0.3 where its slope triples; samples at
+        // k/32, lengths solved up to just below the kink, the next length just above it
+        let kink = 0.3;
+        let length = |u: f64| {
+            if u < kink {
+                u + u * u
+            } else {
+                kink + kink * kink + 3.0 * (u - kink) + (u - kink).powi(2)
+            }
+        };
+        let mut known: Vec<(f64, f64)> = (0..=32)
+            .map(|k| k as f64 / 32.0)
+            .map(|u| (u, length(u)))
+            .collect();
+        let rows = [0.27, 0.28, 0.29, 0.298];
+        let solved: Vec<(f64, f64)> = rows.iter().map(|&u| (length(u), u)).collect();
+        for &u in &rows {
+            let i = known.partition_point(|p| p.0 < u);
+            known.insert(i, (u, length(u)));
+        }
+        let truth = 0.31;
+        let l = length(truth);
+        let (guess, slope) = predict_on_pieces(&[kink], &known, l, 0.298).unwrap();
+        let (across, _) = predict(&solved, l, length(1.0));
+        assert!(
+            (guess - truth).abs() < 1e-4,
+            "on the piece: {guess} vs {truth}"
+        );
+        assert!(
+            (across - truth).abs() > 10.0 * (guess - truth).abs(),
+            "across the kink: {across}"
+        );
+        // du/dl on the piece beyond: 1 / (3 + 2 (u − kink))
+        assert!((slope - 1.0 / (3.0 + 2.0 * (truth - kink))).abs() < 1e-3 * slope);
+        // below the kink the piece below answers, and a fold (L falling) gives no prediction
+        let (below, _) = predict_on_pieces(&[kink], &known, length(0.295), 0.29).unwrap();
+        assert!((below - 0.295).abs() < 1e-6, "{below}");
+        let mut folded = known.clone();
+        let i = folded.partition_point(|p| p.0 < 0.35);
+        folded.insert(i, (0.35, 0.0));
+        assert!(predict_on_pieces(&[kink], &folded, l, 0.298).is_none());
     }
 
     #[test]

@@ -448,6 +448,11 @@ impl PathSamples {
         Ok(Self(points))
     }
 
+    /// The samples (u, L), ascending in u.
+    pub(crate) fn points(&self) -> &[(f64, f64)] {
+        &self.0
+    }
+
     /// The bracket [a, b] in u of the first root of L(u) = `length_m` (None if the samples
     /// never reach it), and whether L falls below the length again above it (other equilibria).
     pub(crate) fn bracket(&self, length_m: f64) -> Option<(f64, f64, bool)> {
