@@ -262,8 +262,9 @@ pub struct EnvelopeDesign {
     pub tether_length_m: f64,
     /// Height of the reference wind speeds [m above ground].
     pub reference_height_m: f64,
-    /// The model profile (`hatasim` or `paper`).
-    pub model: &'static str,
+    /// The model: `hatasim` or `paper`, and the switches that differ from it
+    /// ([`crate::config::ModelOptions::label`]).
+    pub model: String,
     /// The measured wind profile, when the wind is one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub wind_profile: Option<WindRecord>,
@@ -298,7 +299,7 @@ impl EnvelopeDesign {
             diameter_m: e.diameter_m,
             tether_length_m: e.tether_length_m,
             reference_height_m: config.wind.reference_height_m,
-            model: config.model.profile.name(),
+            model: config.model.resolve().label(),
             wind_profile: config.wind.record(),
         }
     }

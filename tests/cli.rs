@@ -853,3 +853,104 @@ fn sql_without_the_polars_feature_says_how_to_get_it() {
             "Exit status: 0 with rows, 1 with an empty result",
         ));
 }
+
+#[test]
+fn a_mix_of_profiles_is_named_with_the_switches_that_differ_in_every_output() {
+    // hatasim with the six switches that separate it from the paper set to the paper's: it
+    // computes the paper's numbers, and no output may call it plain `hatasim`
+    let dir = tempfile::tempdir().unwrap();
+    let toml = dir.path().join("mix.toml");
+    std::fs::write(
+        &toml,
+        "[model]\nprofile = \"hatasim\"\ngravity_m_per_s2 = 9.80665\n\
+         atmosphere_exponents = \"printed\"\ntether_air = \"local\"\nwind_floor_m = 0.0\n\
+         stop_rule = \"segment_centre\"\ncylinder_exponent = 0.6666666666666666\n",
+    )
+    .unwrap();
+    let config = toml.to_str().unwrap();
+    let switches = [
+        "gravity_m_per_s2 = 9.80665",
+        "atmosphere_exponents = printed",
+        "tether_air = local",
+        "wind_floor_m = 0",
+        "stop_rule = segment_centre",
+        "cylinder_exponent = 0.6666666666666666",
+    ];
+    let named = |text: &str, what: &str| {
+        assert!(text.contains("hatasim with "), "{what}: {text}");
+        for s in switches {
+            assert!(text.contains(s), "{what} lacks {s}: {text}");
+        }
+    };
+    // the report and the JSON, whose numbers are the paper profile's
+    let report = aerostat()
+        .args(["ascent", "--config", config])
+        .output()
+        .unwrap();
+    named(&String::from_utf8_lossy(&report.stdout), "ascent report");
+    let mix = json(&["ascent", "--config", config, "--json"]);
+    named(mix["summary"]["model"].as_str().unwrap(), "ascent JSON");
+    let paper = json(&["ascent", "--model", "paper", "--json"]);
+    assert_eq!(paper["summary"]["model"], "paper");
+    assert_eq!(
+        mix["summary"]["max_altitude_m"],
+        paper["summary"]["max_altitude_m"]
+    );
+    let profile = json(&["profile", "--config", config, "--length-m", "500", "--json"]);
+    named(
+        profile["summary"]["model"].as_str().unwrap(),
+        "profile JSON",
+    );
+    // the CSV: a `model` column, the same on every row; a bare profile adds none
+    let csv = dir.path().join("path.csv");
+    aerostat()
+        .args(["ascent", "--config", config, "--out"])
+        .arg(&csv)
+        .assert()
+        .success();
+    let mut rows = csv::Reader::from_path(&csv).unwrap();
+    let column = rows.headers().unwrap().iter().position(|h| h == "model");
+    let column = column.expect("a model column");
+    for row in rows.records() {
+        named(&row.unwrap()[column], "CSV row");
+    }
+    let bare = dir.path().join("bare.csv");
+    aerostat()
+        .args(["ascent", "--model", "paper", "--out"])
+        .arg(&bare)
+        .assert()
+        .success();
+    assert!(!csv_header(&bare).contains("model"));
+    // the database's metadata
+    let db = dir.path().join("mix.parquet");
+    aerostat()
+        .args([
+            "build",
+            "--config",
+            config,
+            "--d-min-m",
+            "4",
+            "--d-max-m",
+            "5",
+        ])
+        .args(["--d-step-m", "1", "--length-samples", "3", "-o"])
+        .arg(&db)
+        .assert()
+        .success();
+    use parquet::file::reader::FileReader;
+    let reader =
+        parquet::file::reader::SerializedFileReader::new(std::fs::File::open(&db).unwrap())
+            .unwrap();
+    let kv = reader
+        .metadata()
+        .file_metadata()
+        .key_value_metadata()
+        .unwrap();
+    let model = kv.iter().find(|k| k.key == "aerostat.model");
+    named(
+        model
+            .and_then(|k| k.value.as_deref())
+            .expect("aerostat.model"),
+        "database metadata",
+    );
+}

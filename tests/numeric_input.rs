@@ -19,16 +19,20 @@ const VALUES: [&str; 14] = [
 ];
 
 /// Value names of numeric flags in the help text (`--diameter-m <M>`).
-const NUMERIC: [&str; 13] = [
+const NUMERIC: [&str; 17] = [
     "ALPHA",
+    "BYTES",
     "FACTOR",
+    "I/N",
     "KG",
     "KG_PER_M3",
     "M",
     "M_PER_S",
     "N",
     "PA",
+    "PORT",
     "RTOL",
+    "S",
     "SF",
     "SPEC",
     "A:B",
@@ -547,4 +551,170 @@ fn every_numeric_config_field() {
         }
     }
     assert_none(&failures, runs);
+}
+
+/// A negative number after a numeric flag, written the usual way (`--diameter-m -1e-9`, a
+/// space, not `=`), is that flag's value: the same exit code and answer or message as the `=`
+/// form (stderr's progress lines aside: a seed database is built on the first run only), and
+/// an error names the flag or its field (never clap's "unexpected argument '-1'"). Every
+/// numeric flag of every command, from the commands' `--help`.
+#[test]
+fn a_negative_value_after_a_space_is_the_flags_value() {
+    let db = common::build_small_db("numeric-negative");
+    let dir = scratch("numeric-negative");
+    std::fs::write(
+        dir.join("targets.csv"),
+        "id,drift_m,altitude_m\na,4000,4000\n",
+    )
+    .unwrap();
+    let db = db.to_string_lossy().into_owned();
+    let cases: Vec<(Vec<&str>, Vec<&str>)> = vec![
+        (vec!["ascent"], vec!["--json"]),
+        (vec!["profile"], vec!["--length-m", "1000", "--json"]),
+        (
+            vec!["verify"],
+            vec!["--length-m", "1000", "--elements", "20", "--json"],
+        ),
+        (vec!["config"], vec![]),
+        (
+            vec!["build"],
+            vec!["--d-min-m", "4", "--d-max-m", "5", "-o", "db.parquet"],
+        ),
+        (
+            vec!["query"],
+            vec!["--x-m", "4000", "--h-m", "4000", "--db", &db, "--json"],
+        ),
+        (
+            vec!["batch"],
+            vec!["targets.csv", "--db", &db, "-o", "out.csv"],
+        ),
+        (
+            vec!["envelope"],
+            vec![
+                "--d-m",
+                "8",
+                "--l-m",
+                "1000",
+                "--wind-m-per-s",
+                "1:3",
+                "--samples",
+                "3",
+            ],
+        ),
+        (
+            vec!["design"],
+            vec!["--wind-m-per-s", "2:4", "--min-altitude-m", "1000"],
+        ),
+        (vec!["design-batch"], vec!["targets.csv", "-o", "d.csv"]),
+        (vec!["sql"], vec!["--db", &db, "SELECT 1"]),
+        (vec!["serve"], vec!["--db", &db]),
+        (
+            vec!["plot", "ascent"],
+            vec!["--lengths-m", "1000", "-o", "a.svg"],
+        ),
+        (vec!["plot", "map"], vec!["--db", &db, "-o", "m.svg"]),
+        (
+            vec!["plot", "query"],
+            vec!["--x-m", "4000", "--h-m", "4000", "--db", &db, "-o", "q.svg"],
+        ),
+        (
+            vec!["plot", "verify"],
+            vec!["--length-m", "1000", "--elements", "20", "-o", "v.svg"],
+        ),
+        (
+            vec!["plot", "envelope"],
+            vec![
+                "--d-m",
+                "8",
+                "--l-m",
+                "1000",
+                "--wind-m-per-s",
+                "1:3",
+                "--samples",
+                "3",
+                "-o",
+                "e.svg",
+            ],
+        ),
+        (
+            vec!["plot", "design"],
+            vec![
+                "--wind-m-per-s",
+                "2:4",
+                "--min-altitude-m",
+                "1000",
+                "-o",
+                "d.svg",
+            ],
+        ),
+    ];
+    let limit = Duration::from_secs(60);
+    let mut failures = Vec::new();
+    let mut runs = 0;
+    let mut flags_seen = 0;
+    for (command, base) in &cases {
+        let flags = numeric_flags(command);
+        flags_seen += flags.len();
+        for flag in &flags {
+            // a value the flag's range refuses wherever the flag has a range, so no model runs
+            for value in ["-1e-9", "-inf", "-1"] {
+                let mut spaced = strings(command);
+                let mut joined = spaced.clone();
+                // the base's own value of the flag gives way to the varied one
+                let mut rest = base.iter();
+                while let Some(b) = rest.next() {
+                    if b.strip_prefix("--") == Some(flag.as_str()) {
+                        rest.next();
+                    } else {
+                        spaced.push((*b).to_owned());
+                        joined.push((*b).to_owned());
+                    }
+                }
+                spaced.extend([format!("--{flag}"), value.to_owned()]);
+                joined.push(format!("--{flag}={value}"));
+                let (a, b) = (run(&dir, &spaced, limit), run(&dir, &joined, limit));
+                runs += 2;
+                let what = format!("aerostat {}", spaced.join(" "));
+                if a.stderr.contains("unexpected argument") || a.stderr.contains("to pass '-") {
+                    failures.push(format!("{what}: read as a flag: {}", a.stderr.trim()));
+                } else if a.code != b.code
+                    || (a.code == 2 && a.stderr != b.stderr)
+                    || (a.code != 2 && without_timings(&a.stdout) != without_timings(&b.stdout))
+                {
+                    failures.push(format!(
+                        "{what}: exit {} ({}) where the = form gives exit {} ({})",
+                        a.code,
+                        a.stderr.trim(),
+                        b.code,
+                        b.stderr.trim()
+                    ));
+                } else if a.code == 2 && !names(flag).iter().any(|n| a.stderr.contains(n.as_str()))
+                {
+                    failures.push(format!(
+                        "{what}: exit 2 without naming it: {}",
+                        a.stderr.trim()
+                    ));
+                } else if a.code != 0 && a.code != 1 && a.code != 2 {
+                    failures.push(format!("{what}: exit {}: {}", a.code, a.stderr.trim()));
+                }
+            }
+        }
+    }
+    // the flags were found (the help's value names), the design flags on every model command
+    assert!(flags_seen >= 150, "{flags_seen} numeric flags");
+    assert_none(&failures, runs);
+}
+
+/// `text` without the times it reports (a number followed by `s` or `ms`: `0.1 s →`), which
+/// differ between two runs of the same command.
+fn without_timings(text: &str) -> String {
+    let words: Vec<&str> = text.split_whitespace().collect();
+    let unit = |w: Option<&&str>| w.is_some_and(|w| matches!(w.trim_end_matches(','), "s" | "ms"));
+    words
+        .iter()
+        .enumerate()
+        .filter(|&(k, w)| !(w.parse::<f64>().is_ok() && unit(words.get(k + 1))))
+        .map(|(_, w)| *w)
+        .collect::<Vec<_>>()
+        .join(" ")
 }

@@ -113,8 +113,9 @@ pub struct AscentSummary {
     pub limit: AscentLimit,
     /// Solver method.
     pub method: Method,
-    /// Model profile.
-    pub model: &'static str,
+    /// The model: its profile, and the switches that differ from it
+    /// ([`crate::config::ModelOptions::label`]).
+    pub model: String,
     /// Tether marches run.
     pub marches: usize,
     /// Segment or right-hand-side evaluations.
@@ -225,7 +226,7 @@ pub fn ascent(model: &Model, method: Method) -> Result<Ascent> {
             },
             limit: top.limit,
             method,
-            model: model.options.profile.name(),
+            model: model.options.label(),
             marches,
             evaluations,
             wind_profile: model.config.wind.record(),

@@ -39,8 +39,9 @@ pub struct ProfileSummary {
     pub balloon_drag_n: f64,
     /// The tether solver.
     pub method: Method,
-    /// The model profile (`hatasim` or `paper`).
-    pub model: &'static str,
+    /// The model: `hatasim` or `paper`, and the switches that differ from it
+    /// ([`crate::config::ModelOptions::label`]).
+    pub model: String,
     /// The measured wind profile, when the wind is one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub wind_profile: Option<WindRecord>,
@@ -86,7 +87,7 @@ impl ProfileSummary {
             net_lift_n: d.net_lift_n,
             balloon_drag_n: d.balloon_drag_n,
             method,
-            model: model.options.profile.name(),
+            model: model.options.label(),
             wind_profile: config.wind.record(),
             multiple_equilibria: solution.other_equilibria,
         }

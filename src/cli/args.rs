@@ -100,7 +100,12 @@ pub struct PlotAscentArgs {
     #[arg(long, short = 'o', value_name = "FILE", default_value = "ascent.svg")]
     pub out: PathBuf,
     /// Released lengths whose tether is drawn, comma-separated, "max" for L_max.
-    #[arg(long, value_name = "M,…", default_value = "1000,max")]
+    #[arg(
+        long,
+        value_name = "M,…",
+        allow_hyphen_values = true,
+        default_value = "1000,max"
+    )]
     pub lengths_m: String,
     /// The design.
     #[command(flatten)]
@@ -125,10 +130,10 @@ pub struct PlotMapArgs {
 #[derive(Debug, Args)]
 pub struct PlotQueryArgs {
     /// Target drift X [m].
-    #[arg(long = "x-m", value_name = "M", allow_negative_numbers = true)]
+    #[arg(long = "x-m", value_name = "M", allow_hyphen_values = true)]
     pub x_m: f64,
     /// Target altitude H [m].
-    #[arg(long = "h-m", value_name = "M", allow_negative_numbers = true)]
+    #[arg(long = "h-m", value_name = "M", allow_hyphen_values = true)]
     pub h_m: f64,
     /// Output image (.svg or .png).
     #[arg(long, short = 'o', value_name = "FILE", default_value = "query.svg")]
@@ -145,10 +150,15 @@ pub struct PlotQueryArgs {
 #[derive(Debug, Args)]
 pub struct PlotVerifyArgs {
     /// Released length [m].
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub length_m: f64,
     /// Finite elements.
-    #[arg(long, value_name = "N", default_value_t = 40)]
+    #[arg(
+        long,
+        value_name = "N",
+        allow_hyphen_values = true,
+        default_value_t = 40
+    )]
     pub elements: usize,
     /// Output image (.svg or .png).
     #[arg(long, short = 'o', value_name = "FILE", default_value = "verify.svg")]
@@ -189,40 +199,40 @@ pub enum ModelArg {
 #[derive(Debug, Args, Clone)]
 pub struct DesignArgs {
     /// TOML file with any of [balloon], [tether], [wind], [site], [numerics], [model].
-    #[arg(long, value_name = "FILE", allow_negative_numbers = true)]
+    #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
     /// Model profile [default: hatasim, or the config's].
     #[arg(long, value_enum)]
     pub model: Option<ModelArg>,
     /// Balloon diameter D [m] (Table 1: 5).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub diameter_m: Option<f64>,
     /// Envelope mass [kg] (Table 1: 5).
-    #[arg(long, value_name = "KG", allow_negative_numbers = true)]
+    #[arg(long, value_name = "KG", allow_hyphen_values = true)]
     pub envelope_mass_kg: Option<f64>,
     /// Payload mass [kg] (Table 1: 5).
-    #[arg(long, value_name = "KG", allow_negative_numbers = true)]
+    #[arg(long, value_name = "KG", allow_hyphen_values = true)]
     pub payload_mass_kg: Option<f64>,
     /// Tether diameter d [m] (Table 1: 0.006).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub tether_diameter_m: Option<f64>,
     /// Tether density [kg/m³] (Table 1: 970).
-    #[arg(long, value_name = "KG_PER_M3", allow_negative_numbers = true)]
+    #[arg(long, value_name = "KG_PER_M3", allow_hyphen_values = true)]
     pub tether_density_kg_per_m3: Option<f64>,
     /// Tether Young's modulus [Pa] (Table 1: 95e9).
-    #[arg(long, value_name = "PA", allow_negative_numbers = true)]
+    #[arg(long, value_name = "PA", allow_hyphen_values = true)]
     pub elastic_modulus_pa: Option<f64>,
     /// Tether failure strength for the safety factor [Pa] (1.06e9).
-    #[arg(long, value_name = "PA", allow_negative_numbers = true)]
+    #[arg(long, value_name = "PA", allow_hyphen_values = true)]
     pub failure_strength_pa: Option<f64>,
     /// Reference wind speed v_ref [m/s] (Table 1: 3).
-    #[arg(long, value_name = "M_PER_S", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M_PER_S", allow_hyphen_values = true)]
     pub wind_speed_m_per_s: Option<f64>,
     /// Reference height of the wind [m above ground] (Table 1: 10).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub reference_height_m: Option<f64>,
     /// Wind shear exponent α [-] (Table 1: 0.2).
-    #[arg(long, value_name = "ALPHA", allow_negative_numbers = true)]
+    #[arg(long, value_name = "ALPHA", allow_hyphen_values = true)]
     pub shear_exponent: Option<f64>,
     /// A measured wind profile, replacing the power law: a CSV with columns
     /// height_m,speed_m_per_s[,direction_deg] (heights above ground), a University of Wyoming
@@ -240,28 +250,28 @@ pub struct DesignArgs {
     )]
     pub wind_format: Option<WindFormat>,
     /// Ground altitude above sea level [m] (Table 1: 0).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub ground_altitude_m: Option<f64>,
     /// Segment length K of the segment method [m] (Table 1: 0.1).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub segment_length_m: Option<f64>,
     /// Initial altitude step of the stepped ascent [m] (Table 1: 1).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub initial_step_m: Option<f64>,
     /// Step factor after an infeasible altitude [-] (Table 1: 0.01).
-    #[arg(long, value_name = "FACTOR", allow_negative_numbers = true)]
+    #[arg(long, value_name = "FACTOR", allow_hyphen_values = true)]
     pub step_factor: Option<f64>,
     /// Smallest altitude step of the stepped ascent [m] (0.01).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub min_step_m: Option<f64>,
     /// Ground threshold ε of the segment stop rule [m] (Table 1: 0.001).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub ground_tolerance_m: Option<f64>,
     /// Relative tolerance of the ODE integrator [-] (1e-8).
-    #[arg(long, value_name = "RTOL", allow_negative_numbers = true)]
+    #[arg(long, value_name = "RTOL", allow_hyphen_values = true)]
     pub ode_relative_tolerance: Option<f64>,
     /// Interpolation tolerance of the continuous ascent path [m] (0.05).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub path_tolerance_m: Option<f64>,
 }
 
@@ -335,7 +345,7 @@ pub struct AscentArgs {
 #[derive(Debug, Args)]
 pub struct ProfileArgs {
     /// Released (unstretched) tether length L [m], within [0, L_max].
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub length_m: f64,
     /// The design.
     #[command(flatten)]
@@ -348,7 +358,12 @@ pub struct ProfileArgs {
     #[arg(long)]
     pub nearest_step: bool,
     /// Node spacing of the continuous method's node table [m] (segments: every segment).
-    #[arg(long, value_name = "M", default_value_t = 1.0)]
+    #[arg(
+        long,
+        value_name = "M",
+        allow_hyphen_values = true,
+        default_value_t = 1.0
+    )]
     pub node_spacing_m: f64,
     /// Write the node table as CSV to this file.
     #[arg(long, short = 'o', value_name = "FILE")]
@@ -362,13 +377,18 @@ pub struct ProfileArgs {
 #[derive(Debug, Args)]
 pub struct VerifyArgs {
     /// Released (unstretched) tether length L [m], within (0, L_max].
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub length_m: f64,
     /// The design.
     #[command(flatten)]
     pub design: DesignArgs,
     /// Finite elements (equal unstretched lengths), 1–2000.
-    #[arg(long, value_name = "N", default_value_t = 40)]
+    #[arg(
+        long,
+        value_name = "N",
+        allow_hyphen_values = true,
+        default_value_t = 40
+    )]
     pub elements: usize,
     /// Start the FE Newton iteration from the vertical hanging tether instead of the continuous
     /// solution (slower; the same equilibrium).
@@ -384,14 +404,14 @@ pub struct VerifyArgs {
 pub struct GridArgs {
     /// Smallest diameter [m] (default: the smallest that flies, rounded up to the step: 2.63
     /// for Table 1).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub d_min_m: Option<f64>,
     /// Largest diameter [m].
     #[arg(
         long,
         value_name = "M",
         default_value_t = 10.0,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub d_max_m: f64,
     /// Diameter step [m].
@@ -399,11 +419,16 @@ pub struct GridArgs {
         long,
         value_name = "M",
         default_value_t = 0.01,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub d_step_m: f64,
     /// Samples of the normalised length u = L/L_max(D) in [0, 1] per diameter.
-    #[arg(long, value_name = "N", default_value_t = 101)]
+    #[arg(
+        long,
+        value_name = "N",
+        allow_hyphen_values = true,
+        default_value_t = 101
+    )]
     pub length_samples: usize,
 }
 
@@ -420,17 +445,22 @@ pub struct BuildArgs {
     #[arg(long, short = 'o', value_name = "FILE")]
     pub out: Option<PathBuf>,
     /// Build only shard I of N (interleaved blocks of 8 diameters), e.g. 2/8.
-    #[arg(long, value_name = "I/N")]
+    #[arg(long, value_name = "I/N", allow_hyphen_values = true)]
     pub shard: Option<String>,
     /// Worker threads (default: all cores).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub threads: Option<usize>,
     /// A wind axis: the reference wind speeds [m/s] to build at, A:B (--wind-samples evenly
     /// spaced) or a list 1,2,5,8 — every (D, L) row at each (column wind_speed_m_per_s).
     #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
     pub wind_m_per_s: Option<String>,
     /// Speeds of an A:B wind axis.
-    #[arg(long, value_name = "N", default_value_t = 8)]
+    #[arg(
+        long,
+        value_name = "N",
+        allow_hyphen_values = true,
+        default_value_t = 8
+    )]
     pub wind_samples: usize,
 }
 
@@ -447,16 +477,16 @@ pub enum MetricArg {
 #[derive(Debug, Args, Clone)]
 pub struct ConstraintArgs {
     /// Largest tether stress [Pa].
-    #[arg(long, value_name = "PA", allow_negative_numbers = true)]
+    #[arg(long, value_name = "PA", allow_hyphen_values = true)]
     pub max_stress_pa: Option<f64>,
     /// Smallest safety factor [-].
-    #[arg(long, value_name = "SF", allow_negative_numbers = true)]
+    #[arg(long, value_name = "SF", allow_hyphen_values = true)]
     pub min_safety_factor: Option<f64>,
     /// Largest balloon diameter [m].
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub max_diameter_m: Option<f64>,
     /// Largest released tether length [m].
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub max_length_m: Option<f64>,
     /// Distance measure for the nearest design.
     #[arg(long, value_enum, default_value = "euclidean")]
@@ -496,16 +526,16 @@ impl ConstraintArgs {
 #[derive(Debug, Args)]
 pub struct QueryArgs {
     /// Target drift X [m].
-    #[arg(long = "x-m", value_name = "M", allow_negative_numbers = true)]
+    #[arg(long = "x-m", value_name = "M", allow_hyphen_values = true)]
     pub x_m: Option<f64>,
     /// Target altitude H [m above ground].
-    #[arg(long = "h-m", value_name = "M", allow_negative_numbers = true)]
+    #[arg(long = "h-m", value_name = "M", allow_hyphen_values = true)]
     pub h_m: Option<f64>,
     /// Given balloon diameter D [m].
-    #[arg(long = "d-m", value_name = "M", allow_negative_numbers = true)]
+    #[arg(long = "d-m", value_name = "M", allow_hyphen_values = true)]
     pub d_m: Option<f64>,
     /// Given released tether length L [m].
-    #[arg(long = "l-m", value_name = "M", allow_negative_numbers = true)]
+    #[arg(long = "l-m", value_name = "M", allow_hyphen_values = true)]
     pub l_m: Option<f64>,
     /// Constraints.
     #[command(flatten)]

@@ -15,7 +15,7 @@ fn compute(a: &args::AscentArgs) -> Result<(aerostat::Config, ascent::Ascent)> {
     let method: Method = a.method.into();
     let result = ascent::ascent(&model, method)?;
     if let Some(path) = &a.out {
-        output::write_csv(path, &result.path, &config.wind)?;
+        output::write_csv(path, &result.path, &config)?;
     }
     Ok((config, result))
 }

@@ -26,28 +26,28 @@ pub enum ObjectiveArg {
 #[derive(Debug, Args, Clone)]
 pub struct RequirementArgs {
     /// Lowest allowed altitude [m above ground], at every wind.
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub min_altitude_m: Option<f64>,
     /// Highest allowed altitude [m above ground].
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub max_altitude_m: Option<f64>,
     /// Smallest allowed drift [m].
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub min_drift_m: Option<f64>,
     /// Largest allowed drift [m].
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub max_drift_m: Option<f64>,
     /// Largest allowed tether stress [Pa].
-    #[arg(long, value_name = "PA", allow_negative_numbers = true)]
+    #[arg(long, value_name = "PA", allow_hyphen_values = true)]
     pub max_stress_pa: Option<f64>,
     /// Smallest allowed safety factor [-].
-    #[arg(long, value_name = "SF", allow_negative_numbers = true)]
+    #[arg(long, value_name = "SF", allow_hyphen_values = true)]
     pub min_safety_factor: Option<f64>,
     /// Largest balloon [m].
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub max_diameter_m: Option<f64>,
     /// Longest tether [m].
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub max_length_m: Option<f64>,
     /// Accept a design whose tether grounds (L > L_max) at some wind of the range.
     #[arg(long)]
@@ -339,7 +339,7 @@ pub fn batch(a: DesignBatchArgs) -> Result<u8> {
         Some("json") => aerostat::output::write_atomically(&a.out, |f| {
             serde_json::to_writer(f, &rows).map_err(|e| e.to_string())
         })?,
-        Some("csv") => output::write_csv(&a.out, &rows, &config.wind)?,
+        Some("csv") => output::write_csv(&a.out, &rows, &config)?,
         Some("parquet") => write_parquet(&a.out, &rows)
             .with_context(|| format!("cannot write {}", a.out.display()))?,
         _ => bail!(

@@ -14,17 +14,22 @@ use super::{args::DesignArgs, output, report};
 #[derive(Debug, Args)]
 pub struct EnvelopeArgs {
     /// Balloon diameter D [m] (default: the config's, Table 1: 5).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub d_m: Option<f64>,
     /// Released tether length L [m].
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub l_m: f64,
     /// Reference wind speeds [m/s] at the wind's reference height: A:B (--samples evenly
     /// spaced speeds) or a list such as 1,2,5,8.
     #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
     pub wind_m_per_s: String,
     /// Speeds in an A:B range.
-    #[arg(long, value_name = "N", default_value_t = 21)]
+    #[arg(
+        long,
+        value_name = "N",
+        allow_hyphen_values = true,
+        default_value_t = 21
+    )]
     pub samples: usize,
     /// Write the rows as CSV to this file.
     #[arg(long, short = 'o', value_name = "FILE")]
@@ -62,7 +67,7 @@ fn compute(a: &EnvelopeArgs) -> Result<EnvelopeDoc> {
         .map_err(|err| anyhow::anyhow!("--wind-m-per-s {}: {err}", a.wind_m_per_s))?;
     let doc = EnvelopeDoc::of(&config, &e);
     if let Some(path) = &a.out {
-        output::write_csv(path, &doc.rows, &config.wind)?;
+        output::write_csv(path, &doc.rows, &config)?;
     }
     Ok(doc)
 }

@@ -5,24 +5,27 @@ use anyhow::Result;
 use serde::Serialize;
 use std::path::Path;
 
-/// Write `rows` as CSV (header from the field names) to `path`, atomically, with a last
-/// column `wind_profile` (the profile's label, the same on every row) when `wind` is a
-/// measured profile, so that the file records it; a power-law wind adds nothing.
-pub fn write_csv<T: Serialize>(
-    path: &Path,
-    rows: &[T],
-    wind: &aerostat::config::Wind,
-) -> Result<()> {
-    let label = wind.record().map(|r| r.label());
+/// Write `rows` as CSV (header from the field names) to `path`, atomically, with the columns
+/// that record what the rows were computed with appended, the same on every row: `model` (the
+/// profile and the switches that differ from it) when the switches are not one profile's, and
+/// `wind_profile` (the profile's label) when the wind is a measured profile. A bare profile on
+/// the power law adds nothing.
+pub fn write_csv<T: Serialize>(path: &Path, rows: &[T], config: &aerostat::Config) -> Result<()> {
+    let options = config.model.resolve();
+    let labels: Vec<(&str, String)> = (!options.is_bare_profile())
+        .then(|| ("model", options.label()))
+        .into_iter()
+        .chain(config.wind.record().map(|r| ("wind_profile", r.label())))
+        .collect();
     aerostat::output::write_atomically(path, |file| {
         let mut w = csv::Writer::from_writer(file);
-        let Some(label) = &label else {
+        if labels.is_empty() {
             for r in rows {
                 w.serialize(r).map_err(|e| e.to_string())?;
             }
             return w.flush().map_err(|e| e.to_string());
-        };
-        // serialise as usual, then append the column to every record
+        }
+        // serialise as usual, then append the columns to every record
         let mut plain = csv::Writer::from_writer(Vec::new());
         for r in rows {
             plain.serialize(r).map_err(|e| e.to_string())?;
@@ -33,7 +36,9 @@ pub fn write_csv<T: Serialize>(
             .from_reader(bytes.as_slice());
         for (k, record) in reader.records().enumerate() {
             let mut record = record.map_err(|e| e.to_string())?;
-            record.push_field(if k == 0 { "wind_profile" } else { label });
+            for (name, label) in &labels {
+                record.push_field(if k == 0 { name } else { label });
+            }
             w.write_record(&record).map_err(|e| e.to_string())?;
         }
         w.flush().map_err(|e| e.to_string())

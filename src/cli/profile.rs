@@ -35,7 +35,7 @@ fn compute(p: &args::ProfileArgs) -> Result<(aerostat::Config, ProfileDoc)> {
     let s = ascent::profile(&model, method, p.length_m, lookup, p.node_spacing_m)?;
     let doc = ProfileDoc::new(&config, &model, method, &s);
     if let Some(path) = &p.out {
-        output::write_csv(path, &doc.nodes, &config.wind)?;
+        output::write_csv(path, &doc.nodes, &config)?;
     }
     Ok((config, doc))
 }

@@ -41,7 +41,12 @@ pub struct SqlArgs {
     #[arg(long)]
     pub csv: bool,
     /// Rows shown in the table; a longer result shows its first and last rows.
-    #[arg(long, value_name = "N", default_value_t = 25)]
+    #[arg(
+        long,
+        value_name = "N",
+        allow_hyphen_values = true,
+        default_value_t = 25
+    )]
     pub max_rows: usize,
 }
 

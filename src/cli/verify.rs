@@ -45,7 +45,7 @@ pub fn run(v: args::VerifyArgs) -> Result<u8> {
             comparison: &c,
             diameter_m: model.diameter_m(),
             length_m: v.length_m,
-            model: model.options.profile.name(),
+            model: &model.options.label(),
         }
     )?;
     Ok(0)

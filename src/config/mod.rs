@@ -234,6 +234,106 @@ pub struct ModelOptions {
     pub tether_drag: bool,
 }
 
+impl ModelOptions {
+    /// The switches whose value differs from the base profile's own, with their values, as the
+    /// TOML's `[model]` names them (`tether_air`, `local`); empty for a bare profile.
+    pub fn differing_switches(&self) -> Vec<(&'static str, String)> {
+        let base = ModelSettings::of(self.profile).resolve();
+        let mut out = Vec::new();
+        let mut push = |name, differs: bool, value: String| {
+            if differs {
+                out.push((name, value));
+            }
+        };
+        push(
+            "gravity_m_per_s2",
+            self.gravity_m_per_s2 != base.gravity_m_per_s2,
+            self.gravity_m_per_s2.to_string(),
+        );
+        push(
+            "atmosphere_exponents",
+            self.atmosphere_exponents != base.atmosphere_exponents,
+            self.atmosphere_exponents.name().to_owned(),
+        );
+        push(
+            "tether_air",
+            self.tether_air != base.tether_air,
+            self.tether_air.name().to_owned(),
+        );
+        push(
+            "wind_floor_m",
+            self.wind_floor_m != base.wind_floor_m,
+            self.wind_floor_m.to_string(),
+        );
+        push(
+            "stop_rule",
+            self.stop_rule != base.stop_rule,
+            self.stop_rule.name().to_owned(),
+        );
+        push(
+            "cylinder_exponent",
+            self.cylinder_exponent != base.cylinder_exponent,
+            self.cylinder_exponent.to_string(),
+        );
+        push(
+            "tether_drag",
+            self.tether_drag != base.tether_drag,
+            self.tether_drag.to_string(),
+        );
+        out
+    }
+
+    /// The model as every output names it: the profile (`hatasim`), and when switches differ
+    /// from it, those too (`hatasim with tether_air = local, stop_rule = segment_centre`), so a
+    /// mix that computes the paper's numbers is not called `hatasim`.
+    pub fn label(&self) -> String {
+        let switches = self.differing_switches();
+        if switches.is_empty() {
+            return self.profile.name().to_owned();
+        }
+        let list: Vec<String> = switches
+            .iter()
+            .map(|(name, value)| format!("{name} = {value}"))
+            .collect();
+        format!("{} with {}", self.profile.name(), list.join(", "))
+    }
+
+    /// Whether the switches are exactly the base profile's.
+    pub fn is_bare_profile(&self) -> bool {
+        self.differing_switches().is_empty()
+    }
+}
+
+impl AtmosphereExponents {
+    /// The TOML's name (`derived`, `printed`).
+    pub fn name(self) -> &'static str {
+        match self {
+            AtmosphereExponents::Derived => "derived",
+            AtmosphereExponents::Printed => "printed",
+        }
+    }
+}
+
+impl TetherAir {
+    /// The TOML's name (`balloon`, `local`).
+    pub fn name(self) -> &'static str {
+        match self {
+            TetherAir::Balloon => "balloon",
+            TetherAir::Local => "local",
+        }
+    }
+}
+
+impl StopRule {
+    /// The TOML's name (`lower_node`, `segment_centre`).
+    pub fn name(self) -> &'static str {
+        match self {
+            StopRule::LowerNode => "lower_node",
+            StopRule::SegmentCentre => "segment_centre",
+        }
+    }
+}
+
 impl ModelSettings {
     /// Settings of a bare profile, no overrides.
     pub fn of(profile: ModelProfile) -> Self {
@@ -464,6 +564,73 @@ mod tests {
         assert_eq!(c.numerics.segment_length_m, 0.1);
         assert_eq!(c.model.profile, ModelProfile::Hatasim);
         c.validate().unwrap();
+    }
+
+    #[test]
+    fn a_mix_of_profiles_is_named_with_the_switches_that_differ() {
+        assert_eq!(
+            ModelSettings::of(ModelProfile::Hatasim).resolve().label(),
+            "hatasim"
+        );
+        assert_eq!(
+            ModelSettings::of(ModelProfile::Paper).resolve().label(),
+            "paper"
+        );
+        // hatasim with every switch set to the paper's: all seven named
+        let paper = ModelSettings::of(ModelProfile::Paper).resolve();
+        let mix = ModelSettings {
+            profile: ModelProfile::Hatasim,
+            gravity_m_per_s2: Some(paper.gravity_m_per_s2),
+            atmosphere_exponents: Some(paper.atmosphere_exponents),
+            tether_air: Some(paper.tether_air),
+            wind_floor_m: Some(paper.wind_floor_m),
+            stop_rule: Some(paper.stop_rule),
+            cylinder_exponent: Some(paper.cylinder_exponent),
+            tether_drag: Some(false),
+        }
+        .resolve();
+        let names: Vec<&str> = mix.differing_switches().iter().map(|s| s.0).collect();
+        assert_eq!(
+            names,
+            [
+                "gravity_m_per_s2",
+                "atmosphere_exponents",
+                "tether_air",
+                "wind_floor_m",
+                "stop_rule",
+                "cylinder_exponent",
+                "tether_drag"
+            ]
+        );
+        let label = mix.label();
+        assert!(
+            label.starts_with("hatasim with gravity_m_per_s2 = 9.80665, "),
+            "{label}"
+        );
+        assert!(label.contains("tether_air = local") && label.contains("tether_drag = false"));
+        // a switch set to the profile's own value is not a difference
+        let same = ModelSettings {
+            tether_air: Some(TetherAir::Balloon),
+            ..ModelSettings::of(ModelProfile::Hatasim)
+        };
+        assert!(same.resolve().is_bare_profile());
+        // the names are the TOML's
+        for (value, name) in [
+            (
+                serde_json::to_value(TetherAir::Local).unwrap(),
+                TetherAir::Local.name(),
+            ),
+            (
+                serde_json::to_value(StopRule::SegmentCentre).unwrap(),
+                StopRule::SegmentCentre.name(),
+            ),
+            (
+                serde_json::to_value(AtmosphereExponents::Printed).unwrap(),
+                AtmosphereExponents::Printed.name(),
+            ),
+        ] {
+            assert_eq!(value, name);
+        }
     }
 
     #[test]

@@ -142,6 +142,11 @@ pub fn write(path: &Path, rows: &[DesignRow], meta: &DbMetadata) -> Result<()> {
             "SI; heights above the ground anchor; see column names".to_owned(),
         ),
     ];
+    // a mix of profiles is named with its differing switches (the parameters hold them too)
+    let options = meta.parameters.model.resolve();
+    if !options.is_bare_profile() {
+        kv.push(KeyValue::new("aerostat.model".to_owned(), options.label()));
+    }
     if let Some(axis) = &meta.wind_axis_m_per_s {
         kv.push(KeyValue::new(
             "aerostat.wind_axis".to_owned(),

@@ -181,7 +181,7 @@ pub fn map(a: PlotMapArgs) -> Result<u8> {
                     "Design maps (v_ref = {} m/s, {} kg, model {})",
                     config.wind.reference_speed_m_per_s,
                     config.balloon_mass_kg(),
-                    config.model.profile.name()
+                    config.model.resolve().label()
                 ),
                 style(22),
             )
@@ -355,7 +355,7 @@ pub fn map_doc(
             "altitude_m": labelled(Column::AltitudeM, h)?,
         },
         "wind_speed_m_per_s": config.wind.reference_speed_m_per_s,
-        "model": config.model.profile.name(),
+        "model": config.model.resolve().label(),
         "database": a.db.db.display().to_string(),
     });
     if let Some((tx, th)) = targets {

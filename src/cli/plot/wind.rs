@@ -22,16 +22,21 @@ pub struct PlotEnvelopeArgs {
     #[arg(long, short = 'o', value_name = "FILE", default_value = "envelope.svg")]
     pub out: PathBuf,
     /// Balloon diameter D [m] (default: the config's).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub d_m: Option<f64>,
     /// Released tether length L [m].
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub l_m: f64,
     /// Reference wind speeds [m/s]: A:B or a list.
     #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
     pub wind_m_per_s: String,
     /// Speeds in an A:B range.
-    #[arg(long, value_name = "N", default_value_t = 41)]
+    #[arg(
+        long,
+        value_name = "N",
+        allow_hyphen_values = true,
+        default_value_t = 41
+    )]
     pub samples: usize,
     /// The design.
     #[command(flatten)]

@@ -38,7 +38,12 @@ const MAX_SECONDS: f64 = 86_400.0;
 #[derive(Debug, Args)]
 pub struct ServeArgs {
     /// TCP port (0: any free one; the URL printed says which).
-    #[arg(long, default_value_t = 8787)]
+    #[arg(
+        long,
+        value_name = "PORT",
+        allow_hyphen_values = true,
+        default_value_t = 8787
+    )]
     pub port: u16,
     /// Interface to listen on. Only this machine can reach the default; anything else exposes
     /// the server to the network and is warned about.
@@ -51,26 +56,26 @@ pub struct ServeArgs {
     #[arg(long)]
     pub open: bool,
     /// Requests computed at once (1–256).
-    #[arg(long, value_name = "N", default_value_t = 4,
+    #[arg(long, value_name = "N", allow_hyphen_values = true, default_value_t = 4,
           value_parser = clap::value_parser!(u16).range(1..=256))]
     pub workers: u16,
     /// Connections open at once, computing or still being read (1–4096); beyond, 503.
-    #[arg(long, value_name = "N", default_value_t = 64,
+    #[arg(long, value_name = "N", allow_hyphen_values = true, default_value_t = 64,
           value_parser = clap::value_parser!(u16).range(1..=4096))]
     pub max_connections: u16,
     /// Largest request body [bytes] (a batch's target list, a wind profile; 1 B – 1 GiB).
-    #[arg(long, value_name = "BYTES", default_value_t = 8 << 20,
+    #[arg(long, value_name = "BYTES", allow_hyphen_values = true, default_value_t = 8 << 20,
           value_parser = clap::value_parser!(u64).range(1..=(1 << 30)))]
     pub max_body_bytes: u64,
     /// Longest a request may compute [s] (0 < S ≤ 86400): its work is then stopped and the
     /// answer is 503.
     #[arg(long, value_name = "S", default_value_t = 120.0, value_parser = seconds,
-          allow_negative_numbers = true)]
+          allow_hyphen_values = true)]
     pub time_limit_s: f64,
     /// Longest a client may take to send its request, head and body [s] (0 < S ≤ 86400):
     /// then 408.
     #[arg(long, value_name = "S", default_value_t = 10.0, value_parser = seconds,
-          allow_negative_numbers = true)]
+          allow_hyphen_values = true)]
     pub read_timeout_s: f64,
     /// A folder where robust designs (`/api/design`) may keep the seed database of each wind
     /// range they are asked for (~12 MB each). Without it the server writes none and
@@ -78,7 +83,7 @@ pub struct ServeArgs {
     #[arg(long, value_name = "DIR")]
     pub seed_cache: Option<PathBuf>,
     /// Seed databases kept in `--seed-cache` at most (1–1000; the oldest removed beyond).
-    #[arg(long, value_name = "N", default_value_t = 8,
+    #[arg(long, value_name = "N", allow_hyphen_values = true, default_value_t = 8,
           value_parser = clap::value_parser!(u16).range(1..=1000))]
     pub seed_cache_entries: u16,
 }
