@@ -86,8 +86,12 @@ fn mutate(base: &[u8], rng: &mut Rng) -> Vec<u8> {
 }
 
 /// Run `read` on `cases()` mutations of `base` written to `path`; panics name the case.
-/// `read` says whether the input was accepted; the counts are printed (`--nocapture`).
+/// `read` says whether the input was accepted. The unmutated `base` must be accepted (a reader
+/// that refuses everything fails here), and [`fuzz_with`] checks that some mutants are
+/// accepted and some refused.
 fn fuzz(name: &str, base: &[u8], path: &Path, seed: u64, read: impl Fn(&Path) -> bool) {
+    std::fs::write(path, base).unwrap();
+    assert!(read(path), "{name}: the unmutated input is refused");
     fuzz_with(name, path, seed, |rng| mutate(base, rng), read);
 }
 
@@ -129,6 +133,12 @@ fn fuzz_with(
         slowest.0.as_millis()
     );
     drop(watch);
+    // the mutations reach both sides of the reader's checks: some inputs still mean
+    // something, others are refused (at the default 300 cases and up; fewer may be all one)
+    if cases() >= 100 {
+        assert!(accepted > 0, "{name}: every mutant refused");
+        assert!(accepted < cases(), "{name}: every mutant accepted");
+    }
     // no hang: each case is bounded (a case takes ~0.3 ms; 10 s is far beyond any load)
     assert!(
         slowest.0 < std::time::Duration::from_secs(10),
@@ -280,9 +290,56 @@ fn the_target_reader_survives_mutated_lists() {
     let base =
         std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("queries/example.csv")).unwrap();
     let base = &base[..base.len().min(4000)];
-    fuzz("targets", base, &dir.join("t.csv"), 2, |p| {
-        Targets::read(p).is_ok()
-    });
+    fuzz(
+        "targets",
+        base,
+        &dir.join("t.csv"),
+        2,
+        |p| match Targets::read(p) {
+            Ok(t) => {
+                check_target_values(p, &t);
+                true
+            }
+            Err(_) => false,
+        },
+    );
+}
+
+/// An accepted target list holds what its text says: where the text is plain (UTF-8, no
+/// quotes, no BOM, lines ending in LF or CRLF) the same number of rows as its non-empty lines
+/// after the header, and each row's target cells the finite numbers written there (a cell
+/// that is not one echoed empty), read here independently of the CSV reader.
+fn check_target_values(p: &Path, t: &Targets) {
+    let Ok(text) = std::fs::read_to_string(p) else {
+        return;
+    };
+    let lone_cr = text.replace("\r\n", "").contains('\r');
+    if text.contains('"') || text.starts_with('\u{feff}') || lone_cr {
+        return;
+    }
+    let mut lines = text
+        .split('\n')
+        .map(|l| l.strip_suffix('\r').unwrap_or(l))
+        .filter(|l| !l.is_empty());
+    let Some(header) = lines.next() else {
+        return;
+    };
+    let header: Vec<&str> = header.split(',').map(str::trim).collect();
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(t.len(), rows.len(), "rows of {}", p.display());
+    for (k, line) in rows.iter().enumerate() {
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let (_, echoed) = t.echo(k);
+        for (c, name) in aerostat::query::batch::TARGET_COLUMNS.iter().enumerate() {
+            let written = header
+                .iter()
+                .position(|h| h == name)
+                .and_then(|i| cells.get(i))
+                .and_then(|v| v.parse::<f64>().ok())
+                .filter(|v| v.is_finite());
+            assert_eq!(echoed[c], written, "row {k} {name}: {line:?}");
+        }
+    }
 }
 
 #[test]
@@ -348,8 +405,6 @@ fn the_sounding_readers_survive_mutated_wyoming_and_spc_files() {
     {
         let base = std::fs::read(fixtures.join(name)).unwrap();
         let path = dir.join(name);
-        std::fs::write(&path, &base).unwrap();
-        assert!(wind_file_flies(&path), "{name} unmutated is read");
         fuzz(name, &base, &path, 40 + k as u64, wind_file_flies);
     }
 }

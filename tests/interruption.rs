@@ -84,39 +84,60 @@ mod concurrency {
 mod kill_safety {
     use super::*;
 
-    /// Start `aerostat build -o out` in `dir` and SIGKILL it once its temporary file exists.
-    fn build_killed_midway(dir: &Path, out: &str) {
+    /// Whether `dir` holds a temporary sibling of an output that process `pid` writes.
+    fn temporary(dir: &Path, pid: u32) -> bool {
+        let mark = format!(".tmp-{pid}");
+        std::fs::read_dir(dir)
+            .unwrap()
+            .any(|e| e.unwrap().file_name().to_string_lossy().contains(&mark))
+    }
+
+    /// Start `aerostat build -o out` in `dir` on a grid whose sweep is short (no wind) and whose
+    /// file is large (150,000 rows, ~15 MB: a fifth of a second of writing), and SIGKILL it
+    /// *while it writes*: as soon as its temporary sibling exists. Panics unless the kill landed
+    /// then (the process still running, the temporary left behind by it).
+    fn build_killed_while_writing(dir: &Path, out: &str) {
         let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_aerostat"))
             .current_dir(dir)
-            .args(["build", "--d-step-m", "0.002", "--threads", "1", "-o", out])
+            .args(["build", "--wind-speed-m-per-s", "0", "--d-step-m", "0.25"])
+            .args(["--length-samples", "5001", "-o", out])
             .stdout(std::process::Stdio::null())
             .stderr(std::process::Stdio::null())
             .spawn()
             .unwrap();
         let started = Instant::now();
-        let temporary = |d: &Path| {
-            std::fs::read_dir(d)
-                .unwrap()
-                .any(|e| e.unwrap().file_name().to_string_lossy().contains(".tmp-"))
-        };
-        // the sweep runs first (seconds), the write last: kill during the sweep, or as soon
-        // as the temporary file appears
-        while !temporary(dir) && started.elapsed() < Duration::from_millis(1500) {
-            std::thread::sleep(Duration::from_millis(5));
+        let pid = child.id();
+        while !temporary(dir, pid) {
+            let exited = child.try_wait().unwrap();
+            assert!(
+                exited.is_none(),
+                "the build ended ({exited:?}) without a temporary file seen: not an atomic write"
+            );
+            assert!(
+                started.elapsed() < Duration::from_secs(120),
+                "no write began"
+            );
+            std::thread::sleep(Duration::from_micros(500));
         }
         child.kill().unwrap();
-        child.wait().unwrap();
+        let status = child.wait().unwrap();
+        assert!(!status.success(), "killed, not finished");
+        assert!(
+            temporary(dir, pid),
+            "the kill landed after the write was done"
+        );
     }
 
     #[test]
-    fn a_killed_build_leaves_the_previous_file_or_none_and_no_stray_temporaries() {
+    fn a_build_killed_while_it_writes_leaves_the_previous_file_or_none() {
         let dir = tempfile::tempdir().unwrap();
-        build_killed_midway(dir.path(), "db.parquet");
+        build_killed_while_writing(dir.path(), "db.parquet");
         assert!(
             !dir.path().join("db.parquet").exists(),
             "no partial file under the name"
         );
-        // a complete small database, then a killed rebuild over it: the old file survives
+        // a complete small database, then a rebuild killed while it writes: the old file
+        // survives
         let small = [
             "build",
             "--d-min-m",
@@ -133,20 +154,12 @@ mod kill_safety {
             .assert()
             .success();
         let before = std::fs::read(dir.path().join("db.parquet")).unwrap();
-        build_killed_midway(dir.path(), "db.parquet");
+        build_killed_while_writing(dir.path(), "db.parquet");
         assert_eq!(
             std::fs::read(dir.path().join("db.parquet")).unwrap(),
             before
         );
-        // a stray temporary file of a dead writer is cleaned by the next write
-        let mut gone = std::process::Command::new("true").spawn().unwrap();
-        let pid = gone.id();
-        gone.wait().unwrap();
-        std::fs::write(
-            dir.path().join(format!(".db.parquet.tmp-{pid}.parquet")),
-            b"partial",
-        )
-        .unwrap();
+        // the killed writer's temporary file is cleaned by the next write
         aerostat()
             .current_dir(dir.path())
             .args(small)

@@ -521,9 +521,10 @@ fn the_page_and_its_helpers() {
     assert!(d.windows(2).all(|w| w[1] > w[0]));
     // a grid value is the model's: the forward solve at that cell's (D, L)
     let (i, j) = (d.len() / 2, nu / 2);
-    let (l, h) = (
+    let (l, h, x) = (
         map["tether_length_m"][i][j].as_f64().unwrap(),
         map["altitude_m"][i][j].as_f64().unwrap(),
+        map["drift_m"][i][j].as_f64().unwrap(),
     );
     let forward = cli_json(&[
         "query",
@@ -534,10 +535,17 @@ fn the_page_and_its_helpers() {
         "--db",
         dbs,
     ]);
+    // (the database agrees with the model to 1e-7, tests/database.rs; the map sends its cells
+    // unrounded)
     let h_model = forward["solutions"][0]["altitude_m"].as_f64().unwrap();
+    let x_model = forward["solutions"][0]["drift_m"].as_f64().unwrap();
     assert!(
-        (h - h_model).abs() < 1e-3 * h,
+        (h - h_model).abs() < 1e-7 * h,
         "H {h} on the grid, {h_model} on the model"
+    );
+    assert!(
+        (x - x_model).abs() < 1e-7 * x.max(1.0),
+        "X {x} on the grid, {x_model} on the model"
     );
     let answer = cli_json(&[
         "query",

@@ -31,7 +31,12 @@ def check(result: aerostat.Result, site_column: np.ndarray | list) -> None:
     assert list(rows["target_drift_m"].filled(-1)) == [4000.0, 2000.0, -1, 478.0]
     assert "row 3" in rows["error"][2] and "two" in rows["error"][2]
     assert rows["diameter_m"].mask.tolist() == [False, False, True, False]
-    assert rows["diameter_m"][0] == pytest.approx(8.42, abs=0.01)
+    # the exact rows' designs meet their targets on the model (the profile at their D, L)
+    for k in (0, 3):
+        d, l = rows["diameter_m"][k], rows["tether_length_m"][k]
+        forward = aerostat.profile(l, diameter_m=d).summary
+        assert abs(forward["drift_m"] - rows["target_drift_m"][k]) < 1e-3, k
+        assert abs(forward["altitude_m"] - rows["target_altitude_m"][k]) < 1e-3, k
 
 
 def test_from_pandas(small_db):

@@ -24,7 +24,11 @@ def assert_same(py: dict, cli: dict) -> None:
 def test_ascent_table1(cli_json):
     r = aerostat.ascent()
     assert_same(r.to_dict(), cli_json("ascent"))
-    assert r.summary["max_altitude_m"] == pytest.approx(1052.148, abs=1e-3)
+    # against the authors' published run (HATASIM, segments: H_max 1052.18 m, printed to the
+    # centimetre); the continuous method within the segments' O(K) error of it (tests/physics.rs)
+    published = aerostat.ascent(method="segments").summary["max_altitude_m"]
+    assert published == pytest.approx(1052.18, abs=0.005)
+    assert r.summary["max_altitude_m"] == pytest.approx(1052.18, abs=0.05)
     assert len(r.path["altitude_m"]) == 131
 
 
@@ -102,7 +106,10 @@ def test_query(cli_json, small_db, kw, flags):
     assert_same(r.to_dict(), cli_json("query", "--db", str(small_db), *flags))
     if "drift_m" in kw and kw["drift_m"] == 4000:
         assert r.summary["status"] == "exact"
-        assert r.solutions["diameter_m"][0] == pytest.approx(8.42, abs=0.01)
+        # an exact inverse answer: the model at its (D, L) meets the targets
+        d, l = r.solutions["diameter_m"][0], r.solutions["tether_length_m"][0]
+        forward = aerostat.profile(l, diameter_m=d).summary
+        assert abs(forward["drift_m"] - 4000) < 1e-3 and abs(forward["altitude_m"] - 4000) < 1e-3
 
 
 def random_targets(n: int, seed: int) -> pd.DataFrame:

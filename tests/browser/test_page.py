@@ -111,10 +111,12 @@ def test_typed_targets_give_the_inverse_design(page, cli, screenshots):
     page.find_element(By.ID, "find").click()
     wait(page, lambda d: value(d, "answer-d") is not None, "the answer")
     d = value(page, "answer-d")
-    assert abs(d - 8.4164) < 5e-4, d
     want = cli("query", "--x-m", "4000", "--h-m", "4000", "--db", str(page_db(page)))["solutions"][0]
     assert d == want["diameter_m"]
     assert value(page, "answer-l") == want["tether_length_m"]
+    # an exact design: the model at the page's (D, L) meets both targets
+    forward = cli("profile", "--diameter-m", repr(d), "--length-m", repr(value(page, "answer-l")))["summary"]
+    assert abs(forward["drift_m"] - 4000) < 1e-3 and abs(forward["altitude_m"] - 4000) < 1e-3, forward
     assert "Exact design" in text(page, "answer")
     # the answer is marked on the map, with the two target isolines
     assert page.find_elements(By.CSS_SELECTOR, "#fig-map circle")
