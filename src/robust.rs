@@ -10,7 +10,10 @@
 //! Method (a semi-infinite program solved by exchange):
 //! 1. Winds: the seed database's speeds (a wind-axis database over exactly [A, B]).
 //! 2. Seeds: each database cell's margin over those winds; the first diameter column (or
-//!    length) with a feasible cell brackets the answer with the column before it.
+//!    length) with a feasible cell brackets the answer with the column before it. With no
+//!    feasible cell, the least-violating design is found on the model near the best cell;
+//!    where it meets every requirement after all (a feasible band of lengths narrower than
+//!    the seeds' spacing) the search of step 3 starts from it.
 //! 3. On the model: best(D) = max over L of the margin at D (a scan and Brent), and D* the
 //!    smallest D with best(D) ≥ 0 by bisection to 1e-5 m; then the shortest L at D* that
 //!    meets every requirement (a Brent root). The balloon's reach in each wind is computed
@@ -446,3 +449,145 @@ pub fn worst_over_range(
 }
 
 pub use search::{design, RobustDesign};
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn open() -> Requirements {
+        Requirements {
+            wind_min_m_per_s: 2.0,
+            wind_max_m_per_s: 5.0,
+            min_altitude_m: None,
+            max_altitude_m: None,
+            min_drift_m: None,
+            max_drift_m: None,
+            max_stress_pa: None,
+            min_safety_factor: None,
+            max_diameter_m: None,
+            max_length_m: None,
+            allow_grounded: false,
+            objective: Objective::Diameter,
+        }
+    }
+
+    fn quantities() -> Quantities {
+        Quantities {
+            altitude_m: 2500.0,
+            drift_m: 1200.0,
+            stress_max_pa: 80e6,
+            safety_factor: 13.25,
+            max_length_m: 4000.0,
+            tether_length_m: 3000.0,
+        }
+    }
+
+    #[test]
+    fn each_margin_is_its_shortfall_or_surplus_relative_to_its_limit() {
+        let q = quantities();
+        for (r, limit, want) in [
+            (Requirement::MinAltitudeM, 2000.0, 0.25), // 500 m above 2000 m
+            (Requirement::MaxAltitudeM, 2000.0, -0.25), // 500 m over
+            (Requirement::MinDriftM, 1500.0, -0.2),    // 300 m short of 1500 m
+            (Requirement::MaxDriftM, 1500.0, 0.2),     // 300 m inside
+            (Requirement::MaxStressPa, 100e6, 0.2),    // 20 MPa under 100 MPa
+            (Requirement::MinSafetyFactor, 10.0, 0.325), // 13.25 against 10
+            (Requirement::Free, f64::NAN, 1000.0 / 3000.0), // L_max − L over L
+        ] {
+            let m = Requirements::margin(r, limit, &q);
+            assert!((m - want).abs() < 1e-12, "{}: {m} vs {want}", r.name());
+        }
+        // the smallest of the active ones, +∞ with none
+        let active = [
+            (Requirement::MinAltitudeM, 2000.0),
+            (Requirement::MaxDriftM, 1500.0),
+        ];
+        assert!((open().min_margin(&active, &q) - 0.2).abs() < 1e-12);
+        assert_eq!(open().min_margin(&[], &q), f64::INFINITY);
+    }
+
+    #[test]
+    fn the_active_requirements_are_those_given_and_free_unless_grounding_is_allowed() {
+        let req = Requirements {
+            min_altitude_m: Some(1000.0),
+            max_stress_pa: Some(90e6),
+            ..open()
+        };
+        let names: Vec<&str> = req.active().iter().map(|a| a.0.name()).collect();
+        assert_eq!(names, ["min_altitude_m", "max_stress_pa", "free"]);
+        let grounded = Requirements {
+            allow_grounded: true,
+            ..req
+        };
+        let names: Vec<&str> = grounded.active().iter().map(|a| a.0.name()).collect();
+        assert_eq!(names, ["min_altitude_m", "max_stress_pa"]);
+    }
+
+    #[test]
+    fn bad_requirements_are_refused_naming_the_field() {
+        assert!(open().validate().is_ok());
+        for (bad, field) in [
+            (
+                Requirements {
+                    wind_max_m_per_s: 1.0,
+                    ..open()
+                },
+                "wind_max_m_per_s",
+            ),
+            (
+                Requirements {
+                    wind_min_m_per_s: -1.0,
+                    ..open()
+                },
+                "wind_min_m_per_s",
+            ),
+            (
+                Requirements {
+                    min_altitude_m: Some(3000.0),
+                    max_altitude_m: Some(2000.0),
+                    ..open()
+                },
+                "max_altitude_m",
+            ),
+            (
+                Requirements {
+                    min_drift_m: Some(500.0),
+                    max_drift_m: Some(400.0),
+                    ..open()
+                },
+                "max_drift_m",
+            ),
+            (
+                Requirements {
+                    max_stress_pa: Some(0.0),
+                    ..open()
+                },
+                "max_stress_pa",
+            ),
+            (
+                Requirements {
+                    min_safety_factor: Some(f64::NAN),
+                    ..open()
+                },
+                "min_safety_factor",
+            ),
+            (
+                Requirements {
+                    max_length_m: Some(-5.0),
+                    ..open()
+                },
+                "max_length_m",
+            ),
+        ] {
+            let e = bad.validate().unwrap_err().to_string();
+            assert!(e.contains(field), "{field}: {e}");
+        }
+        // zero is a valid lower limit
+        let zero = Requirements {
+            min_altitude_m: Some(0.0),
+            min_drift_m: Some(0.0),
+            ..open()
+        };
+        assert!(zero.validate().is_ok());
+    }
+}

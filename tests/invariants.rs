@@ -98,6 +98,32 @@ proptest! {
 }
 
 proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(48)))]
+
+    /// Why the ascent never ends with the `overweight` limit (Eq 26, the net lift no longer
+    /// carrying the released tether's weight), which no design can reach: a march that meets
+    /// the ground keeps the vertical anchor force F_z = T_g cos θ_g ≥ 0, and the tether drag
+    /// only takes vertical force away on the way down, so the margin F_B − W − L w is at least
+    /// F_z. Both methods, heights up to H_max.
+    #[test]
+    fn a_march_that_meets_the_ground_is_never_overweight(d in LIFT_OFF_M..10.0f64, v in 0.0..15.0f64, u in 0.0..1.0f64) {
+        let m = design(d, v);
+        let top = ascent::max_altitude(&m, Method::Continuous).unwrap();
+        let h = 0.5 * d + u * (top.max_altitude_m - 0.5 * d);
+        for method in [Method::Continuous, Method::Segments] {
+            let aerostat::tether::March::Grounded(s) = ascent::march(&m, method, h, false, 0.0).unwrap() else {
+                continue; // above this method's own H_max
+            };
+            let lift = m.balloon_at(h).unwrap().forces.net_lift_n;
+            let margin = lift - s.released_length_m * m.tether_weight_n_per_m;
+            let f_z = s.tension_ground_n * s.angle_ground_rad.cos();
+            prop_assert!(f_z >= -1e-9 * lift, "{method:?}: F_z {f_z} N at the anchor");
+            prop_assert!(margin >= f_z - 1e-9 * lift, "{method:?}: margin {margin} N < F_z {f_z} N");
+        }
+    }
+}
+
+proptest! {
     #![proptest_config(ProptestConfig::with_cases(cases(12)))]
 
     #[test]

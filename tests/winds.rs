@@ -116,9 +116,27 @@ fn wind_axis_rows_are_the_model_at_each_speed_and_the_same_lengths_at_every_spee
                 let expect = aerostat::envelope::state_within(&m, &reach, l, 0.0)
                     .unwrap()
                     .1;
-                let rel = (row[at(aerostat::Column::AltitudeM)] - expect.altitude_m).abs()
-                    / expect.altitude_m;
-                assert!(rel < 1e-6, "D {d} L {l} v {v}: {rel}");
+                // every value column, and the row's reach in that wind
+                let design = m.design(&expect);
+                for c in aerostat::Column::VALUES {
+                    let (got, want) = (row[at(c)], design.value(c).unwrap());
+                    let tol = 1e-6 * want.abs().max(1.0);
+                    assert!(
+                        (got - want).abs() <= tol,
+                        "D {d} L {l} v {v} {c:?}: {got} vs {want}"
+                    );
+                }
+                for (c, want) in [
+                    (aerostat::Column::MaxLengthM, reach.top.max_length_m),
+                    (aerostat::Column::MaxAltitudeM, reach.top.max_altitude_m),
+                    (aerostat::Column::MaxDriftM, reach.top.drift_at_max_length_m),
+                ] {
+                    let got = row[at(c)];
+                    assert!(
+                        (got - want).abs() <= 1e-6 * want,
+                        "D {d} v {v} {c:?}: {got} vs {want}"
+                    );
+                }
                 assert_eq!(t.grounded[w][k], l > reach.top.max_length_m);
             }
         }
@@ -261,10 +279,24 @@ fn a_robust_design_holds_at_41_winds_and_a_smaller_balloon_fails() {
     assert!(binding
         .iter()
         .all(|b| (2.0..=5.0).contains(&b.wind_speed_m_per_s)));
-    // a balloon 1 mm smaller meets the requirements with no tether length
-    let smaller = robust::Balloon::new(&config, d - 1e-3, &a.winds_m_per_s);
-    let best = (0..=200)
-        .map(|k| smaller.margin(&req, &active, l * (0.9 + 0.2 * k as f64 / 200.0)))
+    // a balloon 1 mm smaller meets the requirements with no tether length: scanned from
+    // zero to past its longest reach over the winds (beyond a wind's reach the tether grounds,
+    // which the requirements refuse), 2001 lengths
+    let small_d = d - 1e-3;
+    let smaller = robust::Balloon::new(&config, small_d, &a.winds_m_per_s);
+    let reach_m = a
+        .winds_m_per_s
+        .iter()
+        .map(|&v| {
+            let m = Model::new(&config.with_diameter_m(small_d).at_wind_speed(v).unwrap()).unwrap();
+            ascent::reach(&m, Method::Continuous, None)
+                .unwrap()
+                .top
+                .max_length_m
+        })
+        .fold(0.0, f64::max);
+    let best = (0..=2000)
+        .map(|k| smaller.margin(&req, &active, 1.05 * reach_m * k as f64 / 2000.0))
         .fold(f64::NEG_INFINITY, f64::max);
     assert!(best < 0.0, "{best}");
     // impossible: 6 km up at 5 m/s under 60 MPa
@@ -276,6 +308,121 @@ fn a_robust_design_holds_at_41_winds_and_a_smaller_balloon_fails() {
     let b = robust::design(&config, &hard, &seeds).unwrap();
     assert_eq!(b.status, Feasibility::Infeasible);
     assert!(b.requirements.iter().any(|r| r.margin < 0.0));
+}
+
+/// The smallest margin of `req` at (d, l) over 41 winds evenly over the range, on the model.
+fn worst_over_41_winds(config: &Config, req: &Requirements, d: f64, l: f64) -> f64 {
+    let active = req.active();
+    (0..=40)
+        .map(|k| {
+            let v = req.wind_min_m_per_s
+                + (req.wind_max_m_per_s - req.wind_min_m_per_s) * k as f64 / 40.0;
+            robust::quantities_at(config, d, l, v)
+                .map_or(f64::NEG_INFINITY, |q| req.min_margin(&active, &q))
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Every kind of requirement, each made to bind, the length objective and grounding allowed:
+/// a feasible answer holds at 41 winds and what binds is the requirement made to bind; an
+/// infeasible one misses somewhere between them too.
+#[test]
+fn every_kind_of_requirement_and_both_objectives_hold_at_41_winds() {
+    let path = seed_db("robust-kinds");
+    let config = Config::default();
+    let seeds = robust::Seeds::from_axis(&store::load_axis(&path).unwrap());
+    let base = Requirements {
+        min_altitude_m: Some(1500.0),
+        max_drift_m: None,
+        max_stress_pa: None,
+        ..requirements()
+    };
+    let solve = |req: &Requirements| robust::design(&config, req, &seeds).unwrap();
+    let binds = |a: &robust::RobustDesign, name: &str| {
+        a.binding().iter().any(|b| b.requirement.name() == name)
+    };
+    for (req, name) in [
+        (
+            Requirements {
+                max_altitude_m: Some(2700.0),
+                ..base.clone()
+            },
+            "max_altitude_m",
+        ),
+        (
+            Requirements {
+                min_drift_m: Some(1800.0),
+                ..base.clone()
+            },
+            "min_drift_m",
+        ),
+        // feasible on the model only between the seeds' lengths (no seed cell meets it):
+        // once answered "no design" with a design that met every requirement
+        (
+            Requirements {
+                min_safety_factor: Some(21.0),
+                ..base.clone()
+            },
+            "min_altitude_m",
+        ),
+    ] {
+        let a = solve(&req);
+        assert_eq!(a.status, Feasibility::Feasible, "{name}");
+        let worst = worst_over_41_winds(&config, &req, a.diameter_m, a.tether_length_m);
+        assert!(worst >= -1e-6, "{name}: worst margin {worst}");
+        assert!(binds(&a, name), "{name} does not bind: {:?}", a.binding());
+    }
+    // just out of reach: the least-violating design misses at the 41 winds too
+    let hard = Requirements {
+        min_safety_factor: Some(21.2),
+        ..base.clone()
+    };
+    let a = solve(&hard);
+    assert_eq!(a.status, Feasibility::Infeasible);
+    assert!(worst_over_41_winds(&config, &hard, a.diameter_m, a.tether_length_m) < 0.0);
+
+    // the shortest tether: no shorter one flies any balloon of the seeds' range
+    let req = requirements();
+    let by_diameter = solve(&req);
+    let by_length = solve(&Requirements {
+        objective: Objective::Length,
+        ..req.clone()
+    });
+    assert_eq!(by_length.status, Feasibility::Feasible);
+    let (d, l) = (by_length.diameter_m, by_length.tether_length_m);
+    assert!(worst_over_41_winds(&config, &req, d, l) >= -1e-6);
+    assert!(l <= by_diameter.tether_length_m && d >= by_diameter.diameter_m);
+    let active = req.active();
+    let shorter = l * (1.0 - 1e-3);
+    let best = (0..=50)
+        .map(|k| 5.0 + 5.0 * k as f64 / 50.0)
+        .map(|d| {
+            robust::Balloon::new(&config, d, &by_length.winds_m_per_s)
+                .margin(&req, &active, shorter)
+        })
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(best < 0.0, "L {shorter} m flies: margin {best}");
+
+    // grounding allowed drops one requirement: never a larger balloon, the rest still held
+    let free = solve(&base);
+    let grounded_req = Requirements {
+        allow_grounded: true,
+        ..base.clone()
+    };
+    let grounded = solve(&grounded_req);
+    assert_eq!(grounded.status, Feasibility::Feasible);
+    assert!(grounded.diameter_m <= free.diameter_m + 1e-5);
+    assert!(grounded
+        .requirements
+        .iter()
+        .all(|b| b.requirement.name() != "free"));
+    let worst = worst_over_41_winds(
+        &config,
+        &grounded_req,
+        grounded.diameter_m,
+        grounded.tether_length_m,
+    );
+    assert!(worst >= -1e-6, "{worst}");
 }
 
 #[test]
@@ -302,7 +449,26 @@ fn design_from_the_command_line_answers_and_reports_what_binds() {
     );
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["status"], "feasible");
-    assert!(v["design"]["diameter_m"].as_f64().unwrap() > 5.0);
+    // the library's answer on the same seeds and requirements
+    let library = robust::design(
+        &Config::default(),
+        &Requirements {
+            max_stress_pa: None,
+            ..requirements()
+        },
+        &robust::Seeds::from_axis(&store::load_axis(&db).unwrap()),
+    )
+    .unwrap();
+    for (key, want) in [
+        ("diameter_m", library.diameter_m),
+        ("tether_length_m", library.tether_length_m),
+    ] {
+        let got = v["design"][key].as_f64().unwrap();
+        assert!(
+            (got - want).abs() <= 1e-12 * want,
+            "{key}: CLI {got}, library {want}"
+        );
+    }
     assert_eq!(v["envelope"].as_array().unwrap().len(), 21);
     assert!(v["binding"]
         .as_array()

@@ -11,6 +11,11 @@ import pytest
 
 import aerostat
 
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python < 3.11
+    tomllib = pytest.importorskip("tomli")
+
 FUNCTIONS = [
     aerostat.ascent,
     aerostat.profile,
@@ -45,14 +50,47 @@ def test_the_design_keywords_are_the_cli_design_flags(cli):
     assert flags == set(aerostat._native.design_keywords())
 
 
-def test_every_design_keyword_is_accepted_and_applied():
+def test_every_design_keyword_is_accepted_and_applied(cli, tmp_path):
+    """Each of the design keywords, given alone, sets the parameters the CLI's flag of the same
+    name sets (`aerostat config --flag VALUE`, whose TOML is the parameters), and changes them."""
     base = aerostat.parameters()
     assert base["balloon"]["diameter_m"] == 5.0 and base["model"]["profile"] == "hatasim"
-    changed = aerostat.parameters(diameter_m=6.5, shear_exponent=0.15, model="paper", ground_altitude_m=120)
-    assert changed["balloon"]["diameter_m"] == 6.5
-    assert changed["wind"]["shear_exponent"] == 0.15
-    assert changed["model"]["profile"] == "paper"
-    assert changed["site"]["ground_altitude_m"] == 120
+    profile = tmp_path / "wind.csv"
+    profile.write_text("height_m,speed_m_per_s\n0,2\n500,6\n3000,11\n")
+    config = tmp_path / "site.toml"
+    config.write_text("[balloon]\npayload_mass_kg = 3.5\n")
+    flat = {k: v for section in base.values() for k, v in section.items()}
+    checked = 0
+    for keyword in aerostat._native.design_keywords():
+        extra: dict = {}
+        if keyword == "config":
+            value = str(config)
+        elif keyword == "model":
+            value = "paper"
+        elif keyword == "wind_profile":
+            value = str(profile)
+        elif keyword == "wind_format":
+            value, extra = "csv", {"wind_profile": str(profile)}
+        else:
+            default = {
+                "tether_diameter_m": base["tether"]["diameter_m"],
+                "tether_density_kg_per_m3": base["tether"]["density_kg_per_m3"],
+                "wind_speed_m_per_s": base["wind"]["reference_speed_m_per_s"],
+            }.get(keyword, flat.get(keyword))
+            assert isinstance(default, float), keyword
+            value = default * 1.25 if default else 120.0
+        py = aerostat.parameters(**{keyword: value}, **extra)
+        flags = [f"--{keyword.replace('_', '-')}", str(value)]
+        for k, v in extra.items():
+            flags += [f"--{k.replace('_', '-')}", str(v)]
+        code, out, err = cli("config", *flags)
+        assert code == 0, err
+        want = tomllib.loads(out)
+        # the TOML leaves out what is unset (null in Python)
+        assert {s: {k: v for k, v in t.items() if v is not None} for s, t in py.items()} == want, keyword
+        assert py != base, f"{keyword} changed nothing"
+        checked += 1
+    assert checked == len(aerostat._native.design_keywords()) == 22
 
 
 def test_the_module_example_runs():

@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
 
 import aerostat
@@ -151,8 +152,15 @@ def test_no_nan_in_any_result(small_db, wind_db):
         no_nan(r)
         frame = r.to_pandas()
         for column in frame.columns:
-            if frame[column].dtype.kind == "f":
-                assert np.isfinite(frame[column].dropna().to_numpy(dtype=float)).all(), column
+            series = frame[column]
+            if series.dtype.kind != "f":
+                continue
+            if isinstance(series.dtype, pd.api.extensions.ExtensionDtype):
+                # a missing cell is <NA> (masked); a NaN would be a value: only <NA> is filled
+                values = series.array.to_numpy(dtype=float, na_value=0.0)
+            else:
+                values = series.to_numpy(dtype=float)
+            assert np.isfinite(values).all(), column
         frame = r.to_polars()
         for column in frame.columns:
             if frame[column].dtype.is_float():

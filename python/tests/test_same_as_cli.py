@@ -68,7 +68,11 @@ def test_profile(cli_json):
 def test_verify(cli_json):
     r = aerostat.verify(1000, elements=20)
     assert_same(r.to_dict(), cli_json("verify", "--length-m", "1000", "--elements", "20"))
-    assert r.summary["max_shape_gap_m"] < 1.0
+    # the gap is the finite elements' discretisation error: second order in the element
+    # length (0.14 m at 20 elements, a quarter of it at 40; a bound kept to catch changes)
+    gap = r.summary["max_shape_gap_m"]
+    assert gap < 0.2
+    assert aerostat.verify(1000, elements=40).summary["max_shape_gap_m"] < gap / 3
 
 
 def test_envelope(cli_json):

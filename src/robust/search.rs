@@ -111,34 +111,51 @@ pub fn design(config: &Config, req: &Requirements, seeds: &Seeds) -> Result<Robu
         .map_or(0.01, |d1| d1 - seeds.diameters[0]);
     let d_min = seeds.diameters[0];
     let d_max = seeds.diameters[seeds.diameters.len() - 1].min(d_cap);
-    let Some(cell) = feasible_cell else {
-        // least violating: the best diameter near the best cell
-        let i = best_cell / n_u;
-        let (lo, hi) = (
-            (seeds.diameters[i] - d_step).max(d_min),
-            (seeds.diameters[i] + d_step).min(d_max),
-        );
-        let f = |d: f64| -> std::result::Result<f64, std::convert::Infallible> {
-            Ok(-best_length(config, req, &winds, d, l_cap).margin)
-        };
-        let d = minimise::brent(f, lo, hi, 1e-4, 60)
-            .map(|m| m.x)
-            .unwrap_or(seeds.diameters[i]);
-        let l = best_length(config, req, &winds, d, l_cap).secondary;
-        return Ok(answer(
-            config,
-            req,
-            Feasibility::Infeasible,
-            d,
-            l,
-            winds,
-            None,
-        ));
+    // the primary search's feasible end and its step, from the seeds' best feasible cell
+    let (mut hi, step) = match feasible_cell {
+        Some(cell) => (
+            primary(req, seeds, cell),
+            seeds.lengths[cell] / (n_u - 1).max(1) as f64,
+        ),
+        None => {
+            // no feasible cell: the least-violating design, the best diameter near the best
+            // cell on the model
+            let i = best_cell / n_u;
+            let (lo, hi) = (
+                (seeds.diameters[i] - d_step).max(d_min),
+                (seeds.diameters[i] + d_step).min(d_max),
+            );
+            let f = |d: f64| -> std::result::Result<f64, std::convert::Infallible> {
+                Ok(-best_length(config, req, &winds, d, l_cap).margin)
+            };
+            let d = minimise::brent(f, lo, hi, 1e-4, 60)
+                .map(|m| m.x)
+                .unwrap_or(seeds.diameters[i]);
+            let at = best_length(config, req, &winds, d, l_cap);
+            if at.margin < 0.0 {
+                return Ok(answer(
+                    config,
+                    req,
+                    Feasibility::Infeasible,
+                    d,
+                    at.secondary,
+                    winds,
+                    None,
+                ));
+            }
+            // on the model it meets them all: the feasible designs lie between the seeds'
+            // lengths (a band narrower than their spacing), so the search starts from it
+            let (d, l) = (d, at.secondary);
+            let p = match req.objective {
+                Objective::Diameter => d,
+                Objective::Length => l,
+            };
+            (p, l / (n_u - 1).max(1) as f64)
+        }
     };
-    let mut hi = primary(req, seeds, cell);
     let mut lo = match req.objective {
         Objective::Diameter => (hi - d_step).max(d_min - d_step),
-        Objective::Length => (hi - seeds.lengths[cell] / (n_u - 1).max(1) as f64).max(0.0),
+        Objective::Length => (hi - step).max(0.0),
     };
     let best = |p: f64, winds: &[f64]| -> Best {
         match req.objective {
