@@ -38,10 +38,12 @@ use crate::numerics::minimise;
 use crate::tether::Method;
 
 pub mod batch;
+pub mod boundary;
 mod report;
 pub mod search;
 mod seeds;
 
+pub use boundary::{boundaries, Boundary};
 pub use report::{DesignDoc, DesignPoint, ENVELOPE_SPEEDS};
 pub use seeds::Seeds;
 

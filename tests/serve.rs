@@ -1142,3 +1142,81 @@ fn the_server_s_own_limits_are_bounded() {
         "{text}"
     );
 }
+
+/// The isolines `/api/map` returns (the lines `plot map` and `plot query` draw) lie on the
+/// model: a sample of 12 vertices (or all) of each kind — the labelled drift and altitude levels and
+/// the two target isolines — evaluated by a forward solve at the vertex's (D, L) misses its
+/// level by at most 0.5 m or 1e-4 of it. The largest misses are printed (`--nocapture`).
+#[test]
+fn the_map_isolines_lie_on_the_model() {
+    use aerostat::{ascent, config::Config, Method, Model};
+    let db = common::build_small_db("serve-isolines");
+    let s = serve(&db, &[]);
+    let (status, map) = get_json(s.port, "/api/map?x_m=4000&h_m=3000");
+    assert_eq!(status, 200, "{map}");
+    let vertices = |lines: &serde_json::Value, level: f64| -> Vec<(f64, f64, f64)> {
+        let mut out = Vec::new();
+        for line in lines.as_array().unwrap() {
+            for p in line.as_array().unwrap() {
+                out.push((level, p[0].as_f64().unwrap(), p[1].as_f64().unwrap()));
+            }
+        }
+        out
+    };
+    let labelled = |key: &str| -> Vec<(f64, f64, f64)> {
+        let mut out = Vec::new();
+        for entry in map["isolines"][key].as_array().unwrap() {
+            out.extend(vertices(&entry["lines"], entry["level"].as_f64().unwrap()));
+        }
+        out
+    };
+    let kinds = [
+        ("drift levels", "drift_m", labelled("drift_m")),
+        ("altitude levels", "altitude_m", labelled("altitude_m")),
+        (
+            "target drift",
+            "drift_m",
+            vertices(&map["target"]["drift_isolines"], 4000.0),
+        ),
+        (
+            "target altitude",
+            "altitude_m",
+            vertices(&map["target"]["altitude_isolines"], 3000.0),
+        ),
+    ];
+    // (kind, miss, level, D, L) of each kind's largest miss relative to its tolerance
+    let tolerance = |level: f64| 0.5f64.max(1e-4 * level);
+    let mut worst = Vec::new();
+    for (kind, key, all) in kinds {
+        assert!(all.len() >= 5, "{kind}: {} vertices", all.len());
+        let mut w = (kind, 0.0, 1.0, 0.0, 0.0);
+        let n = all.len().min(12);
+        for k in 0..n {
+            let (level, d, l) = all[k * (all.len() - 1) / (n - 1)];
+            let m = Model::new(&Config::default().with_diameter_m(d)).unwrap();
+            // a vertex the model has no equilibrium at (beyond L_max) misses without bound
+            let miss = ascent::profile(&m, Method::Continuous, l, ascent::Lookup::Root, 0.0)
+                .map_or(f64::INFINITY, |p| {
+                    let value = if key == "drift_m" {
+                        p.drift_m
+                    } else {
+                        p.altitude_m
+                    };
+                    (value - level).abs()
+                });
+            if miss.is_infinite() {
+                eprintln!("{kind}: vertex D {d} m, L {l} m beyond the model's reach");
+            }
+            if miss / tolerance(level) > w.1 / tolerance(w.2) {
+                w = (kind, miss, level, d, l);
+            }
+        }
+        eprintln!(
+            "{}: largest miss {:.4} m (level {} m at D {:.4} m, L {:.2} m) of {n} vertices",
+            w.0, w.1, w.2, w.3, w.4
+        );
+        worst.push(w);
+    }
+    let failing: Vec<_> = worst.iter().filter(|w| w.1 > tolerance(w.2)).collect();
+    assert!(failing.is_empty(), "{failing:?}");
+}

@@ -425,6 +425,42 @@ fn every_kind_of_requirement_and_both_objectives_hold_at_41_winds() {
     assert!(worst >= -1e-6, "{worst}");
 }
 
+/// The boundaries `plot design` draws lie on the model: at a sample of each requirement's
+/// boundary points the requirement's margin at its worst seed wind, evaluated afresh, is zero
+/// to 1e-4 (1e-4 of the limit: 0.2 m of a 2000 m altitude).
+#[test]
+fn the_design_boundaries_lie_on_the_model() {
+    let path = seed_db("robust-boundaries");
+    let config = Config::default();
+    let seeds = robust::Seeds::from_axis(&store::load_axis(&path).unwrap());
+    let req = requirements();
+    let boundaries = robust::boundaries(&config, &req, &seeds);
+    assert_eq!(boundaries.len(), req.active().len());
+    for b in &boundaries {
+        let n = b.points.len();
+        assert!(n >= 5, "{}: {n} points", b.requirement.name());
+        let mut worst = 0.0f64;
+        for k in 0..12.min(n) {
+            let (d, l) = b.points[k * (n - 1) / (12.min(n) - 1)];
+            let m = seeds
+                .winds_m_per_s
+                .iter()
+                .map(|&v| {
+                    robust::quantities_at(&config, d, l, v).map_or(f64::NEG_INFINITY, |q| {
+                        Requirements::margin(b.requirement, b.limit, &q)
+                    })
+                })
+                .fold(f64::INFINITY, f64::min);
+            worst = worst.max(m.abs());
+        }
+        assert!(
+            worst <= 1e-4,
+            "{}: margin {worst} at a boundary point",
+            b.requirement.name()
+        );
+    }
+}
+
 #[test]
 fn design_from_the_command_line_answers_and_reports_what_binds() {
     let dir = scratch("design-cli");

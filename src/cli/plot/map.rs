@@ -6,60 +6,16 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use aerostat::design::Column;
-use aerostat::query::{Engine, Polyline, Query, Status, Target};
+use aerostat::query::{Engine, Query, Status, Target};
 use aerostat::store::DesignTable;
 
 use super::super::args::{PlotMapArgs, PlotQueryArgs};
 use super::super::database;
 use super::{chart, check_out, colour, colour_bar, err, legend, style, Frame};
 
-/// (D, u) → (D, L) with L_max(D) interpolated between grid diameters.
-fn to_dl(table: &DesignTable, p: (f64, f64)) -> (f64, f64) {
-    let d = &table.diameters;
-    let step = table.meta.grid.d_step_m;
-    let x = ((p.0 - d[0]) / step).clamp(0.0, (d.len() - 1) as f64);
-    let i = (x.floor() as usize).min(d.len().saturating_sub(2));
-    let w = x - i as f64;
-    let lmax = if d.len() > 1 {
-        table.max_length_m(i) * (1.0 - w) + table.max_length_m(i + 1) * w
-    } else {
-        table.max_length_m(0)
-    };
-    (p.0, p.1 * lmax)
-}
-
-/// Moving average over 7 points for display: marching squares interpolates linearly inside
-/// each grid cell, which draws as a cell-sized zig-zag once u is mapped to L.
-fn smooth(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
-    let n = points.len();
-    (0..n)
-        .map(|k| {
-            let (a, b) = (k.saturating_sub(3), (k + 4).min(n));
-            let w = (b - a) as f64;
-            let (sx, sy) = points[a..b]
-                .iter()
-                .fold((0.0, 0.0), |(x, y), p| (x + p.0, y + p.1));
-            if k == 0 || k == n - 1 {
-                points[k]
-            } else {
-                (sx / w, sy / w)
-            }
-        })
-        .collect()
-}
-
-/// The isolines `column` = `level` in (D, L), smoothed for display.
-fn isolines_dl(
-    engine: &Engine,
-    table: &DesignTable,
-    column: Column,
-    level: f64,
-) -> Result<Vec<Vec<(f64, f64)>>> {
-    Ok(engine
-        .isolines(column, level)?
-        .into_iter()
-        .map(|l: Polyline| smooth(&l.iter().map(|p| to_dl(table, *p)).collect::<Vec<_>>()))
-        .collect())
+/// The isolines `column` = `level` in (D, L), on the model ([`Engine::isolines_on_model`]).
+fn isolines_dl(engine: &Engine, column: Column, level: f64) -> Result<Vec<Vec<(f64, f64)>>> {
+    Ok(engine.isolines_on_model(column, level)?)
 }
 
 fn nice_levels(hi: f64, count: usize) -> Vec<f64> {
@@ -143,8 +99,7 @@ fn draw_map<DB: DrawingBackend>(
     }
     c.draw_series(quads).map_err(err)?;
     for level in nice_levels(hi, 8) {
-        for line in engine.isolines(column, level)? {
-            let pts = smooth(&line.iter().map(|p| to_dl(table, *p)).collect::<Vec<_>>());
+        for pts in isolines_dl(engine, column, level)? {
             c.draw_series(LineSeries::new(pts.iter().copied(), WHITE.stroke_width(1)))
                 .map_err(err)?;
             if pts.len() > 4 {
@@ -221,8 +176,8 @@ pub fn query(a: PlotQueryArgs) -> Result<u8> {
     let engine = Engine::new(&table, &config)?;
     let answer = engine.answer(&q)?;
     let (xl, hl) = (
-        isolines_dl(&engine, &table, Column::DriftM, a.x_m)?,
-        isolines_dl(&engine, &table, Column::AltitudeM, a.h_m)?,
+        isolines_dl(&engine, Column::DriftM, a.x_m)?,
+        isolines_dl(&engine, Column::AltitudeM, a.h_m)?,
     );
     let nd = table.diameters.len();
     let l_top = (0..nd)
@@ -297,6 +252,14 @@ pub fn query(a: PlotQueryArgs) -> Result<u8> {
     })
 }
 
+/// The labelled isolines of the maps drawn last, by database and parameters (a server's map
+/// requests), oldest first.
+static LABELLED: std::sync::Mutex<Vec<(String, serde_json::Value)>> =
+    std::sync::Mutex::new(Vec::new());
+
+/// Maps whose labelled isolines are kept.
+const LABELLED_ENTRIES: usize = 8;
+
 /// The data behind `aerostat plot map` as one JSON document, for a page that draws the map
 /// itself (`GET /api/map` of `aerostat serve`): the grid (at most ~`max_columns` diameters,
 /// every length fraction), each column's L_max, the labelled isolines of X and H in (D, L) and,
@@ -326,7 +289,7 @@ pub fn map_doc(
             .collect()
     };
     let lines = |column: Column, level: f64| -> Result<Vec<Vec<[f64; 2]>>> {
-        Ok(isolines_dl(&engine, &table, column, level)?
+        Ok(isolines_dl(&engine, column, level)?
             .into_iter()
             .map(|line| line.into_iter().map(|(d, l)| [d, l]).collect())
             .collect())
@@ -343,6 +306,39 @@ pub fn map_doc(
         }
         Ok(json!(out))
     };
+    // The labelled lines depend on the database and the parameters only: a server asked for
+    // the map again (each new pair of targets) reuses them; the file's length and time of
+    // change are part of the key, so a rebuilt database is drawn anew.
+    let key = {
+        let meta = std::fs::metadata(&a.db.db).ok();
+        format!(
+            "{}|{:?}|{:?}|{}",
+            a.db.db.display(),
+            meta.as_ref().map(|m| m.len()),
+            meta.and_then(|m| m.modified().ok()),
+            toml::to_string(&config).unwrap_or_default()
+        )
+    };
+    let cached = LABELLED
+        .lock()
+        .ok()
+        .and_then(|c| c.iter().find(|e| e.0 == key).map(|e| e.1.clone()));
+    let isolines = match cached {
+        Some(v) => v,
+        None => {
+            let v = json!({
+                "drift_m": labelled(Column::DriftM, x)?,
+                "altitude_m": labelled(Column::AltitudeM, h)?,
+            });
+            if let Ok(mut c) = LABELLED.lock() {
+                if c.len() >= LABELLED_ENTRIES {
+                    c.remove(0);
+                }
+                c.push((key, v.clone()));
+            }
+            v
+        }
+    };
     let mut doc = json!({
         "diameters_m": picked.iter().map(|&i| table.diameters[i]).collect::<Vec<_>>(),
         "max_length_m": picked.iter().map(|&i| finite(table.max_length_m(i))).collect::<Vec<_>>(),
@@ -350,10 +346,7 @@ pub fn map_doc(
         "tether_length_m": grid(&table.tether_length_m),
         "drift_m": grid(x),
         "altitude_m": grid(h),
-        "isolines": {
-            "drift_m": labelled(Column::DriftM, x)?,
-            "altitude_m": labelled(Column::AltitudeM, h)?,
-        },
+        "isolines": isolines,
         "wind_speed_m_per_s": config.wind.reference_speed_m_per_s,
         "model": config.model.resolve().label(),
         "database": a.db.db.display().to_string(),

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use aerostat::config::parse_wind_speeds;
 use aerostat::envelope::{self, Hang};
-use aerostat::robust::{self, search::Feasibility, Requirement, Requirements};
+use aerostat::robust::{self, search::Feasibility, Requirements};
 
 use super::super::args::DesignArgs;
 use super::super::design::{seeds, wind_range, RequirementArgs};
@@ -211,17 +211,6 @@ pub fn design(a: PlotDesignArgs) -> Result<u8> {
     let active = req.active();
     let n_u = s.n_u;
     let n_d = s.diameters.len();
-    // each requirement's margin per cell at its worst seed wind
-    let worst = |k: usize, r: Requirement, limit: f64| -> f64 {
-        s.cells
-            .iter()
-            .map(|w| {
-                w[k].map_or(robust::UNSOLVED_MARGIN, |q| {
-                    Requirements::margin(r, limit, &q)
-                })
-            })
-            .fold(f64::INFINITY, f64::min)
-    };
     let all = s.margins(&req, &active);
     let l_top = s.lengths.iter().copied().fold(1.0, f64::max) * 1.02;
     let (d0, d1) = (s.diameters[0], s.diameters[n_d - 1]);
@@ -275,35 +264,11 @@ pub fn design(a: PlotDesignArgs) -> Result<u8> {
                 RGBColor(190, 230, 190).filled(),
             )
         });
-        // each requirement's boundary: where its worst margin changes sign along each column
-        for (n, &(r, limit)) in active.iter().enumerate() {
+        // each requirement's boundary: where its worst margin changes sign along each column,
+        // the crossing found on the model
+        for (n, boundary) in robust::boundaries(&config, &req, &s).iter().enumerate() {
+            let (r, points) = (boundary.requirement, &boundary.points);
             let col = colour(n as f64 / (active.len().max(2) - 1) as f64);
-            let mut points = Vec::new();
-            for i in 0..n_d {
-                let lim = if r == Requirement::Free {
-                    f64::NAN
-                } else {
-                    limit
-                };
-                let m: Vec<f64> = (0..n_u)
-                    .map(|j| {
-                        let k = i * n_u + j;
-                        if r == Requirement::Free {
-                            worst(k, r, s.lengths[k])
-                        } else {
-                            worst(k, r, lim)
-                        }
-                    })
-                    .collect();
-                for j in 1..n_u {
-                    let (a0, a1) = (m[j - 1], m[j]);
-                    if a0.is_finite() && a1.is_finite() && (a0 < 0.0) != (a1 < 0.0) {
-                        let w = a0 / (a0 - a1);
-                        let (l0, l1) = (s.lengths[i * n_u + j - 1], s.lengths[i * n_u + j]);
-                        points.push((s.diameters[i], l0 + w * (l1 - l0)));
-                    }
-                }
-            }
             c.draw_series(points.iter().map(|&p| Circle::new(p, 2, col.filled())))
                 .map_err(err)?
                 .label(format!("{} boundary (worst wind)", r.name()))
