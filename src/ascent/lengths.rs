@@ -17,6 +17,7 @@ use std::cell::RefCell;
 
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::numerics::interpolate::lagrange;
 use crate::numerics::root;
 use crate::tether::{March, TetherSolution};
 
@@ -161,24 +162,6 @@ fn predict_on_pieces(
     None
 }
 
-/// The Lagrange polynomial through `pts` (x, y) (distinct x) at `x`, and its derivative.
-fn lagrange(pts: &[(f64, f64)], x: f64) -> (f64, f64) {
-    let (mut y, mut dy) = (0.0, 0.0);
-    for (i, &(xi, yi)) in pts.iter().enumerate() {
-        let (mut w, mut dw) = (1.0, 0.0);
-        for (j, &(xj, _)) in pts.iter().enumerate() {
-            if i != j {
-                let f = (x - xj) / (xi - xj);
-                dw = dw * f + w / (xi - xj);
-                w *= f;
-            }
-        }
-        y += w * yi;
-        dy += dw * yi;
-    }
-    (y, dy)
-}
-
 /// u at length `l` and du/dl there, by inverse interpolation (cubic) through the last four
 /// solved (l, u) pairs (fewer and (L_max, 1) at first).
 fn predict(solved: &[(f64, f64)], l: f64, max_length_m: f64) -> (f64, f64) {
@@ -188,7 +171,7 @@ fn predict(solved: &[(f64, f64)], l: f64, max_length_m: f64) -> (f64, f64) {
         pts.push((max_length_m, 1.0));
     }
     // Lagrange in l through the points (distinct lengths), and its derivative
-    let lagrange = |x: f64| {
+    let through = |x: f64| {
         let mut u = 0.0;
         for (i, &(li, ui)) in pts.iter().enumerate() {
             let mut w = 1.0;
@@ -202,10 +185,7 @@ fn predict(solved: &[(f64, f64)], l: f64, max_length_m: f64) -> (f64, f64) {
         u
     };
     let dl = 1e-6 * max_length_m.max(1.0);
-    let (u, slope) = (
-        lagrange(l),
-        (lagrange(l + dl) - lagrange(l - dl)) / (2.0 * dl),
-    );
+    let (u, slope) = (through(l), (through(l + dl) - through(l - dl)) / (2.0 * dl));
     if u.is_finite() && slope.is_finite() && slope > 0.0 {
         (u, slope)
     } else {

@@ -208,19 +208,7 @@ impl<'a> Engine<'a> {
             return None;
         }
         // Lagrange in X through the four (X, H) samples, and its derivative
-        let (mut h, mut dh) = (0.0, 0.0);
-        for (a, &(xa, ha)) in pts.iter().enumerate() {
-            let (mut w, mut dw) = (1.0, 0.0);
-            for (b, &(xb, _)) in pts.iter().enumerate() {
-                if a != b {
-                    let f = (level - xb) / (xa - xb);
-                    dw = dw * f + w / (xa - xb);
-                    w *= f;
-                }
-            }
-            h += w * ha;
-            dh += dw * ha;
-        }
+        let (h, dh) = crate::numerics::interpolate::lagrange(&pts, level);
         (h.is_finite() && dh.is_finite() && dh > 0.0).then_some((h, dh))
     }
 
