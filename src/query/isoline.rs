@@ -9,8 +9,8 @@
 //! near the L_max edge beyond the balloon's reach; each vertex keeps its diameter and its
 //! altitude is solved on the model instead — an altitude level directly (one march with the
 //! balloon at that altitude gives the released length), a drift level by a secant in the
-//! altitude seeded by the cell's interpolation and slope — so every vertex lies on its level
-//! to [`VERTEX_DRIFT_TOLERANCE_M`].
+//! altitude started from the column's cubic interpolation (the cell's bilinear one off the
+//! columns) — so every vertex lies on its level to [`VERTEX_DRIFT_TOLERANCE_M`].
 
 use rayon::prelude::*;
 
@@ -75,8 +75,9 @@ impl<'a> Engine<'a> {
 
     /// The isolines `column` = `level` drawn on the model, in (D, L): the grid's isolines
     /// ([`Self::isolines`]), thinned to vertices [`VERTEX_SPACING`] apart, with each vertex's
-    /// altitude solved on the model at the vertex's diameter (see the module doc), so each vertex misses its level by at most
-    /// [`VERTEX_DRIFT_TOLERANCE_M`] in drift, the integrator's tolerance in altitude. A vertex
+    /// altitude solved on the model at the vertex's diameter (see the module doc), so each
+    /// vertex misses its level by at most [`VERTEX_DRIFT_TOLERANCE_M`] in drift, the
+    /// integrator's tolerance in altitude. A vertex
     /// the model has no equilibrium for (where the line meets the L_max edge between grid
     /// rows, the level beyond the balloon's reach) is left out: the line ends at the last
     /// vertex on the model, or is split there. Vertices are solved in parallel.
@@ -134,7 +135,8 @@ impl<'a> Engine<'a> {
     }
 
     /// The point (D, L) of the isoline `column` = `level` at the diameter `d` of a grid vertex
-    /// (d, u) (see [`Self::isolines_on_model`]); None where the model has none near it.
+    /// (d, u) (see [`Self::isolines_on_model`]); None where the model has none near it or the
+    /// secant does not reach the tolerance in [`VERTEX_STEPS`] marches.
     fn vertex_on_model(
         &self,
         column: Column,
@@ -153,9 +155,8 @@ impl<'a> Engine<'a> {
         let Some((mut h, dh_dx)) = guess else {
             return Ok(None);
         };
-        // secant in H on X(H) − level, the first step along the cell's slope dH/dX
+        // secant in H on X(H) − level, the first step along the guess's slope dH/dX
         let mut previous: Option<(f64, f64)> = None;
-        let mut best: Option<(f64, f64)> = None; // (|miss|, L)
         for _ in 0..VERTEX_STEPS {
             let Some(s) = self.at_altitude(d, h)? else {
                 // above this balloon's H_max (near the L_max edge): step back below
@@ -163,9 +164,6 @@ impl<'a> Engine<'a> {
                 continue;
             };
             let r = s.drift_m - level;
-            if best.is_none_or(|b| r.abs() < b.0) {
-                best = Some((r.abs(), s.released_length_m));
-            }
             if r.abs() <= VERTEX_DRIFT_TOLERANCE_M {
                 return Ok(Some((d, s.released_length_m)));
             }
@@ -179,9 +177,7 @@ impl<'a> Engine<'a> {
             previous = Some((h, r));
             h += step;
         }
-        Ok(best
-            .filter(|b| b.0 <= VERTEX_DRIFT_TOLERANCE_M)
-            .map(|b| (d, b.1)))
+        Ok(None)
     }
 
     /// For a vertex on a grid column (d one of the grid's diameters, as most are: an isoline

@@ -28,21 +28,6 @@ pub struct Boundary {
     pub points: Vec<(f64, f64)>,
 }
 
-impl Seeds {
-    /// Cell `k`'s margin of requirement `r` (limit `limit`) at its worst seed wind, and that
-    /// wind's index.
-    pub fn worst_margin(&self, k: usize, r: Requirement, limit: f64) -> (f64, usize) {
-        self.cells
-            .iter()
-            .enumerate()
-            .map(|(w, cells)| {
-                let m = cells[k].map_or(UNSOLVED_MARGIN, |q| Requirements::margin(r, limit, &q));
-                (m, w)
-            })
-            .fold((f64::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a })
-    }
-}
-
 /// The boundary of every active requirement of `req` on the seed grid `seeds` (see the module
 /// doc). A crossing whose root the model cannot bracket (a cell the model no longer solves)
 /// is left out. The crossings are solved in parallel.

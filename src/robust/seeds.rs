@@ -92,6 +92,19 @@ impl Seeds {
         }
     }
 
+    /// Cell `k`'s margin of requirement `r` (limit `limit`) at its worst seed wind, and that
+    /// wind's index.
+    pub fn worst_margin(&self, k: usize, r: Requirement, limit: f64) -> (f64, usize) {
+        self.cells
+            .iter()
+            .enumerate()
+            .map(|(w, cells)| {
+                let m = cells[k].map_or(UNSOLVED_MARGIN, |q| Requirements::margin(r, limit, &q));
+                (m, w)
+            })
+            .fold((f64::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a })
+    }
+
     /// Each cell's robust margin over the seed winds.
     pub fn margins(&self, req: &Requirements, active: &[(Requirement, f64)]) -> Vec<f64> {
         (0..self.lengths.len())
