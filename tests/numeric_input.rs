@@ -557,7 +557,7 @@ fn every_numeric_config_field() {
 /// space, not `=`), is that flag's value: the same exit code and answer or message as the `=`
 /// form (stderr's progress lines aside: a seed database is built on the first run only), and
 /// an error names the flag or its field (never clap's "unexpected argument '-1'"). Every
-/// numeric flag of every command, from the commands' `--help`.
+/// numeric flag of every command, from the commands' `--help`, given `-1e-9` and `-inf`.
 #[test]
 fn a_negative_value_after_a_space_is_the_flags_value() {
     let db = common::build_small_db("numeric-negative");
@@ -656,8 +656,9 @@ fn a_negative_value_after_a_space_is_the_flags_value() {
         let flags = numeric_flags(command);
         flags_seen += flags.len();
         for flag in &flags {
-            // a value the flag's range refuses wherever the flag has a range, so no model runs
-            for value in ["-1e-9", "-inf", "-1"] {
+            // the two spellings clap's own number check misread (an exponent's sign, a word);
+            // each is refused by the flag's range wherever it has one, so no model runs
+            for value in ["-1e-9", "-inf"] {
                 let mut spaced = strings(command);
                 let mut joined = spaced.clone();
                 // the base's own value of the flag gives way to the varied one
