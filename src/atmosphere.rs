@@ -6,9 +6,30 @@
 //! evaluated, while the wind (Eq 6) is a boundary-layer law in the height above ground.
 //! Only the troposphere is modelled: altitudes above 11 km above sea level are an error.
 
-use crate::config::AtmosphereExponents;
+use serde::{Deserialize, Serialize};
+
 use crate::error::{Error, Result};
 use crate::units::*;
+
+/// Source of the ISA exponents of Eqs 2–4.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AtmosphereExponents {
+    /// n = g/(R_air·lapse) from the profile's g (HATASIM: 5.253283 / 4.253283).
+    Derived,
+    /// 5.2561 / 4.2561 as printed in Eqs 2–4.
+    Printed,
+}
+
+impl AtmosphereExponents {
+    /// The TOML's name (`derived`, `printed`).
+    pub fn name(self) -> &'static str {
+        match self {
+            AtmosphereExponents::Derived => "derived",
+            AtmosphereExponents::Printed => "printed",
+        }
+    }
+}
 
 /// State of the air (and of helium at the same pressure and temperature) at one height.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -8,6 +8,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::model::Model;
+use crate::tether::TetherSolution;
+
 /// One column of the design database, in file order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -333,6 +336,31 @@ impl DesignRow {
     /// Whether the cell was solved.
     pub fn is_ok(&self) -> bool {
         self.outcome.is_ok()
+    }
+}
+
+/// The record is built here, where its fields are, from the march's solution and the
+/// resolved balloon (kept off `model.rs`, which the marches use).
+impl Model {
+    /// The design record of this balloon in the equilibrium `s`: its largest stress and safety
+    /// factor from the tether's largest tension.
+    pub fn design(&self, s: &TetherSolution) -> Design {
+        let stress = self.stress_pa(s.tension_max_n);
+        Design {
+            diameter_m: self.diameter_m(),
+            tether_length_m: s.released_length_m,
+            altitude_m: s.altitude_m,
+            drift_m: s.drift_m,
+            tension_top_n: s.tension_top_n,
+            tension_ground_n: s.tension_ground_n,
+            stress_max_pa: stress,
+            safety_factor: self.safety_factor(stress),
+            deformed_length_m: s.deformed_length_m,
+            angle_top_rad: s.angle_top_rad,
+            angle_ground_rad: s.angle_ground_rad,
+            net_lift_n: s.net_lift_n,
+            balloon_drag_n: s.balloon_drag_n,
+        }
     }
 }
 

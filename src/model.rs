@@ -4,11 +4,9 @@
 
 use crate::atmosphere::{AirState, Atmosphere, WindProfile};
 use crate::balloon::{self, BalloonForces};
-use crate::config::{Config, ModelOptions};
-use crate::design::Design;
+use crate::config::{Config, ModelOptions, TetherAir};
 use crate::error::{Error, Result};
 use crate::numerics::{self, root};
-use crate::tether::TetherSolution;
 
 /// A validated, resolved design.
 #[derive(Debug, Clone)]
@@ -102,24 +100,19 @@ impl Model {
         self.config.tether.failure_strength_pa / stress_pa
     }
 
-    /// The design record of this balloon in the equilibrium `s`: its largest stress and safety
-    /// factor from the tether's largest tension.
-    pub fn design(&self, s: &TetherSolution) -> Design {
-        let stress = self.stress_pa(s.tension_max_n);
-        Design {
-            diameter_m: self.diameter_m(),
-            tether_length_m: s.released_length_m,
-            altitude_m: s.altitude_m,
-            drift_m: s.drift_m,
-            tension_top_n: s.tension_top_n,
-            tension_ground_n: s.tension_ground_n,
-            stress_max_pa: stress,
-            safety_factor: self.safety_factor(stress),
-            deformed_length_m: s.deformed_length_m,
-            angle_top_rad: s.angle_top_rad,
-            angle_ground_rad: s.angle_ground_rad,
-            net_lift_n: s.net_lift_n,
-            balloon_drag_n: s.balloon_drag_n,
+    /// Air density and viscosity of the tether drag at height `h` above ground.
+    #[inline]
+    fn tether_air(&self, balloon: (f64, f64), h: f64) -> (f64, f64) {
+        match self.options.tether_air {
+            TetherAir::Balloon => balloon,
+            TetherAir::Local => {
+                let a = self.atmosphere.at(h.max(0.0));
+                match a {
+                    Ok(a) => (a.density_kg_per_m3, a.viscosity_pa_s),
+                    // Below the balloon the air is always inside the model once the balloon is.
+                    Err(_) => balloon,
+                }
+            }
         }
     }
 
@@ -175,7 +168,7 @@ impl Model {
         normal_fraction: f64,
         balloon_air: (f64, f64),
     ) -> (f64, f64, f64) {
-        let (rho, mu) = crate::tether::tether_air(self, balloon_air, height_m);
+        let (rho, mu) = self.tether_air(balloon_air, height_m);
         let v = match wind_piece {
             Some(p) => self.tether_wind.speed_on_piece_m_per_s(p, height_m),
             None => self.tether_wind.speed_m_per_s(height_m),

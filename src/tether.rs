@@ -26,7 +26,7 @@
 
 use serde::Serialize;
 
-use crate::config::{StopRule, TetherAir};
+use crate::config::StopRule;
 use crate::error::Result;
 use crate::model::Model;
 
@@ -200,22 +200,6 @@ impl March {
 #[inline]
 pub(crate) fn norm(a: f64, b: f64) -> f64 {
     (a * a + b * b).sqrt()
-}
-
-/// Air density and viscosity of the tether drag at height `h` above ground.
-#[inline]
-pub(crate) fn tether_air(model: &Model, balloon: (f64, f64), h: f64) -> (f64, f64) {
-    match model.options.tether_air {
-        TetherAir::Balloon => balloon,
-        TetherAir::Local => {
-            let a = model.atmosphere.at(h.max(0.0));
-            match a {
-                Ok(a) => (a.density_kg_per_m3, a.viscosity_pa_s),
-                // Below the balloon the air is always inside the model once the balloon is.
-                Err(_) => balloon,
-            }
-        }
-    }
 }
 
 /// March the paper's segments from the balloon at centre height `altitude_m` to the ground.

@@ -1,15 +1,35 @@
 //! `aerostat ascent`: the ascent of one balloon as tether is paid out.
 
 use anyhow::Result;
+use clap::Args;
 use std::io::Write;
+use std::path::PathBuf;
 
 use aerostat::ascent;
 use aerostat::{Method, Model};
 
-use super::{args, output, report};
+use super::flags::{DesignArgs, MethodArg};
+use super::{output, report};
+
+/// `aerostat ascent`.
+#[derive(Debug, Args)]
+pub struct AscentArgs {
+    /// The design.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Tether solver.
+    #[arg(long, value_enum, default_value = "continuous")]
+    pub method: MethodArg,
+    /// Write the path as CSV to this file.
+    #[arg(long, short = 'o', value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Print {"summary": …, "path": […]} as JSON instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
 
 /// The ascent of `a`'s design (and its CSV written, with `--out`).
-fn compute(a: &args::AscentArgs) -> Result<(aerostat::Config, ascent::Ascent)> {
+fn compute(a: &AscentArgs) -> Result<(aerostat::Config, ascent::Ascent)> {
     let config = a.design.config()?;
     let model = Model::new(&config)?;
     let method: Method = a.method.into();
@@ -21,11 +41,11 @@ fn compute(a: &args::AscentArgs) -> Result<(aerostat::Config, ascent::Ascent)> {
 }
 
 /// The `--json` document and the exit code.
-pub fn json(a: &args::AscentArgs) -> Result<(Vec<u8>, u8)> {
+pub fn json(a: &AscentArgs) -> Result<(Vec<u8>, u8)> {
     Ok((serde_json::to_vec(&compute(a)?.1)?, 0))
 }
 
-pub fn run(a: args::AscentArgs) -> Result<u8> {
+pub fn run(a: AscentArgs) -> Result<u8> {
     let (config, result) = compute(&a)?;
     let mut out = std::io::stdout().lock();
     if a.json {

@@ -1,10 +1,45 @@
 //! `aerostat build`: the design database (see [`super::database`]).
 
 use anyhow::Result;
+use clap::Args;
+use std::path::PathBuf;
 
-use super::{args, database};
+use super::database;
+use super::flags::{DesignArgs, GridArgs};
 
-pub fn run(b: args::BuildArgs) -> Result<u8> {
+/// `aerostat build`.
+#[derive(Debug, Args)]
+pub struct BuildArgs {
+    /// The design (everything but the diameter, which the grid sweeps).
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// The grid.
+    #[command(flatten)]
+    pub grid: GridArgs,
+    /// Output Parquet file (a shard defaults to data/design.shard-I-of-N.parquet).
+    #[arg(long, short = 'o', value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Build only shard I of N (interleaved blocks of 8 diameters), e.g. 2/8.
+    #[arg(long, value_name = "I/N", allow_hyphen_values = true)]
+    pub shard: Option<String>,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    pub threads: Option<usize>,
+    /// A wind axis: the reference wind speeds [m/s] to build at, A:B (--wind-samples evenly
+    /// spaced) or a list 1,2,5,8 — every (D, L) row at each (column wind_speed_m_per_s).
+    #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
+    pub wind_m_per_s: Option<String>,
+    /// Speeds of an A:B wind axis.
+    #[arg(
+        long,
+        value_name = "N",
+        allow_hyphen_values = true,
+        default_value_t = 8
+    )]
+    pub wind_samples: usize,
+}
+
+pub fn run(b: BuildArgs) -> Result<u8> {
     let config = b.design.config()?;
     let shard = b
         .shard

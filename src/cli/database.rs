@@ -10,7 +10,7 @@ use aerostat::config::Config;
 use aerostat::store::{self, DesignTable};
 use aerostat::sweep::{self, Shard, SweepGrid};
 
-use super::args::GridArgs;
+use super::flags::GridArgs;
 use super::lock::FileLock;
 
 /// Where `build` writes and the queries read by default.

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use aerostat::config::{parse_wind_speeds, Config};
 use aerostat::robust::{self, DesignDoc, Objective, Requirements, RobustDesign, Seeds};
 
-use super::args::{DesignArgs, GridArgs};
+use super::flags::{DesignArgs, GridArgs};
 use super::{database, output, report};
 
 /// What to minimise.

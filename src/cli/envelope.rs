@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use aerostat::config::{parse_wind_speeds, Config};
 use aerostat::envelope::{self, Envelope, EnvelopeDoc};
 
-use super::{args::DesignArgs, output, report};
+use super::{flags::DesignArgs, output, report};
 
 /// `aerostat envelope`.
 #[derive(Debug, Args)]

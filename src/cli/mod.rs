@@ -9,6 +9,7 @@ mod build;
 mod database;
 mod design;
 mod envelope;
+mod flags;
 mod lock;
 mod output;
 mod plot;

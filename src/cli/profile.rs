@@ -1,15 +1,50 @@
 //! `aerostat profile`: the equilibrium at one released length, with the tether's nodes.
 
 use anyhow::{bail, Result};
+use clap::Args;
 use std::io::Write;
+use std::path::PathBuf;
 
 use aerostat::ascent::{self, Lookup, ProfileDoc};
 use aerostat::{Method, Model};
 
-use super::{args, output, report};
+use super::flags::{DesignArgs, MethodArg};
+use super::{output, report};
+
+/// `aerostat profile`.
+#[derive(Debug, Args)]
+pub struct ProfileArgs {
+    /// Released (unstretched) tether length L [m], within [0, L_max].
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub length_m: f64,
+    /// The design.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Tether solver.
+    #[arg(long, value_enum, default_value = "continuous")]
+    pub method: MethodArg,
+    /// HATASIM compatibility: take the stepped-ascent step whose length is nearest instead of
+    /// solving for the exact length (segments only).
+    #[arg(long)]
+    pub nearest_step: bool,
+    /// Node spacing of the continuous method's node table [m] (segments: every segment).
+    #[arg(
+        long,
+        value_name = "M",
+        allow_hyphen_values = true,
+        default_value_t = 1.0
+    )]
+    pub node_spacing_m: f64,
+    /// Write the node table as CSV to this file.
+    #[arg(long, short = 'o', value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Print {"summary": …, "nodes": […]} as JSON instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
 
 /// The profile of `p` (and its CSV written, with `--out`).
-fn compute(p: &args::ProfileArgs) -> Result<(aerostat::Config, ProfileDoc)> {
+fn compute(p: &ProfileArgs) -> Result<(aerostat::Config, ProfileDoc)> {
     let config = p.design.config()?;
     let model = Model::new(&config)?;
     let method: Method = p.method.into();
@@ -41,11 +76,11 @@ fn compute(p: &args::ProfileArgs) -> Result<(aerostat::Config, ProfileDoc)> {
 }
 
 /// The `--json` document and the exit code.
-pub fn json(p: &args::ProfileArgs) -> Result<(Vec<u8>, u8)> {
+pub fn json(p: &ProfileArgs) -> Result<(Vec<u8>, u8)> {
     Ok((serde_json::to_vec(&compute(p)?.1)?, 0))
 }
 
-pub fn run(p: args::ProfileArgs) -> Result<u8> {
+pub fn run(p: ProfileArgs) -> Result<u8> {
     let (config, doc) = compute(&p)?;
     let (summary, rows) = (&doc.summary, &doc.nodes);
     let mut out = std::io::stdout().lock();

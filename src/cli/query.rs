@@ -1,12 +1,42 @@
 //! `aerostat query`: one inverse-design question from the command line.
 
 use anyhow::Result;
+use clap::Args;
 use std::io::Write;
 
 use aerostat::query::{Answer, Engine, Query, Status, Target};
 
-use super::args::QueryArgs;
+use super::flags::{ConstraintArgs, DbArgs, DesignArgs};
 use super::{database, report};
+
+/// `aerostat query`.
+#[derive(Debug, Args)]
+pub struct QueryArgs {
+    /// Target drift X [m].
+    #[arg(long = "x-m", value_name = "M", allow_hyphen_values = true)]
+    pub x_m: Option<f64>,
+    /// Target altitude H [m above ground].
+    #[arg(long = "h-m", value_name = "M", allow_hyphen_values = true)]
+    pub h_m: Option<f64>,
+    /// Given balloon diameter D [m].
+    #[arg(long = "d-m", value_name = "M", allow_hyphen_values = true)]
+    pub d_m: Option<f64>,
+    /// Given released tether length L [m].
+    #[arg(long = "l-m", value_name = "M", allow_hyphen_values = true)]
+    pub l_m: Option<f64>,
+    /// Constraints.
+    #[command(flatten)]
+    pub constraints: ConstraintArgs,
+    /// Database.
+    #[command(flatten)]
+    pub db: DbArgs,
+    /// The design parameters (must match the database's).
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Print {"status", "solutions": [...], "target"} as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
 
 /// The answer to `a` (`Err` with the library's `NoFeasibleDesign` when nothing meets the
 /// constraints).

@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::atmosphere::AtmosphereExponents;
 use crate::units;
 
 /// Which published form of the model to follow.
@@ -25,16 +26,6 @@ impl ModelProfile {
             ModelProfile::Paper => "paper",
         }
     }
-}
-
-/// Source of the ISA exponents of Eqs 2–4.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum AtmosphereExponents {
-    /// n = g/(R_air·lapse) from the profile's g (HATASIM: 5.253283 / 4.253283).
-    Derived,
-    /// 5.2561 / 4.2561 as printed in Eqs 2–4.
-    Printed,
 }
 
 /// Where the air density and viscosity of the tether drag (Eqs 18, 22) are taken.
@@ -169,16 +160,6 @@ impl ModelOptions {
     /// Whether the switches are exactly the base profile's.
     pub fn is_bare_profile(&self) -> bool {
         self.differing_switches().is_empty()
-    }
-}
-
-impl AtmosphereExponents {
-    /// The TOML's name (`derived`, `printed`).
-    pub fn name(self) -> &'static str {
-        match self {
-            AtmosphereExponents::Derived => "derived",
-            AtmosphereExponents::Printed => "printed",
-        }
     }
 }
 

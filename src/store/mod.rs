@@ -32,7 +32,7 @@ mod wind;
 
 pub use build::{build, build_in_winds, build_until, Built};
 pub use table::{load, load_columns, DesignTable};
-pub use wind::{list as wind_axis_list, load_at_wind, load_axis, wind_index, AxisTable};
+pub use wind::{load_at_wind, load_axis, wind_index, AxisTable};
 
 /// Version of the file layout; bumped on any column or metadata change.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -245,7 +245,7 @@ pub fn read_metadata(path: &Path) -> Result<DbMetadata> {
         if axis.is_empty() || !ascending || !in_range {
             return Err(bad(format!(
                 "metadata wind axis {} m/s: must be ascending speeds within [0, {}]",
-                wind::list(axis),
+                wind_axis_list(axis),
                 crate::config::MAX_WIND_SPEED_M_PER_S
             )));
         }
@@ -358,6 +358,14 @@ pub fn check_matches(table: &DesignTable, config: &Config, path: &Path) -> Resul
             diffs.join("; ")
         )))
     }
+}
+
+/// The speeds of a wind axis as text (`1, 2, 3`).
+pub fn wind_axis_list(axis: &[f64]) -> String {
+    axis.iter()
+        .map(|v| crate::error::number(*v))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 #[cfg(test)]

@@ -207,7 +207,7 @@ pub fn load_columns(path: &Path, values: &[Column]) -> Result<DesignTable> {
         return Err(Error::Database(format!(
             "{} has a wind axis ({} m/s): choose one of its speeds (--wind-speed-m-per-s)",
             path.display(),
-            super::wind::list(axis)
+            super::wind_axis_list(axis)
         )));
     }
     let grid = &meta.grid;

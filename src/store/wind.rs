@@ -16,15 +16,7 @@ use crate::design::Column;
 use crate::error::{Error, Result};
 
 use super::table::{read_columns, shared_metadata};
-use super::{database_files, DesignTable};
-
-/// The speeds of a wind axis as text (`1, 2, 3`).
-pub fn list(axis: &[f64]) -> String {
-    axis.iter()
-        .map(|v| crate::error::number(*v))
-        .collect::<Vec<_>>()
-        .join(", ")
-}
+use super::{database_files, wind_axis_list, DesignTable};
 
 /// The index of `speed_m_per_s` in a wind axis (to 1e-9 relative).
 ///
@@ -36,7 +28,7 @@ pub fn wind_index(axis: &[f64], speed_m_per_s: f64) -> Result<usize> {
         .ok_or_else(|| {
             Error::Database(format!(
                 "wind_speed_m_per_s = {speed_m_per_s} is not on this database's wind axis: its speeds are {} m/s",
-                list(axis)
+                wind_axis_list(axis)
             ))
         })
 }

@@ -7,14 +7,44 @@ mod resume;
 mod sink;
 
 use anyhow::Result;
+use clap::Args;
 use std::io::BufWriter;
+use std::path::PathBuf;
 
 use aerostat::query::batch::{self, BatchRow, TargetStream};
 use aerostat::query::{Constraints, Engine, Metric};
 
-use super::args::BatchArgs;
 use super::database;
+use super::flags::{ConstraintArgs, DbArgs, DesignArgs};
 use sink::Sink;
+
+/// `aerostat batch`.
+#[derive(Debug, Args)]
+pub struct BatchArgs {
+    /// CSV with a header: id (optional), drift_m, altitude_m, diameter_m, tether_length_m (two
+    /// non-empty per row), optional max_stress_pa, min_safety_factor, max_diameter_m,
+    /// max_length_m.
+    pub targets: PathBuf,
+    /// Output: .csv, .parquet or .json (default: CSV on stdout).
+    #[arg(long, short = 'o', value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Print the results as a JSON array on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Continue an interrupted batch: keep the complete rows of FILE.csv.partial (checked to be
+    /// this target list's first rows, made with the same inputs) and answer only the rest.
+    #[arg(long)]
+    pub resume: bool,
+    /// Constraints for rows that give none.
+    #[command(flatten)]
+    pub constraints: ConstraintArgs,
+    /// Database.
+    #[command(flatten)]
+    pub db: DbArgs,
+    /// The design parameters (must match the database's).
+    #[command(flatten)]
+    pub design: DesignArgs,
+}
 
 /// Rows answered (and, for a CSV file, flushed) at a time: a few seconds of work at most, a
 /// few MB of memory.

@@ -9,8 +9,7 @@ use aerostat::ascent::{self, Lookup, PathPoint};
 use aerostat::tether::Node;
 use aerostat::{Method, Model};
 
-use super::super::args::PlotAscentArgs;
-use super::{chart, check_out, colour, colour_bar, err, legend, style, Frame};
+use super::{chart, check_out, colour, colour_bar, err, legend, style, Frame, PlotAscentArgs};
 
 fn parse_lengths(text: &str, l_max: f64) -> Result<Vec<f64>> {
     text.split(',')

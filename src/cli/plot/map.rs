@@ -9,9 +9,10 @@ use aerostat::design::Column;
 use aerostat::query::{Engine, Query, Status, Target};
 use aerostat::store::DesignTable;
 
-use super::super::args::{PlotMapArgs, PlotQueryArgs};
 use super::super::database;
-use super::{chart, check_out, colour, colour_bar, err, legend, style, Frame};
+use super::{
+    chart, check_out, colour, colour_bar, err, legend, style, Frame, PlotMapArgs, PlotQueryArgs,
+};
 
 /// The isolines `column` = `level` in (D, L), on the model ([`Engine::isolines_on_model`]).
 fn isolines_dl(engine: &Engine, column: Column, level: f64) -> Result<Vec<Vec<(f64, f64)>>> {

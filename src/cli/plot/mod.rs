@@ -4,9 +4,105 @@
 //! system font is needed.
 
 use anyhow::{anyhow, bail, Result};
+use clap::{Args, Subcommand};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+use super::flags::{DbArgs, DesignArgs};
+
+/// `aerostat plot …`.
+#[derive(Debug, Subcommand)]
+pub enum PlotCommand {
+    /// Drift and altitude against L, tension along the tether, ascent path coloured by stress.
+    Ascent(PlotAscentArgs),
+    /// Filled maps of X(D, L) and H(D, L) with isolines and the L_max(D) boundary.
+    Map(PlotMapArgs),
+    /// The X = X* and H = H* isolines in the (D, L) plane and the answer.
+    Query(PlotQueryArgs),
+    /// Segment, continuous and finite-element tether shapes overlaid.
+    Verify(PlotVerifyArgs),
+    /// One design across wind speeds: altitude, drift, tension, and the tether at four speeds.
+    Envelope(super::plot::PlotEnvelopeArgs),
+    /// A robust design in the (D, L) plane: each requirement's boundary at its worst wind, the
+    /// feasible region, the answer.
+    Design(super::plot::PlotDesignArgs),
+}
+
+/// `aerostat plot ascent`.
+#[derive(Debug, Args)]
+pub struct PlotAscentArgs {
+    /// Output image (.svg or .png).
+    #[arg(long, short = 'o', value_name = "FILE", default_value = "ascent.svg")]
+    pub out: PathBuf,
+    /// Released lengths whose tether is drawn, comma-separated, "max" for L_max.
+    #[arg(
+        long,
+        value_name = "M,…",
+        allow_hyphen_values = true,
+        default_value = "1000,max"
+    )]
+    pub lengths_m: String,
+    /// The design.
+    #[command(flatten)]
+    pub design: DesignArgs,
+}
+
+/// `aerostat plot map`.
+#[derive(Debug, Args)]
+pub struct PlotMapArgs {
+    /// Output image (.svg or .png).
+    #[arg(long, short = 'o', value_name = "FILE", default_value = "map.png")]
+    pub out: PathBuf,
+    /// Database.
+    #[command(flatten)]
+    pub db: DbArgs,
+    /// The design parameters (must match the database's).
+    #[command(flatten)]
+    pub design: DesignArgs,
+}
+
+/// `aerostat plot query`.
+#[derive(Debug, Args)]
+pub struct PlotQueryArgs {
+    /// Target drift X [m].
+    #[arg(long = "x-m", value_name = "M", allow_hyphen_values = true)]
+    pub x_m: f64,
+    /// Target altitude H [m].
+    #[arg(long = "h-m", value_name = "M", allow_hyphen_values = true)]
+    pub h_m: f64,
+    /// Output image (.svg or .png).
+    #[arg(long, short = 'o', value_name = "FILE", default_value = "query.svg")]
+    pub out: PathBuf,
+    /// Database.
+    #[command(flatten)]
+    pub db: DbArgs,
+    /// The design parameters (must match the database's).
+    #[command(flatten)]
+    pub design: DesignArgs,
+}
+
+/// `aerostat plot verify`.
+#[derive(Debug, Args)]
+pub struct PlotVerifyArgs {
+    /// Released length [m].
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub length_m: f64,
+    /// Finite elements.
+    #[arg(
+        long,
+        value_name = "N",
+        allow_hyphen_values = true,
+        default_value_t = 40
+    )]
+    pub elements: usize,
+    /// Output image (.svg or .png).
+    #[arg(long, short = 'o', value_name = "FILE", default_value = "verify.svg")]
+    pub out: PathBuf,
+    /// The design.
+    #[command(flatten)]
+    pub design: DesignArgs,
+}
 
 const FONT: &str = "sans-serif";
 
@@ -67,8 +163,6 @@ pub use ascent::ascent;
 pub use map::{map, map_doc, query};
 pub use verify::verify;
 pub use wind::{design, envelope, PlotDesignArgs, PlotEnvelopeArgs};
-
-use super::args::PlotCommand;
 
 /// Draw the figure of `p`: its kind, its file and the command's exit code (`plot query`: 1 when
 /// only a nearest design answers, as `aerostat query`).

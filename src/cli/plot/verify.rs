@@ -5,8 +5,7 @@ use plotters::prelude::*;
 
 use aerostat::Model;
 
-use super::super::args::PlotVerifyArgs;
-use super::{chart, check_out, err, legend, Frame};
+use super::{chart, check_out, err, legend, Frame, PlotVerifyArgs};
 
 pub fn verify(a: PlotVerifyArgs) -> Result<u8> {
     check_out(&a.out)?;

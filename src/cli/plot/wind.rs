@@ -10,9 +10,9 @@ use aerostat::config::parse_wind_speeds;
 use aerostat::envelope::{self, Hang};
 use aerostat::robust::{self, search::Feasibility, Requirements};
 
-use super::super::args::DesignArgs;
 use super::super::design::{seeds, wind_range, RequirementArgs};
 use super::super::envelope::config_with_diameter;
+use super::super::flags::DesignArgs;
 use super::{chart, check_out, colour, err, legend, Frame};
 
 /// `aerostat plot envelope`.

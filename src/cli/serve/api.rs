@@ -8,7 +8,8 @@ use std::path::{Path, PathBuf};
 
 use super::scratch::{Scratch, TARGETS_FILE, WIND_FILE};
 use super::{Reply, Server};
-use crate::cli::args::{Cli, Command, PlotCommand};
+use crate::cli::args::{Cli, Command};
+use crate::cli::plot::PlotCommand;
 
 /// Commands `GET /api/NAME` runs.
 pub(super) const COMMANDS: [&str; 6] =

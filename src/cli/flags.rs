@@ -1,0 +1,258 @@
+//! The flag groups several commands share: the design parameters, the database grid, the
+//! inverse-design limits and metric, the database path. Every dimensional flag carries its SI
+//! unit in its name.
+
+use clap::builder::TypedValueParser as _;
+use clap::{Args, ValueEnum};
+use std::path::PathBuf;
+
+use aerostat::config::{Config, ModelProfile, Overrides, WindFormat};
+use aerostat::query::{Constraints, Metric};
+use aerostat::Method;
+
+/// Solver method flag.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum MethodArg {
+    /// Adaptive ODE for the continuum (K → 0) tether; fast, the default.
+    Continuous,
+    /// The paper's segment march with segment length K.
+    Segments,
+}
+
+impl From<MethodArg> for Method {
+    fn from(m: MethodArg) -> Self {
+        match m {
+            MethodArg::Continuous => Method::Continuous,
+            MethodArg::Segments => Method::Segments,
+        }
+    }
+}
+
+/// Model profile flag.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum ModelArg {
+    /// What the authors' HATASIM tool computes (the paper's published numbers).
+    Hatasim,
+    /// The paper's equations exactly as printed.
+    Paper,
+}
+
+/// The design: a TOML file and flags that override it.
+#[derive(Debug, Args, Clone)]
+pub struct DesignArgs {
+    /// TOML file with any of [balloon], [tether], [wind], [site], [numerics], [model].
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Model profile [default: hatasim, or the config's].
+    #[arg(long, value_enum)]
+    pub model: Option<ModelArg>,
+    /// Balloon diameter D [m] (Table 1: 5).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub diameter_m: Option<f64>,
+    /// Envelope mass [kg] (Table 1: 5).
+    #[arg(long, value_name = "KG", allow_hyphen_values = true)]
+    pub envelope_mass_kg: Option<f64>,
+    /// Payload mass [kg] (Table 1: 5).
+    #[arg(long, value_name = "KG", allow_hyphen_values = true)]
+    pub payload_mass_kg: Option<f64>,
+    /// Tether diameter d [m] (Table 1: 0.006).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub tether_diameter_m: Option<f64>,
+    /// Tether density [kg/m³] (Table 1: 970).
+    #[arg(long, value_name = "KG_PER_M3", allow_hyphen_values = true)]
+    pub tether_density_kg_per_m3: Option<f64>,
+    /// Tether Young's modulus [Pa] (Table 1: 95e9).
+    #[arg(long, value_name = "PA", allow_hyphen_values = true)]
+    pub elastic_modulus_pa: Option<f64>,
+    /// Tether failure strength for the safety factor [Pa] (1.06e9).
+    #[arg(long, value_name = "PA", allow_hyphen_values = true)]
+    pub failure_strength_pa: Option<f64>,
+    /// Reference wind speed v_ref [m/s] (Table 1: 3).
+    #[arg(long, value_name = "M_PER_S", allow_hyphen_values = true)]
+    pub wind_speed_m_per_s: Option<f64>,
+    /// Reference height of the wind [m above ground] (Table 1: 10).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub reference_height_m: Option<f64>,
+    /// Wind shear exponent α [-] (Table 1: 0.2).
+    #[arg(long, value_name = "ALPHA", allow_hyphen_values = true)]
+    pub shear_exponent: Option<f64>,
+    /// A measured wind profile, replacing the power law: a CSV with columns
+    /// height_m,speed_m_per_s[,direction_deg] (heights above ground), a University of Wyoming
+    /// TEXT:LIST sounding (the page or its table) or an SPC/SHARPpy %RAW% sounding (heights
+    /// above sea level, knots: converted; the station elevation becomes the ground altitude).
+    /// Linear between levels, the end speeds beyond them.
+    #[arg(long, value_name = "FILE")]
+    pub wind_profile: Option<PathBuf>,
+    /// The format of --wind-profile (default: detected from its content).
+    #[arg(
+        long,
+        value_name = "FORMAT",
+        value_parser = clap::builder::PossibleValuesParser::new(WindFormat::NAMES)
+            .try_map(|name| name.parse::<WindFormat>())
+    )]
+    pub wind_format: Option<WindFormat>,
+    /// Ground altitude above sea level [m] (Table 1: 0).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub ground_altitude_m: Option<f64>,
+    /// Segment length K of the segment method [m] (Table 1: 0.1).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub segment_length_m: Option<f64>,
+    /// Initial altitude step of the stepped ascent [m] (Table 1: 1).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub initial_step_m: Option<f64>,
+    /// Step factor after an infeasible altitude [-] (Table 1: 0.01).
+    #[arg(long, value_name = "FACTOR", allow_hyphen_values = true)]
+    pub step_factor: Option<f64>,
+    /// Smallest altitude step of the stepped ascent [m] (0.01).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub min_step_m: Option<f64>,
+    /// Ground threshold ε of the segment stop rule [m] (Table 1: 0.001).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub ground_tolerance_m: Option<f64>,
+    /// Relative tolerance of the ODE integrator [-] (1e-8).
+    #[arg(long, value_name = "RTOL", allow_hyphen_values = true)]
+    pub ode_relative_tolerance: Option<f64>,
+    /// Interpolation tolerance of the continuous ascent path [m] (0.05).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub path_tolerance_m: Option<f64>,
+}
+
+impl DesignArgs {
+    /// The configuration: defaults, then the file, then the flags.
+    pub fn config(&self) -> anyhow::Result<Config> {
+        Ok(self.overrides().resolve()?)
+    }
+
+    /// The flags as the library's [`Overrides`].
+    pub fn overrides(&self) -> Overrides {
+        Overrides {
+            config_file: self.config.clone(),
+            model: self.model.map(|m| match m {
+                ModelArg::Hatasim => ModelProfile::Hatasim,
+                ModelArg::Paper => ModelProfile::Paper,
+            }),
+            diameter_m: self.diameter_m,
+            envelope_mass_kg: self.envelope_mass_kg,
+            payload_mass_kg: self.payload_mass_kg,
+            tether_diameter_m: self.tether_diameter_m,
+            tether_density_kg_per_m3: self.tether_density_kg_per_m3,
+            elastic_modulus_pa: self.elastic_modulus_pa,
+            failure_strength_pa: self.failure_strength_pa,
+            wind_speed_m_per_s: self.wind_speed_m_per_s,
+            reference_height_m: self.reference_height_m,
+            shear_exponent: self.shear_exponent,
+            wind_profile: self.wind_profile.clone(),
+            wind_format: self.wind_format,
+            ground_altitude_m: self.ground_altitude_m,
+            segment_length_m: self.segment_length_m,
+            initial_step_m: self.initial_step_m,
+            step_factor: self.step_factor,
+            min_step_m: self.min_step_m,
+            ground_tolerance_m: self.ground_tolerance_m,
+            ode_relative_tolerance: self.ode_relative_tolerance,
+            path_tolerance_m: self.path_tolerance_m,
+        }
+    }
+
+    /// The configuration of a command that answers from the database, which sweeps the
+    /// diameter: `--diameter-m` means nothing there and is refused, pointing to `--d-m`.
+    pub fn swept_config(&self, command: &str) -> anyhow::Result<Config> {
+        if let Some(d) = self.diameter_m {
+            anyhow::bail!(
+                "--diameter-m = {d} does not apply to `aerostat {command}`: the database sweeps the diameter; give it to the question as --d-m {d}"
+            );
+        }
+        self.config()
+    }
+}
+
+/// The database grid and output (shared by `build` and the commands that build on demand).
+#[derive(Debug, Args, Clone)]
+pub struct GridArgs {
+    /// Smallest diameter [m] (default: the smallest that flies, rounded up to the step: 2.63
+    /// for Table 1).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub d_min_m: Option<f64>,
+    /// Largest diameter [m].
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 10.0,
+        allow_hyphen_values = true
+    )]
+    pub d_max_m: f64,
+    /// Diameter step [m].
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 0.01,
+        allow_hyphen_values = true
+    )]
+    pub d_step_m: f64,
+    /// Samples of the normalised length u = L/L_max(D) in [0, 1] per diameter.
+    #[arg(
+        long,
+        value_name = "N",
+        allow_hyphen_values = true,
+        default_value_t = 101
+    )]
+    pub length_samples: usize,
+}
+
+/// Metric flag.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum MetricArg {
+    /// Euclidean distance in metres.
+    Euclidean,
+    /// Each quantity relative to its target.
+    Relative,
+}
+
+/// Constraints shared by `query` and `batch` (batch rows may override them).
+#[derive(Debug, Args, Clone)]
+pub struct ConstraintArgs {
+    /// Largest tether stress [Pa].
+    #[arg(long, value_name = "PA", allow_hyphen_values = true)]
+    pub max_stress_pa: Option<f64>,
+    /// Smallest safety factor [-].
+    #[arg(long, value_name = "SF", allow_hyphen_values = true)]
+    pub min_safety_factor: Option<f64>,
+    /// Largest balloon diameter [m].
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub max_diameter_m: Option<f64>,
+    /// Largest released tether length [m].
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub max_length_m: Option<f64>,
+    /// Distance measure for the nearest design.
+    #[arg(long, value_enum, default_value = "euclidean")]
+    pub metric: MetricArg,
+}
+
+/// The database shared by `query` and `batch`.
+#[derive(Debug, Args, Clone)]
+pub struct DbArgs {
+    /// Database file or directory of shards (the default one is built if missing).
+    #[arg(long, value_name = "PATH", default_value = "data/design.parquet")]
+    pub db: PathBuf,
+    /// Rebuild the database with this query's parameters first.
+    #[arg(long)]
+    pub rebuild: bool,
+}
+
+impl ConstraintArgs {
+    /// The library's constraints and metric.
+    pub fn resolve(&self) -> (Constraints, Metric) {
+        (
+            Constraints {
+                max_stress_pa: self.max_stress_pa,
+                min_safety_factor: self.min_safety_factor,
+                max_diameter_m: self.max_diameter_m,
+                max_length_m: self.max_length_m,
+            },
+            match self.metric {
+                MetricArg::Euclidean => Metric::Euclidean,
+                MetricArg::Relative => Metric::Relative,
+            },
+        )
+    }
+}
