@@ -82,6 +82,7 @@ pub mod model;
 pub mod numerics;
 pub mod output;
 pub mod query;
+pub mod request;
 pub mod robust;
 pub mod store;
 pub mod sweep;

@@ -23,13 +23,14 @@ use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use aerostat::config::{parse_wind_speeds, Config};
+use aerostat::config::{Config, WindSpec};
 use aerostat::design::Column;
 use aerostat::query::batch::{self as qbatch, Targets};
 use aerostat::query::{Constraints, Engine, Metric, Query, Target};
+use aerostat::request::{self, Names};
 use aerostat::robust::{self, DesignDoc, Objective, Requirements, Seeds};
 use aerostat::store::{self, DbMetadata, DesignTable};
-use aerostat::{ascent, envelope, Method, Model};
+use aerostat::Method;
 
 use columns::Document;
 use convert::{document, json_to_py, overrides};
@@ -207,13 +208,11 @@ fn ascent_doc<'py>(
     design: &Bound<'py, PyDict>,
     method_name: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let o = overrides(design)?;
-    let m = method(method_name)?;
-    let doc = guarded(py, || {
-        let config = o.resolve()?;
-        let model = Model::new(&config)?;
-        Ok(Document::of(&ascent::ascent(&model, m)?))
-    })?;
+    let request = request::Ascent {
+        design: overrides(design)?,
+        method: method(method_name)?,
+    };
+    let doc = guarded(py, || Ok(Document::of(&request.answer()?.answer)))?;
     document(py, &doc)
 }
 
@@ -227,35 +226,16 @@ fn profile_doc<'py>(
     nearest_step: bool,
     node_spacing_m: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let o = overrides(design)?;
-    let m = method(method_name)?;
-    if nearest_step && m != Method::Segments {
-        return Err(PyValueError::new_err(
-            "nearest_step applies to method=\"segments\" only (the continuous method solves for the exact length)",
-        ));
-    }
-    let fewest_m = length_m / 1e6;
-    if !(node_spacing_m.is_finite() && node_spacing_m > 0.0 && node_spacing_m >= fewest_m) {
-        return Err(PyValueError::new_err(format!(
-            "node_spacing_m = {} is invalid: must be finite, > 0 and ≥ {} m (at most 1000000 nodes along length_m = {} m)",
-            aerostat::error::number(node_spacing_m),
-            aerostat::error::number(fewest_m),
-            aerostat::error::number(length_m)
-        )));
-    }
-    let lookup = if nearest_step {
-        ascent::Lookup::NearestStep
-    } else {
-        ascent::Lookup::Root
-    };
-    let doc = guarded(py, || {
-        let config = o.resolve()?;
-        let model = Model::new(&config)?;
-        let s = ascent::profile(&model, m, length_m, lookup, node_spacing_m)?;
-        Ok(Document::of(&ascent::ProfileDoc::new(
-            &config, &model, m, &s,
-        )))
-    })?;
+    let request = request::Profile::new(
+        overrides(design)?,
+        length_m,
+        method(method_name)?,
+        nearest_step,
+        node_spacing_m,
+        Names::Keywords,
+    )
+    .map_err(py_err)?;
+    let doc = guarded(py, || Ok(Document::of(&request.answer()?.answer)))?;
     document(py, &doc)
 }
 
@@ -268,21 +248,14 @@ fn verify_doc<'py>(
     elements: usize,
     vertical_start: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let o = overrides(design)?;
+    let request = request::Verify {
+        design: overrides(design)?,
+        length_m,
+        elements,
+        vertical_start,
+    };
     let doc = guarded(py, || {
-        let config = o.resolve()?;
-        let model = Model::new(&config)?;
-        let options = aerostat::fem::FemOptions {
-            elements,
-            start: if vertical_start {
-                aerostat::fem::Start::Vertical
-            } else {
-                aerostat::fem::Start::Continuous
-            },
-            ..Default::default()
-        };
-        let c = aerostat::verify::compare(&model, length_m, &options)?;
-        Ok(Document::of(&c.verification))
+        Ok(Document::of(&request.answer()?.answer.verification))
     })?;
     document(py, &doc)
 }
@@ -296,15 +269,18 @@ fn envelope_doc<'py>(
     winds: &str,
     samples: usize,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let o = overrides(design)?;
-    let winds = winds.to_owned();
-    let doc = guarded(py, || {
-        let config = o.resolve()?;
-        let speeds = parse_wind_speeds("wind_m_per_s", &winds, samples)?;
-        let e = envelope::envelope(&config, tether_length_m, &speeds, 0.0)?;
-        e.check_solved()?;
-        Ok(Document::of(&envelope::EnvelopeDoc::of(&config, &e)))
-    })?;
+    let design = overrides(design)?;
+    let winds = WindSpec::parse("wind_m_per_s", winds).map_err(py_err)?;
+    let request = request::Envelope::new(
+        design,
+        None,
+        tether_length_m,
+        winds,
+        samples,
+        Names::Keywords,
+    )
+    .map_err(py_err)?;
+    let doc = guarded(py, || Ok(Document::of(&request.answer()?.doc)))?;
     document(py, &doc)
 }
 
@@ -351,7 +327,7 @@ fn build<'py>(
         };
         grid.validate()?;
         let speeds = match winds {
-            Some(w) => Some(parse_wind_speeds("wind_m_per_s", w, wind_samples)?),
+            Some(w) => Some(WindSpec::parse("wind_m_per_s", w)?.speeds(wind_samples)?),
             None => None,
         };
         Ok((config, grid, speeds))
@@ -666,8 +642,8 @@ impl Database {
             let config = &self.meta.parameters;
             let seeds = Seeds::load(&self.path, config, wind_min_m_per_s, wind_max_m_per_s)?;
             let answer = robust::design(config, &req, &seeds)?;
-            let spec = format!("{wind_min_m_per_s}:{wind_max_m_per_s}");
-            let speeds = parse_wind_speeds("wind_m_per_s", &spec, robust::ENVELOPE_SPEEDS)?;
+            let speeds = WindSpec::between("wind_m_per_s", wind_min_m_per_s, wind_max_m_per_s)?
+                .speeds(robust::ENVELOPE_SPEEDS)?;
             Ok(Document::of(&DesignDoc::new(config, &answer, &speeds)))
         })?;
         document(py, &doc)

@@ -6,7 +6,7 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use aerostat::ascent;
-use aerostat::{Method, Model};
+use aerostat::request::{self, Answered};
 
 use super::flags::{DesignArgs, MethodArg};
 use super::{output, report};
@@ -28,16 +28,22 @@ pub struct AscentArgs {
     pub json: bool,
 }
 
+impl From<&AscentArgs> for request::Ascent {
+    fn from(a: &AscentArgs) -> Self {
+        Self {
+            design: a.design.overrides(),
+            method: a.method.into(),
+        }
+    }
+}
+
 /// The ascent of `a`'s design (and its CSV written, with `--out`).
 fn compute(a: &AscentArgs) -> Result<(aerostat::Config, ascent::Ascent)> {
-    let config = a.design.config()?;
-    let model = Model::new(&config)?;
-    let method: Method = a.method.into();
-    let result = ascent::ascent(&model, method)?;
+    let Answered { config, answer } = request::Ascent::from(a).answer()?;
     if let Some(path) = &a.out {
-        output::write_csv(path, &result.path, &config)?;
+        output::write_csv(path, &answer.path, &config)?;
     }
-    Ok((config, result))
+    Ok((config, answer))
 }
 
 /// The `--json` document and the exit code.

@@ -4,6 +4,8 @@ use anyhow::Result;
 use clap::Args;
 use std::path::PathBuf;
 
+use aerostat::config::WindSpec;
+
 use super::database;
 use super::flags::{DesignArgs, GridArgs};
 
@@ -56,7 +58,7 @@ pub fn run(b: BuildArgs) -> Result<u8> {
     let winds = b
         .wind_m_per_s
         .as_deref()
-        .map(|spec| aerostat::config::parse_wind_speeds("--wind-m-per-s", spec, b.wind_samples))
+        .map(|spec| WindSpec::parse("--wind-m-per-s", spec)?.speeds(b.wind_samples))
         .transpose()?;
     let summary = database::build(&config, &b.grid, winds.as_deref(), shard, b.threads, &out)?;
     println!("{summary}");

@@ -7,7 +7,7 @@ use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use aerostat::config::{parse_wind_speeds, Config};
+use aerostat::config::{Config, WindSpec};
 use aerostat::robust::{self, DesignDoc, Objective, Requirements, RobustDesign, Seeds};
 
 use super::flags::{DesignArgs, GridArgs};
@@ -166,7 +166,7 @@ pub fn seeds_in(
         d_step_m: 0.05,
         length_samples: 41,
     };
-    let speeds = parse_wind_speeds("--wind-m-per-s", &format!("{a}:{b}"), SEED_WINDS)?;
+    let speeds = WindSpec::between("--wind-m-per-s", a, b)?.speeds(SEED_WINDS)?;
     let summary = database::build(config, &grid, Some(&speeds), None, None, &path)?;
     eprintln!("{summary}");
     if let Some(entries) = entries {
@@ -220,24 +220,16 @@ impl RequirementArgs {
     }
 }
 
-/// The wind range A:B of a flag.
-pub fn wind_range(spec: &str) -> Result<(f64, f64)> {
-    if !spec.contains(':') {
-        bail!("--wind-m-per-s \"{spec}\": give a range A:B (every speed in it must be met)");
-    }
-    let s = parse_wind_speeds("--wind-m-per-s", spec, 2)?;
-    Ok((s[0], s[1]))
-}
-
 /// The robust design of `a`.
 fn compute(a: &DesignCommandArgs, store: SeedStore<'_>) -> Result<DesignDoc> {
     let config = a.design.swept_config("design")?;
-    let (lo, hi) = wind_range(&a.wind_m_per_s)?;
+    let winds = WindSpec::parse_range("--wind-m-per-s", &a.wind_m_per_s)?;
+    let (lo, hi) = winds.bounds();
     let req = a.requirements.resolve(lo, hi);
     req.validate()?;
     let seeds = seeds_in(&config, a.db.as_deref(), lo, hi, store)?;
     let answer: RobustDesign = robust::design(&config, &req, &seeds)?;
-    let speeds = parse_wind_speeds("--wind-m-per-s", &a.wind_m_per_s, robust::ENVELOPE_SPEEDS)?;
+    let speeds = winds.speeds(robust::ENVELOPE_SPEEDS)?;
     Ok(DesignDoc::new(&config, &answer, &speeds))
 }
 

@@ -1,12 +1,13 @@
 //! `aerostat envelope`: one design (D, L) across a range of wind speeds.
 
-use anyhow::{bail, Result};
+use anyhow::Result;
 use clap::Args;
 use std::io::Write;
 use std::path::PathBuf;
 
-use aerostat::config::{parse_wind_speeds, Config};
-use aerostat::envelope::{self, Envelope, EnvelopeDoc};
+use aerostat::config::WindSpec;
+use aerostat::envelope::EnvelopeDoc;
+use aerostat::request::{self, Names};
 
 use super::{flags::DesignArgs, output, report};
 
@@ -42,34 +43,29 @@ pub struct EnvelopeArgs {
     pub design: DesignArgs,
 }
 
-/// The design's config: `--d-m` or the config's diameter (not both ways at once).
-pub fn config_with_diameter(design: &DesignArgs, d_m: Option<f64>) -> Result<Config> {
-    if let (Some(a), Some(b)) = (d_m, design.diameter_m) {
-        bail!("--d-m = {a} and --diameter-m = {b}: give the diameter once");
+impl TryFrom<&EnvelopeArgs> for request::Envelope {
+    type Error = aerostat::Error;
+
+    fn try_from(a: &EnvelopeArgs) -> aerostat::Result<Self> {
+        let winds = WindSpec::parse("--wind-m-per-s", &a.wind_m_per_s)?;
+        Self::new(
+            a.design.overrides(),
+            a.d_m,
+            a.l_m,
+            winds,
+            a.samples,
+            Names::Flags,
+        )
     }
-    let config = design.config()?;
-    Ok(match d_m {
-        Some(d) => {
-            let c = config.with_diameter_m(d);
-            c.validate()?;
-            c
-        }
-        None => config,
-    })
 }
 
 /// The envelope of `a` (and its CSV written, with `--out`).
 fn compute(a: &EnvelopeArgs) -> Result<EnvelopeDoc> {
-    let config = config_with_diameter(&a.design, a.d_m)?;
-    let speeds = parse_wind_speeds("--wind-m-per-s", &a.wind_m_per_s, a.samples)?;
-    let e: Envelope = envelope::envelope(&config, a.l_m, &speeds, 0.0)?;
-    e.check_solved()
-        .map_err(|err| anyhow::anyhow!("--wind-m-per-s {}: {err}", a.wind_m_per_s))?;
-    let doc = EnvelopeDoc::of(&config, &e);
+    let answer = request::Envelope::try_from(a)?.answer()?;
     if let Some(path) = &a.out {
-        output::write_csv(path, &doc.rows, &config)?;
+        output::write_csv(path, &answer.doc.rows, &answer.config)?;
     }
-    Ok(doc)
+    Ok(answer.doc)
 }
 
 /// The `--json` document and the exit code (2 when no speed was solved).

@@ -1,12 +1,12 @@
 //! `aerostat profile`: the equilibrium at one released length, with the tether's nodes.
 
-use anyhow::{bail, Result};
+use anyhow::Result;
 use clap::Args;
 use std::io::Write;
 use std::path::PathBuf;
 
-use aerostat::ascent::{self, Lookup, ProfileDoc};
-use aerostat::{Method, Model};
+use aerostat::ascent::ProfileDoc;
+use aerostat::request::{self, Answered, Names};
 
 use super::flags::{DesignArgs, MethodArg};
 use super::{output, report};
@@ -43,36 +43,28 @@ pub struct ProfileArgs {
     pub json: bool,
 }
 
+impl TryFrom<&ProfileArgs> for request::Profile {
+    type Error = aerostat::Error;
+
+    fn try_from(p: &ProfileArgs) -> aerostat::Result<Self> {
+        Self::new(
+            p.design.overrides(),
+            p.length_m,
+            p.method.into(),
+            p.nearest_step,
+            p.node_spacing_m,
+            Names::Flags,
+        )
+    }
+}
+
 /// The profile of `p` (and its CSV written, with `--out`).
 fn compute(p: &ProfileArgs) -> Result<(aerostat::Config, ProfileDoc)> {
-    let config = p.design.config()?;
-    let model = Model::new(&config)?;
-    let method: Method = p.method.into();
-    if p.nearest_step && method != Method::Segments {
-        bail!("--nearest-step applies to --method segments only (the continuous method solves for the exact length)");
-    }
-    // nodes every spacing along L: at most a million of them
-    let fewest_m = p.length_m / 1e6;
-    if !(p.node_spacing_m.is_finite() && p.node_spacing_m > 0.0 && p.node_spacing_m >= fewest_m) {
-        bail!(
-            "--node-spacing-m = {} is invalid: must be finite, > 0 and ≥ {} m (at most \
-             1000000 nodes along --length-m = {} m)",
-            aerostat::error::number(p.node_spacing_m),
-            aerostat::error::number(fewest_m),
-            aerostat::error::number(p.length_m)
-        );
-    }
-    let lookup = if p.nearest_step {
-        Lookup::NearestStep
-    } else {
-        Lookup::Root
-    };
-    let s = ascent::profile(&model, method, p.length_m, lookup, p.node_spacing_m)?;
-    let doc = ProfileDoc::new(&config, &model, method, &s);
+    let Answered { config, answer } = request::Profile::try_from(p)?.answer()?;
     if let Some(path) = &p.out {
-        output::write_csv(path, &doc.nodes, &config)?;
+        output::write_csv(path, &answer.nodes, &config)?;
     }
-    Ok((config, doc))
+    Ok((config, answer))
 }
 
 /// The `--json` document and the exit code.

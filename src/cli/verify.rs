@@ -4,7 +4,7 @@ use anyhow::Result;
 use clap::Args;
 use std::io::Write;
 
-use aerostat::Model;
+use aerostat::request::{self, Answered};
 
 use super::flags::DesignArgs;
 use super::report;
@@ -35,21 +35,21 @@ pub struct VerifyArgs {
     pub json: bool,
 }
 
+impl From<&VerifyArgs> for request::Verify {
+    fn from(v: &VerifyArgs) -> Self {
+        Self {
+            design: v.design.overrides(),
+            length_m: v.length_m,
+            elements: v.elements,
+            vertical_start: v.vertical_start,
+        }
+    }
+}
+
 /// The comparison of `v`'s length.
-fn compute(v: &VerifyArgs) -> Result<(Model, aerostat::Comparison)> {
-    let config = v.design.config()?;
-    let model = Model::new(&config)?;
-    let options = aerostat::fem::FemOptions {
-        elements: v.elements,
-        start: if v.vertical_start {
-            aerostat::fem::Start::Vertical
-        } else {
-            aerostat::fem::Start::Continuous
-        },
-        ..Default::default()
-    };
-    let c = aerostat::verify::compare(&model, v.length_m, &options)?;
-    Ok((model, c))
+fn compute(v: &VerifyArgs) -> Result<(aerostat::Config, aerostat::Comparison)> {
+    let Answered { config, answer } = request::Verify::from(v).answer()?;
+    Ok((config, answer))
 }
 
 /// The `--json` document and the exit code.
@@ -58,7 +58,7 @@ pub fn json(v: &VerifyArgs) -> Result<(Vec<u8>, u8)> {
 }
 
 pub fn run(v: VerifyArgs) -> Result<u8> {
-    let (model, c) = compute(&v)?;
+    let (config, c) = compute(&v)?;
     let r = &c.verification;
     let mut out = std::io::stdout().lock();
     if v.json {
@@ -71,9 +71,9 @@ pub fn run(v: VerifyArgs) -> Result<u8> {
         "{}",
         report::VerifyReport {
             comparison: &c,
-            diameter_m: model.diameter_m(),
+            diameter_m: config.balloon.diameter_m,
             length_m: v.length_m,
-            model: &model.options.label(),
+            model: &config.model.resolve().label(),
         }
     )?;
     Ok(0)

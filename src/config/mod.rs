@@ -28,7 +28,7 @@ pub use overrides::{Overrides, CONFIG_FIELDS};
 pub use sounding::{ProfileSource, WindFormat};
 
 pub use wind::{
-    parse_wind_speeds, Wind, WindProfileKind, WindRecord, MAX_WIND_SPEEDS, MAX_WIND_SPEED_M_PER_S,
+    Wind, WindProfileKind, WindRecord, WindSpec, MAX_WIND_SPEEDS, MAX_WIND_SPEED_M_PER_S,
 };
 
 /// The spherical balloon (paper section 3.1, Table 1).

@@ -306,74 +306,152 @@ pub const MAX_WIND_SPEEDS: usize = 10_000;
 /// (the strongest measured gusts are ~110 m/s), low enough that drag and tension stay finite.
 pub const MAX_WIND_SPEED_M_PER_S: f64 = 100.0;
 
-/// The reference wind speeds of a wind axis [m/s], from `A:B` (`samples` evenly spaced speeds,
-/// both ends included) or a list `1,2,5,8` (sorted ascending).
-///
-/// # Errors
-/// [`Error::InvalidParameter`] naming `field` for a speed that is not a finite number ≥ 0, a
-/// range whose end is not above its start, fewer than 2 or more than [`MAX_WIND_SPEEDS`]
-/// samples, an empty list or a speed listed twice.
-pub fn parse_wind_speeds(field: &str, spec: &str, samples: usize) -> Result<Vec<f64>> {
-    let number = |text: &str| -> Result<f64> {
-        let v = text
-            .trim()
-            .parse::<f64>()
-            .map_err(|_| Error::InvalidParameter {
-                field: format!("{field} \"{spec}\""),
-                value: f64::NAN,
-                expected: "A:B (a range) or a list such as 1,2,5,8, of speeds in m/s".into(),
-            })?;
-        within(field, v, 0.0, MAX_WIND_SPEED_M_PER_S)?;
-        Ok(v)
-    };
-    if let Some((a, b)) = spec.split_once(':') {
-        let (a, b) = (number(a)?, number(b)?);
-        if b <= a {
-            return Err(Error::InvalidParameter {
-                field: format!("{field} \"{spec}\""),
-                value: b,
-                expected: format!("a range A:B with B > A = {a}"),
-            });
+/// A wind-speed axis as a user writes it, parsed once: a range `A:B` (sampled as each command
+/// needs: the envelope's rows, a seed database's axis, the robust design's worst-case check)
+/// or a list `1,2,5,8`. Speeds are reference speeds [m/s] ([`Wind::at_reference_speed`]).
+/// Messages name the field as the caller spells it (`--wind-m-per-s`, `wind_m_per_s`) and
+/// quote the text.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WindSpec {
+    field: String,
+    text: String,
+    speeds: SpecSpeeds,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum SpecSpeeds {
+    /// `A:B`, B > A.
+    Range(f64, f64),
+    /// Sorted ascending, each once.
+    List(Vec<f64>),
+}
+
+impl WindSpec {
+    /// Parse `text` given as `field`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `field` for a speed that is not a finite number ≥ 0
+    /// (at most [`MAX_WIND_SPEED_M_PER_S`]), a range whose end is not above its start, an empty
+    /// list, more than [`MAX_WIND_SPEEDS`] speeds or a speed listed twice.
+    pub fn parse(field: &str, text: &str) -> Result<Self> {
+        let number = |part: &str| -> Result<f64> {
+            let v = part
+                .trim()
+                .parse::<f64>()
+                .map_err(|_| Error::InvalidParameter {
+                    field: format!("{field} \"{text}\""),
+                    value: f64::NAN,
+                    expected: "A:B (a range) or a list such as 1,2,5,8, of speeds in m/s".into(),
+                })?;
+            within(field, v, 0.0, MAX_WIND_SPEED_M_PER_S)?;
+            Ok(v)
+        };
+        let speeds = if let Some((a, b)) = text.split_once(':') {
+            let (a, b) = (number(a)?, number(b)?);
+            if b <= a {
+                return Err(Error::InvalidParameter {
+                    field: format!("{field} \"{text}\""),
+                    value: b,
+                    expected: format!("a range A:B with B > A = {a}"),
+                });
+            }
+            SpecSpeeds::Range(a, b)
+        } else {
+            let mut speeds = text
+                .split(',')
+                .filter(|t| !t.trim().is_empty())
+                .map(number)
+                .collect::<Result<Vec<f64>>>()?;
+            if speeds.is_empty() || speeds.len() > MAX_WIND_SPEEDS {
+                return Err(Error::InvalidParameter {
+                    field: format!("{field} \"{text}\""),
+                    value: speeds.len() as f64,
+                    expected: format!("1 to {MAX_WIND_SPEEDS} speeds"),
+                });
+            }
+            speeds.sort_by(f64::total_cmp);
+            if let Some(w) = speeds.windows(2).find(|w| w[0] == w[1]) {
+                return Err(Error::InvalidParameter {
+                    field: format!("{field} \"{text}\""),
+                    value: w[0],
+                    expected: "each speed once".into(),
+                });
+            }
+            SpecSpeeds::List(speeds)
+        };
+        Ok(Self {
+            field: field.to_owned(),
+            text: text.to_owned(),
+            speeds,
+        })
+    }
+
+    /// Parse `text`, which must be a range `A:B` (a requirement held at every speed in it).
+    ///
+    /// # Errors
+    /// [`Error::InvalidQuestion`] for a text without `:`; then as [`WindSpec::parse`].
+    pub fn parse_range(field: &str, text: &str) -> Result<Self> {
+        if !text.contains(':') {
+            return Err(Error::InvalidQuestion(format!(
+                "{field} \"{text}\": give a range A:B (every speed in it must be met)"
+            )));
         }
-        if !(2..=MAX_WIND_SPEEDS).contains(&samples) {
-            return Err(Error::InvalidParameter {
-                field: "samples".into(),
-                value: samples as f64,
-                expected: format!("an integer within [2, {MAX_WIND_SPEEDS}]"),
-            });
-        }
-        let step = (b - a) / (samples - 1) as f64;
-        return Ok((0..samples)
-            .map(|k| {
-                if k + 1 == samples {
-                    b
-                } else {
-                    a + k as f64 * step
+        Self::parse(field, text)
+    }
+
+    /// The range [`from_m_per_s`, `to_m_per_s`] as if written `A:B` (a range held as two
+    /// numbers: a requirement set's, a seed database's).
+    ///
+    /// # Errors
+    /// As [`WindSpec::parse`].
+    pub fn between(field: &str, from_m_per_s: f64, to_m_per_s: f64) -> Result<Self> {
+        Self::parse(field, &format!("{from_m_per_s}:{to_m_per_s}"))
+    }
+
+    /// The speeds [m/s]: a range's `samples` evenly spaced speeds, both ends included (the
+    /// end exactly); a list's own, whatever `samples`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a range sampled fewer than 2 or more than
+    /// [`MAX_WIND_SPEEDS`] times.
+    pub fn speeds(&self, samples: usize) -> Result<Vec<f64>> {
+        match &self.speeds {
+            SpecSpeeds::List(v) => Ok(v.clone()),
+            &SpecSpeeds::Range(a, b) => {
+                if !(2..=MAX_WIND_SPEEDS).contains(&samples) {
+                    return Err(Error::InvalidParameter {
+                        field: "samples".into(),
+                        value: samples as f64,
+                        expected: format!("an integer within [2, {MAX_WIND_SPEEDS}]"),
+                    });
                 }
-            })
-            .collect());
+                let step = (b - a) / (samples - 1) as f64;
+                Ok((0..samples)
+                    .map(|k| {
+                        if k + 1 == samples {
+                            b
+                        } else {
+                            a + k as f64 * step
+                        }
+                    })
+                    .collect())
+            }
+        }
     }
-    let mut speeds = spec
-        .split(',')
-        .filter(|t| !t.trim().is_empty())
-        .map(number)
-        .collect::<Result<Vec<f64>>>()?;
-    if speeds.is_empty() || speeds.len() > MAX_WIND_SPEEDS {
-        return Err(Error::InvalidParameter {
-            field: format!("{field} \"{spec}\""),
-            value: speeds.len() as f64,
-            expected: format!("1 to {MAX_WIND_SPEEDS} speeds"),
-        });
+
+    /// The lowest and highest speed [m/s].
+    pub fn bounds(&self) -> (f64, f64) {
+        match &self.speeds {
+            &SpecSpeeds::Range(a, b) => (a, b),
+            SpecSpeeds::List(v) => (v[0], v[v.len() - 1]),
+        }
     }
-    speeds.sort_by(f64::total_cmp);
-    if let Some(w) = speeds.windows(2).find(|w| w[0] == w[1]) {
-        return Err(Error::InvalidParameter {
-            field: format!("{field} \"{spec}\""),
-            value: w[0],
-            expected: "each speed once".into(),
-        });
+
+    /// The field as the caller spelt it and the text as given (`--wind-m-per-s 1:8`), for
+    /// messages about the speeds.
+    pub fn as_given(&self) -> String {
+        format!("{} {}", self.field, self.text)
     }
-    Ok(speeds)
 }
 
 #[cfg(test)]
@@ -382,15 +460,19 @@ mod tests {
 
     #[test]
     fn a_wind_axis_is_a_range_or_a_list() {
-        let r = parse_wind_speeds("wind_m_per_s", "1:8", 8).unwrap();
+        let parse = |text: &str, samples| WindSpec::parse("wind_m_per_s", text)?.speeds(samples);
+        let r = parse("1:8", 8).unwrap();
         assert_eq!(r, vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]);
-        let l = parse_wind_speeds("wind_m_per_s", "5, 1,2,8", 21).unwrap();
+        let l = parse("5, 1,2,8", 21).unwrap();
         assert_eq!(l, vec![1.0, 2.0, 5.0, 8.0]);
         for bad in ["8:1", "3:3", "", "1,x", "-1:2", "1,1", "nan:2", "1:inf"] {
-            let e = parse_wind_speeds("wind_m_per_s", bad, 21).unwrap_err();
+            let e = parse(bad, 21).unwrap_err();
             assert!(e.to_string().contains("wind_m_per_s"), "{bad}: {e}");
         }
-        assert!(parse_wind_speeds("wind_m_per_s", "1:2", 1).is_err());
+        assert!(parse("1:2", 1).is_err());
+        let range = WindSpec::parse_range("wind_m_per_s", "1:3").unwrap();
+        assert_eq!(range.bounds(), (1.0, 3.0));
+        assert!(WindSpec::parse_range("wind_m_per_s", "1,3").is_err());
     }
 
     #[test]

@@ -6,12 +6,12 @@ use clap::Args;
 use plotters::prelude::*;
 use std::path::PathBuf;
 
-use aerostat::config::parse_wind_speeds;
+use aerostat::config::WindSpec;
 use aerostat::envelope::{self, Hang};
+use aerostat::request::{self, EnvelopeAnswer, Names};
 use aerostat::robust::{self, search::Feasibility, Requirements};
 
-use super::super::design::{seeds, wind_range, RequirementArgs};
-use super::super::envelope::config_with_diameter;
+use super::super::design::{seeds, RequirementArgs};
 use super::super::flags::DesignArgs;
 use super::{chart, check_out, colour, err, legend, Frame};
 
@@ -71,13 +71,22 @@ const FRAME: Frame = Frame {
 
 pub fn envelope(a: PlotEnvelopeArgs) -> Result<u8> {
     check_out(&a.out)?;
-    let config = config_with_diameter(&a.design, a.d_m)?;
-    let speeds = parse_wind_speeds("--wind-m-per-s", &a.wind_m_per_s, a.samples)?;
-    let e = envelope::envelope(&config, a.l_m, &speeds, 0.0)?;
+    let request = request::Envelope::new(
+        a.design.overrides(),
+        a.d_m,
+        a.l_m,
+        WindSpec::parse("--wind-m-per-s", &a.wind_m_per_s)?,
+        a.samples,
+        Names::Flags,
+    )?;
+    let EnvelopeAnswer {
+        config,
+        envelope: e,
+        ..
+    } = request.answer()?;
+    let speeds = &e.speeds_m_per_s;
     let solved: Vec<&envelope::WindState> =
         e.states.iter().filter_map(|s| s.as_ref().ok()).collect();
-    e.check_solved()
-        .map_err(|err| anyhow::anyhow!("--wind-m-per-s {}: {err}", a.wind_m_per_s))?;
     // the tethers at four speeds across the range
     let mut picks: Vec<usize> = (0..4).map(|k| k * (speeds.len() - 1) / 3).collect();
     picks.dedup();
@@ -203,7 +212,7 @@ pub fn envelope(a: PlotEnvelopeArgs) -> Result<u8> {
 pub fn design(a: PlotDesignArgs) -> Result<u8> {
     check_out(&a.out)?;
     let config = a.design.swept_config("plot design")?;
-    let (lo, hi) = wind_range(&a.wind_m_per_s)?;
+    let (lo, hi) = WindSpec::parse_range("--wind-m-per-s", &a.wind_m_per_s)?.bounds();
     let req: Requirements = a.requirements.resolve(lo, hi);
     req.validate()?;
     let s = seeds(&config, a.db.as_deref(), lo, hi)?;
