@@ -12,32 +12,13 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::ascent::{self, Reach};
+pub use crate::ascent::Hang;
+use crate::ascent::{self, InWind};
 use crate::config::{Config, WindRecord};
 use crate::design::Design;
 use crate::error::{non_negative, Error, Result};
 use crate::model::Model;
-use crate::tether::{Method, TetherSolution};
-
-/// How the tether hangs at one wind speed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Hang {
-    /// All of the released tether hangs between the anchor and the balloon (L ≤ L_max).
-    Free,
-    /// L > L_max: the balloon is at H_max and part of the tether lies on the ground.
-    Grounded,
-}
-
-impl Hang {
-    /// `free` or `grounded`, as in the outputs' `status` column.
-    pub fn name(self) -> &'static str {
-        match self {
-            Hang::Free => "free",
-            Hang::Grounded => "grounded",
-        }
-    }
-}
+use crate::tether::TetherSolution;
 
 /// One design in one wind: how it hangs, its state, and the reach of the balloon there.
 #[derive(Debug, Clone, PartialEq)]
@@ -56,33 +37,6 @@ pub struct WindState {
     pub max_altitude_m: f64,
 }
 
-/// The state of the balloon of `model` on `length_m` of tether, within its `reach`
-/// (grounded beyond L_max); `node_spacing_m` > 0 records the tether's nodes.
-///
-/// # Errors
-/// A solver failure of the free equilibrium.
-pub fn state_within(
-    model: &Model,
-    reach: &Reach,
-    length_m: f64,
-    node_spacing_m: f64,
-) -> Result<(Hang, TetherSolution)> {
-    if length_m > reach.top.max_length_m {
-        let top = if node_spacing_m > 0.0 {
-            let s = ascent::at_length(model, reach, reach.top.max_length_m, 0.0, node_spacing_m)?;
-            Reach {
-                top_solution: s.0,
-                ..reach.clone()
-            }
-        } else {
-            reach.clone()
-        };
-        return Ok((Hang::Grounded, ascent::grounded_at(model, &top, length_m)));
-    }
-    let (s, _) = ascent::at_length(model, reach, length_m, 0.0, node_spacing_m)?;
-    Ok((Hang::Free, s))
-}
-
 /// The design (D = `config.balloon.diameter_m`, L = `length_m`) at reference wind speed
 /// `wind_speed_m_per_s`, with the tether's nodes when `node_spacing_m` > 0.
 ///
@@ -97,16 +51,15 @@ pub fn state(
 ) -> Result<WindState> {
     crate::cancel::check()?;
     non_negative("tether_length_m", length_m)?;
-    let model = Model::new(&config.at_wind_speed(wind_speed_m_per_s)?)?;
-    let reach = ascent::reach(&model, Method::Continuous, None)?;
-    let (hang, solution) = state_within(&model, &reach, length_m, node_spacing_m)?;
+    let balloon = InWind::new(config, wind_speed_m_per_s)?;
+    let (hang, solution) = balloon.at(length_m, node_spacing_m)?;
     Ok(WindState {
         wind_speed_m_per_s,
         hang,
-        design: model.design(&solution),
+        design: balloon.model.design(&solution),
         solution,
-        max_length_m: reach.top.max_length_m,
-        max_altitude_m: reach.top.max_altitude_m,
+        max_length_m: balloon.reach.top.max_length_m,
+        max_altitude_m: balloon.reach.top.max_altitude_m,
     })
 }
 
@@ -391,20 +344,21 @@ pub fn envelope(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Method;
     use approx::assert_relative_eq;
 
     #[test]
     fn the_grounded_state_is_continuous_at_the_maximum_length_and_adds_up() {
         let config = Config::default();
-        let model = Model::new(&config).unwrap();
-        let reach = ascent::reach(&model, Method::Continuous, None).unwrap();
+        let balloon = InWind::new(&config, config.wind.reference_speed_m_per_s).unwrap();
+        let reach = &balloon.reach;
         let l_max = reach.top.max_length_m;
-        let (below_hang, below) = state_within(&model, &reach, l_max - 1e-6, 0.0).unwrap();
-        let (at_hang, at) = state_within(&model, &reach, l_max + 1e-6, 0.0).unwrap();
+        let (below_hang, below) = balloon.at(l_max - 1e-6, 0.0).unwrap();
+        let (at_hang, at) = balloon.at(l_max + 1e-6, 0.0).unwrap();
         assert_eq!((below_hang, at_hang), (Hang::Free, Hang::Grounded));
         assert_relative_eq!(below.drift_m, at.drift_m, epsilon = 1e-3);
         assert_relative_eq!(below.altitude_m, at.altitude_m, epsilon = 1e-3);
-        let (_, far) = state_within(&model, &reach, l_max + 500.0, 5.0).unwrap();
+        let (_, far) = balloon.at(l_max + 500.0, 5.0).unwrap();
         assert_relative_eq!(far.released_length_m, l_max + 500.0, epsilon = 1e-9);
         assert_eq!(far.altitude_m, reach.top.max_altitude_m);
         // 500 m on the ground, stretched a little by the horizontal tension

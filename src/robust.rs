@@ -29,13 +29,12 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::ascent::{self, Reach};
+use crate::ascent::InWind;
 use crate::config::Config;
 use crate::envelope;
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::numerics::minimise;
-use crate::tether::Method;
 
 pub mod batch;
 pub mod boundary;
@@ -248,24 +247,22 @@ pub const UNSOLVED_MARGIN: f64 = -1e6;
 
 /// One balloon's reach in each wind of a set: computed once per diameter, shared by every
 /// length the search tries.
-pub struct Balloon {
+pub struct BalloonInWinds {
     /// D [m].
     pub diameter_m: f64,
     /// The winds [m/s].
     pub winds_m_per_s: Vec<f64>,
-    reaches: Vec<Option<(Model, Reach)>>,
+    reaches: Vec<Option<InWind>>,
 }
 
-impl Balloon {
+impl BalloonInWinds {
     /// The balloon of diameter `d` in each of `winds` (a wind where it has no reach is kept
     /// as unsolved).
     pub fn new(config: &Config, d: f64, winds: &[f64]) -> Self {
         let reaches = winds
             .par_iter()
             .map(crate::cancel::carry(|&v| {
-                let m = Model::new(&config.with_diameter_m(d).at_wind_speed(v).ok()?).ok()?;
-                let r = ascent::reach(&m, Method::Continuous, None).ok()?;
-                Some((m, r))
+                InWind::new(&config.with_diameter_m(d), v).ok()
             }))
             .collect();
         Self {
@@ -280,7 +277,7 @@ impl Balloon {
         self.reaches
             .iter()
             .flatten()
-            .map(|(_, r)| r.top.max_length_m)
+            .map(|w| w.reach.top.max_length_m)
             .fold(0.0, f64::max)
     }
 
@@ -288,10 +285,10 @@ impl Balloon {
     pub fn at(&self, l: f64) -> Vec<Option<Quantities>> {
         self.reaches
             .par_iter()
-            .map(crate::cancel::carry(|r: &Option<(Model, Reach)>| {
-                let (m, reach) = r.as_ref()?;
-                let (_, s) = envelope::state_within(m, reach, l, 0.0).ok()?;
-                Some(quantities(m, &s, reach.top.max_length_m))
+            .map(crate::cancel::carry(|w: &Option<InWind>| {
+                let w = w.as_ref()?;
+                let (_, s) = w.at(l, 0.0).ok()?;
+                Some(quantities(&w.model, &s, w.reach.top.max_length_m))
             }))
             .collect()
     }
@@ -313,27 +310,24 @@ impl Balloon {
             .collect()
     }
 
-    /// [`Balloon::parts`] at many ascending lengths, each wind's free lengths solved together
+    /// [`BalloonInWinds::parts`] at many ascending lengths, each wind's free lengths solved together
     /// ([`ascent::at_lengths`], about 2 marches a length instead of ~10 one by one).
     pub fn parts_at(&self, active: &[(Requirement, f64)], ls: &[f64]) -> Vec<Vec<f64>> {
         let per_wind: Vec<Vec<Vec<f64>>> = self
             .reaches
             .par_iter()
-            .map(crate::cancel::carry(|r: &Option<(Model, Reach)>| {
-                let Some((m, reach)) = r.as_ref() else {
+            .map(crate::cancel::carry(|w: &Option<InWind>| {
+                let Some(w) = w.as_ref() else {
                     return vec![parts_of(active, None); ls.len()];
                 };
-                let top = reach.top.max_length_m;
-                let free = ls.partition_point(|&l| l <= top);
-                let mut out: Vec<Vec<f64>> = ascent::at_lengths(m, reach, &ls[..free])
+                let top = w.reach.top.max_length_m;
+                w.at_lengths(ls)
                     .into_iter()
-                    .map(|s| parts_of(active, s.ok().map(|s| quantities(m, &s, top)).as_ref()))
-                    .collect();
-                out.extend(ls[free..].iter().map(|&l| {
-                    let s = ascent::grounded_at(m, reach, l);
-                    parts_of(active, Some(&quantities(m, &s, top)))
-                }));
-                out
+                    .map(|s| {
+                        let q = s.ok().map(|(_, s)| quantities(&w.model, &s, top));
+                        parts_of(active, q.as_ref())
+                    })
+                    .collect::<Vec<Vec<f64>>>()
             }))
             .collect();
         (0..ls.len())

@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use crate::ascent::{self, Reach};
+use crate::ascent::{self, Hang, InWind, Reach};
 use crate::config::Config;
 use crate::design::{DesignRow, WindCell};
 use crate::error::{Error, Result};
@@ -235,18 +235,15 @@ pub fn diameter_rows_in_winds(
     speeds_m_per_s: &[f64],
     wanted: &dyn Fn(usize) -> bool,
 ) -> Vec<Option<Vec<DesignRow>>> {
-    let reaches: Vec<Result<(Model, Reach)>> = speeds_m_per_s
+    let config = config.with_diameter_m(d);
+    let reaches: Vec<Result<InWind>> = speeds_m_per_s
         .iter()
-        .map(|&v| {
-            let m = Model::new(&config.with_diameter_m(d).at_wind_speed(v)?)?;
-            let r = ascent::reach(&m, Method::Continuous, None)?;
-            Ok((m, r))
-        })
+        .map(|&v| InWind::new(&config, v))
         .collect();
     let longest = reaches
         .iter()
         .filter_map(|r| r.as_ref().ok())
-        .map(|(_, r)| r.top.max_length_m)
+        .map(|w| w.reach.top.max_length_m)
         .fold(f64::NAN, f64::max);
     let longest = if longest.is_nan() { 0.0 } else { longest };
     let lengths: Vec<f64> = fractions
@@ -261,7 +258,7 @@ pub fn diameter_rows_in_winds(
             if !wanted(w) {
                 return None;
             }
-            let (model, reach) = match reach {
+            let balloon = match reach {
                 Ok(x) => x,
                 Err(e) => {
                     return Some(
@@ -282,9 +279,7 @@ pub fn diameter_rows_in_winds(
                     )
                 }
             };
-            let top = &reach.top;
-            let free = lengths.partition_point(|&l| l <= top.max_length_m);
-            let solutions = ascent::at_lengths(model, reach, &lengths[..free]);
+            let (model, top) = (&balloon.model, &balloon.reach.top);
             let cell = |grounded: bool| WindCell {
                 wind_speed_m_per_s: v,
                 max_length_m: top.max_length_m,
@@ -292,27 +287,21 @@ pub fn diameter_rows_in_winds(
                 max_drift_m: top.drift_at_max_length_m,
                 grounded,
             };
-            let mut rows: Vec<DesignRow> = fractions[..free]
+            let rows = fractions
                 .iter()
                 .zip(&lengths)
-                .zip(solutions)
-                .map(|((&u, &l), s)| DesignRow {
-                    wind: Some(cell(false)),
-                    ..match s {
-                        Ok(s) => row(model, u, l, &s),
-                        Err(e) => failed(d, u, l, &e),
-                    }
+                .zip(balloon.at_lengths(&lengths))
+                .map(|((&u, &l), s)| match s {
+                    Ok((hang, s)) => DesignRow {
+                        wind: Some(cell(hang == Hang::Grounded)),
+                        ..row(model, u, l, &s)
+                    },
+                    Err(e) => DesignRow {
+                        wind: Some(cell(false)),
+                        ..failed(d, u, l, &e)
+                    },
                 })
                 .collect();
-            rows.extend(
-                fractions[free..]
-                    .iter()
-                    .zip(&lengths[free..])
-                    .map(|(&u, &l)| DesignRow {
-                        wind: Some(cell(true)),
-                        ..row(model, u, l, &ascent::grounded_at(model, reach, l))
-                    }),
-            );
             Some(rows)
         })
         .collect()

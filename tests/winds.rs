@@ -109,13 +109,16 @@ fn wind_axis_rows_are_the_model_at_each_speed_and_the_same_lengths_at_every_spee
             )
             .unwrap();
             let reach = ascent::reach(&m, Method::Continuous, None).unwrap();
+            let balloon = ascent::InWind {
+                wind_speed_m_per_s: v,
+                model: m.clone(),
+                reach: reach.clone(),
+            };
             for j in [5, 13, 20] {
                 let k = i * n_u + j;
                 let l = t.tether_length_m[k];
                 let row = t.values[w][k].as_ref().unwrap();
-                let expect = aerostat::envelope::state_within(&m, &reach, l, 0.0)
-                    .unwrap()
-                    .1;
+                let expect = balloon.at(l, 0.0).unwrap().1;
                 // every value column, and the row's reach in that wind
                 let design = m.design(&expect);
                 for c in aerostat::Column::VALUES {
@@ -283,7 +286,7 @@ fn a_robust_design_holds_at_41_winds_and_a_smaller_balloon_fails() {
     // zero to past its longest reach over the winds (beyond a wind's reach the tether grounds,
     // which the requirements refuse), 2001 lengths
     let small_d = d - 1e-3;
-    let smaller = robust::Balloon::new(&config, small_d, &a.winds_m_per_s);
+    let smaller = robust::BalloonInWinds::new(&config, small_d, &a.winds_m_per_s);
     let reach_m = a
         .winds_m_per_s
         .iter()
@@ -397,7 +400,7 @@ fn every_kind_of_requirement_and_both_objectives_hold_at_41_winds() {
     let best = (0..=50)
         .map(|k| 5.0 + 5.0 * k as f64 / 50.0)
         .map(|d| {
-            robust::Balloon::new(&config, d, &by_length.winds_m_per_s)
+            robust::BalloonInWinds::new(&config, d, &by_length.winds_m_per_s)
                 .margin(&req, &active, shorter)
         })
         .fold(f64::NEG_INFINITY, f64::max);

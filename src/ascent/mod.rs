@@ -22,9 +22,11 @@ mod lengths;
 mod path;
 mod summary;
 mod top;
+mod wind;
 
 pub use lengths::at_lengths;
 pub use summary::{node_rows, NodeRow, ProfileDoc, ProfileSummary};
+pub use wind::{Hang, InWind};
 
 use path::{continuous_ascent, path_altitude, stepped_ascent};
 use top::top_by_root;

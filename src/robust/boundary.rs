@@ -5,7 +5,7 @@
 
 use rayon::prelude::*;
 
-use super::{Balloon, Requirement, Requirements, Seeds, UNSOLVED_MARGIN};
+use super::{BalloonInWinds, Requirement, Requirements, Seeds, UNSOLVED_MARGIN};
 use crate::config::Config;
 use crate::numerics::root;
 
@@ -83,7 +83,7 @@ fn crossing_on_model(
         winds.push(seeds.winds_m_per_s[w1]);
     }
     let d = seeds.diameters[i];
-    let balloon = Balloon::new(config, d, &winds);
+    let balloon = BalloonInWinds::new(config, d, &winds);
     let margin = |l: f64| {
         balloon
             .at(l)

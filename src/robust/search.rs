@@ -7,7 +7,7 @@ use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::numerics::{minimise, root};
 
-use super::{smallest, worst_over_range, Balloon, Binding, Objective, Requirements, Seeds};
+use super::{smallest, worst_over_range, BalloonInWinds, Binding, Objective, Requirements, Seeds};
 
 /// Tolerance of the primary variable: D to 2e-5 m, L to 1e-3 m.
 const DIAMETER_TOL_M: f64 = 2e-5;
@@ -319,7 +319,7 @@ fn answer(
 /// differ (the maximum of a minimum is their crossing, a kink), a Brent–Dekker root of their
 /// difference; else Brent's minimiser on the bracket.
 fn best_length(config: &Config, req: &Requirements, winds: &[f64], d: f64, l_cap: f64) -> Best {
-    let balloon = Balloon::new(config, d, winds);
+    let balloon = BalloonInWinds::new(config, d, winds);
     let active = req.active();
     let top = balloon.longest_m().min(l_cap);
     if top <= 0.0 || active.is_empty() {
@@ -400,7 +400,7 @@ fn best_diameter(
     d_step: f64,
 ) -> Best {
     let active = req.active();
-    let margin = |d: f64| Balloon::new(config, d, winds).margin(req, &active, l);
+    let margin = |d: f64| BalloonInWinds::new(config, d, winds).margin(req, &active, l);
     let n = 16;
     let scan: Vec<(f64, f64)> = (0..=n)
         .map(|k| {
@@ -439,7 +439,7 @@ fn shortest_secondary(
         Objective::Diameter => {
             // the margin is continuous in L: a Brent–Dekker root where it turns positive, then
             // bisection keeps the feasible side
-            let balloon = Balloon::new(config, p, winds);
+            let balloon = BalloonInWinds::new(config, p, winds);
             let margin = |l: f64| balloon.margin(req, &active, l);
             if margin(0.0) >= 0.0 {
                 return 0.0;
@@ -466,7 +466,7 @@ fn shortest_secondary(
             bisect_down(|l| margin(l) >= 0.0, lo, feasible, 1e-6)
         }
         Objective::Length => {
-            let ok = |d: f64| Balloon::new(config, d, winds).margin(req, &active, p) >= 0.0;
+            let ok = |d: f64| BalloonInWinds::new(config, d, winds).margin(req, &active, p) >= 0.0;
             bisect_down(ok, 0.0, feasible, DIAMETER_TOL_M)
         }
     }
