@@ -78,6 +78,7 @@ pub mod error;
 #[cfg(feature = "polars")]
 pub mod explore;
 pub mod fem;
+pub mod limits;
 pub mod model;
 pub mod numerics;
 pub mod output;
@@ -96,9 +97,7 @@ pub use design::{Column, Design, DesignRow};
 pub use error::{Error, Result};
 pub use model::Model;
 pub use query::batch::{run as run_batch, BatchRow, Targets};
-pub use query::{
-    Answer, Constraints, Engine, Given, Metric, Query, Question, Solution, Status, Target,
-};
+pub use query::{Answer, Engine, Given, Limits, Metric, Query, Question, Solution, Status, Target};
 pub use store::{build as build_database, load as load_database, DesignTable};
 pub use sweep::{Shard, SweepGrid};
 pub use tether::{Method, TetherSolution};

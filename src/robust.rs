@@ -33,6 +33,7 @@ use crate::ascent::InWind;
 use crate::config::Config;
 use crate::envelope;
 use crate::error::{Error, Result};
+use crate::limits::Limits;
 use crate::model::Model;
 use crate::numerics::minimise;
 
@@ -72,14 +73,10 @@ pub struct Requirements {
     pub min_drift_m: Option<f64>,
     /// Largest allowed drift [m].
     pub max_drift_m: Option<f64>,
-    /// Largest allowed tether stress [Pa].
-    pub max_stress_pa: Option<f64>,
-    /// Smallest allowed safety factor [-].
-    pub min_safety_factor: Option<f64>,
-    /// Largest balloon [m].
-    pub max_diameter_m: Option<f64>,
-    /// Longest tether [m].
-    pub max_length_m: Option<f64>,
+    /// The stress, safety-factor, diameter and length limits (as a query's; the same names
+    /// at the top level of a serialised set).
+    #[serde(flatten)]
+    pub limits: Limits,
     /// Whether the tether may ground at some wind of the range.
     pub allow_grounded: bool,
     /// What to minimise.
@@ -179,10 +176,7 @@ impl Requirements {
         check("max_altitude_m", self.max_altitude_m, true)?;
         check("min_drift_m", self.min_drift_m, false)?;
         check("max_drift_m", self.max_drift_m, true)?;
-        check("max_stress_pa", self.max_stress_pa, true)?;
-        check("min_safety_factor", self.min_safety_factor, true)?;
-        check("max_diameter_m", self.max_diameter_m, true)?;
-        check("max_length_m", self.max_length_m, true)?;
+        self.limits.validate()?;
         for (lo, hi, name) in [
             (self.min_altitude_m, self.max_altitude_m, "max_altitude_m"),
             (self.min_drift_m, self.max_drift_m, "max_drift_m"),
@@ -207,8 +201,8 @@ impl Requirements {
             (Requirement::MaxAltitudeM, self.max_altitude_m),
             (Requirement::MinDriftM, self.min_drift_m),
             (Requirement::MaxDriftM, self.max_drift_m),
-            (Requirement::MaxStressPa, self.max_stress_pa),
-            (Requirement::MinSafetyFactor, self.min_safety_factor),
+            (Requirement::MaxStressPa, self.limits.max_stress_pa),
+            (Requirement::MinSafetyFactor, self.limits.min_safety_factor),
         ]
         .into_iter()
         .filter_map(|(r, l)| l.map(|l| (r, l)))
@@ -458,10 +452,7 @@ mod tests {
             max_altitude_m: None,
             min_drift_m: None,
             max_drift_m: None,
-            max_stress_pa: None,
-            min_safety_factor: None,
-            max_diameter_m: None,
-            max_length_m: None,
+            limits: Limits::default(),
             allow_grounded: false,
             objective: Objective::Diameter,
         }
@@ -506,7 +497,10 @@ mod tests {
     fn the_active_requirements_are_those_given_and_free_unless_grounding_is_allowed() {
         let req = Requirements {
             min_altitude_m: Some(1000.0),
-            max_stress_pa: Some(90e6),
+            limits: Limits {
+                max_stress_pa: Some(90e6),
+                ..open().limits
+            },
             ..open()
         };
         let names: Vec<&str> = req.active().iter().map(|a| a.0.name()).collect();
@@ -555,21 +549,30 @@ mod tests {
             ),
             (
                 Requirements {
-                    max_stress_pa: Some(0.0),
+                    limits: Limits {
+                        max_stress_pa: Some(0.0),
+                        ..open().limits
+                    },
                     ..open()
                 },
                 "max_stress_pa",
             ),
             (
                 Requirements {
-                    min_safety_factor: Some(f64::NAN),
+                    limits: Limits {
+                        min_safety_factor: Some(f64::NAN),
+                        ..open().limits
+                    },
                     ..open()
                 },
                 "min_safety_factor",
             ),
             (
                 Requirements {
-                    max_length_m: Some(-5.0),
+                    limits: Limits {
+                        max_length_m: Some(-5.0),
+                        ..open().limits
+                    },
                     ..open()
                 },
                 "max_length_m",

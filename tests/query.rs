@@ -718,7 +718,7 @@ fn the_swept_diameter_is_not_a_query_parameter() {
 #[test]
 fn the_library_batch_answers_each_row_as_a_single_query_would() {
     use aerostat::query::batch::{self, Targets};
-    use aerostat::query::{Constraints, Metric};
+    use aerostat::query::{Limits, Metric};
     let table = store::load_columns(db(), &Column::QUERY).unwrap();
     let config = Config::default();
     let engine = Engine::new(&table, &config).unwrap();
@@ -736,7 +736,7 @@ fn the_library_batch_answers_each_row_as_a_single_query_would() {
     .unwrap();
     let targets = Targets::read(&file).unwrap();
     assert_eq!(targets.len(), 5);
-    let rows = batch::run(&engine, &targets, Constraints::default(), Metric::Euclidean);
+    let rows = batch::run(&engine, &targets, Limits::default(), Metric::Euclidean);
     let ids: Vec<&str> = rows.iter().map(|r| r.id.as_str()).collect();
     assert_eq!(ids, ["a", "b", "c", "d", "e"]);
     let statuses: Vec<&str> = rows.iter().map(|r| r.status.as_str()).collect();

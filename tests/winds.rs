@@ -8,6 +8,7 @@ use serde_json::Value;
 use std::path::{Path, PathBuf};
 
 use aerostat::config::Config;
+use aerostat::limits::Limits;
 use aerostat::robust::{self, search::Feasibility, Objective, Requirements};
 use aerostat::{ascent, store, Method, Model};
 
@@ -248,10 +249,10 @@ fn requirements() -> Requirements {
         max_altitude_m: None,
         min_drift_m: None,
         max_drift_m: Some(3000.0),
-        max_stress_pa: Some(120e6),
-        min_safety_factor: None,
-        max_diameter_m: None,
-        max_length_m: None,
+        limits: Limits {
+            max_stress_pa: Some(120e6),
+            ..Limits::default()
+        },
         allow_grounded: false,
         objective: Objective::Diameter,
     }
@@ -305,7 +306,10 @@ fn a_robust_design_holds_at_41_winds_and_a_smaller_balloon_fails() {
     // impossible: 6 km up at 5 m/s under 60 MPa
     let hard = Requirements {
         min_altitude_m: Some(6000.0),
-        max_stress_pa: Some(60e6),
+        limits: Limits {
+            max_stress_pa: Some(60e6),
+            ..req.limits
+        },
         ..req
     };
     let b = robust::design(&config, &hard, &seeds).unwrap();
@@ -337,7 +341,10 @@ fn every_kind_of_requirement_and_both_objectives_hold_at_41_winds() {
     let base = Requirements {
         min_altitude_m: Some(1500.0),
         max_drift_m: None,
-        max_stress_pa: None,
+        limits: Limits {
+            max_stress_pa: None,
+            ..requirements().limits
+        },
         ..requirements()
     };
     let solve = |req: &Requirements| robust::design(&config, req, &seeds).unwrap();
@@ -363,7 +370,10 @@ fn every_kind_of_requirement_and_both_objectives_hold_at_41_winds() {
         // once answered "no design" with a design that met every requirement
         (
             Requirements {
-                min_safety_factor: Some(21.0),
+                limits: Limits {
+                    min_safety_factor: Some(21.0),
+                    ..base.limits
+                },
                 ..base.clone()
             },
             "min_altitude_m",
@@ -377,7 +387,10 @@ fn every_kind_of_requirement_and_both_objectives_hold_at_41_winds() {
     }
     // just out of reach: the least-violating design misses at the 41 winds too
     let hard = Requirements {
-        min_safety_factor: Some(21.2),
+        limits: Limits {
+            min_safety_factor: Some(21.2),
+            ..base.limits
+        },
         ..base.clone()
     };
     let a = solve(&hard);
@@ -492,7 +505,10 @@ fn design_from_the_command_line_answers_and_reports_what_binds() {
     let library = robust::design(
         &Config::default(),
         &Requirements {
-            max_stress_pa: None,
+            limits: Limits {
+                max_stress_pa: None,
+                ..requirements().limits
+            },
             ..requirements()
         },
         &robust::Seeds::from_axis(&store::load_axis(&db).unwrap()),

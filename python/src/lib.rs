@@ -26,7 +26,7 @@ use pyo3::types::PyDict;
 use aerostat::config::{Config, WindSpec};
 use aerostat::design::Column;
 use aerostat::query::batch::{self as qbatch, Targets};
-use aerostat::query::{Constraints, Engine, Metric, Query, Target};
+use aerostat::query::{Engine, Limits, Metric, Query, Target};
 use aerostat::request::{self, Names};
 use aerostat::robust::{self, DesignDoc, Objective, Requirements, Seeds};
 use aerostat::store::{self, DbMetadata, DesignTable};
@@ -493,8 +493,8 @@ impl Database {
     }
 }
 
-fn constraints(limits: [Option<f64>; 4]) -> Constraints {
-    Constraints {
+fn constraints(limits: [Option<f64>; 4]) -> Limits {
+    Limits {
         max_stress_pa: limits[0],
         min_safety_factor: limits[1],
         max_diameter_m: limits[2],
@@ -630,10 +630,12 @@ impl Database {
             max_altitude_m: limits[1],
             min_drift_m: limits[2],
             max_drift_m: limits[3],
-            max_stress_pa: limits[4],
-            min_safety_factor: limits[5],
-            max_diameter_m: limits[6],
-            max_length_m: limits[7],
+            limits: Limits {
+                max_stress_pa: limits[4],
+                min_safety_factor: limits[5],
+                max_diameter_m: limits[6],
+                max_length_m: limits[7],
+            },
             allow_grounded,
             objective,
         };

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use aerostat::config::{Config, WindSpec};
 use aerostat::robust::{self, DesignDoc, Objective, Requirements, RobustDesign, Seeds};
 
-use super::flags::{DesignArgs, GridArgs};
+use super::flags::{DesignArgs, GridArgs, LimitArgs};
 use super::{database, output, report};
 
 /// What to minimise.
@@ -37,18 +37,9 @@ pub struct RequirementArgs {
     /// Largest allowed drift [m].
     #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub max_drift_m: Option<f64>,
-    /// Largest allowed tether stress [Pa].
-    #[arg(long, value_name = "PA", allow_hyphen_values = true)]
-    pub max_stress_pa: Option<f64>,
-    /// Smallest allowed safety factor [-].
-    #[arg(long, value_name = "SF", allow_hyphen_values = true)]
-    pub min_safety_factor: Option<f64>,
-    /// Largest balloon [m].
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub max_diameter_m: Option<f64>,
-    /// Longest tether [m].
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub max_length_m: Option<f64>,
+    /// The limits.
+    #[command(flatten)]
+    pub limits: LimitArgs,
     /// Accept a design whose tether grounds (L > L_max) at some wind of the range.
     #[arg(long)]
     pub allow_grounded: bool,
@@ -207,10 +198,7 @@ impl RequirementArgs {
             max_altitude_m: self.max_altitude_m,
             min_drift_m: self.min_drift_m,
             max_drift_m: self.max_drift_m,
-            max_stress_pa: self.max_stress_pa,
-            min_safety_factor: self.min_safety_factor,
-            max_diameter_m: self.max_diameter_m,
-            max_length_m: self.max_length_m,
+            limits: self.limits.limits(),
             allow_grounded: self.allow_grounded,
             objective: match self.objective {
                 ObjectiveArg::Diameter => Objective::Diameter,

@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 
 use aerostat::config::{Config, ModelProfile, Overrides, WindFormat};
-use aerostat::query::{Constraints, Metric};
+use aerostat::query::{Limits, Metric};
 use aerostat::Method;
 
 /// Solver method flag.
@@ -208,9 +208,10 @@ pub enum MetricArg {
     Relative,
 }
 
-/// Constraints shared by `query` and `batch` (batch rows may override them).
-#[derive(Debug, Args, Clone)]
-pub struct ConstraintArgs {
+/// The stress, safety-factor, diameter and length limits (`query`, `batch`, `design`,
+/// `design-batch`, `plot design`): the library's [`Limits`].
+#[derive(Debug, Clone, Args)]
+pub struct LimitArgs {
     /// Largest tether stress [Pa].
     #[arg(long, value_name = "PA", allow_hyphen_values = true)]
     pub max_stress_pa: Option<f64>,
@@ -223,6 +224,26 @@ pub struct ConstraintArgs {
     /// Largest released tether length [m].
     #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub max_length_m: Option<f64>,
+}
+
+impl LimitArgs {
+    /// The library's limits.
+    pub fn limits(&self) -> Limits {
+        Limits {
+            max_stress_pa: self.max_stress_pa,
+            min_safety_factor: self.min_safety_factor,
+            max_diameter_m: self.max_diameter_m,
+            max_length_m: self.max_length_m,
+        }
+    }
+}
+
+/// Limits shared by `query` and `batch` (batch rows may override them).
+#[derive(Debug, Args, Clone)]
+pub struct ConstraintArgs {
+    /// The limits.
+    #[command(flatten)]
+    pub limits: LimitArgs,
     /// Distance measure for the nearest design.
     #[arg(long, value_enum, default_value = "euclidean")]
     pub metric: MetricArg,
@@ -241,14 +262,9 @@ pub struct DbArgs {
 
 impl ConstraintArgs {
     /// The library's constraints and metric.
-    pub fn resolve(&self) -> (Constraints, Metric) {
+    pub fn resolve(&self) -> (Limits, Metric) {
         (
-            Constraints {
-                max_stress_pa: self.max_stress_pa,
-                min_safety_factor: self.min_safety_factor,
-                max_diameter_m: self.max_diameter_m,
-                max_length_m: self.max_length_m,
-            },
+            self.limits.limits(),
             match self.metric {
                 MetricArg::Euclidean => Metric::Euclidean,
                 MetricArg::Relative => Metric::Relative,

@@ -24,7 +24,7 @@ pub struct QueryArgs {
     /// Given released tether length L [m].
     #[arg(long = "l-m", value_name = "M", allow_hyphen_values = true)]
     pub l_m: Option<f64>,
-    /// Constraints.
+    /// Limits.
     #[command(flatten)]
     pub constraints: ConstraintArgs,
     /// Database.

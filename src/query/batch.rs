@@ -14,12 +14,12 @@ use serde::Serialize;
 
 use crate::error::{Error, Result};
 
-use super::{Answer, Constraints, Engine, Metric, Query, Target};
+use super::{Answer, Engine, Limits, Metric, Query, Target};
 
 /// The target columns of a target list, in [`Target`] order.
 pub const TARGET_COLUMNS: [&str; 4] = ["drift_m", "altitude_m", "diameter_m", "tether_length_m"];
 
-/// The per-row limit columns of a target list, in [`Constraints`] order.
+/// The per-row limit columns of a target list, in [`Limits`] order.
 pub const CONSTRAINT_COLUMNS: [&str; 4] = [
     "max_stress_pa",
     "min_safety_factor",
@@ -312,7 +312,7 @@ impl Targets {
     /// Record `k`'s (0-based) `id` and target cells as a batch echoes them in its output
     /// (a cell that is not a finite number echoed empty).
     pub fn echo(&self, k: usize) -> (String, [Option<f64>; 4]) {
-        let (id, cells, _) = self.parse(k, Constraints::default(), Metric::Euclidean);
+        let (id, cells, _) = self.parse(k, Limits::default(), Metric::Euclidean);
         (id, cells)
     }
 
@@ -321,7 +321,7 @@ impl Targets {
     fn parse(
         &self,
         k: usize,
-        defaults: Constraints,
+        defaults: Limits,
         metric: Metric,
     ) -> (
         String,
@@ -377,7 +377,7 @@ impl Targets {
                 diameter_m: targets[2],
                 tether_length_m: targets[3],
             },
-            constraints: Constraints {
+            constraints: Limits {
                 max_stress_pa: c[0].or(defaults.max_stress_pa),
                 min_safety_factor: c[1].or(defaults.min_safety_factor),
                 max_diameter_m: c[2].or(defaults.max_diameter_m),
@@ -397,7 +397,7 @@ impl Targets {
 pub fn run(
     engine: &Engine<'_>,
     targets: &Targets,
-    defaults: Constraints,
+    defaults: Limits,
     metric: Metric,
 ) -> Vec<BatchRow> {
     let token = crate::cancel::current();
@@ -442,18 +442,18 @@ mod tests {
         let t = Targets::from_records(header, rows);
         assert_eq!(t.len(), 3);
         // an extra column is carried and ignored
-        let (_, cells, q) = t.parse(0, Constraints::default(), Metric::Euclidean);
+        let (_, cells, q) = t.parse(0, Limits::default(), Metric::Euclidean);
         assert_eq!(cells, [Some(478.0), Some(864.0), None, None]);
         assert!(q.is_ok());
         let second = t.slice(1, 3);
         assert_eq!((second.len(), second.first_row()), (2, t.first_row() + 1));
-        let (_, _, q) = second.parse(0, Constraints::default(), Metric::Euclidean);
+        let (_, _, q) = second.parse(0, Limits::default(), Metric::Euclidean);
         let message = q.unwrap_err().message;
         assert!(
             message.contains("row 2") && message.contains("drift_m = \"x\""),
             "{message}"
         );
-        let (_, _, q) = second.parse(1, Constraints::default(), Metric::Euclidean);
+        let (_, _, q) = second.parse(1, Limits::default(), Metric::Euclidean);
         assert!(q
             .unwrap_err()
             .message
@@ -486,7 +486,7 @@ mod tests {
         );
         // the bad row is numbered where it stands in the file, not in its chunk
         let last = stream_chunk_of(&path, 4, 2);
-        let (_, _, parsed) = last.parse(2, Constraints::default(), Metric::Euclidean);
+        let (_, _, parsed) = last.parse(2, Limits::default(), Metric::Euclidean);
         let Err(e) = parsed else {
             panic!("row 11 parsed")
         };

@@ -2,7 +2,7 @@
 //! altitude H, find the other two (paper §5.2), refined on the forward model so that answers
 //! are not limited by the grid spacing.
 //!
-//! A [`Query`] (the two givens as a [`Target`], [`Constraints`], a [`Metric`]) is checked and
+//! A [`Query`] (the two givens as a [`Target`], [`Limits`], a [`Metric`]) is checked and
 //! turned into a typed [`Question`]; [`Engine::answer`] sends each kind to its own module:
 //!
 //! - **X\* and H\*** ([`drift_altitude`]): the isolines X(D, u) = X\* and H(D, u) = H\* of the
@@ -29,7 +29,7 @@
 //!   diameters.
 //! - **D and L**: a forward evaluation.
 //!
-//! Constraints (maximum stress, minimum safety factor, maximum diameter, maximum length) make a
+//! Limits (maximum stress, minimum safety factor, maximum diameter, maximum length) make a
 //! design infeasible. In the X\*/H\* case they shape the nearest-feasible search. In the 1-D
 //! cases the length and diameter limits bound the line; a stress or safety-factor limit (one
 //! stress limit: the safety factor's is the failure strength over it) that the free answer
@@ -69,8 +69,7 @@ use crate::Method;
 
 pub use intersect::Polyline;
 pub use question::{
-    Answer, Constraints, Given, Metric, Query, Question, Solution, Status, Target,
-    EXACT_TOLERANCE_M,
+    Answer, Given, Limits, Metric, Query, Question, Solution, Status, Target, EXACT_TOLERANCE_M,
 };
 
 use question::invalid;

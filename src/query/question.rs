@@ -1,4 +1,4 @@
-//! The question: targets and limits as given ([`Query`]: [`Target`], [`Constraints`],
+//! The question: targets and limits as given ([`Query`]: [`Target`], [`Limits`],
 //! [`Metric`]), checked into a typed [`Question`], and the answer ([`Answer`]: a [`Status`] and
 //! [`Solution`]s).
 
@@ -6,43 +6,11 @@ use serde::Serialize;
 
 use crate::design::{Column, Design};
 use crate::error::{Error, Result};
+pub use crate::limits::Limits;
 use crate::tether::TetherSolution;
 
 /// A design is exact when it reproduces each target to this [m].
 pub const EXACT_TOLERANCE_M: f64 = 0.01;
-
-/// Limits a design must respect.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
-pub struct Constraints {
-    /// Largest tether stress [Pa].
-    pub max_stress_pa: Option<f64>,
-    /// Smallest safety factor [-].
-    pub min_safety_factor: Option<f64>,
-    /// Largest balloon diameter [m].
-    pub max_diameter_m: Option<f64>,
-    /// Largest released length [m].
-    pub max_length_m: Option<f64>,
-}
-
-impl Constraints {
-    /// Check that each limit given is finite and positive.
-    ///
-    /// # Errors
-    /// [`Error::InvalidParameter`] naming the limit.
-    pub fn validate(&self) -> Result<()> {
-        for (name, v) in [
-            ("max_stress_pa", self.max_stress_pa),
-            ("min_safety_factor", self.min_safety_factor),
-            ("max_diameter_m", self.max_diameter_m),
-            ("max_length_m", self.max_length_m),
-        ] {
-            if let Some(v) = v {
-                crate::error::positive(name, v)?;
-            }
-        }
-        Ok(())
-    }
-}
 
 /// How "nearest" is measured.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
@@ -74,7 +42,7 @@ pub struct Query {
     /// Targets and given values.
     pub target: Target,
     /// Limits.
-    pub constraints: Constraints,
+    pub constraints: Limits,
     /// Distance measure for the nearest design.
     pub metric: Metric,
 }

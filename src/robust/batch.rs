@@ -8,6 +8,7 @@ use crate::config::Config;
 use crate::error::{Error, Result};
 
 use super::{Objective, Requirements, RobustDesign, Seeds};
+use crate::limits::Limits;
 
 /// The columns a requirement CSV may have.
 pub const COLUMNS: [&str; 13] = [
@@ -124,10 +125,12 @@ fn parse_row(cell: &dyn Fn(&str) -> String) -> std::result::Result<Requirements,
         max_altitude_m: number("max_altitude_m")?,
         min_drift_m: number("min_drift_m")?,
         max_drift_m: number("max_drift_m")?,
-        max_stress_pa: number("max_stress_pa")?,
-        min_safety_factor: number("min_safety_factor")?,
-        max_diameter_m: number("max_diameter_m")?,
-        max_length_m: number("max_length_m")?,
+        limits: Limits {
+            max_stress_pa: number("max_stress_pa")?,
+            min_safety_factor: number("min_safety_factor")?,
+            max_diameter_m: number("max_diameter_m")?,
+            max_length_m: number("max_length_m")?,
+        },
         allow_grounded,
         objective,
     };

@@ -87,8 +87,8 @@ pub fn design(config: &Config, req: &Requirements, seeds: &Seeds) -> Result<Robu
     let active = req.active();
     let margins = seeds.margins(req, &active);
     let n_u = seeds.n_u;
-    let d_cap = req.max_diameter_m.unwrap_or(f64::INFINITY);
-    let l_cap = req.max_length_m.unwrap_or(f64::INFINITY);
+    let d_cap = req.limits.max_diameter_m.unwrap_or(f64::INFINITY);
+    let l_cap = req.limits.max_length_m.unwrap_or(f64::INFINITY);
     let usable = |k: usize| seeds.diameters[k / n_u] <= d_cap && seeds.lengths[k] <= l_cap;
     let mut winds = w.clone();
     // The primary search interval and its best cell, from the seeds.

@@ -12,7 +12,7 @@ use std::io::BufWriter;
 use std::path::PathBuf;
 
 use aerostat::query::batch::{self, BatchRow, TargetStream};
-use aerostat::query::{Constraints, Engine, Metric};
+use aerostat::query::{Engine, Limits, Metric};
 
 use super::database;
 use super::flags::{ConstraintArgs, DbArgs, DesignArgs};
@@ -35,7 +35,7 @@ pub struct BatchArgs {
     /// this target list's first rows, made with the same inputs) and answer only the rest.
     #[arg(long)]
     pub resume: bool,
-    /// Constraints for rows that give none.
+    /// Limits for rows that give none.
     #[command(flatten)]
     pub constraints: ConstraintArgs,
     /// Database.
@@ -227,7 +227,7 @@ pub fn run_into(a: BatchArgs, stdout: &mut dyn std::io::Write) -> Result<u8> {
 fn answer_all(
     stream: &mut TargetStream,
     engine: &Engine<'_>,
-    defaults: Constraints,
+    defaults: Limits,
     metric: Metric,
     mut sink: Box<dyn Sink + '_>,
     tally: &mut Tally,

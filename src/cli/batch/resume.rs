@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 
 use aerostat::config::Config;
 use aerostat::query::batch::TargetStream;
-use aerostat::query::{Constraints, Metric};
+use aerostat::query::{Limits, Metric};
 
 use crate::cli::lock::FileLock;
 
@@ -46,7 +46,7 @@ pub fn key(
     db: &Path,
     wind_speed_m_per_s: Option<f64>,
     config: &Config,
-    defaults: Constraints,
+    defaults: Limits,
     metric: Metric,
 ) -> String {
     let files = aerostat::store::database_files(db).unwrap_or_default();
