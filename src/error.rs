@@ -93,6 +93,47 @@ pub enum Error {
     Cancelled(String),
 }
 
+/// How a front end spells the fields a message names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Names {
+    /// Command-line flags: `--node-spacing-m`, `--method segments`.
+    Flags,
+    /// Python keywords: `node_spacing_m`, `method="segments"`.
+    Keywords,
+}
+
+impl Names {
+    /// The field `snake_name` (`node_spacing_m`) as this front end writes it.
+    pub fn field(self, snake_name: &str) -> String {
+        match self {
+            Names::Flags => format!("--{}", snake_name.replace('_', "-")),
+            Names::Keywords => snake_name.to_owned(),
+        }
+    }
+
+    /// A target of an inverse design (`drift_m`, `altitude_m`, `diameter_m`,
+    /// `tether_length_m`) as this front end writes it: the command line's `--x-m`, `--h-m`,
+    /// `--d-m`, `--l-m`.
+    pub fn target(self, snake_name: &str) -> String {
+        match (self, snake_name) {
+            (Names::Flags, "drift_m") => "--x-m".into(),
+            (Names::Flags, "altitude_m") => "--h-m".into(),
+            (Names::Flags, "diameter_m") => "--d-m".into(),
+            (Names::Flags, "tether_length_m") => "--l-m".into(),
+            _ => self.field(snake_name),
+        }
+    }
+
+    /// The field `snake_name` set to the choice `value` (`--method segments`,
+    /// `method="segments"`).
+    pub fn choice(self, snake_name: &str, value: &str) -> String {
+        match self {
+            Names::Flags => format!("{} {value}", self.field(snake_name)),
+            Names::Keywords => format!("{snake_name}=\"{value}\""),
+        }
+    }
+}
+
 /// Result alias of the library.
 pub type Result<T> = std::result::Result<T, Error>;
 

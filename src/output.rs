@@ -13,7 +13,7 @@ use arrow_schema::{DataType, Field, Schema};
 use parquet::arrow::ArrowWriter;
 
 use crate::error::{Error, Result};
-use crate::query::batch::BatchRow;
+use crate::query::batch::{BatchCell, BatchColumn, BatchRow};
 
 /// Write `path` through a temporary sibling renamed into place: `write` writes the temporary
 /// file by its path (it keeps `path`'s extension, for writers that choose a format by it); on
@@ -169,17 +169,16 @@ impl<W: Write + Send> BatchParquet<W> {
     }
 }
 
-/// The Arrow schema of batch results ([`crate::query::batch::COLUMNS`]).
+/// The Arrow schema of batch results ([`BatchColumn::ALL`]).
 pub fn batch_schema() -> Arc<Schema> {
-    use crate::query::batch::COLUMNS;
-    let fields = COLUMNS.iter().map(|&name| {
-        let (data_type, nullable) = match name {
-            "id" | "status" | "error" => (DataType::Utf8, false),
-            "refine_iterations" => (DataType::UInt64, true),
-            "n_solutions" => (DataType::UInt64, false),
-            _ => (DataType::Float64, true),
+    let fields = BatchColumn::ALL.iter().map(|&c| {
+        let (data_type, nullable) = match (c, c.cell(&BatchRow::empty())) {
+            (_, BatchCell::Text(_)) => (DataType::Utf8, false),
+            (BatchColumn::NSolutions, _) => (DataType::UInt64, false),
+            (_, BatchCell::Count(_)) => (DataType::UInt64, true),
+            (_, BatchCell::Number(_)) => (DataType::Float64, true),
         };
-        Field::new(name, data_type, nullable)
+        Field::new(c.name(), data_type, nullable)
     });
     Arc::new(Schema::new(fields.collect::<Vec<_>>()))
 }
@@ -190,39 +189,37 @@ pub fn batch_schema() -> Arc<Schema> {
 /// [`Error::Io`] if the arrays do not fit the schema (a bug).
 pub fn batch_record(rows: &[BatchRow]) -> Result<RecordBatch> {
     use arrow_array::UInt64Array;
-    let f = |get: fn(&BatchRow) -> Option<f64>| -> ArrayRef {
-        Arc::new(rows.iter().map(get).collect::<Float64Array>())
-    };
-    let s = |get: fn(&BatchRow) -> &str| -> ArrayRef {
-        Arc::new(rows.iter().map(|r| Some(get(r))).collect::<StringArray>())
-    };
-    let arrays: Vec<ArrayRef> = vec![
-        s(|r| &r.id),
-        f(|r| r.target_drift_m),
-        f(|r| r.target_altitude_m),
-        f(|r| r.target_diameter_m),
-        f(|r| r.target_tether_length_m),
-        s(|r| &r.status),
-        f(|r| r.diameter_m),
-        f(|r| r.tether_length_m),
-        f(|r| r.drift_m),
-        f(|r| r.altitude_m),
-        f(|r| r.distance_m),
-        f(|r| r.tension_top_n),
-        f(|r| r.stress_max_pa),
-        f(|r| r.safety_factor),
-        Arc::new(
-            rows.iter()
-                .map(|r| r.refine_iterations)
-                .collect::<UInt64Array>(),
-        ),
-        Arc::new(
-            rows.iter()
-                .map(|r| Some(r.n_solutions as u64))
-                .collect::<UInt64Array>(),
-        ),
-        s(|r| &r.error),
-    ];
+    let arrays: Vec<ArrayRef> = BatchColumn::ALL
+        .iter()
+        .map(|&c| -> ArrayRef {
+            match c.cell(&BatchRow::empty()) {
+                BatchCell::Text(_) => Arc::new(
+                    rows.iter()
+                        .map(|r| match c.cell(r) {
+                            BatchCell::Text(s) => Some(s),
+                            _ => None,
+                        })
+                        .collect::<StringArray>(),
+                ),
+                BatchCell::Number(_) => Arc::new(
+                    rows.iter()
+                        .map(|r| match c.cell(r) {
+                            BatchCell::Number(v) => v,
+                            _ => None,
+                        })
+                        .collect::<Float64Array>(),
+                ),
+                BatchCell::Count(_) => Arc::new(
+                    rows.iter()
+                        .map(|r| match c.cell(r) {
+                            BatchCell::Count(v) => v,
+                            _ => None,
+                        })
+                        .collect::<UInt64Array>(),
+                ),
+            }
+        })
+        .collect();
     RecordBatch::try_new(batch_schema(), arrays).map_err(|e| Error::Io(e.to_string()))
 }
 

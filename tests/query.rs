@@ -739,7 +739,7 @@ fn the_library_batch_answers_each_row_as_a_single_query_would() {
     let rows = batch::run(&engine, &targets, Limits::default(), Metric::Euclidean);
     let ids: Vec<&str> = rows.iter().map(|r| r.id.as_str()).collect();
     assert_eq!(ids, ["a", "b", "c", "d", "e"]);
-    let statuses: Vec<&str> = rows.iter().map(|r| r.status.as_str()).collect();
+    let statuses: Vec<&str> = rows.iter().map(|r| r.status.name()).collect();
     assert_eq!(statuses, ["exact", "exact", "infeasible", "error", "exact"]);
     assert!(
         rows[2].error.starts_with("row 3: no feasible design"),

@@ -14,7 +14,7 @@ use serde::Serialize;
 
 use crate::error::{Error, Result};
 
-use super::{Answer, Engine, Limits, Metric, Query, Target};
+use super::{Answer, Engine, Limits, Metric, Query, Status, Target};
 
 /// The target columns of a target list, in [`Target`] order.
 pub const TARGET_COLUMNS: [&str; 4] = ["drift_m", "altitude_m", "diameter_m", "tether_length_m"];
@@ -41,7 +41,7 @@ pub struct BatchRow {
     /// Given released length L [m].
     pub target_tether_length_m: Option<f64>,
     /// `exact`, `nearest`, `infeasible` (a valid question no design answers) or `error`.
-    pub status: String,
+    pub status: RowStatus,
     /// Answer: diameter [m].
     pub diameter_m: Option<f64>,
     /// Answer: released length [m].
@@ -67,15 +67,16 @@ pub struct BatchRow {
 }
 
 impl BatchRow {
-    /// The row of `result` for the targets `t`.
-    fn new(id: String, t: [Option<f64>; 4], result: std::result::Result<Answer, RowError>) -> Self {
-        let mut row = BatchRow {
-            id,
-            target_drift_m: t[0],
-            target_altitude_m: t[1],
-            target_diameter_m: t[2],
-            target_tether_length_m: t[3],
-            status: "error".into(),
+    /// A row with no targets and no answer: status `error`, no message, every number
+    /// missing (the kind of each column's cell).
+    pub fn empty() -> Self {
+        BatchRow {
+            id: String::new(),
+            target_drift_m: None,
+            target_altitude_m: None,
+            target_diameter_m: None,
+            target_tether_length_m: None,
+            status: RowStatus::Error,
             diameter_m: None,
             tether_length_m: None,
             drift_m: None,
@@ -87,10 +88,25 @@ impl BatchRow {
             refine_iterations: None,
             n_solutions: 0,
             error: String::new(),
+        }
+    }
+
+    /// The row of `result` for the targets `t`.
+    fn new(id: String, t: [Option<f64>; 4], result: std::result::Result<Answer, RowError>) -> Self {
+        let mut row = BatchRow {
+            id,
+            target_drift_m: t[0],
+            target_altitude_m: t[1],
+            target_diameter_m: t[2],
+            target_tether_length_m: t[3],
+            ..Self::empty()
         };
         match result {
             Ok(a) => {
-                row.status = a.status.name().into();
+                row.status = match a.status {
+                    Status::Exact => RowStatus::Exact,
+                    Status::Nearest => RowStatus::Nearest,
+                };
                 row.n_solutions = a.solutions.len();
                 if let Some(s) = a.solutions.first() {
                     row.diameter_m = Some(s.diameter_m);
@@ -106,7 +122,7 @@ impl BatchRow {
             }
             Err(e) => {
                 if e.infeasible {
-                    row.status = "infeasible".into();
+                    row.status = RowStatus::Infeasible;
                 }
                 row.error = e.message;
             }
@@ -138,26 +154,163 @@ impl RowError {
     }
 }
 
-/// The output columns of a batch, in [`BatchRow`] order (the CSV header, the Parquet schema).
-pub const COLUMNS: [&str; 17] = [
-    "id",
-    "target_drift_m",
-    "target_altitude_m",
-    "target_diameter_m",
-    "target_tether_length_m",
-    "status",
-    "diameter_m",
-    "tether_length_m",
-    "drift_m",
-    "altitude_m",
-    "distance_m",
-    "tension_top_n",
-    "stress_max_pa",
-    "safety_factor",
-    "refine_iterations",
-    "n_solutions",
-    "error",
-];
+/// How a row of a batch was answered.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RowStatus {
+    /// Every target met ([`Status::Exact`]).
+    Exact,
+    /// Only the nearest feasible design ([`Status::Nearest`]).
+    Nearest,
+    /// A valid question that no design answers within the limits.
+    Infeasible,
+    /// The row could not be read or answered (its `error` says why).
+    Error,
+}
+
+impl RowStatus {
+    /// The name in the `status` column.
+    pub fn name(self) -> &'static str {
+        match self {
+            RowStatus::Exact => "exact",
+            RowStatus::Nearest => "nearest",
+            RowStatus::Infeasible => "infeasible",
+            RowStatus::Error => "error",
+        }
+    }
+
+    /// The status named `name` in a written `status` column (anything else is an error row).
+    pub fn of_name(name: &str) -> Self {
+        match name {
+            "exact" => RowStatus::Exact,
+            "nearest" => RowStatus::Nearest,
+            "infeasible" => RowStatus::Infeasible,
+            _ => RowStatus::Error,
+        }
+    }
+}
+
+/// One output column of a batch, in [`BatchRow`] order (the CSV header, the Parquet schema).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BatchColumn {
+    /// `id`.
+    Id,
+    /// `target_drift_m`.
+    TargetDriftM,
+    /// `target_altitude_m`.
+    TargetAltitudeM,
+    /// `target_diameter_m`.
+    TargetDiameterM,
+    /// `target_tether_length_m`.
+    TargetTetherLengthM,
+    /// `status`.
+    Status,
+    /// `diameter_m`.
+    DiameterM,
+    /// `tether_length_m`.
+    TetherLengthM,
+    /// `drift_m`.
+    DriftM,
+    /// `altitude_m`.
+    AltitudeM,
+    /// `distance_m`.
+    DistanceM,
+    /// `tension_top_n`.
+    TensionTopN,
+    /// `stress_max_pa`.
+    StressMaxPa,
+    /// `safety_factor`.
+    SafetyFactor,
+    /// `refine_iterations`.
+    RefineIterations,
+    /// `n_solutions`.
+    NSolutions,
+    /// `error`.
+    Error,
+}
+
+/// One cell of a batch row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BatchCell<'a> {
+    /// Text (never missing).
+    Text(&'a str),
+    /// A number, missing where the row has none.
+    Number(Option<f64>),
+    /// A count, missing where the row has none.
+    Count(Option<u64>),
+}
+
+impl BatchColumn {
+    /// Every column, in file order.
+    pub const ALL: [BatchColumn; 17] = [
+        BatchColumn::Id,
+        BatchColumn::TargetDriftM,
+        BatchColumn::TargetAltitudeM,
+        BatchColumn::TargetDiameterM,
+        BatchColumn::TargetTetherLengthM,
+        BatchColumn::Status,
+        BatchColumn::DiameterM,
+        BatchColumn::TetherLengthM,
+        BatchColumn::DriftM,
+        BatchColumn::AltitudeM,
+        BatchColumn::DistanceM,
+        BatchColumn::TensionTopN,
+        BatchColumn::StressMaxPa,
+        BatchColumn::SafetyFactor,
+        BatchColumn::RefineIterations,
+        BatchColumn::NSolutions,
+        BatchColumn::Error,
+    ];
+
+    /// The column's name.
+    pub fn name(self) -> &'static str {
+        use BatchColumn as C;
+        match self {
+            C::Id => "id",
+            C::TargetDriftM => "target_drift_m",
+            C::TargetAltitudeM => "target_altitude_m",
+            C::TargetDiameterM => "target_diameter_m",
+            C::TargetTetherLengthM => "target_tether_length_m",
+            C::Status => "status",
+            C::DiameterM => "diameter_m",
+            C::TetherLengthM => "tether_length_m",
+            C::DriftM => "drift_m",
+            C::AltitudeM => "altitude_m",
+            C::DistanceM => "distance_m",
+            C::TensionTopN => "tension_top_n",
+            C::StressMaxPa => "stress_max_pa",
+            C::SafetyFactor => "safety_factor",
+            C::RefineIterations => "refine_iterations",
+            C::NSolutions => "n_solutions",
+            C::Error => "error",
+        }
+    }
+
+    /// Row `r`'s cell in this column.
+    pub fn cell(self, r: &BatchRow) -> BatchCell<'_> {
+        use BatchCell::{Count, Number, Text};
+        use BatchColumn as C;
+        match self {
+            C::Id => Text(&r.id),
+            C::TargetDriftM => Number(r.target_drift_m),
+            C::TargetAltitudeM => Number(r.target_altitude_m),
+            C::TargetDiameterM => Number(r.target_diameter_m),
+            C::TargetTetherLengthM => Number(r.target_tether_length_m),
+            C::Status => Text(r.status.name()),
+            C::DiameterM => Number(r.diameter_m),
+            C::TetherLengthM => Number(r.tether_length_m),
+            C::DriftM => Number(r.drift_m),
+            C::AltitudeM => Number(r.altitude_m),
+            C::DistanceM => Number(r.distance_m),
+            C::TensionTopN => Number(r.tension_top_n),
+            C::StressMaxPa => Number(r.stress_max_pa),
+            C::SafetyFactor => Number(r.safety_factor),
+            C::RefineIterations => Count(r.refine_iterations),
+            C::NSolutions => Count(Some(r.n_solutions as u64)),
+            C::Error => Text(&r.error),
+        }
+    }
+}
 
 /// A target list, or a chunk of one: its header and its records, each read or with the
 /// reader's complaint, numbered from `first_row`.
@@ -428,7 +581,23 @@ mod tests {
         let mut w = csv::Writer::from_writer(Vec::new());
         w.serialize(&row).unwrap();
         let text = String::from_utf8(w.into_inner().unwrap()).unwrap();
-        assert_eq!(text.lines().next().unwrap(), COLUMNS.join(","));
+        let names: Vec<&str> = BatchColumn::ALL.iter().map(|c| c.name()).collect();
+        assert_eq!(text.lines().next().unwrap(), names.join(","));
+        // and each column's cell is the row's field of that name
+        let row = BatchRow {
+            refine_iterations: Some(7),
+            diameter_m: Some(8.5),
+            ..row
+        };
+        let json = serde_json::to_value(&row).unwrap();
+        for c in BatchColumn::ALL {
+            let want = &json[c.name()];
+            match c.cell(&row) {
+                BatchCell::Text(s) => assert_eq!(want.as_str(), Some(s), "{c:?}"),
+                BatchCell::Number(v) => assert_eq!(want.as_f64(), v, "{c:?}"),
+                BatchCell::Count(v) => assert_eq!(want.as_u64(), v, "{c:?}"),
+            }
+        }
     }
 
     #[test]

@@ -5,7 +5,7 @@
 use serde::Serialize;
 
 use crate::design::{Column, Design};
-use crate::error::{Error, Result};
+use crate::error::{Error, Names, Result};
 pub use crate::limits::Limits;
 use crate::tether::TetherSolution;
 
@@ -132,11 +132,26 @@ impl TryFrom<Target> for Question {
 
     /// Exactly two of the four, each finite and in range.
     fn try_from(t: Target) -> Result<Self> {
-        let names = ["drift_m", "altitude_m", "diameter_m", "tether_length_m"];
+        Self::of(t, Names::Keywords)
+    }
+}
+
+impl Question {
+    /// The question of targets `t`: exactly two of the four, each finite and in range; a
+    /// wrong count names the targets as `names` spells them.
+    ///
+    /// # Errors
+    /// [`Error::InvalidQuestion`] for a wrong count, [`Error::InvalidParameter`] for a value
+    /// out of range.
+    pub fn of(t: Target, names: Names) -> Result<Self> {
+        let names: Vec<String> = ["drift_m", "altitude_m", "diameter_m", "tether_length_m"]
+            .into_iter()
+            .map(|n| names.target(n))
+            .collect();
         let given: Vec<&str> = [t.drift_m, t.altitude_m, t.diameter_m, t.tether_length_m]
             .iter()
-            .zip(names)
-            .filter_map(|(v, name)| v.map(|_| name))
+            .zip(&names)
+            .filter_map(|(v, name)| v.map(|_| name.as_str()))
             .collect();
         if given.len() != 2 {
             return Err(Error::InvalidQuestion(format!(
@@ -292,7 +307,15 @@ impl Query {
     /// # Errors
     /// [`Error::InvalidParameter`] naming the offending input.
     pub fn question(&self) -> Result<Question> {
-        let question = Question::try_from(self.target)?;
+        self.question_as(Names::Keywords)
+    }
+
+    /// [`Query::question`], naming the targets as `names` spells them.
+    ///
+    /// # Errors
+    /// As [`Query::question`].
+    pub fn question_as(&self, names: Names) -> Result<Question> {
+        let question = Question::of(self.target, names)?;
         self.constraints.validate()?;
         Ok(question)
     }
@@ -303,6 +326,14 @@ impl Query {
     /// [`Error::InvalidParameter`] naming the offending input.
     pub fn validate(&self) -> Result<()> {
         self.question().map(|_| ())
+    }
+
+    /// [`Query::validate`], naming the targets as `names` spells them.
+    ///
+    /// # Errors
+    /// As [`Query::validate`].
+    pub fn validate_as(&self, names: Names) -> Result<()> {
+        self.question_as(names).map(|_| ())
     }
 }
 

@@ -17,32 +17,5 @@
 
 mod single;
 
+pub use crate::error::Names;
 pub use single::{Answered, Ascent, Envelope, EnvelopeAnswer, Profile, Verify};
-
-/// How a front end spells the fields a message names.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Names {
-    /// Command-line flags: `--node-spacing-m`, `--method segments`.
-    Flags,
-    /// Python keywords: `node_spacing_m`, `method="segments"`.
-    Keywords,
-}
-
-impl Names {
-    /// The field `snake_name` (`node_spacing_m`) as this front end writes it.
-    pub fn field(self, snake_name: &str) -> String {
-        match self {
-            Names::Flags => format!("--{}", snake_name.replace('_', "-")),
-            Names::Keywords => snake_name.to_owned(),
-        }
-    }
-
-    /// The field `snake_name` set to the choice `value` (`--method segments`,
-    /// `method="segments"`).
-    pub fn choice(self, snake_name: &str, value: &str) -> String {
-        match self {
-            Names::Flags => format!("{} {value}", self.field(snake_name)),
-            Names::Keywords => format!("{snake_name}=\"{value}\""),
-        }
-    }
-}

@@ -11,7 +11,7 @@ use clap::Args;
 use std::io::BufWriter;
 use std::path::PathBuf;
 
-use aerostat::query::batch::{self, BatchRow, TargetStream};
+use aerostat::query::batch::{self, BatchRow, RowStatus, TargetStream};
 use aerostat::query::{Engine, Limits, Metric};
 
 use super::database;
@@ -82,7 +82,7 @@ struct Tally {
 impl Tally {
     fn add(&mut self, rows: &[BatchRow]) {
         for r in rows {
-            self.count(&r.status);
+            self.count(r.status);
         }
     }
 
@@ -98,13 +98,13 @@ impl Tally {
         }
     }
 
-    fn count(&mut self, status: &str) {
+    fn count(&mut self, status: RowStatus) {
         self.rows += 1;
         match status {
-            "exact" => self.exact += 1,
-            "nearest" => self.nearest += 1,
-            "infeasible" => self.infeasible += 1,
-            _ => self.errors += 1,
+            RowStatus::Exact => self.exact += 1,
+            RowStatus::Nearest => self.nearest += 1,
+            RowStatus::Infeasible => self.infeasible += 1,
+            RowStatus::Error => self.errors += 1,
         }
     }
 }
@@ -162,7 +162,7 @@ pub fn run_into(a: BatchArgs, stdout: &mut dyn std::io::Write) -> Result<u8> {
             let header = sink::csv_header(label.as_deref());
             let (partial, done) =
                 resume::Partial::open(path, &key, &header, a.resume, &mut stream, &mut |s| {
-                    tally.count(s)
+                    tally.count(RowStatus::of_name(s))
                 })?;
             tally.resumed = done;
             if done > 0 {

@@ -6,7 +6,7 @@ use anyhow::{Context, Result};
 use std::io::Write;
 
 use aerostat::output::{batch_record, BatchParquet};
-use aerostat::query::batch::{BatchRow, COLUMNS};
+use aerostat::query::batch::{BatchColumn, BatchRow};
 
 /// A writer of batch rows.
 pub trait Sink {
@@ -18,12 +18,12 @@ pub trait Sink {
     fn finish(self: Box<Self>) -> Result<()>;
 }
 
-/// The CSV header of a batch: [`COLUMNS`], and `wind_profile` when the wind is a measured
+/// The CSV header of a batch: [`BatchColumn::ALL`], and `wind_profile` when the wind is a measured
 /// profile (its label on every row).
 pub fn csv_header(label: Option<&str>) -> Vec<String> {
-    COLUMNS
+    BatchColumn::ALL
         .iter()
-        .map(|c| (*c).to_owned())
+        .map(|c| c.name().to_owned())
         .chain(label.map(|_| "wind_profile".to_owned()))
         .collect()
 }
