@@ -23,12 +23,12 @@ use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use aerostat::config::{Config, WindSpec};
+use aerostat::config::{Config, Overrides, WindSpec};
 use aerostat::design::Column;
 use aerostat::query::batch::{self as qbatch, Targets};
-use aerostat::query::{Engine, Limits, Metric, Query, Target};
+use aerostat::query::{Engine, Limits, Metric, Target};
 use aerostat::request::{self, Names};
-use aerostat::robust::{self, DesignDoc, Objective, Requirements, Seeds};
+use aerostat::robust::{Objective, Requirements, Seeds};
 use aerostat::store::{self, DbMetadata, DesignTable};
 use aerostat::Method;
 
@@ -301,65 +301,34 @@ fn build<'py>(
     progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let o = overrides(design)?;
-    if o.diameter_m.is_some() {
-        return Err(PyValueError::new_err(
-            "diameter_m does not apply to build: the database sweeps the diameter (d_min_m, d_max_m, d_step_m)",
-        ));
-    }
-    if let Some(n) = threads {
-        if !(1..=1024).contains(&n) {
-            return Err(PyValueError::new_err(format!(
-                "threads = {n} is invalid: must be within [1, 1024]"
-            )));
-        }
-    }
-    let (config, grid, speeds) = guarded(py, || {
-        let config = o.resolve()?;
-        let d_min_m = match d_min_m {
-            Some(d) => d,
-            None => aerostat::sweep::smallest_flying_diameter_m(&config, d_step_m)?,
-        };
-        let grid = aerostat::SweepGrid {
-            d_min_m,
-            d_max_m,
-            d_step_m,
-            length_samples,
-        };
-        grid.validate()?;
-        let speeds = match winds {
-            Some(w) => Some(WindSpec::parse("wind_m_per_s", w)?.speeds(wind_samples)?),
-            None => None,
-        };
-        Ok((config, grid, speeds))
+    o.check_swept("build", Names::Keywords).map_err(py_err)?;
+    let grid = request::GridSpec {
+        d_min_m,
+        d_max_m,
+        d_step_m,
+        length_samples,
+    };
+    let request = guarded(py, || {
+        let winds = winds
+            .map(|w| WindSpec::parse("wind_m_per_s", w))
+            .transpose()?;
+        request::Build::new(
+            &o,
+            &grid,
+            winds.as_ref().map(|w| (w, wind_samples)),
+            None,
+            threads,
+            Names::Keywords,
+        )
     })?;
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| AerostatError::new_err(format!("cannot create {}: {e}", dir.display())))?;
-    }
-    let total = grid.diameter_count();
+    let total = request.grid.diameter_count();
     let built = interruptible(py, progress, total, |cancel, done| {
-        let mut pool = rayon::ThreadPoolBuilder::new();
-        if let Some(n) = threads {
-            pool = pool.num_threads(n);
-        }
-        let pool = pool
-            .build()
-            .map_err(|e| aerostat::Error::Io(format!("cannot start the worker threads: {e}")))?;
         let tick = || {
             done.fetch_add(1, Ordering::Relaxed);
         };
-        pool.install(|| {
-            store::build_until(
-                &config,
-                &grid,
-                speeds.as_deref(),
-                None,
-                &path,
-                &tick,
-                cancel,
-            )
-        })
+        request.answer(&path, &tick, cancel)
     })?;
+    let (grid, speeds) = (&request.grid, &request.wind_axis_m_per_s);
     #[derive(serde::Serialize)]
     struct Summary<'a> {
         path: String,
@@ -493,7 +462,7 @@ impl Database {
     }
 }
 
-fn constraints(limits: [Option<f64>; 4]) -> Limits {
+fn limits_of(limits: [Option<f64>; 4]) -> Limits {
     Limits {
         max_stress_pa: limits[0],
         min_safety_factor: limits[1],
@@ -539,21 +508,19 @@ impl Database {
         metric_name: &str,
         wind_speed_m_per_s: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let q = Query {
-            target: Target {
-                drift_m: target[0],
-                altitude_m: target[1],
-                diameter_m: target[2],
-                tether_length_m: target[3],
-            },
-            constraints: constraints(limits),
-            metric: metric(metric_name)?,
+        let target = Target {
+            drift_m: target[0],
+            altitude_m: target[1],
+            diameter_m: target[2],
+            tether_length_m: target[3],
         };
+        let metric = metric(metric_name)?;
         let doc = guarded(py, || {
-            q.validate()?;
+            let design = Overrides::default();
+            let request =
+                request::Query::new(&design, target, limits_of(limits), metric, Names::Keywords)?;
             let (config, table) = self.at_wind(wind_speed_m_per_s)?;
-            let answer = Engine::new(&table, &config)?.answer(&q)?;
-            Ok(Document::of(&answer))
+            Ok(Document::of(&request.answer(&config, &table)?))
         })?;
         document(py, &doc)
     }
@@ -570,11 +537,12 @@ impl Database {
         wind_speed_m_per_s: Option<f64>,
         progress: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let defaults = constraints(limits);
         let metric = metric(metric_name)?;
-        let (config, table) = guarded(py, || {
-            defaults.validate()?;
-            self.at_wind(wind_speed_m_per_s)
+        let (request, config, table) = guarded(py, || {
+            let design = Overrides::default();
+            let request = request::Batch::new(&design, limits_of(limits), metric, Names::Keywords)?;
+            let (config, table) = self.at_wind(wind_speed_m_per_s)?;
+            Ok((request, config, table))
         })?;
         let targets = Targets::from_records(header, rows);
         let n = targets.len();
@@ -589,7 +557,7 @@ impl Database {
                     ));
                 }
                 let chunk = targets.slice(start, start + BATCH_CHUNK);
-                out.extend(qbatch::run(&engine, &chunk, defaults, metric));
+                out.extend(request.answer(&engine, &chunk));
                 start += BATCH_CHUNK;
                 done.store(out.len(), Ordering::Relaxed);
             }
@@ -641,12 +609,15 @@ impl Database {
         };
         let doc = guarded(py, || {
             req.validate()?;
-            let config = &self.meta.parameters;
-            let seeds = Seeds::load(&self.path, config, wind_min_m_per_s, wind_max_m_per_s)?;
-            let answer = robust::design(config, &req, &seeds)?;
-            let speeds = WindSpec::between("wind_m_per_s", wind_min_m_per_s, wind_max_m_per_s)?
-                .speeds(robust::ENVELOPE_SPEEDS)?;
-            Ok(Document::of(&DesignDoc::new(config, &answer, &speeds)))
+            let winds = WindSpec::between("wind_m_per_s", wind_min_m_per_s, wind_max_m_per_s)?;
+            let request = request::Design::of(self.meta.parameters.clone(), winds, req)?;
+            let seeds = Seeds::load(
+                &self.path,
+                &request.config,
+                wind_min_m_per_s,
+                wind_max_m_per_s,
+            )?;
+            Ok(Document::of(&request.answer(&seeds)?.1))
         })?;
         document(py, &doc)
     }

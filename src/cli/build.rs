@@ -5,6 +5,7 @@ use clap::Args;
 use std::path::PathBuf;
 
 use aerostat::config::WindSpec;
+use aerostat::request::{self, GridSpec, Names};
 
 use super::database;
 use super::flags::{DesignArgs, GridArgs};
@@ -42,7 +43,6 @@ pub struct BuildArgs {
 }
 
 pub fn run(b: BuildArgs) -> Result<u8> {
-    let config = b.design.config()?;
     let shard = b
         .shard
         .as_deref()
@@ -58,9 +58,17 @@ pub fn run(b: BuildArgs) -> Result<u8> {
     let winds = b
         .wind_m_per_s
         .as_deref()
-        .map(|spec| WindSpec::parse("--wind-m-per-s", spec)?.speeds(b.wind_samples))
+        .map(|spec| WindSpec::parse("--wind-m-per-s", spec))
         .transpose()?;
-    let summary = database::build(&config, &b.grid, winds.as_deref(), shard, b.threads, &out)?;
+    let request = request::Build::new(
+        &b.design.overrides(),
+        &GridSpec::from(&b.grid),
+        winds.as_ref().map(|w| (w, b.wind_samples)),
+        shard,
+        b.threads,
+        Names::Flags,
+    )?;
+    let summary = database::build(&request, &out)?;
     println!("{summary}");
     Ok(0)
 }

@@ -1,57 +1,36 @@
 //! Building and opening the design database from the command line: grid defaults, thread
 //! pool, the progress bar (only on a terminal), and the build-on-demand used by the queries.
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::Path;
+use std::sync::atomic::AtomicBool;
 
 use aerostat::config::Config;
+use aerostat::request::{self, GridSpec};
 use aerostat::store::{self, DesignTable};
-use aerostat::sweep::{self, Shard, SweepGrid};
 
 use super::flags::GridArgs;
 use super::lock::FileLock;
 
+impl From<&GridArgs> for GridSpec {
+    fn from(g: &GridArgs) -> Self {
+        Self {
+            d_min_m: g.d_min_m,
+            d_max_m: g.d_max_m,
+            d_step_m: g.d_step_m,
+            length_samples: g.length_samples,
+        }
+    }
+}
+
 /// Where `build` writes and the queries read by default.
 pub const DEFAULT_DB: &str = "data/design.parquet";
 
-/// The grid the flags describe, with the default smallest diameter resolved.
-pub fn grid(config: &Config, g: &GridArgs) -> Result<SweepGrid> {
-    let d_min_m = match g.d_min_m {
-        Some(d) => d,
-        None => sweep::smallest_flying_diameter_m(config, g.d_step_m)?,
-    };
-    let grid = SweepGrid {
-        d_min_m,
-        d_max_m: g.d_max_m,
-        d_step_m: g.d_step_m,
-        length_samples: g.length_samples,
-    };
-    grid.validate()?;
-    Ok(grid)
-}
-
-/// Run the sweep and write the database; returns a one-paragraph summary.
-pub fn build(
-    config: &Config,
-    g: &GridArgs,
-    winds: Option<&[f64]>,
-    shard: Option<Shard>,
-    threads: Option<usize>,
-    out: &Path,
-) -> Result<String> {
-    let grid = grid(config, g)?;
-    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    }
-    let diameters = match winds {
-        // a wind-axis shard computes every diameter that has one of its (wind, block) pairs
-        Some(_) => grid.diameter_count(),
-        None => (0..grid.diameter_count())
-            .filter(|&i| shard.is_none_or(|s| s.holds(i)))
-            .count(),
-    };
+/// Build `request`'s database at `out` with a progress bar on a terminal; the summary line.
+pub fn build(request: &request::Build, out: &Path) -> Result<String> {
+    let diameters = request.diameters();
     let bar = if std::io::stderr().is_terminal() {
         let b = ProgressBar::new(diameters as u64);
         b.set_style(
@@ -64,18 +43,9 @@ pub fn build(
     } else {
         ProgressBar::hidden()
     };
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = threads {
-        anyhow::ensure!(
-            (1..=1024).contains(&n),
-            "--threads = {n} is invalid: must be within [1, 1024]"
-        );
-        pool = pool.num_threads(n);
-    }
-    let pool = pool.build().context("cannot start the worker threads")?;
-    let built =
-        pool.install(|| store::build_in_winds(config, &grid, winds, shard, out, &|| bar.inc(1)))?;
+    let built = request.answer(out, &|| bar.inc(1), &AtomicBool::new(false))?;
     bar.finish_and_clear();
+    let (grid, winds, shard) = (&request.grid, &request.wind_axis_m_per_s, request.shard);
     let (seconds, failed) = (built.meta.build_seconds, built.failed);
     Ok(format!(
         "aerostat build: {} rows ({diameters} diameters {}–{} m × {} lengths{}{}), {failed} failed, {seconds:.1} s → {}",
@@ -83,7 +53,7 @@ pub fn build(
         grid.d_min_m,
         grid.d_max_m,
         grid.length_samples,
-        winds.map_or(String::new(), |w| format!(
+        winds.as_ref().map_or(String::new(), |w| format!(
             " × {} wind speeds {}–{} m/s, {} rows grounded",
             w.len(),
             w[0],
@@ -107,17 +77,12 @@ pub fn open(config: &Config, path: &Path, rebuild: bool) -> Result<DesignTable> 
             store::check_matches(&table, config, path)?;
             return Ok(table);
         }
-        let defaults = GridArgs {
-            d_min_m: None,
-            d_max_m: 10.0,
-            d_step_m: 0.01,
-            length_samples: 101,
-        };
         eprintln!(
             "aerostat: building the design database {} (once; a few seconds)…",
             path.display()
         );
-        let summary = build(config, &defaults, None, None, None, path)?;
+        let request = request::Build::of(config.clone(), &GridSpec::DEFAULT, None, None, None)?;
+        let summary = build(&request, path)?;
         eprintln!("{summary}");
     }
     let table = store::load_columns(path, &aerostat::design::Column::QUERY)?;

@@ -3,14 +3,14 @@
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
-use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use aerostat::config::{Config, WindSpec};
-use aerostat::robust::{self, DesignDoc, Objective, Requirements, RobustDesign, Seeds};
+use aerostat::request::{self, DesignBatchRow, DesignBatchStatus, GridSpec, Names};
+use aerostat::robust::{self, DesignDoc, Objective, Requirements, Seeds};
 
-use super::flags::{DesignArgs, GridArgs, LimitArgs};
+use super::flags::{DesignArgs, LimitArgs};
 use super::{database, output, report};
 
 /// What to minimise.
@@ -151,14 +151,21 @@ pub fn seeds_in(
         "aerostat: building the seed database {} ({SEED_WINDS} wind speeds {a}–{b} m/s; once)…",
         path.display()
     );
-    let grid = GridArgs {
+    let grid = GridSpec {
         d_min_m: None,
         d_max_m: 15.0,
         d_step_m: 0.05,
         length_samples: 41,
     };
-    let speeds = WindSpec::between("--wind-m-per-s", a, b)?.speeds(SEED_WINDS)?;
-    let summary = database::build(config, &grid, Some(&speeds), None, None, &path)?;
+    let winds = WindSpec::between("--wind-m-per-s", a, b)?;
+    let request = request::Build::of(
+        config.clone(),
+        &grid,
+        Some((&winds, SEED_WINDS)),
+        None,
+        None,
+    )?;
+    let summary = database::build(&request, &path)?;
     eprintln!("{summary}");
     if let Some(entries) = entries {
         evict(dir, entries, &path);
@@ -208,17 +215,23 @@ impl RequirementArgs {
     }
 }
 
+impl TryFrom<&DesignCommandArgs> for request::Design {
+    type Error = aerostat::Error;
+
+    fn try_from(a: &DesignCommandArgs) -> aerostat::Result<Self> {
+        let winds = WindSpec::parse_range("--wind-m-per-s", &a.wind_m_per_s)?;
+        let (lo, hi) = winds.bounds();
+        let requirements = a.requirements.resolve(lo, hi);
+        Self::new(&a.design.overrides(), winds, requirements, Names::Flags)
+    }
+}
+
 /// The robust design of `a`.
 fn compute(a: &DesignCommandArgs, store: SeedStore<'_>) -> Result<DesignDoc> {
-    let config = a.design.swept_config("design")?;
-    let winds = WindSpec::parse_range("--wind-m-per-s", &a.wind_m_per_s)?;
-    let (lo, hi) = winds.bounds();
-    let req = a.requirements.resolve(lo, hi);
-    req.validate()?;
-    let seeds = seeds_in(&config, a.db.as_deref(), lo, hi, store)?;
-    let answer: RobustDesign = robust::design(&config, &req, &seeds)?;
-    let speeds = winds.speeds(robust::ENVELOPE_SPEEDS)?;
-    Ok(DesignDoc::new(&config, &answer, &speeds))
+    let request = request::Design::try_from(a)?;
+    let (lo, hi) = request.range();
+    let seeds = seeds_in(&request.config, a.db.as_deref(), lo, hi, store)?;
+    Ok(request.answer(&seeds)?.1)
 }
 
 fn exit_code(doc: &DesignDoc) -> u8 {
@@ -246,80 +259,24 @@ pub fn run(a: DesignCommandArgs) -> Result<u8> {
     Ok(exit_code(&doc))
 }
 
-/// One row of a design batch's output.
-#[derive(Debug, Serialize)]
-struct BatchRow {
-    id: String,
-    wind_min_m_per_s: Option<f64>,
-    wind_max_m_per_s: Option<f64>,
-    status: String,
-    diameter_m: Option<f64>,
-    tether_length_m: Option<f64>,
-    binding: String,
-    worst_margin: Option<f64>,
-}
-
 pub fn batch(a: DesignBatchArgs) -> Result<u8> {
-    let config = a.design.swept_config("design-batch")?;
-    let sets = robust::batch::read(&a.requirements)?;
-    let mut ranges: Vec<(f64, f64)> = sets
-        .iter()
-        .filter_map(|s| s.requirements.as_ref().ok())
-        .map(|r| (r.wind_min_m_per_s, r.wind_max_m_per_s))
-        .collect();
-    ranges.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.total_cmp(&y.1)));
-    ranges.dedup();
+    let request = request::DesignBatch::new(&a.design.overrides(), &a.requirements, Names::Flags)?;
     let mut seeds_by_range = Vec::new();
-    for &(lo, hi) in &ranges {
-        seeds_by_range.push(((lo, hi), seeds(&config, None, lo, hi)));
+    for (lo, hi) in request.ranges() {
+        seeds_by_range.push(((lo, hi), seeds(&request.config, None, lo, hi)));
     }
-    let answers = robust::batch::run(&config, &sets, &|lo, hi| {
+    let rows = request.answer(&|lo, hi| {
         seeds_by_range
             .iter()
             .find(|(r, _)| *r == (lo, hi))
             .and_then(|(_, s)| s.as_ref().ok())
     });
-    let rows: Vec<BatchRow> = sets
-        .iter()
-        .zip(&answers)
-        .map(|(set, answer)| {
-            let range = set.requirements.as_ref().ok();
-            let base = BatchRow {
-                id: set.id.clone(),
-                wind_min_m_per_s: range.map(|r| r.wind_min_m_per_s),
-                wind_max_m_per_s: range.map(|r| r.wind_max_m_per_s),
-                status: String::new(),
-                diameter_m: None,
-                tether_length_m: None,
-                binding: String::new(),
-                worst_margin: None,
-            };
-            match answer {
-                Ok(d) => BatchRow {
-                    status: format!("{:?}", d.status).to_lowercase(),
-                    diameter_m: Some(d.diameter_m),
-                    tether_length_m: Some(d.tether_length_m),
-                    binding: d
-                        .binding()
-                        .iter()
-                        .map(|b| format!("{}@{}", b.requirement.name(), b.wind_speed_m_per_s))
-                        .collect::<Vec<_>>()
-                        .join(";"),
-                    worst_margin: d.requirements.first().map(|b| b.margin),
-                    ..base
-                },
-                Err(e) => BatchRow {
-                    status: format!("error: {e}"),
-                    ..base
-                },
-            }
-        })
-        .collect();
+    let config = &request.config;
     match a.out.extension().and_then(|e| e.to_str()) {
         Some("json") => aerostat::output::write_atomically(&a.out, |f| {
             serde_json::to_writer(f, &rows).map_err(|e| e.to_string())
         })?,
-        Some("csv") => output::write_csv(&a.out, &rows, &config)?,
+        Some("csv") => output::write_csv(&a.out, &rows, config)?,
         Some("parquet") => write_parquet(&a.out, &rows)
             .with_context(|| format!("cannot write {}", a.out.display()))?,
         _ => bail!(
@@ -327,11 +284,11 @@ pub fn batch(a: DesignBatchArgs) -> Result<u8> {
             a.out.display()
         ),
     }
-    let bad = rows
-        .iter()
-        .filter(|r| r.status.starts_with("error"))
-        .count();
-    let infeasible = rows.iter().filter(|r| r.status == "infeasible").count();
+    let count = |s: DesignBatchStatus| rows.iter().filter(|r| r.outcome == s).count();
+    let (bad, infeasible) = (
+        count(DesignBatchStatus::Error),
+        count(DesignBatchStatus::Infeasible),
+    );
     eprintln!(
         "aerostat design-batch: {} rows, {} feasible, {infeasible} infeasible, {bad} errors → {}",
         rows.len(),
@@ -348,13 +305,13 @@ pub fn batch(a: DesignBatchArgs) -> Result<u8> {
 }
 
 /// The batch rows as Parquet (text and nullable Float64 columns, named as in the CSV).
-fn write_parquet(path: &Path, rows: &[BatchRow]) -> Result<()> {
+fn write_parquet(path: &Path, rows: &[DesignBatchRow]) -> Result<()> {
     use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray};
     use std::sync::Arc;
-    let text = |f: fn(&BatchRow) -> &str| -> ArrayRef {
+    let text = |f: fn(&DesignBatchRow) -> &str| -> ArrayRef {
         Arc::new(rows.iter().map(|r| Some(f(r))).collect::<StringArray>())
     };
-    let number = |f: fn(&BatchRow) -> Option<f64>| -> ArrayRef {
+    let number = |f: fn(&DesignBatchRow) -> Option<f64>| -> ArrayRef {
         Arc::new(rows.iter().map(f).collect::<Float64Array>())
     };
     let batch = RecordBatch::try_from_iter([

@@ -8,6 +8,7 @@ use std::path::PathBuf;
 
 use aerostat::config::{Config, ModelProfile, Overrides, WindFormat};
 use aerostat::query::{Limits, Metric};
+use aerostat::request::Names;
 use aerostat::Method;
 
 /// Solver method flag.
@@ -157,11 +158,7 @@ impl DesignArgs {
     /// The configuration of a command that answers from the database, which sweeps the
     /// diameter: `--diameter-m` means nothing there and is refused, pointing to `--d-m`.
     pub fn swept_config(&self, command: &str) -> anyhow::Result<Config> {
-        if let Some(d) = self.diameter_m {
-            anyhow::bail!(
-                "--diameter-m = {d} does not apply to `aerostat {command}`: the database sweeps the diameter; give it to the question as --d-m {d}"
-            );
-        }
+        self.overrides().check_swept(command, Names::Flags)?;
         self.config()
     }
 }

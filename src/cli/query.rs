@@ -4,7 +4,8 @@ use anyhow::Result;
 use clap::Args;
 use std::io::Write;
 
-use aerostat::query::{Answer, Engine, Query, Status, Target};
+use aerostat::query::{Answer, Status, Target};
+use aerostat::request::{self, Names};
 
 use super::flags::{ConstraintArgs, DbArgs, DesignArgs};
 use super::{database, report};
@@ -38,35 +39,32 @@ pub struct QueryArgs {
     pub json: bool,
 }
 
-/// The answer to `a` (`Err` with the library's `NoFeasibleDesign` when nothing meets the
-/// constraints).
-fn compute(a: &QueryArgs) -> Result<Answer> {
-    let config = a.design.swept_config("query")?;
-    let (constraints, metric) = a.constraints.resolve();
-    let q = Query {
-        target: Target {
+impl TryFrom<&QueryArgs> for request::Query {
+    type Error = aerostat::Error;
+
+    fn try_from(a: &QueryArgs) -> aerostat::Result<Self> {
+        let (limits, metric) = a.constraints.resolve();
+        let target = Target {
             drift_m: a.x_m,
             altitude_m: a.h_m,
             diameter_m: a.d_m,
             tether_length_m: a.l_m,
-        },
-        constraints,
-        metric,
-    };
-    q.validate().map_err(|e| match e {
-        // the CLI's names for the library's
-        aerostat::Error::InvalidQuestion(m) => anyhow::anyhow!(
-            "{}",
-            m.replace("drift_m", "--x-m")
-                .replace("altitude_m", "--h-m")
-                .replace("diameter_m", "--d-m")
-                .replace("tether_length_m", "--l-m")
-        ),
-        other => other.into(),
-    })?;
-    let (config, table) =
-        database::open_in_wind(&config, &a.db.db, a.db.rebuild, a.design.wind_speed_m_per_s)?;
-    Ok(Engine::new(&table, &config)?.answer(&q)?)
+        };
+        Self::new(&a.design.overrides(), target, limits, metric, Names::Flags)
+    }
+}
+
+/// The answer to `a`, from its database (the default one built first if missing); `Err`
+/// with the library's `NoFeasibleDesign` when nothing meets the constraints.
+fn compute(a: &QueryArgs) -> Result<Answer> {
+    let request = request::Query::try_from(a)?;
+    let (config, table) = database::open_in_wind(
+        &request.config,
+        &a.db.db,
+        a.db.rebuild,
+        a.design.wind_speed_m_per_s,
+    )?;
+    Ok(request.answer(&config, &table)?)
 }
 
 fn exit_code(answer: &Answer) -> u8 {

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use super::{Config, ModelProfile};
-use crate::error::Result;
+use crate::error::{Error, Names, Result};
 
 /// Values that override the defaults or a config file; `None` keeps what is there. Each field is
 /// named as its CLI flag (`diameter_m` ↔ `--diameter-m`), with its SI unit.
@@ -83,6 +83,27 @@ pub const CONFIG_FIELDS: [(&str, &str); 18] = [
 ];
 
 impl Overrides {
+    /// Check that no diameter is given to `command`, which answers from a database that
+    /// sweeps it (the command line points to the question's `--d-m`, Python to the grid).
+    ///
+    /// # Errors
+    /// [`Error::InvalidQuestion`] when `diameter_m` is set.
+    pub fn check_swept(&self, command: &str, names: Names) -> Result<()> {
+        let Some(d) = self.diameter_m else {
+            return Ok(());
+        };
+        Err(Error::InvalidQuestion(match names {
+            Names::Flags => format!(
+                "--diameter-m = {d} does not apply to `aerostat {command}`: the database sweeps \
+                 the diameter; give it to the question as --d-m {d}"
+            ),
+            Names::Keywords => format!(
+                "diameter_m does not apply to {command}: the database sweeps the diameter \
+                 (d_min_m, d_max_m, d_step_m)"
+            ),
+        }))
+    }
+
     /// The configuration: defaults, then the file, then the values; validated.
     ///
     /// # Errors

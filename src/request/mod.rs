@@ -14,8 +14,17 @@
 //! | [`Profile`] | `profile` | [`crate::ascent::ProfileDoc`] |
 //! | [`Verify`] | `verify` | [`crate::verify::Comparison`] |
 //! | [`Envelope`] | `envelope`, `plot envelope` | [`crate::envelope::EnvelopeDoc`] |
+//! | [`Build`] | `build` (and the databases built on demand) | [`crate::store::Built`] |
+//! | [`Query`] | `query`, `plot query` | [`crate::query::Answer`] |
+//! | [`Batch`] | `batch` | [`crate::query::batch::BatchRow`]s |
+//! | [`Design`] | `design`, `plot design` | [`crate::robust::DesignDoc`] |
+//! | [`DesignBatch`] | `design-batch` | [`DesignBatchRow`]s |
 
+mod database;
+mod robust;
 mod single;
 
 pub use crate::error::Names;
+pub use database::{Batch, Build, GridSpec, Query};
+pub use robust::{Design, DesignBatch, DesignBatchRow, DesignBatchStatus};
 pub use single::{Answered, Ascent, Envelope, EnvelopeAnswer, Profile, Verify};

@@ -11,8 +11,9 @@ use clap::Args;
 use std::io::BufWriter;
 use std::path::PathBuf;
 
-use aerostat::query::batch::{self, BatchRow, RowStatus, TargetStream};
-use aerostat::query::{Engine, Limits, Metric};
+use aerostat::query::batch::{BatchRow, RowStatus, TargetStream};
+use aerostat::query::Engine;
+use aerostat::request::{self, Names};
 
 use super::database;
 use super::flags::{ConstraintArgs, DbArgs, DesignArgs};
@@ -115,10 +116,8 @@ pub fn run(a: BatchArgs) -> Result<u8> {
 
 /// [`run`] with `stdout` for the standard output (the server's response body).
 pub fn run_into(a: BatchArgs, stdout: &mut dyn std::io::Write) -> Result<u8> {
-    let config = a.design.swept_config("batch")?;
     let (defaults, metric) = a.constraints.resolve();
-    // the flags' limits apply to every row that gives none: wrong, they are an error up front
-    defaults.validate()?;
+    let request = request::Batch::new(&a.design.overrides(), defaults, metric, Names::Flags)?;
     let mut stream = TargetStream::open(&a.targets)?;
     // a device (-o /dev/null) is written in place, like any output
     let file_out = a
@@ -131,14 +130,18 @@ pub fn run_into(a: BatchArgs, stdout: &mut dyn std::io::Write) -> Result<u8> {
              written whole, and an interrupted one is simply run again)"
         );
     }
-    let (config, table) =
-        database::open_in_wind(&config, &a.db.db, a.db.rebuild, a.design.wind_speed_m_per_s)?;
+    let (config, table) = database::open_in_wind(
+        &request.config,
+        &a.db.db,
+        a.db.rebuild,
+        a.design.wind_speed_m_per_s,
+    )?;
     let engine = Engine::new(&table, &config)?;
     let label = config.wind.record().map(|r| r.label());
     let mut tally = Tally::default();
     let started = std::time::Instant::now();
     let answer = |stream: &mut TargetStream, sink: Box<dyn Sink + '_>, tally: &mut Tally| {
-        answer_all(stream, &engine, defaults, metric, sink, tally)
+        answer_all(stream, &engine, &request, sink, tally)
     };
     let mut resumed_from = None;
     match &a.out {
@@ -227,13 +230,12 @@ pub fn run_into(a: BatchArgs, stdout: &mut dyn std::io::Write) -> Result<u8> {
 fn answer_all(
     stream: &mut TargetStream,
     engine: &Engine<'_>,
-    defaults: Limits,
-    metric: Metric,
+    request: &request::Batch,
     mut sink: Box<dyn Sink + '_>,
     tally: &mut Tally,
 ) -> Result<()> {
     while let Some(chunk) = stream.next_chunk(CHUNK_ROWS) {
-        let rows = batch::run(engine, &chunk, defaults, metric);
+        let rows = request.answer(engine, &chunk);
         // a cancelled batch (the server's time limit) stops here, its rows not written
         aerostat::cancel::check()?;
         tally.add(&rows);

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use aerostat::config::WindSpec;
 use aerostat::envelope::{self, Hang};
 use aerostat::request::{self, EnvelopeAnswer, Names};
-use aerostat::robust::{self, search::Feasibility, Requirements};
+use aerostat::robust::{self, search::Feasibility};
 
 use super::super::design::{seeds, RequirementArgs};
 use super::super::flags::DesignArgs;
@@ -212,15 +212,16 @@ pub fn envelope(a: PlotEnvelopeArgs) -> Result<u8> {
 pub fn design(a: PlotDesignArgs) -> Result<u8> {
     check_out(&a.out)?;
     let config = a.design.swept_config("plot design")?;
-    let (lo, hi) = WindSpec::parse_range("--wind-m-per-s", &a.wind_m_per_s)?.bounds();
-    let req: Requirements = a.requirements.resolve(lo, hi);
-    req.validate()?;
-    let s = seeds(&config, a.db.as_deref(), lo, hi)?;
-    let answer = robust::design(&config, &req, &s)?;
+    let winds = WindSpec::parse_range("--wind-m-per-s", &a.wind_m_per_s)?;
+    let (lo, hi) = winds.bounds();
+    let request = request::Design::of(config, winds, a.requirements.resolve(lo, hi))?;
+    let (config, req) = (&request.config, &request.requirements);
+    let s = seeds(config, a.db.as_deref(), lo, hi)?;
+    let answer = request.design(&s)?;
     let active = req.active();
     let n_u = s.n_u;
     let n_d = s.diameters.len();
-    let all = s.margins(&req, &active);
+    let all = s.margins(req, &active);
     let l_top = s.lengths.iter().copied().fold(1.0, f64::max) * 1.02;
     let (d0, d1) = (s.diameters[0], s.diameters[n_d - 1]);
     let half = if n_d > 1 {
@@ -275,7 +276,7 @@ pub fn design(a: PlotDesignArgs) -> Result<u8> {
         });
         // each requirement's boundary: where its worst margin changes sign along each column,
         // the crossing found on the model
-        for (n, boundary) in robust::boundaries(&config, &req, &s).iter().enumerate() {
+        for (n, boundary) in robust::boundaries(config, req, &s).iter().enumerate() {
             let (r, points) = (boundary.requirement, &boundary.points);
             let col = colour(n as f64 / (active.len().max(2) - 1) as f64);
             c.draw_series(points.iter().map(|&p| Circle::new(p, 2, col.filled())))
