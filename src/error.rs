@@ -71,19 +71,22 @@ pub enum Error {
         /// Which constraints nothing meets, and what to relax.
         reason: String,
     },
-    /// A configuration file that cannot be read or parsed.
+    /// A configuration file that cannot be read or parsed (the reader's or parser's error
+    /// kept as the source).
     #[error("config: {0}")]
-    Config(String),
-    /// A file that cannot be read or written.
+    Config(String, #[source] Option<Cause>),
+    /// A file that cannot be read or written (the I/O, CSV or Parquet error kept as the
+    /// source).
     #[error("{0}")]
-    Io(String),
+    Io(String, #[source] Option<Cause>),
     /// A question that is not well posed as a whole (not two of the four targets given); the
     /// message names what was given.
     #[error("{0}")]
     InvalidQuestion(String),
-    /// A design database that is missing, corrupt, or does not match the question.
+    /// A design database that is missing, corrupt, or does not match the question (the
+    /// Parquet or Arrow reader's error kept as the source).
     #[error("database {0}")]
-    Database(String),
+    Database(String, #[source] Option<Cause>),
     /// A SQL statement that does not parse or run over the registered tables (feature
     /// `polars`, [`crate::explore`]); the message is polars' own, which quotes the offending part.
     #[error("sql: {0}")]
@@ -131,6 +134,80 @@ impl Names {
             Names::Flags => format!("{} {value}", self.field(snake_name)),
             Names::Keywords => format!("{snake_name}=\"{value}\""),
         }
+    }
+}
+
+impl Error {
+    /// [`Error::Io`] with `message` (which names the file and says what went wrong).
+    pub fn io(message: impl Into<String>) -> Self {
+        Error::Io(message.into(), None)
+    }
+
+    /// [`Error::Io`] with `message`, which already quotes `cause`, kept as the source.
+    pub fn io_from(
+        message: impl Into<String>,
+        cause: impl std::error::Error + Send + Sync + 'static,
+    ) -> Self {
+        Error::Io(message.into(), Some(Cause::new(cause)))
+    }
+
+    /// [`Error::Config`] with `message`.
+    pub fn config(message: impl Into<String>) -> Self {
+        Error::Config(message.into(), None)
+    }
+
+    /// [`Error::Config`] with `message`, which already quotes `cause`, kept as the source.
+    pub fn config_from(
+        message: impl Into<String>,
+        cause: impl std::error::Error + Send + Sync + 'static,
+    ) -> Self {
+        Error::Config(message.into(), Some(Cause::new(cause)))
+    }
+
+    /// [`Error::Database`] with `message`.
+    pub fn database(message: impl Into<String>) -> Self {
+        Error::Database(message.into(), None)
+    }
+
+    /// [`Error::Database`] with `message`, which already quotes `cause`, kept as the source.
+    pub fn database_from(
+        message: impl Into<String>,
+        cause: impl std::error::Error + Send + Sync + 'static,
+    ) -> Self {
+        Error::Database(message.into(), Some(Cause::new(cause)))
+    }
+}
+
+/// The error underneath one of the library's (an I/O, CSV, Parquet, Arrow or TOML error),
+/// kept so that a program can look at it ([`std::error::Error::source`]: the next source is
+/// the original error itself, to downcast). The library's message already quotes it, so a
+/// printer of the whole chain skips a cause its message ends with (as the CLI's does).
+#[derive(Debug, Clone)]
+pub struct Cause(std::sync::Arc<dyn std::error::Error + Send + Sync>);
+
+impl Cause {
+    /// Keep `e`.
+    pub fn new(e: impl std::error::Error + Send + Sync + 'static) -> Self {
+        Self(std::sync::Arc::new(e))
+    }
+}
+
+impl std::fmt::Display for Cause {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+impl std::error::Error for Cause {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&*self.0)
+    }
+}
+
+/// Two causes are equal when they read the same (errors have no equality of their own).
+impl PartialEq for Cause {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.to_string() == other.0.to_string()
     }
 }
 
@@ -233,5 +310,21 @@ mod tests {
             given.to_string(),
             "balloon.diameter_m = NaN is invalid: must be finite and > 0"
         );
+    }
+
+    #[test]
+    fn a_kept_cause_is_the_original_error_one_source_down() {
+        use std::error::Error as _;
+        let io = std::io::Error::new(std::io::ErrorKind::NotFound, "no such file");
+        let e = Error::io_from(format!("data/x.csv: cannot read: {io}"), io);
+        assert_eq!(e.to_string(), "data/x.csv: cannot read: no such file");
+        let cause = e.source().expect("a source");
+        assert_eq!(cause.to_string(), "no such file");
+        let original = cause.source().expect("the original error");
+        let kind = original.downcast_ref::<std::io::Error>().map(|e| e.kind());
+        assert_eq!(kind, Some(std::io::ErrorKind::NotFound));
+        // clones compare equal, and a message alone has no source
+        assert_eq!(e.clone(), e);
+        assert!(Error::io("x").source().is_none());
     }
 }

@@ -93,11 +93,11 @@ impl Session {
             )));
         }
         if !path.exists() {
-            return Err(Error::Io(format!("table {name}: {shown}: no such file")));
+            return Err(Error::io(format!("table {name}: {shown}: no such file")));
         }
         let frame = if path.is_dir() {
-            let files =
-                store::database_files(path).map_err(|e| Error::Io(format!("table {name}: {e}")))?;
+            let files = store::database_files(path)
+                .map_err(|e| Error::io_from(format!("table {name}: {e}"), e))?;
             scan_parquet(&files, path)?
         } else {
             match kind.as_deref() {

@@ -38,7 +38,7 @@
 //!
 //! // A small database: D = 4 … 6 m every 0.5 m, 11 lengths each.
 //! let dir = std::env::temp_dir().join(format!("aerostat-doc-{}", std::process::id()));
-//! std::fs::create_dir_all(&dir).map_err(|e| aerostat::Error::Io(e.to_string()))?;
+//! std::fs::create_dir_all(&dir).map_err(|e| aerostat::Error::io(e.to_string()))?;
 //! let path = dir.join("small.parquet");
 //! let grid = SweepGrid { d_min_m: 4.0, d_max_m: 6.0, d_step_m: 0.5, length_samples: 11 };
 //! aerostat::build_database(&config, &grid, None, &path, &|| {})?;

@@ -29,7 +29,7 @@ pub fn write_atomically_at(
     // A device, FIFO or socket (`-o /dev/null`, `-o /dev/stdout`) is written in place: a rename
     // would replace it with a regular file (as root, /dev/null itself).
     if std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
-        return write(path).map_err(|e| Error::Io(format!("{}: {e}", path.display())));
+        return write(path).map_err(|e| Error::io(format!("{}: {e}", path.display())));
     }
     let name = path
         .file_name()
@@ -43,7 +43,7 @@ pub fn write_atomically_at(
     let tmp = path.with_file_name(format!(".{name}.tmp-{}{ext}", std::process::id()));
     let result = write(&tmp)
         .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| format!("cannot write: {e}")))
-        .map_err(|e| Error::Io(format!("{}: {e}", path.display())));
+        .map_err(|e| Error::io(format!("{}: {e}", path.display())));
     if result.is_err() {
         std::fs::remove_file(&tmp).ok();
     }
@@ -144,7 +144,7 @@ impl<W: Write + Send> BatchParquet<W> {
             .set_max_row_group_row_count(Some(Self::ROW_GROUP_ROWS))
             .build();
         let writer = ArrowWriter::try_new(sink, batch_schema(), Some(props))
-            .map_err(|e| Error::Io(e.to_string()))?;
+            .map_err(|e| Error::io_from(e.to_string(), e))?;
         Ok(Self { writer })
     }
 
@@ -155,7 +155,7 @@ impl<W: Write + Send> BatchParquet<W> {
     pub fn write(&mut self, batch: &RecordBatch) -> Result<()> {
         self.writer
             .write(batch)
-            .map_err(|e| Error::Io(e.to_string()))?;
+            .map_err(|e| Error::io_from(e.to_string(), e))?;
         Ok(())
     }
 
@@ -164,7 +164,9 @@ impl<W: Write + Send> BatchParquet<W> {
     /// # Errors
     /// [`Error::Io`] when it cannot be written.
     pub fn finish(self) -> Result<()> {
-        self.writer.close().map_err(|e| Error::Io(e.to_string()))?;
+        self.writer
+            .close()
+            .map_err(|e| Error::io_from(e.to_string(), e))?;
         Ok(())
     }
 }
@@ -220,7 +222,7 @@ pub fn batch_record(rows: &[BatchRow]) -> Result<RecordBatch> {
             }
         })
         .collect();
-    RecordBatch::try_new(batch_schema(), arrays).map_err(|e| Error::Io(e.to_string()))
+    RecordBatch::try_new(batch_schema(), arrays).map_err(|e| Error::io_from(e.to_string(), e))
 }
 
 #[cfg(test)]

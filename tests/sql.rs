@@ -625,7 +625,7 @@ fn the_library_session_answers_as_the_command_does() {
     let e = session
         .register_database("other", Path::new("Cargo.toml"))
         .unwrap_err();
-    assert!(matches!(e, aerostat::Error::Database(_)), "{e}");
+    assert!(matches!(e, aerostat::Error::Database(..)), "{e}");
 }
 
 #[test]

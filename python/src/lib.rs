@@ -70,11 +70,11 @@ fn py_err(e: aerostat::Error) -> PyErr {
         | E::BalloonTooSmall { .. }
         | E::TetherTooHeavy { .. }
         | E::LengthBeyondMax { .. }
-        | E::Config(_)
+        | E::Config(..)
         | E::InvalidQuestion(_) => PyValueError::new_err(text),
         E::NoConvergence { .. } => SolverError::new_err(text),
         E::NoFeasibleDesign { .. } => InfeasibleError::new_err(text),
-        E::Database(_) => DatabaseError::new_err(text),
+        E::Database(..) => DatabaseError::new_err(text),
         E::Cancelled(_) => pyo3::exceptions::PyKeyboardInterrupt::new_err(text),
         _ => AerostatError::new_err(text),
     }
@@ -388,8 +388,9 @@ fn batch_columns() -> Vec<&'static str> {
 #[pyfunction]
 fn read_csv_cells(py: Python<'_>, path: PathBuf) -> PyResult<(Vec<String>, Vec<Vec<String>>)> {
     guarded(py, || {
-        let cannot =
-            |e: csv::Error| aerostat::Error::Io(format!("cannot read {}: {e}", path.display()));
+        let cannot = |e: csv::Error| {
+            aerostat::Error::io_from(format!("cannot read {}: {e}", path.display()), e)
+        };
         let mut reader = csv::ReaderBuilder::new()
             .flexible(true)
             .trim(csv::Trim::All)
@@ -455,7 +456,7 @@ impl Database {
             Some(v) => store::load_at_wind(&self.path, &Column::QUERY, v)?,
             None => store::load_columns(&self.path, &Column::QUERY)?,
         };
-        store::check_matches(&table, &config, &self.path)?;
+        store::check_matches(&table.meta, &config, &self.path)?;
         let table = std::sync::Arc::new(table);
         *cached = Some((key, table.clone()));
         Ok((config, table))
@@ -482,7 +483,7 @@ impl Database {
         let meta = guarded(py, move || {
             let files = store::database_files(&p)?;
             let first = files.first().ok_or_else(|| {
-                aerostat::Error::Database(format!("{}: no database files in it", p.display()))
+                aerostat::Error::database(format!("{}: no database files in it", p.display()))
             })?;
             store::read_metadata(first)
         })?;

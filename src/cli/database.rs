@@ -74,7 +74,7 @@ pub fn open(config: &Config, path: &Path, rebuild: bool) -> Result<DesignTable> 
         let _lock = FileLock::acquire(path, "building")?;
         if !rebuild && path.exists() {
             let table = store::load_columns(path, &aerostat::design::Column::QUERY)?;
-            store::check_matches(&table, config, path)?;
+            store::check_matches(&table.meta, config, path)?;
             return Ok(table);
         }
         eprintln!(
@@ -86,7 +86,7 @@ pub fn open(config: &Config, path: &Path, rebuild: bool) -> Result<DesignTable> 
         eprintln!("{summary}");
     }
     let table = store::load_columns(path, &aerostat::design::Column::QUERY)?;
-    store::check_matches(&table, config, path)?;
+    store::check_matches(&table.meta, config, path)?;
     Ok(table)
 }
 
@@ -120,6 +120,6 @@ pub fn open_in_wind(
     };
     let config = config.at_wind_speed(v)?;
     let table = store::load_at_wind(path, &aerostat::design::Column::QUERY, v)?;
-    store::check_matches(&table, &config, path)?;
+    store::check_matches(&table.meta, &config, path)?;
     Ok((config, table))
 }

@@ -26,6 +26,23 @@ use std::io::Write;
 
 use args::{Cli, Command};
 
+/// `e` and its causes as one line, `: ` between them (anyhow's `{:#}`), leaving out a cause
+/// whose text is already there: the library's messages quote the error they keep as their
+/// source ([`aerostat::error::Cause`]).
+pub fn message(e: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in e.chain() {
+        let part = cause.to_string();
+        if text.is_empty() {
+            text = part;
+        } else if !text.contains(&part) {
+            text.push_str(": ");
+            text.push_str(&part);
+        }
+    }
+    text
+}
+
 /// Parse the command line and run it; the exit code on success.
 pub fn run() -> Result<u8> {
     let cli = Cli::parse();
@@ -52,5 +69,20 @@ pub fn run() -> Result<u8> {
             std::io::stdout().write_all(text.as_bytes())?;
             Ok(0)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_cause_the_message_already_quotes_is_printed_once() {
+        let io = std::io::Error::other("disk full");
+        let e = anyhow::Error::new(aerostat::Error::io_from(format!("out.csv: {io}"), io))
+            .context("cannot write the batch");
+        assert_eq!(message(&e), "cannot write the batch: out.csv: disk full");
+        let plain = anyhow::Error::new(std::io::Error::other("disk full")).context("out.csv");
+        assert_eq!(message(&plain), "out.csv: disk full");
     }
 }

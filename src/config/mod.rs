@@ -166,7 +166,7 @@ impl Config {
     /// # Errors
     /// [`Error::Config`] with the parser's message (line, column, field).
     pub fn from_toml_str(text: &str) -> Result<Self> {
-        toml::from_str(text).map_err(|e| Error::Config(e.to_string()))
+        toml::from_str(text).map_err(|e| Error::config_from(e.to_string(), e))
     }
 
     /// Read and parse a TOML file.
@@ -175,12 +175,12 @@ impl Config {
     /// [`Error::Config`] naming the file when it cannot be read or parsed.
     pub fn from_toml_file(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::Config(format!("cannot read {}: {e}", path.display())))?;
-        let mut config: Config =
-            toml::from_str(&text).map_err(|e| Error::Config(format!("{}: {e}", path.display())))?;
+            .map_err(|e| Error::config_from(format!("cannot read {}: {e}", path.display()), e))?;
+        let mut config: Config = toml::from_str(&text)
+            .map_err(|e| Error::config_from(format!("{}: {e}", path.display()), e))?;
         if let Some(file) = config.wind.profile_file.clone() {
             if !config.wind.heights_m.is_empty() || !config.wind.speeds_m_per_s.is_empty() {
-                return Err(Error::Config(format!(
+                return Err(Error::config(format!(
                     "{}: [wind] gives both profile_file and heights_m/speeds_m_per_s: give one",
                     path.display()
                 )));

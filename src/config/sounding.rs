@@ -73,7 +73,7 @@ impl std::str::FromStr for WindFormat {
             "csv" => Ok(WindFormat::Csv),
             "wyoming" => Ok(WindFormat::Wyoming),
             "spc" => Ok(WindFormat::Spc),
-            _ => Err(Error::Config(format!(
+            _ => Err(Error::config(format!(
                 "wind_format \"{s}\" is not one of {}",
                 WindFormat::NAMES.join(", ")
             ))),
@@ -138,10 +138,10 @@ pub(crate) fn fnv1a64(bytes: impl IntoIterator<Item = u8>) -> u64 {
 /// [`Error::Config`] naming the file for one that cannot be read, and as [`parse`].
 pub fn read(path: &Path, format: Option<WindFormat>) -> Result<Sounding> {
     let bytes = std::fs::read(path).map_err(|e| {
-        Error::Config(format!(
-            "wind profile {}: cannot read ({e})",
-            path.display()
-        ))
+        Error::config_from(
+            format!("wind profile {}: cannot read ({e})", path.display()),
+            e,
+        )
     })?;
     let text = String::from_utf8_lossy(&bytes);
     parse(&text, format, &path.display().to_string())
@@ -154,7 +154,7 @@ pub fn read(path: &Path, format: Option<WindFormat>) -> Result<Sounding> {
 /// that is not a number, and for a sounding with no table or fewer than two usable levels.
 pub fn parse(text: &str, format: Option<WindFormat>, name: &str) -> Result<Sounding> {
     let format = format.unwrap_or_else(|| WindFormat::detect(text));
-    let bad = |why: String| Error::Config(format!("wind profile {name}: {why}"));
+    let bad = |why: String| Error::config(format!("wind profile {name}: {why}"));
     let checksum = format!("{:016x}", fnv1a64(text.bytes()));
     let mut sounding = match format {
         WindFormat::Csv => parse_csv(text, &bad)?,

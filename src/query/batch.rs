@@ -342,10 +342,10 @@ impl TargetStream {
             .flexible(true)
             .trim(csv::Trim::All)
             .from_path(path)
-            .map_err(|e| Error::Io(format!("cannot read {}: {e}", path.display())))?;
+            .map_err(|e| Error::io_from(format!("cannot read {}: {e}", path.display()), e))?;
         let header: Vec<String> = reader
             .headers()
-            .map_err(|e| Error::Io(format!("{}: no header: {e}", path.display())))?
+            .map_err(|e| Error::io_from(format!("{}: no header: {e}", path.display()), e))?
             .iter()
             .map(str::to_owned)
             .collect();
@@ -356,7 +356,7 @@ impl TargetStream {
             .copied()
             .collect();
         if let Some(h) = header.iter().find(|h| !known.contains(&h.as_str())) {
-            return Err(Error::Io(format!(
+            return Err(Error::io(format!(
                 "{}: unknown column \"{h}\" (known: {})",
                 path.display(),
                 known.join(", ")

@@ -153,7 +153,7 @@ impl Build {
     ) -> Result<Built> {
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir)
-                .map_err(|e| Error::Io(format!("cannot create {}: {e}", dir.display())))?;
+                .map_err(|e| Error::io_from(format!("cannot create {}: {e}", dir.display()), e))?;
         }
         let mut pool = rayon::ThreadPoolBuilder::new();
         if let Some(n) = self.threads {
@@ -161,7 +161,7 @@ impl Build {
         }
         let pool = pool
             .build()
-            .map_err(|e| Error::Io(format!("cannot start the worker threads: {e}")))?;
+            .map_err(|e| Error::io_from(format!("cannot start the worker threads: {e}"), e))?;
         pool.install(|| {
             store::build_until(
                 &self.config,

@@ -42,7 +42,7 @@ pub struct RequirementSet {
 /// [`Error::Config`] for a file that cannot be read, an unknown column (listing the known
 /// ones) or a missing wind column; a bad cell only fails its row.
 pub fn read(path: &Path) -> Result<Vec<RequirementSet>> {
-    let bad = |why: String| Error::Config(format!("{}: {why}", path.display()));
+    let bad = |why: String| Error::config(format!("{}: {why}", path.display()));
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .flexible(true)

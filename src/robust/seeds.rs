@@ -36,7 +36,7 @@ impl Seeds {
         let t = store::load_axis(path)?;
         let axis = t.meta.wind_axis_m_per_s.clone().unwrap_or_default();
         if axis.first() != Some(&a) || axis.last() != Some(&b) {
-            return Err(Error::Database(format!(
+            return Err(Error::database(format!(
                 "{}: its wind axis runs {:?} m/s, not over the range {a}:{b}",
                 path.display(),
                 axis
@@ -44,19 +44,11 @@ impl Seeds {
         }
         let base = t.meta.parameters.at_wind_speed(a)?;
         let here = config.at_wind_speed(a)?;
-        let view = store::DesignTable {
-            meta: store::DbMetadata {
-                parameters: base,
-                ..t.meta.clone()
-            },
-            diameters: Vec::new(),
-            fractions: Vec::new(),
-            tether_length_m: Vec::new(),
-            values: Default::default(),
-            ok: Vec::new(),
-            files: Vec::new(),
+        let at_a = store::DbMetadata {
+            parameters: base,
+            ..t.meta.clone()
         };
-        store::check_matches(&view, &here, path)?;
+        store::check_matches(&at_a, &here, path)?;
         Ok(Self::from_axis(&t))
     }
 

@@ -118,8 +118,8 @@ pub fn write(path: &Path, rows: &[DesignRow], meta: &DbMetadata) -> Result<()> {
             }
         })
         .collect();
-    let batch =
-        RecordBatch::try_new(schema.clone(), columns).map_err(|e| Error::Io(e.to_string()))?;
+    let batch = RecordBatch::try_new(schema.clone(), columns)
+        .map_err(|e| Error::io_from(e.to_string(), e))?;
     let mut kv = vec![
         KeyValue::new("aerostat.parameters".to_owned(), to_json(&meta.parameters)),
         KeyValue::new("aerostat.grid".to_owned(), to_json(&meta.grid)),
@@ -184,10 +184,15 @@ fn to_json<T: Serialize>(value: &T) -> String {
 /// [`Error::Database`] for a file that is not Parquet, is truncated, or lacks the metadata.
 pub fn read_metadata(path: &Path) -> Result<DbMetadata> {
     use parquet::file::reader::FileReader;
-    let bad = |why: String| Error::Database(format!("{}: {why}", path.display()));
-    let file = File::open(path).map_err(|e| bad(format!("cannot open: {e}")))?;
-    let reader = parquet::file::reader::SerializedFileReader::new(file)
-        .map_err(|e| bad(format!("not a Parquet file or truncated ({e})")))?;
+    let bad = |why: String| Error::database(format!("{}: {why}", path.display()));
+    let file = File::open(path)
+        .map_err(|e| Error::database_from(format!("{}: cannot open: {e}", path.display()), e))?;
+    let reader = parquet::file::reader::SerializedFileReader::new(file).map_err(|e| {
+        Error::database_from(
+            format!("{}: not a Parquet file or truncated ({e})", path.display()),
+            e,
+        )
+    })?;
     let kv: BTreeMap<String, String> = reader
         .metadata()
         .file_metadata()
@@ -261,7 +266,7 @@ pub fn read_metadata(path: &Path) -> Result<DbMetadata> {
 pub fn database_files(path: &Path) -> Result<Vec<PathBuf>> {
     if path.is_dir() {
         let mut files: Vec<PathBuf> = std::fs::read_dir(path)
-            .map_err(|e| Error::Database(format!("{}: {e}", path.display())))?
+            .map_err(|e| Error::database_from(format!("{}: {e}", path.display()), e))?
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| p.extension().is_some_and(|x| x == "parquet"))
             // not the temporary files of a write in progress (or killed): `.name.tmp-…`
@@ -272,7 +277,7 @@ pub fn database_files(path: &Path) -> Result<Vec<PathBuf>> {
             .collect();
         files.sort();
         if files.is_empty() {
-            return Err(Error::Database(format!(
+            return Err(Error::database(format!(
                 "{}: no .parquet files in this directory",
                 path.display()
             )));
@@ -281,7 +286,7 @@ pub fn database_files(path: &Path) -> Result<Vec<PathBuf>> {
     } else if path.exists() {
         Ok(vec![path.to_path_buf()])
     } else {
-        Err(Error::Database(format!(
+        Err(Error::database(format!(
             "{}: no such database (build it with `aerostat build`)",
             path.display()
         )))
@@ -330,14 +335,14 @@ pub fn parameter_differences(database: &Config, query: &Config) -> Vec<String> {
         .collect()
 }
 
-/// Check that a database answers questions about `config` (whose own balloon diameter is
+/// Check that a database of metadata `meta` answers questions about `config` (whose own balloon diameter is
 /// ignored: the database sweeps it).
 ///
 /// # Errors
 /// [`Error::Database`] naming every differing field.
-pub fn check_matches(table: &DesignTable, config: &Config, path: &Path) -> Result<()> {
+pub fn check_matches(meta: &DbMetadata, config: &Config, path: &Path) -> Result<()> {
     // the diameter is swept: the configuration's own is not a parameter of the database
-    let diffs: Vec<String> = parameter_differences(&table.meta.parameters, config)
+    let diffs: Vec<String> = parameter_differences(&meta.parameters, config)
         .into_iter()
         .filter(|d| !d.starts_with("balloon.diameter_m "))
         // a measured wind is its points: the file they came from may be named another way,
@@ -352,7 +357,7 @@ pub fn check_matches(table: &DesignTable, config: &Config, path: &Path) -> Resul
     if diffs.is_empty() {
         Ok(())
     } else {
-        Err(Error::Database(format!(
+        Err(Error::database(format!(
             "{} was built with other parameters than this query's: {} (rebuild with --rebuild or `aerostat build`)",
             path.display(),
             diffs.join("; ")

@@ -55,7 +55,7 @@ impl DesignTable {
             *slot = self
                 .column(c)
                 .filter(|v| v.len() == cells)
-                .ok_or_else(|| Error::Database(format!("column {c} was not loaded")))?;
+                .ok_or_else(|| Error::database(format!("column {c} was not loaded")))?;
         }
         Ok(out)
     }
@@ -91,10 +91,15 @@ pub(super) fn read_columns(path: &Path, values: &[Column]) -> Result<FileColumns
     use arrow_array::Array;
     use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
     use parquet::arrow::ProjectionMask;
-    let bad = |why: String| Error::Database(format!("{}: {why}", path.display()));
-    let file = File::open(path).map_err(|e| bad(format!("cannot open: {e}")))?;
-    let builder = ParquetRecordBatchReaderBuilder::try_new(file)
-        .map_err(|e| bad(format!("not a Parquet file or truncated ({e})")))?;
+    let bad = |why: String| Error::database(format!("{}: {why}", path.display()));
+    let file = File::open(path)
+        .map_err(|e| Error::database_from(format!("{}: cannot open: {e}", path.display()), e))?;
+    let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| {
+        Error::database_from(
+            format!("{}: not a Parquet file or truncated ({e})", path.display()),
+            e,
+        )
+    })?;
     let rows = usize::try_from(builder.metadata().file_metadata().num_rows()).unwrap_or(0);
     let numeric: Vec<Column> = [Column::DiameterM, Column::TetherLengthM]
         .into_iter()
@@ -170,7 +175,7 @@ pub(super) fn shared_metadata(files: &[PathBuf]) -> Result<DbMetadata> {
             || m.method != meta.method
             || m.wind_axis_m_per_s != meta.wind_axis_m_per_s
         {
-            return Err(Error::Database(format!(
+            return Err(Error::database(format!(
                 "shards disagree: {} and {} were built with different parameters or grids ({})",
                 files[0].display(),
                 f.display(),
@@ -204,7 +209,7 @@ pub fn load_columns(path: &Path, values: &[Column]) -> Result<DesignTable> {
     let files = database_files(path)?;
     let meta = shared_metadata(&files)?;
     if let Some(axis) = &meta.wind_axis_m_per_s {
-        return Err(Error::Database(format!(
+        return Err(Error::database(format!(
             "{} has a wind axis ({} m/s): choose one of its speeds (--wind-speed-m-per-s)",
             path.display(),
             super::wind_axis_list(axis)
@@ -218,7 +223,7 @@ pub fn load_columns(path: &Path, values: &[Column]) -> Result<DesignTable> {
         let cols = read_columns(f, values)?;
         let d = &cols.diameter_m;
         if d.len() % n_u != 0 {
-            return Err(Error::Database(format!(
+            return Err(Error::database(format!(
                 "{}: {} rows is not a whole number of diameters × {n_u} lengths",
                 f.display(),
                 d.len()
@@ -228,14 +233,14 @@ pub fn load_columns(path: &Path, values: &[Column]) -> Result<DesignTable> {
             let dm = d[start];
             let i = ((dm - grid.d_min_m) / grid.d_step_m).round();
             if !(i >= 0.0 && (i as usize) < n_d && (grid.diameter(i as usize) - dm).abs() < 1e-6) {
-                return Err(Error::Database(format!(
+                return Err(Error::database(format!(
                     "{}: diameter {dm} m is not on the grid",
                     f.display()
                 )));
             }
             let i = i as usize;
             if by_diameter[i].is_some() {
-                return Err(Error::Database(format!(
+                return Err(Error::database(format!(
                     "diameter {dm} m appears twice (overlapping shards?)"
                 )));
             }
@@ -248,7 +253,7 @@ pub fn load_columns(path: &Path, values: &[Column]) -> Result<DesignTable> {
         .map(|i| grid.diameter(i))
         .collect();
     if !missing.is_empty() {
-        return Err(Error::Database(format!(
+        return Err(Error::database(format!(
             "{}: {} of {n_d} diameters missing (first {} m): a shard is missing",
             path.display(),
             missing.len(),
@@ -286,8 +291,7 @@ pub fn load_columns(path: &Path, values: &[Column]) -> Result<DesignTable> {
             .map(|_| Vec::with_capacity(n_d * n_u))
             .collect();
         for slot in &by_diameter {
-            let (fi, start) =
-                slot.ok_or_else(|| Error::Database("internal: diameter slot".into()))?;
+            let (fi, start) = slot.ok_or_else(|| Error::database("internal: diameter slot"))?;
             let cols = &cells[fi];
             let rows = start..start + n_u;
             lengths.extend_from_slice(&cols.tether_length_m[rows.clone()]);

@@ -26,7 +26,7 @@ pub fn wind_index(axis: &[f64], speed_m_per_s: f64) -> Result<usize> {
     axis.iter()
         .position(|&v| (v - speed_m_per_s).abs() <= 1e-9 * v.abs().max(1.0))
         .ok_or_else(|| {
-            Error::Database(format!(
+            Error::database(format!(
                 "wind_speed_m_per_s = {speed_m_per_s} is not on this database's wind axis: its speeds are {} m/s",
                 wind_axis_list(axis)
             ))
@@ -99,7 +99,7 @@ fn read_by_wind(path: &Path) -> Result<(super::DbMetadata, Vec<PathBuf>, Slots)>
     let files = database_files(path)?;
     let meta = shared_metadata(&files)?;
     let axis = meta.wind_axis_m_per_s.clone().ok_or_else(|| {
-        Error::Database(format!(
+        Error::database(format!(
             "{} has no wind axis: it holds one wind; leave out the wind speed or build one with --wind-m-per-s",
             path.display()
         ))
@@ -113,7 +113,7 @@ fn read_by_wind(path: &Path) -> Result<(super::DbMetadata, Vec<PathBuf>, Slots)>
         let cols = read_columns(f, &wanted)?;
         let rows = cols.diameter_m.len();
         if rows % n_u != 0 {
-            return Err(Error::Database(format!(
+            return Err(Error::database(format!(
                 "{}: {rows} rows is not a whole number of diameters × {n_u} lengths",
                 f.display()
             )));
@@ -121,18 +121,18 @@ fn read_by_wind(path: &Path) -> Result<(super::DbMetadata, Vec<PathBuf>, Slots)>
         for k in (0..rows).step_by(n_u) {
             let v = cols.values[at(Column::WindSpeedMPerS)][k];
             let w = wind_index(&axis, v)
-                .map_err(|e| Error::Database(format!("{}: {e}", f.display())))?;
+                .map_err(|e| Error::database_from(format!("{}: {e}", f.display()), e))?;
             let d = cols.diameter_m[k];
             let i = ((d - grid.d_min_m) / grid.d_step_m).round();
             if !(i >= 0.0 && (i as usize) < n_d && (grid.diameter(i as usize) - d).abs() < 1e-6) {
-                return Err(Error::Database(format!(
+                return Err(Error::database(format!(
                     "{}: diameter {d} m is not on the grid",
                     f.display()
                 )));
             }
             let slot = &mut slots[w][i as usize];
             if slot.is_some() {
-                return Err(Error::Database(format!(
+                return Err(Error::database(format!(
                     "diameter {d} m appears twice at wind {v} m/s (overlapping shards?)"
                 )));
             }
@@ -150,7 +150,7 @@ fn read_by_wind(path: &Path) -> Result<(super::DbMetadata, Vec<PathBuf>, Slots)>
     }
     for (w, per_wind) in slots.iter().enumerate() {
         if let Some(i) = per_wind.iter().position(Option::is_none) {
-            return Err(Error::Database(format!(
+            return Err(Error::database(format!(
                 "{}: diameter {} m has no rows at wind {} m/s: a shard is missing",
                 path.display(),
                 grid.diameter(i),

@@ -174,8 +174,9 @@ pub fn run_into(a: BatchArgs, stdout: &mut dyn std::io::Write) -> Result<u8> {
             let sink = sink::Csv::new(BufWriter::new(partial.file()?), label, false)?;
             if let Err(e) = answer(&mut stream, Box::new(sink), &mut tally) {
                 anyhow::bail!(
-                    "{e:#}; the rows answered so far are in {} (run again with --resume to \
+                    "{}; the rows answered so far are in {} (run again with --resume to \
                      continue)",
+                    crate::cli::message(&e),
                     partial.path().display()
                 );
             }
@@ -197,7 +198,7 @@ pub fn run_into(a: BatchArgs, stdout: &mut dyn std::io::Write) -> Result<u8> {
                         Box::new(sink::Csv::new(out, label, true).map_err(|e| e.to_string())?)
                     }
                 };
-                answer(&mut stream, sink, &mut tally).map_err(|e| format!("{e:#}"))
+                answer(&mut stream, sink, &mut tally).map_err(|e| crate::cli::message(&e))
             })?;
         }
     }

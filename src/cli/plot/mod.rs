@@ -149,7 +149,7 @@ macro_rules! render {
                     )),
                 }
             };
-            draw().map_err(|e| format!("{e:#}"))
+            draw().map_err(|e| crate::cli::message(&e))
         })
     }};
 }

@@ -229,7 +229,7 @@ impl Server {
         Ok(Box::new(move || {
             let reply = match run_parsed(cli.command, output, &seeds) {
                 Ok(r) => r,
-                Err(e) => Reply::error(status_of(&e), &scratch.hide(&format!("{e:#}"))),
+                Err(e) => Reply::error(status_of(&e), &scratch.hide(&crate::cli::message(&e))),
             };
             drop(scratch); // the request's files, with their folder
             reply
@@ -342,7 +342,7 @@ fn run_parsed(command: Command, output: Output, seeds: &Seeds) -> Result<Reply> 
 pub(super) fn status_of(e: &anyhow::Error) -> u16 {
     match e.downcast_ref::<aerostat::Error>() {
         Some(aerostat::Error::NoFeasibleDesign { .. }) => 422,
-        Some(aerostat::Error::NoConvergence { .. } | aerostat::Error::Database(_)) => 500,
+        Some(aerostat::Error::NoConvergence { .. } | aerostat::Error::Database(..)) => 500,
         _ => 400,
     }
 }

@@ -366,7 +366,7 @@ impl Server {
         let body = post.then_some(request.body.as_slice());
         let job = match self.job(name, &pairs, body) {
             Ok(job) => job,
-            Err(e) => return Reply::error(400, &format!("{e:#}")),
+            Err(e) => return Reply::error(400, &super::message(&e)),
         };
         self.within_time_limit(job)
     }
