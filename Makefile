@@ -1,9 +1,9 @@
 # Thin wrappers over cargo and the binary. `make` = `make check` = what CI runs.
 CARGO ?= cargo
 
-.PHONY: test-browser screenshots bench-serve check check-polars lint-polars test-polars check-python lint-python test-python python python-example sql-examples fmt fmt-check lint test test-unit test-cli fuzz proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc equivalence equivalence-record bench-db bench-query bench-soundings clean
+.PHONY: test-browser screenshots bench-serve check msrv check-polars lint-polars test-polars check-python lint-python test-python python python-example sql-examples fmt fmt-check lint test test-unit test-cli fuzz proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc equivalence equivalence-record bench-db bench-query bench-soundings clean
 
-check: fmt-check lint test
+check: fmt-check lint msrv test
 
 fmt:
 	$(CARGO) fmt
@@ -16,6 +16,12 @@ lint:
 
 test:
 	$(CARGO) test
+
+# The Rust the README states: each package's rust-version is the highest its dependency tree
+# declares (tests/toolchain/check.py); clippy's incompatible_msrv lint (make lint) holds our
+# own code to it.
+msrv:
+	python3 tests/toolchain/check.py
 
 # The opt-in `polars` feature (`aerostat sql`): clippy and the whole test suite with it (CI runs
 # both this and `make check`).
