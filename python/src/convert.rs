@@ -13,30 +13,7 @@ use aerostat::config::{ModelProfile, Overrides};
 use crate::columns::{Column, Document, Table, Values};
 
 /// The design keywords, every one of them a CLI design flag without its dashes.
-pub const DESIGN_KEYWORDS: [&str; 22] = [
-    "config",
-    "model",
-    "diameter_m",
-    "envelope_mass_kg",
-    "payload_mass_kg",
-    "tether_diameter_m",
-    "tether_density_kg_per_m3",
-    "elastic_modulus_pa",
-    "failure_strength_pa",
-    "wind_speed_m_per_s",
-    "reference_height_m",
-    "shear_exponent",
-    "wind_profile",
-    "wind_format",
-    "ground_altitude_m",
-    "segment_length_m",
-    "initial_step_m",
-    "step_factor",
-    "min_step_m",
-    "ground_tolerance_m",
-    "ode_relative_tolerance",
-    "path_tolerance_m",
-];
+pub const DESIGN_KEYWORDS: [&str; 22] = Overrides::KEYWORDS;
 
 /// The design given as keywords (`None` values are absent).
 pub fn overrides(design: &Bound<'_, PyDict>) -> PyResult<Overrides> {
@@ -85,30 +62,15 @@ pub fn overrides(design: &Bound<'_, PyDict>) -> PyResult<Overrides> {
                     }
                 });
             }
-            "diameter_m" => number(&mut o.diameter_m)?,
-            "envelope_mass_kg" => number(&mut o.envelope_mass_kg)?,
-            "payload_mass_kg" => number(&mut o.payload_mass_kg)?,
-            "tether_diameter_m" => number(&mut o.tether_diameter_m)?,
-            "tether_density_kg_per_m3" => number(&mut o.tether_density_kg_per_m3)?,
-            "elastic_modulus_pa" => number(&mut o.elastic_modulus_pa)?,
-            "failure_strength_pa" => number(&mut o.failure_strength_pa)?,
-            "wind_speed_m_per_s" => number(&mut o.wind_speed_m_per_s)?,
-            "reference_height_m" => number(&mut o.reference_height_m)?,
-            "shear_exponent" => number(&mut o.shear_exponent)?,
-            "ground_altitude_m" => number(&mut o.ground_altitude_m)?,
-            "segment_length_m" => number(&mut o.segment_length_m)?,
-            "initial_step_m" => number(&mut o.initial_step_m)?,
-            "step_factor" => number(&mut o.step_factor)?,
-            "min_step_m" => number(&mut o.min_step_m)?,
-            "ground_tolerance_m" => number(&mut o.ground_tolerance_m)?,
-            "ode_relative_tolerance" => number(&mut o.ode_relative_tolerance)?,
-            "path_tolerance_m" => number(&mut o.path_tolerance_m)?,
-            _ => {
-                return Err(PyTypeError::new_err(format!(
-                    "unknown design keyword {key:?} (known: {})",
-                    DESIGN_KEYWORDS.join(", ")
-                )))
-            }
+            name => match o.number_mut(name) {
+                Some(slot) => number(slot)?,
+                None => {
+                    return Err(PyTypeError::new_err(format!(
+                        "unknown design keyword {key:?} (known: {})",
+                        DESIGN_KEYWORDS.join(", ")
+                    )))
+                }
+            },
         }
     }
     Ok(o)

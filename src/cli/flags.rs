@@ -269,3 +269,20 @@ impl ConstraintArgs {
         )
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The design flags are the library's design keywords, in order ([`Overrides::KEYWORDS`],
+    /// which the Python API takes).
+    #[test]
+    fn the_design_flags_are_the_library_keywords() {
+        let cmd = DesignArgs::augment_args(clap::Command::new("design"));
+        let ids: Vec<String> = cmd
+            .get_arguments()
+            .map(|a| a.get_id().as_str().to_owned())
+            .collect();
+        assert_eq!(ids, Overrides::KEYWORDS);
+    }
+}

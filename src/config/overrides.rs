@@ -83,6 +83,58 @@ pub const CONFIG_FIELDS: [(&str, &str); 18] = [
 ];
 
 impl Overrides {
+    /// Every override's name, in the command line's flag order (a CLI design flag without its
+    /// dashes; the Python API's design keywords).
+    pub const KEYWORDS: [&'static str; 22] = [
+        "config",
+        "model",
+        "diameter_m",
+        "envelope_mass_kg",
+        "payload_mass_kg",
+        "tether_diameter_m",
+        "tether_density_kg_per_m3",
+        "elastic_modulus_pa",
+        "failure_strength_pa",
+        "wind_speed_m_per_s",
+        "reference_height_m",
+        "shear_exponent",
+        "wind_profile",
+        "wind_format",
+        "ground_altitude_m",
+        "segment_length_m",
+        "initial_step_m",
+        "step_factor",
+        "min_step_m",
+        "ground_tolerance_m",
+        "ode_relative_tolerance",
+        "path_tolerance_m",
+    ];
+
+    /// The numeric override named `name` (one of [`CONFIG_FIELDS`]), to set by name.
+    pub fn number_mut(&mut self, name: &str) -> Option<&mut Option<f64>> {
+        Some(match name {
+            "diameter_m" => &mut self.diameter_m,
+            "envelope_mass_kg" => &mut self.envelope_mass_kg,
+            "payload_mass_kg" => &mut self.payload_mass_kg,
+            "tether_diameter_m" => &mut self.tether_diameter_m,
+            "tether_density_kg_per_m3" => &mut self.tether_density_kg_per_m3,
+            "elastic_modulus_pa" => &mut self.elastic_modulus_pa,
+            "failure_strength_pa" => &mut self.failure_strength_pa,
+            "wind_speed_m_per_s" => &mut self.wind_speed_m_per_s,
+            "reference_height_m" => &mut self.reference_height_m,
+            "shear_exponent" => &mut self.shear_exponent,
+            "ground_altitude_m" => &mut self.ground_altitude_m,
+            "segment_length_m" => &mut self.segment_length_m,
+            "initial_step_m" => &mut self.initial_step_m,
+            "step_factor" => &mut self.step_factor,
+            "min_step_m" => &mut self.min_step_m,
+            "ground_tolerance_m" => &mut self.ground_tolerance_m,
+            "ode_relative_tolerance" => &mut self.ode_relative_tolerance,
+            "path_tolerance_m" => &mut self.path_tolerance_m,
+            _ => return None,
+        })
+    }
+
     /// Check that no diameter is given to `command`, which answers from a database that
     /// sweeps it (the command line points to the question's `--d-m`, Python to the grid).
     ///
@@ -172,34 +224,26 @@ mod tests {
     fn each_override_is_refused_under_its_config_field() {
         for (name, field) in CONFIG_FIELDS {
             let mut o = Overrides::default();
-            let v = Some(-1e30);
-            match name {
-                "diameter_m" => o.diameter_m = v,
-                "envelope_mass_kg" => o.envelope_mass_kg = v,
-                "payload_mass_kg" => o.payload_mass_kg = v,
-                "tether_diameter_m" => o.tether_diameter_m = v,
-                "tether_density_kg_per_m3" => o.tether_density_kg_per_m3 = v,
-                "elastic_modulus_pa" => o.elastic_modulus_pa = v,
-                "failure_strength_pa" => o.failure_strength_pa = v,
-                "wind_speed_m_per_s" => o.wind_speed_m_per_s = v,
-                "reference_height_m" => o.reference_height_m = v,
-                "shear_exponent" => o.shear_exponent = v,
-                "ground_altitude_m" => o.ground_altitude_m = v,
-                "segment_length_m" => o.segment_length_m = v,
-                "initial_step_m" => o.initial_step_m = v,
-                "step_factor" => o.step_factor = v,
-                "min_step_m" => o.min_step_m = v,
-                "ground_tolerance_m" => o.ground_tolerance_m = v,
-                "ode_relative_tolerance" => o.ode_relative_tolerance = v,
-                "path_tolerance_m" => o.path_tolerance_m = v,
-                other => panic!("{other} is not an override"),
-            }
+            *o.number_mut(name)
+                .expect("every config field is a numeric override") = Some(-1e30);
             let message = o.resolve().unwrap_err().to_string();
             assert!(
                 message.starts_with(&format!("{field} = ")),
                 "{name}: {message}"
             );
         }
+    }
+
+    /// The numeric overrides are the keywords that are not files or choices, in their order.
+    #[test]
+    fn the_numeric_overrides_are_the_config_fields() {
+        let numbers: Vec<&str> = Overrides::KEYWORDS
+            .into_iter()
+            .filter(|k| Overrides::default().number_mut(k).is_some())
+            .collect();
+        let fields: Vec<&str> = CONFIG_FIELDS.iter().map(|(n, _)| *n).collect();
+        assert_eq!(numbers, fields);
+        assert!(Overrides::default().number_mut("wind_profile").is_none());
     }
 
     #[test]

@@ -402,7 +402,7 @@ pub(super) fn api_index() -> Vec<u8> {
             "GET /api/design": "aerostat design --json (?wind_m_per_s=2:4&min_altitude_m=3000)",
             "POST /api/batch": "aerostat batch --json: the body is the target list (CSV)",
             "GET /api/map": "the data of aerostat plot map as JSON: the grid, L_max, isolines (?x_m=4000&h_m=4000 adds the targets' isolines)",
-            "GET /api/flags": "the design flags of aerostat ascent: name, help with unit and Table 1 default, value name, choices",
+            "GET /api/flags": "the design flags of aerostat ascent: name, help with unit and Table 1 default, value name, choices, the configuration field and table each sets",
             "GET /api/plot/KIND": "aerostat plot KIND (ascent, map, query, verify, envelope, design): ?format=svg|png",
             "POST (any model endpoint)": "the body is a measured wind profile (CSV height_m,speed_m_per_s)",
         },
@@ -443,8 +443,17 @@ pub(super) fn flags_doc() -> Vec<u8> {
                 .iter()
                 .find(|(n, _)| *n == name)
                 .map(|(_, f)| *f);
+            // the configuration table the flag sets (the page's panel groups by it)
+            let table = config_field
+                .and_then(|f| f.split('.').next())
+                .or(match name.as_str() {
+                    "model" | "method" => Some("model"),
+                    "wind_format" => Some("wind"),
+                    _ => None,
+                });
             Some(serde_json::json!({
                 "config_field": config_field,
+                "table": table,
                 "name": name,
                 "flag": format!("--{long}"),
                 "help": help,

@@ -5,12 +5,12 @@
 
 // ---------------------------------------------------------------- the parameter panel
 
-/** Panel groups by flag name; flags not named here go to "Numerics". */
+/** Panel groups by the configuration table a flag sets (/api/flags "table"); the rest go to "Numerics". */
 const GROUPS = [
-  ["Balloon", ["diameter_m", "envelope_mass_kg", "payload_mass_kg"]],
-  ["Tether", ["tether_diameter_m", "tether_density_kg_per_m3", "elastic_modulus_pa", "failure_strength_pa"]],
-  ["Wind (power law) and site", ["wind_speed_m_per_s", "reference_height_m", "shear_exponent", "ground_altitude_m", "wind_format"]],
-  ["Model", ["model", "method"]],
+  ["Balloon", ["balloon"]],
+  ["Tether", ["tether"]],
+  ["Wind (power law) and site", ["wind", "site"]],
+  ["Model", ["model"]],
 ];
 /** The flags of the database: everything but the diameter (the database sweeps it). */
 const SWEPT = new Set(["diameter_m"]);
@@ -50,7 +50,7 @@ function buildPanel(flags) {
   const box = $("fields");
   box.textContent = "";
   const placed = new Set();
-  const groups = GROUPS.map(([title, names]) => [title, names.map((n) => flags.find((f) => f.name === n)).filter(Boolean)]);
+  const groups = GROUPS.map(([title, tables]) => [title, flags.filter((f) => tables.includes(f.table))]);
   groups.forEach(([, fs]) => fs.forEach((f) => placed.add(f.name)));
   groups.push(["Numerics", flags.filter((f) => !placed.has(f.name))]);
   for (const [title, fs] of groups) {
