@@ -1,19 +1,12 @@
 //! Writing outputs so that nothing half-written is ever left under the final name: every file
 //! aerostat writes (databases, batch results, CSV tables, figures) goes to a temporary sibling
-//! that is renamed into place, and is removed on failure. Also the Parquet form of batch
-//! results.
+//! that is renamed into place, and is removed on failure.
 
 use std::fs::File;
 use std::io::Write;
 use std::path::Path;
-use std::sync::Arc;
-
-use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray};
-use arrow_schema::{DataType, Field, Schema};
-use parquet::arrow::ArrowWriter;
 
 use crate::error::{Error, Result};
-use crate::query::batch::{BatchCell, BatchColumn, BatchRow};
 
 /// Write `path` through a temporary sibling renamed into place: `write` writes the temporary
 /// file by its path (it keeps `path`'s extension, for writers that choose a format by it); on
@@ -108,121 +101,6 @@ pub fn write_atomically(
         file.sync_all().ok();
         Ok(())
     })
-}
-
-/// Write batch results to `path` as Parquet, atomically: one row per target row, the columns
-/// of [`BatchRow`] in order (numbers nullable where a row has no answer).
-///
-/// # Errors
-/// [`Error::Io`] when the file cannot be written.
-pub fn write_batch_parquet(path: &Path, rows: &[BatchRow]) -> Result<()> {
-    let batch = batch_record(rows)?;
-    write_atomically(path, |file| {
-        let mut w = BatchParquet::new(file).map_err(|e| e.to_string())?;
-        w.write(&batch).map_err(|e| e.to_string())?;
-        w.finish().map_err(|e| e.to_string())
-    })
-}
-
-/// Batch results written to Parquet a chunk at a time ([`crate::query::batch::TargetStream`]):
-/// row groups of at most [`BatchParquet::ROW_GROUP_ROWS`] rows, so memory stays bounded
-/// however many rows are written.
-pub struct BatchParquet<W: Write + Send> {
-    writer: ArrowWriter<W>,
-}
-
-impl<W: Write + Send> BatchParquet<W> {
-    /// Rows per row group.
-    pub const ROW_GROUP_ROWS: usize = 65_536;
-
-    /// A writer of batch results to `sink`.
-    ///
-    /// # Errors
-    /// [`Error::Io`] when the header cannot be written.
-    pub fn new(sink: W) -> Result<Self> {
-        let props = parquet::file::properties::WriterProperties::builder()
-            .set_max_row_group_row_count(Some(Self::ROW_GROUP_ROWS))
-            .build();
-        let writer = ArrowWriter::try_new(sink, batch_schema(), Some(props))
-            .map_err(|e| Error::io_from(e.to_string(), e))?;
-        Ok(Self { writer })
-    }
-
-    /// Append `batch` (from [`batch_record`]).
-    ///
-    /// # Errors
-    /// [`Error::Io`] when it cannot be written.
-    pub fn write(&mut self, batch: &RecordBatch) -> Result<()> {
-        self.writer
-            .write(batch)
-            .map_err(|e| Error::io_from(e.to_string(), e))?;
-        Ok(())
-    }
-
-    /// Write the footer.
-    ///
-    /// # Errors
-    /// [`Error::Io`] when it cannot be written.
-    pub fn finish(self) -> Result<()> {
-        self.writer
-            .close()
-            .map_err(|e| Error::io_from(e.to_string(), e))?;
-        Ok(())
-    }
-}
-
-/// The Arrow schema of batch results ([`BatchColumn::ALL`]).
-pub fn batch_schema() -> Arc<Schema> {
-    let fields = BatchColumn::ALL.iter().map(|&c| {
-        let (data_type, nullable) = match (c, c.cell(&BatchRow::empty())) {
-            (_, BatchCell::Text(_)) => (DataType::Utf8, false),
-            (BatchColumn::NSolutions, _) => (DataType::UInt64, false),
-            (_, BatchCell::Count(_)) => (DataType::UInt64, true),
-            (_, BatchCell::Number(_)) => (DataType::Float64, true),
-        };
-        Field::new(c.name(), data_type, nullable)
-    });
-    Arc::new(Schema::new(fields.collect::<Vec<_>>()))
-}
-
-/// `rows` as one Arrow record batch of [`batch_schema`].
-///
-/// # Errors
-/// [`Error::Io`] if the arrays do not fit the schema (a bug).
-pub fn batch_record(rows: &[BatchRow]) -> Result<RecordBatch> {
-    use arrow_array::UInt64Array;
-    let arrays: Vec<ArrayRef> = BatchColumn::ALL
-        .iter()
-        .map(|&c| -> ArrayRef {
-            match c.cell(&BatchRow::empty()) {
-                BatchCell::Text(_) => Arc::new(
-                    rows.iter()
-                        .map(|r| match c.cell(r) {
-                            BatchCell::Text(s) => Some(s),
-                            _ => None,
-                        })
-                        .collect::<StringArray>(),
-                ),
-                BatchCell::Number(_) => Arc::new(
-                    rows.iter()
-                        .map(|r| match c.cell(r) {
-                            BatchCell::Number(v) => v,
-                            _ => None,
-                        })
-                        .collect::<Float64Array>(),
-                ),
-                BatchCell::Count(_) => Arc::new(
-                    rows.iter()
-                        .map(|r| match c.cell(r) {
-                            BatchCell::Count(v) => v,
-                            _ => None,
-                        })
-                        .collect::<UInt64Array>(),
-                ),
-            }
-        })
-        .collect();
-    RecordBatch::try_new(batch_schema(), arrays).map_err(|e| Error::io_from(e.to_string(), e))
 }
 
 #[cfg(test)]

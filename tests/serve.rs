@@ -475,7 +475,9 @@ fn the_page_and_its_helpers() {
     assert_eq!(served, listed);
     // each flag's table is the configuration table it sets: the page's panel groups by it
     for f in flags {
-        let table = f["table"].as_str().unwrap_or_else(|| panic!("no table: {f}"));
+        let table = f["table"]
+            .as_str()
+            .unwrap_or_else(|| panic!("no table: {f}"));
         if let Some(field) = f["config_field"].as_str() {
             assert_eq!(field.split('.').next(), Some(table), "{f}");
         }

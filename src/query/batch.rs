@@ -1,7 +1,7 @@
 //! A batch of questions: a CSV target list read into rows (each cell parsed on its own, so one
 //! bad row is reported in place and the rest still run), every row answered on rayon's pool in
 //! input order, one [`BatchRow`] per input row. Writing the rows (CSV, Parquet, JSON) is the
-//! caller's: [`crate::output::write_batch_parquet`] for Parquet.
+//! caller's (the CLI's `batch` writes CSV, JSON and Parquet from [`BatchColumn`]).
 //!
 //! Target-list columns: `id` (optional), the targets `drift_m, altitude_m, diameter_m,
 //! tether_length_m` (two per row) and the optional per-row limits `max_stress_pa,

@@ -3,6 +3,7 @@
 //! bounded however long the list; written as CSV, Parquet or JSON. A CSV output can be resumed
 //! after an interruption ([`resume`]).
 
+mod parquet;
 mod resume;
 mod sink;
 

@@ -5,8 +5,9 @@
 use anyhow::{Context, Result};
 use std::io::Write;
 
-use aerostat::output::{batch_record, BatchParquet};
 use aerostat::query::batch::{BatchColumn, BatchRow};
+
+use super::parquet::{batch_record, BatchParquet};
 
 /// A writer of batch rows.
 pub trait Sink {
