@@ -427,14 +427,9 @@ impl Database {
     ) -> aerostat::Result<(Config, std::sync::Arc<DesignTable>)> {
         let axis = self.meta.wind_axis_m_per_s.as_deref();
         let config = match (axis, wind) {
-            (Some(a), None) => {
-                return Err(aerostat::Error::InvalidQuestion(format!(
-                    "{} has a wind axis ({} m/s): choose one with wind_speed_m_per_s",
-                    self.path.display(),
-                    store::wind_axis_list(a)
-                )))
+            (Some(a), w) => {
+                store::config_at_wind(&self.path, a, &self.meta.parameters, w, Names::Keywords)?
             }
-            (Some(_), Some(v)) => self.meta.parameters.at_wind_speed(v)?,
             (None, Some(v)) if v != self.meta.parameters.wind.reference_speed_m_per_s => {
                 return Err(aerostat::Error::InvalidQuestion(format!(
                     "wind_speed_m_per_s = {} : {} was built at {} m/s only (no wind axis)",

@@ -8,7 +8,7 @@ use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 use aerostat::config::Config;
-use aerostat::request::{self, GridSpec};
+use aerostat::request::{self, GridSpec, Names};
 use aerostat::store::{self, DesignTable};
 
 use super::flags::GridArgs;
@@ -111,14 +111,8 @@ pub fn open_in_wind(
     let Some(axis) = axis else {
         return Ok((config.clone(), open(config, path, rebuild)?));
     };
-    let Some(v) = wind_speed_m_per_s else {
-        anyhow::bail!(
-            "{} has a wind axis ({} m/s): choose one with --wind-speed-m-per-s",
-            path.display(),
-            store::wind_axis_list(&axis)
-        );
-    };
-    let config = config.at_wind_speed(v)?;
+    let config = store::config_at_wind(path, &axis, config, wind_speed_m_per_s, Names::Flags)?;
+    let v = config.wind.reference_speed_m_per_s;
     let table = store::load_at_wind(path, &aerostat::design::Column::QUERY, v)?;
     store::check_matches(&table.meta, &config, path)?;
     Ok((config, table))

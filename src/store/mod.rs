@@ -32,7 +32,7 @@ mod wind;
 
 pub use build::{build, build_in_winds, build_until, Built};
 pub use table::{load, load_columns, DesignTable};
-pub use wind::{load_at_wind, load_axis, wind_index, AxisTable};
+pub use wind::{config_at_wind, load_at_wind, load_axis, wind_index, AxisTable};
 
 /// Version of the file layout; bumped on any column or metadata change.
 pub const SCHEMA_VERSION: u32 = 1;

@@ -12,11 +12,36 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::config::Config;
 use crate::design::Column;
-use crate::error::{Error, Result};
+use crate::error::{Error, Names, Result};
 
 use super::table::{read_columns, shared_metadata};
 use super::{database_files, wind_axis_list, DesignTable};
+
+/// The configuration in which a database at `path`, whose wind axis is `axis`, answers at
+/// reference speed `wind_speed_m_per_s`: `config` at that speed.
+///
+/// # Errors
+/// [`Error::InvalidQuestion`] listing the axis's speeds when no speed is chosen (the field
+/// named as `names` spells it); a bad speed.
+pub fn config_at_wind(
+    path: &Path,
+    axis: &[f64],
+    config: &Config,
+    wind_speed_m_per_s: Option<f64>,
+    names: Names,
+) -> Result<Config> {
+    let Some(v) = wind_speed_m_per_s else {
+        return Err(Error::InvalidQuestion(format!(
+            "{} has a wind axis ({} m/s): choose one with {}",
+            path.display(),
+            wind_axis_list(axis),
+            names.field("wind_speed_m_per_s")
+        )));
+    };
+    config.at_wind_speed(v)
+}
 
 /// The index of `speed_m_per_s` in a wind axis (to 1e-9 relative).
 ///
