@@ -23,7 +23,7 @@ use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use aerostat::config::{Config, Overrides, WindSpec};
+use aerostat::config::{Config, WindSpec};
 use aerostat::design::Column;
 use aerostat::query::batch::{self as qbatch, Targets};
 use aerostat::query::{Engine, Limits, Metric, Target};
@@ -512,9 +512,9 @@ impl Database {
         };
         let metric = metric(metric_name)?;
         let doc = guarded(py, || {
-            let design = Overrides::default();
+            let config = self.meta.parameters.clone();
             let request =
-                request::Query::new(&design, target, limits_of(limits), metric, Names::Keywords)?;
+                request::Query::of(config, target, limits_of(limits), metric, Names::Keywords)?;
             let (config, table) = self.at_wind(wind_speed_m_per_s)?;
             Ok(Document::of(&request.answer(&config, &table)?))
         })?;
@@ -535,8 +535,8 @@ impl Database {
     ) -> PyResult<Bound<'py, PyAny>> {
         let metric = metric(metric_name)?;
         let (request, config, table) = guarded(py, || {
-            let design = Overrides::default();
-            let request = request::Batch::new(&design, limits_of(limits), metric, Names::Keywords)?;
+            let config = self.meta.parameters.clone();
+            let request = request::Batch::of(config, limits_of(limits), metric)?;
             let (config, table) = self.at_wind(wind_speed_m_per_s)?;
             Ok((request, config, table))
         })?;

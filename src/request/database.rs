@@ -199,7 +199,20 @@ impl Query {
         names: Names,
     ) -> Result<Self> {
         design.check_swept("query", names)?;
-        let config = design.resolve()?;
+        Self::of(design.resolve()?, target, limits, metric, names)
+    }
+
+    /// The request for a resolved design (Python's: the database's own parameters).
+    ///
+    /// # Errors
+    /// As [`query::Query::validate_as`].
+    pub fn of(
+        config: Config,
+        target: Target,
+        limits: Limits,
+        metric: Metric,
+        names: Names,
+    ) -> Result<Self> {
         let query = query::Query {
             target,
             constraints: limits,
@@ -238,7 +251,14 @@ impl Batch {
     /// As [`Overrides::check_swept`], the design's errors, [`Limits::validate`].
     pub fn new(design: &Overrides, limits: Limits, metric: Metric, names: Names) -> Result<Self> {
         design.check_swept("batch", names)?;
-        let config = design.resolve()?;
+        Self::of(design.resolve()?, limits, metric)
+    }
+
+    /// The request for a resolved design (Python's: the database's own parameters).
+    ///
+    /// # Errors
+    /// As [`Limits::validate`].
+    pub fn of(config: Config, limits: Limits, metric: Metric) -> Result<Self> {
         // the flags' limits apply to every row that gives none: wrong, they are an error up front
         limits.validate()?;
         Ok(Self {
