@@ -121,11 +121,51 @@ pub fn sutherland_viscosity_pa_s(temperature_k: f64) -> f64 {
 }
 
 /// A measured wind profile: speeds at heights above ground, linear in height between points,
-/// the first point's speed below it and the last point's above it.
+/// the first point's speed below it and the last point's above it. A profile whose directions
+/// turn with height is held as its velocity components instead (east, north: towards where
+/// the wind blows), each linear in height between points (not speed and angle), and its speed
+/// is the length of that vector.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WindTable {
     heights_m: Vec<f64>,
     speeds_m_per_s: Vec<f64>,
+    /// The velocity components at the points, for a profile that turns.
+    components: Option<Components>,
+}
+
+/// Velocity components at a profile's points [m/s].
+#[derive(Debug, Clone, PartialEq)]
+struct Components {
+    east_m_per_s: Vec<f64>,
+    north_m_per_s: Vec<f64>,
+}
+
+/// The unit vector (east, north) towards which a wind from `from_deg` (clockwise from north)
+/// blows: (−sin ψ, −cos ψ).
+pub fn downwind(from_deg: f64) -> [f64; 2] {
+    let (s, c) = from_deg.to_radians().sin_cos();
+    [-s, -c]
+}
+
+/// The velocity (east, north) of a wind of speed `speed_m_per_s` from `from_deg`:
+/// u = −s sin ψ, v = −s cos ψ [m/s].
+pub fn velocity_m_per_s(speed_m_per_s: f64, from_deg: f64) -> [f64; 2] {
+    let [e, n] = downwind(from_deg);
+    [speed_m_per_s * e, speed_m_per_s * n]
+}
+
+/// The bearing of the horizontal vector (`east_m`, `north_m`) clockwise from north, within
+/// [0, 360) [deg]; 0 for the zero vector.
+pub fn bearing_deg(east_m: f64, north_m: f64) -> f64 {
+    if east_m == 0.0 && north_m == 0.0 {
+        return 0.0;
+    }
+    let b = east_m.atan2(north_m).to_degrees();
+    if b < 0.0 {
+        (b + 360.0) % 360.0
+    } else {
+        b
+    }
 }
 
 impl WindTable {
@@ -135,7 +175,40 @@ impl WindTable {
         Self {
             heights_m: heights_m.to_vec(),
             speeds_m_per_s: speeds_m_per_s.to_vec(),
+            components: None,
         }
+    }
+
+    /// The profile with the directions the wind blows from at its points
+    /// (`directions_deg`, as many): held as velocity components when the directions of its
+    /// moving levels differ (the wind turns), as speeds alone otherwise (a calm level's
+    /// direction means nothing).
+    pub fn with_directions(
+        heights_m: &[f64],
+        speeds_m_per_s: &[f64],
+        directions_deg: &[f64],
+    ) -> Self {
+        let mut t = Self::new(heights_m, speeds_m_per_s);
+        if directions_deg.len() == speeds_m_per_s.len() && turning(speeds_m_per_s, directions_deg) {
+            let (east, north) = speeds_m_per_s
+                .iter()
+                .zip(directions_deg)
+                .map(|(&s, &d)| {
+                    let [e, n] = velocity_m_per_s(s, d);
+                    (e, n)
+                })
+                .unzip();
+            t.components = Some(Components {
+                east_m_per_s: east,
+                north_m_per_s: north,
+            });
+        }
+        t
+    }
+
+    /// Whether the profile's direction changes with height.
+    pub fn turns(&self) -> bool {
+        self.components.is_some()
     }
 
     /// Wind speed at `height_m` above ground [m/s].
@@ -161,24 +234,51 @@ impl WindTable {
         (lo, h.get(piece).copied().unwrap_or(f64::INFINITY))
     }
 
-    /// The speed of piece `piece`'s formula at `height_m` [m/s], the piece extended past its
-    /// ends (constant below the first point and above the last, the line through its two
-    /// points between): what an integrator that keeps to one piece per step evaluates.
-    pub fn speed_on_piece_m_per_s(&self, piece: usize, height_m: f64) -> f64 {
-        let (h, v) = (&self.heights_m, &self.speeds_m_per_s);
+    /// The value of piece `piece`'s formula through `values` at `height_m`, the piece extended
+    /// past its ends (constant below the first point and above the last, the line through its
+    /// two points between).
+    fn on_piece(&self, values: &[f64], piece: usize, height_m: f64) -> f64 {
+        let h = &self.heights_m;
         let n = h.len();
         if n == 0 {
             return 0.0;
         }
         if piece == 0 {
-            return v[0];
+            return values[0];
         }
         if piece >= n {
-            return v[n - 1];
+            return values[n - 1];
         }
         let k = piece; // h[k-1] ≤ height < h[k]
         let w = (height_m - h[k - 1]) / (h[k] - h[k - 1]);
-        v[k - 1] + w * (v[k] - v[k - 1])
+        values[k - 1] + w * (values[k] - values[k - 1])
+    }
+
+    /// The speed of piece `piece`'s formula at `height_m` [m/s], the piece extended past its
+    /// ends (constant below the first point and above the last, the line through its two
+    /// points between): what an integrator that keeps to one piece per step evaluates. For a
+    /// turning profile, the length of [`Self::velocity_on_piece_m_per_s`].
+    pub fn speed_on_piece_m_per_s(&self, piece: usize, height_m: f64) -> f64 {
+        match &self.components {
+            None => self.on_piece(&self.speeds_m_per_s, piece, height_m),
+            Some(_) => {
+                let [e, n] = self.velocity_on_piece_m_per_s(piece, height_m);
+                crate::tether::norm(e, n)
+            }
+        }
+    }
+
+    /// The velocity (east, north) of piece `piece` at `height_m` for a turning profile, each
+    /// component linear in height as [`Self::speed_on_piece_m_per_s`] [m/s]; for a profile
+    /// that does not turn, (speed, 0) (its direction is the wind's [`Heading`]).
+    pub(crate) fn velocity_on_piece_m_per_s(&self, piece: usize, height_m: f64) -> [f64; 2] {
+        match &self.components {
+            Some(c) => [
+                self.on_piece(&c.east_m_per_s, piece, height_m),
+                self.on_piece(&c.north_m_per_s, piece, height_m),
+            ],
+            None => [self.on_piece(&self.speeds_m_per_s, piece, height_m), 0.0],
+        }
     }
 
     /// The heights of the profile's points [m above ground], where its slope changes.
@@ -192,9 +292,50 @@ impl WindTable {
     }
 }
 
+/// Whether the levels that move (speed > 0) blow from more than one direction.
+fn turning(speeds_m_per_s: &[f64], directions_deg: &[f64]) -> bool {
+    let mut moving = speeds_m_per_s
+        .iter()
+        .zip(directions_deg)
+        .filter(|(&s, _)| s > 0.0)
+        .map(|(_, &d)| d.rem_euclid(360.0));
+    match moving.next() {
+        Some(first) => moving.any(|d| d != first),
+        None => false,
+    }
+}
+
+/// The direction of a wind that does not come from a turning table: where it blows from at
+/// the ground, and how that turns with height (a veer, clockwise looking down, as the
+/// boundary layer turns the wind; negative backs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Heading {
+    /// The direction the wind blows from at the ground [deg clockwise from north].
+    pub from_deg: f64,
+    /// The turn of that direction with height [deg per km], clockwise positive.
+    pub veer_deg_per_km: f64,
+}
+
+impl Default for Heading {
+    /// From the west (270°), no veer: the drift points east.
+    fn default() -> Self {
+        Self {
+            from_deg: 270.0,
+            veer_deg_per_km: 0.0,
+        }
+    }
+}
+
+impl Heading {
+    /// The direction the wind blows from at `height_m` [deg].
+    pub fn from_at_deg(&self, height_m: f64) -> f64 {
+        self.from_deg + self.veer_deg_per_km * height_m * 1e-3
+    }
+}
+
 /// The wind at a height: the power-law boundary layer v(h) = v_ref (max(h, h_floor)/h_ref)^α
 /// (paper Eq 6; the floor is HATASIM's, 0.1 m, or 0 for the `paper` profile), or a measured
-/// table ([`WindTable`], with the same floor).
+/// table ([`WindTable`], with the same floor); and its direction, [`Heading`] or the table's.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WindProfile {
     /// v_ref [m/s].
@@ -207,6 +348,8 @@ pub struct WindProfile {
     pub floor_m: f64,
     /// A measured profile used instead of the power law, if any.
     pub table: Option<std::sync::Arc<WindTable>>,
+    /// The direction, unless the table turns (its own directions then).
+    pub heading: Heading,
 }
 
 impl WindProfile {
@@ -221,6 +364,63 @@ impl WindProfile {
             return 0.0;
         }
         self.reference_speed_m_per_s * (h / self.reference_height_m).powf(self.shear_exponent)
+    }
+
+    /// Whether the wind's direction changes with height: a table whose directions turn, or
+    /// a veer. A wind that does not turn is planar: the tether hangs in the vertical plane of
+    /// [`Self::planar_downwind`].
+    pub fn turns(&self) -> bool {
+        match &self.table {
+            Some(t) if t.turns() => true,
+            _ => self.heading.veer_deg_per_km != 0.0,
+        }
+    }
+
+    /// The unit vector (east, north) the drift of a wind that does not turn points along.
+    pub fn planar_downwind(&self) -> [f64; 2] {
+        downwind(self.heading.from_deg)
+    }
+
+    /// The velocity (east, north) at `height_m` [m/s] (after the floor), on piece `piece` of
+    /// a measured profile (extended past its ends), as [`Self::speed_on_piece_m_per_s`].
+    pub fn velocity_on_piece_m_per_s(&self, piece: usize, height_m: f64) -> [f64; 2] {
+        let h = height_m.max(self.floor_m);
+        match &self.table {
+            Some(t) if t.turns() => t.velocity_on_piece_m_per_s(piece, h),
+            _ => velocity_m_per_s(
+                self.speed_on_piece_m_per_s(piece, height_m),
+                self.heading.from_at_deg(h),
+            ),
+        }
+    }
+
+    /// The velocity (east, north) at `height_m` [m/s].
+    pub fn velocity_m_per_s(&self, height_m: f64) -> [f64; 2] {
+        self.velocity_on_piece_m_per_s(self.piece(height_m), height_m)
+    }
+
+    /// The unit vector (east, north) the wind at `height_m` blows towards; for a calm height
+    /// of a turning table, the direction of the nearest moving level below or above (what a
+    /// zero drag is multiplied by does not matter, but it must be a direction).
+    pub fn downwind_at(&self, height_m: f64) -> [f64; 2] {
+        let [e, n] = self.velocity_m_per_s(height_m);
+        let s = crate::tether::norm(e, n);
+        if s > 0.0 {
+            return [e / s, n / s];
+        }
+        match &self.table {
+            Some(t) if t.turns() => {
+                let probe = t
+                    .heights_m()
+                    .iter()
+                    .map(|&h| self.velocity_m_per_s(h))
+                    .find(|v| v[0] != 0.0 || v[1] != 0.0)
+                    .unwrap_or([0.0, 1.0]);
+                let s = crate::tether::norm(probe[0], probe[1]);
+                [probe[0] / s, probe[1] / s]
+            }
+            _ => downwind(self.heading.from_at_deg(height_m.max(self.floor_m))),
+        }
     }
 
     /// The piece of a measured profile that holds `height_m` (after the floor; see
@@ -320,6 +520,7 @@ mod tests {
             shear_exponent: 0.2,
             floor_m: 0.1,
             table: None,
+            heading: Heading::default(),
         };
         assert_eq!(w.speed_m_per_s(10.0), 3.0);
         assert_relative_eq!(
@@ -352,6 +553,7 @@ mod tests {
                 &[0.0, 1.0],
                 &[0.0, 1.0],
             ))),
+            heading: Heading::default(),
         };
         assert_relative_eq!(w.speed_m_per_s(0.0), 0.1, max_relative = 1e-15);
         assert_relative_eq!(w.speed_m_per_s(0.5), 0.5, max_relative = 1e-15);

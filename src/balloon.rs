@@ -76,6 +76,7 @@ mod tests {
             shear_exponent: 0.2,
             floor_m: 0.1,
             table: None,
+            heading: crate::atmosphere::Heading::default(),
         }
     }
 

@@ -69,6 +69,22 @@ pub(crate) fn march_landing(
     node_spacing_m: f64,
     land_within_m: f64,
 ) -> Result<March> {
+    if model.tether_wind.turns() {
+        return crate::turning::march_continuous(model, altitude_m, node_spacing_m, land_within_m);
+    }
+    Ok(
+        march_planar(model, altitude_m, node_spacing_m, land_within_m)?
+            .placed_along(model.tether_wind.planar_downwind()),
+    )
+}
+
+/// [`march_landing`] in the vertical plane of a wind that does not turn (drift downwind).
+fn march_planar(
+    model: &Model,
+    altitude_m: f64,
+    node_spacing_m: f64,
+    land_within_m: f64,
+) -> Result<March> {
     crate::cancel::check()?;
     let b = model.balloon_at(altitude_m)?;
     let f = b.forces;
@@ -153,6 +169,8 @@ pub(crate) fn march_landing(
     let node = |s: f64, y: &[f64; 4]| Node {
         arc_length_m: s,
         drift_m: y[2],
+        east_m: 0.0,
+        north_m: 0.0,
         altitude_m: y[3],
         tension_n: norm(y[0], y[1]),
         angle_rad: y[0].atan2(y[1]),
@@ -246,6 +264,9 @@ pub(crate) fn march_landing(
         continuous_length_m: released,
         deformed_length_m: deformed,
         drift_m: out.y[2],
+        east_m: 0.0,
+        north_m: 0.0,
+        ground_direction: [1.0, 0.0],
         tension_top_n: f.tension_n,
         angle_top_rad: f.angle_rad,
         tension_ground_n: t_ground,

@@ -88,6 +88,7 @@ pub mod robust;
 pub mod store;
 pub mod sweep;
 pub mod tether;
+pub mod turning;
 pub mod units;
 pub mod verify;
 

@@ -64,6 +64,7 @@ impl Model {
             shear_exponent: w.shear_exponent,
             floor_m: 0.0,
             table: w.table().map(std::sync::Arc::new),
+            heading: w.heading(),
         };
         Ok(Self {
             atmosphere: Atmosphere::new(
@@ -201,6 +202,48 @@ impl Model {
             mu,
             self.options.cylinder_exponent,
         ) * stretched_length_m
+    }
+
+    /// Normal drag on a piece of tether whose wind has normal component `normal_speed_m_per_s`
+    /// (the length of w − (w·t) t, t the tether's direction: a tether out of the wind's plane),
+    /// per Eq 21 on that speed, kept to the cylinder curve's piece `drag_piece` (extended past
+    /// its ends) when given, else the piece its Reynolds number falls in; otherwise as
+    /// [`Self::tether_normal_drag_n`] [N]. In the plane the normal speed is v cos θ and the
+    /// two agree.
+    pub fn tether_drag_of_normal_speed_n(
+        &self,
+        drag_piece: Option<usize>,
+        height_m: f64,
+        normal_speed_m_per_s: f64,
+        deformed_diameter_m: f64,
+        stretched_length_m: f64,
+        balloon_air: (f64, f64),
+    ) -> f64 {
+        if !self.options.tether_drag {
+            return 0.0;
+        }
+        let (rho, mu) = self.tether_air(balloon_air, height_m);
+        let n = self.options.cylinder_exponent;
+        let d = deformed_diameter_m;
+        let v = normal_speed_m_per_s;
+        let per_m = match drag_piece {
+            Some(p) => crate::drag::cylinder_normal_drag_on_piece_n_per_m(p, rho, v, d, mu, n),
+            None => crate::drag::cylinder_normal_drag_n_per_m(rho, v, d, mu, n),
+        };
+        per_m * stretched_length_m
+    }
+
+    /// The Reynolds number (Eq 22) of a normal speed `normal_speed_m_per_s` on the tether at
+    /// `height_m` [-].
+    pub fn tether_reynolds_of_normal_speed(
+        &self,
+        height_m: f64,
+        normal_speed_m_per_s: f64,
+        deformed_diameter_m: f64,
+        balloon_air: (f64, f64),
+    ) -> f64 {
+        let (rho, mu) = self.tether_air(balloon_air, height_m);
+        crate::drag::reynolds(rho, normal_speed_m_per_s, deformed_diameter_m, mu)
     }
 
     /// Forces on the balloon with its centre at `centre_height_m` above ground (Eqs 7–13).

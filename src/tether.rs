@@ -56,8 +56,13 @@ impl Method {
 pub struct Node {
     /// Unstretched arc length from the balloon attachment point [m].
     pub arc_length_m: f64,
-    /// Horizontal position downwind of the anchor [m] (the attachment point is at X).
+    /// Horizontal position downwind of the anchor [m] (the attachment point is at X); in a
+    /// wind that turns, the horizontal distance from the anchor.
     pub drift_m: f64,
+    /// Position east of the anchor [m].
+    pub east_m: f64,
+    /// Position north of the anchor [m].
+    pub north_m: f64,
     /// Height above ground [m].
     pub altitude_m: f64,
     /// Tension [N].
@@ -80,8 +85,18 @@ pub struct TetherSolution {
     pub continuous_length_m: f64,
     /// Deformed (stretched) length [m].
     pub deformed_length_m: f64,
-    /// Horizontal drift X of the balloon: anchor to attachment point (Eq 25) [m].
+    /// Horizontal drift X of the balloon: anchor to attachment point (Eq 25), the horizontal
+    /// distance in a wind that turns [m].
     pub drift_m: f64,
+    /// The attachment point east of the anchor [m].
+    pub east_m: f64,
+    /// The attachment point north of the anchor [m].
+    pub north_m: f64,
+    /// The unit vector (east, north) of the tether's horizontal force at the anchor: where
+    /// tether paid out beyond the maximum length lies on the ground, from the touchdown point
+    /// away from the anchor's side (the wind's direction in a wind that does not turn).
+    #[serde(skip)]
+    pub ground_direction: [f64; 2],
     /// Tension at the balloon, Eq 8 [N].
     pub tension_top_n: f64,
     /// Tether angle at the balloon [rad].
@@ -112,6 +127,73 @@ pub struct TetherSolution {
 
 fn is_false(b: &bool) -> bool {
     !*b
+}
+
+impl TetherSolution {
+    /// A planar solution placed on the ground: its drift (and its nodes') along the unit
+    /// vector `downwind` (east, north), the direction of a wind that does not turn.
+    pub(crate) fn placed_along(mut self, downwind: [f64; 2]) -> Self {
+        self.east_m = self.drift_m * downwind[0];
+        self.north_m = self.drift_m * downwind[1];
+        self.ground_direction = downwind;
+        for n in &mut self.nodes {
+            n.east_m = n.drift_m * downwind[0];
+            n.north_m = n.drift_m * downwind[1];
+        }
+        self
+    }
+
+    /// The bearing from the anchor to the balloon, clockwise from north [deg, within [0, 360)].
+    pub fn bearing_deg(&self) -> f64 {
+        crate::atmosphere::bearing_deg(self.east_m, self.north_m)
+    }
+}
+
+impl March {
+    /// A planar march's solution placed along `downwind` ([`TetherSolution::placed_along`]).
+    pub(crate) fn placed_along(self, downwind: [f64; 2]) -> Self {
+        match self {
+            March::Grounded(s) => March::Grounded(s.placed_along(downwind)),
+            other => other,
+        }
+    }
+}
+
+/// The segment march's stop rule (HATASIM: the lower node at or below ε; the printed Eq 24:
+/// the segment centre below ε) and where inside the last segment it was met exactly, for the
+/// continuous length.
+pub(crate) struct StopCheck {
+    rule: StopRule,
+    eps: f64,
+    /// The stop quantity before the current segment.
+    prev: f64,
+}
+
+impl StopCheck {
+    /// The check of a march from the attachment point at height `top`.
+    pub(crate) fn new(rule: StopRule, eps: f64, top: f64) -> Self {
+        Self {
+            rule,
+            eps,
+            prev: top,
+        }
+    }
+
+    /// After a segment whose stop quantity (lower node or centre height) is `stop`: the
+    /// fraction of it at which the rule is met exactly, if the march stops here.
+    pub(crate) fn reached(&mut self, stop: f64) -> Option<f64> {
+        let eps = self.eps;
+        if stop <= eps && (self.rule == StopRule::LowerNode || stop < eps) {
+            let span = self.prev - stop;
+            return Some(if span > 0.0 {
+                ((self.prev - eps) / span).clamp(0.0, 1.0)
+            } else {
+                1.0
+            });
+        }
+        self.prev = stop;
+        None
+    }
 }
 
 /// Nodes are accumulated as the offset from the attachment point towards the anchor; turn
@@ -207,6 +289,15 @@ pub(crate) fn norm(a: f64, b: f64) -> f64 {
 /// # Errors
 /// [`crate::Error::AltitudeOutOfRange`] when the balloon is outside the troposphere.
 pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Result<March> {
+    if model.tether_wind.turns() {
+        return crate::turning::march_segments(model, altitude_m, record_nodes);
+    }
+    Ok(march_planar_segments(model, altitude_m, record_nodes)?
+        .placed_along(model.tether_wind.planar_downwind()))
+}
+
+/// [`march_segments`] in the vertical plane of a wind that does not turn (drift downwind).
+fn march_planar_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Result<March> {
     let b = model.balloon_at(altitude_m)?;
     let f = b.forces;
     if f.net_lift_n <= 0.0 {
@@ -215,11 +306,15 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
         }));
     }
     let k = model.config.numerics.segment_length_m;
-    let eps = model.config.numerics.ground_tolerance_m;
     let ea = model.axial_stiffness_n;
     let d = model.config.tether.diameter_m;
     let seg_weight = model.tether_weight_n_per_m * k;
     let rule = model.options.stop_rule;
+    let mut stop_check = StopCheck::new(
+        rule,
+        model.config.numerics.ground_tolerance_m,
+        altitude_m - 0.5 * model.diameter_m(),
+    );
     let balloon_air = (b.air.density_kg_per_m3, b.air.viscosity_pa_s);
     let top = altitude_m - 0.5 * model.diameter_m();
 
@@ -233,14 +328,13 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
         nodes.push(Node {
             arc_length_m: 0.0,
             drift_m: 0.0,
+            east_m: 0.0,
+            north_m: 0.0,
             altitude_m: top,
             tension_n: t,
             angle_rad: f.angle_rad,
         });
     }
-    // Stop quantity before the current segment (lower node or centre height), for the
-    // continuous length.
-    let mut prev_stop = top;
     let continuous_fraction;
     // whole blocks of segments between two cancellation checks: the check stays out of the
     // inner loop (inside it, it cost 4 % of a march)
@@ -272,6 +366,8 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
                 nodes.push(Node {
                     arc_length_m: n as f64 * k,
                     drift_m: x,
+                    east_m: 0.0,
+                    north_m: 0.0,
                     altitude_m: z,
                     tension_n: t,
                     angle_rad: fx.atan2(fz),
@@ -281,16 +377,10 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
                 StopRule::LowerNode => z,
                 StopRule::SegmentCentre => h_mid,
             };
-            if stop <= eps && (rule == StopRule::LowerNode || stop < eps) {
-                let span = prev_stop - stop;
-                continuous_fraction = if span > 0.0 {
-                    ((prev_stop - eps) / span).clamp(0.0, 1.0)
-                } else {
-                    1.0
-                };
+            if let Some(fraction) = stop_check.reached(stop) {
+                continuous_fraction = fraction;
                 break 'march;
             }
-            prev_stop = stop;
         }
         crate::cancel::check()?;
     }
@@ -312,6 +402,9 @@ pub fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> Res
         continuous_length_m: (n as f64 - 1.0 + continuous_fraction) * k,
         deformed_length_m: deformed,
         drift_m: x,
+        east_m: 0.0,
+        north_m: 0.0,
+        ground_direction: [1.0, 0.0],
         tension_top_n: f.tension_n,
         angle_top_rad: f.angle_rad,
         tension_ground_n: t,

@@ -11,7 +11,7 @@ const LAYERS: [(&str, &[&str]); 11] = [
     ("physics", &["atmosphere", "drag", "balloon"]),
     ("parameters", &["config", "limits"]),
     ("model", &["model"]),
-    ("tether", &["tether", "continuum", "fem"]),
+    ("tether", &["tether", "continuum", "turning", "fem"]),
     ("one design", &["design", "ascent", "verify"]),
     ("many designs", &["sweep", "envelope"]),
     ("files", &["store", "output", "explore"]),

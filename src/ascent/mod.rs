@@ -489,17 +489,31 @@ pub fn grounded_at(model: &Model, reach: &Reach, length_m: f64) -> TetherSolutio
     let mut s = top.clone();
     s.released_length_m = top.released_length_m + ground_m;
     s.deformed_length_m = top.deformed_length_m + laid_m;
-    s.drift_m = top.drift_m + laid_m;
+    // the ground part lies along the horizontal force at touchdown: downwind in the plane
+    let [ge, gn] = top.ground_direction;
+    let turns = model.tether_wind.turns();
+    let moved = |drift_m: &mut f64, east_m: &mut f64, north_m: &mut f64| {
+        *east_m += laid_m * ge;
+        *north_m += laid_m * gn;
+        *drift_m = if turns {
+            crate::tether::norm(*east_m, *north_m)
+        } else {
+            *drift_m + laid_m
+        };
+    };
+    moved(&mut s.drift_m, &mut s.east_m, &mut s.north_m);
     s.tension_ground_n = horizontal_n;
     s.angle_ground_rad = std::f64::consts::FRAC_PI_2;
     s.vertical_force_ground_n = 0.0;
     if !s.nodes.is_empty() {
         for n in &mut s.nodes {
-            n.drift_m += laid_m;
+            moved(&mut n.drift_m, &mut n.east_m, &mut n.north_m);
         }
         s.nodes.push(crate::tether::Node {
             arc_length_m: s.released_length_m,
             drift_m: 0.0,
+            east_m: 0.0,
+            north_m: 0.0,
             altitude_m: 0.0,
             tension_n: horizontal_n,
             angle_rad: std::f64::consts::FRAC_PI_2,

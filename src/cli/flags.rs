@@ -77,6 +77,14 @@ pub struct DesignArgs {
     /// Wind shear exponent α [-] (Table 1: 0.2).
     #[arg(long, value_name = "ALPHA", allow_hyphen_values = true)]
     pub shear_exponent: Option<f64>,
+    /// The direction the wind blows from at the ground [deg clockwise from north] (270: from
+    /// the west, the drift points east). A profile whose levels give directions uses those.
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    pub wind_direction_deg: Option<f64>,
+    /// The turn of the wind's direction with height [deg per km], clockwise (veering)
+    /// positive (0). A wind that turns puts the tether in three dimensions.
+    #[arg(long, value_name = "DEG_PER_KM", allow_hyphen_values = true)]
+    pub veer_deg_per_km: Option<f64>,
     /// A measured wind profile, replacing the power law: a CSV with columns
     /// height_m,speed_m_per_s[,direction_deg] (heights above ground), a University of Wyoming
     /// TEXT:LIST sounding (the page or its table) or an SPC/SHARPpy %RAW% sounding (heights
@@ -142,6 +150,8 @@ impl DesignArgs {
             wind_speed_m_per_s: self.wind_speed_m_per_s,
             reference_height_m: self.reference_height_m,
             shear_exponent: self.shear_exponent,
+            wind_direction_deg: self.wind_direction_deg,
+            veer_deg_per_km: self.veer_deg_per_km,
             wind_profile: self.wind_profile.clone(),
             wind_format: self.wind_format,
             ground_altitude_m: self.ground_altitude_m,

@@ -35,6 +35,10 @@ pub struct Overrides {
     pub reference_height_m: Option<f64>,
     /// Wind shear exponent α [-].
     pub shear_exponent: Option<f64>,
+    /// The direction the wind blows from at the ground [deg clockwise from north].
+    pub wind_direction_deg: Option<f64>,
+    /// The turn of the wind's direction with height, clockwise positive [deg/km].
+    pub veer_deg_per_km: Option<f64>,
     /// A measured wind profile (CSV `height_m,speed_m_per_s[,direction_deg]`, a Wyoming or
     /// an SPC sounding), replacing the power law.
     pub wind_profile: Option<PathBuf>,
@@ -61,7 +65,7 @@ pub struct Overrides {
 /// Each numeric override and the configuration field it sets (`diameter_m` →
 /// `balloon.diameter_m`): the name a refusal of [`Config::validate`] gives, so a front end that
 /// shows the message can put it on the right input.
-pub const CONFIG_FIELDS: [(&str, &str); 18] = [
+pub const CONFIG_FIELDS: [(&str, &str); 20] = [
     ("diameter_m", "balloon.diameter_m"),
     ("envelope_mass_kg", "balloon.envelope_mass_kg"),
     ("payload_mass_kg", "balloon.payload_mass_kg"),
@@ -72,6 +76,8 @@ pub const CONFIG_FIELDS: [(&str, &str); 18] = [
     ("wind_speed_m_per_s", "wind.reference_speed_m_per_s"),
     ("reference_height_m", "wind.reference_height_m"),
     ("shear_exponent", "wind.shear_exponent"),
+    ("wind_direction_deg", "wind.direction_deg"),
+    ("veer_deg_per_km", "wind.veer_deg_per_km"),
     ("ground_altitude_m", "site.ground_altitude_m"),
     ("segment_length_m", "numerics.segment_length_m"),
     ("initial_step_m", "numerics.initial_step_m"),
@@ -85,7 +91,7 @@ pub const CONFIG_FIELDS: [(&str, &str); 18] = [
 impl Overrides {
     /// Every override's name, in the command line's flag order (a CLI design flag without its
     /// dashes; the Python API's design keywords).
-    pub const KEYWORDS: [&'static str; 22] = [
+    pub const KEYWORDS: [&'static str; 24] = [
         "config",
         "model",
         "diameter_m",
@@ -98,6 +104,8 @@ impl Overrides {
         "wind_speed_m_per_s",
         "reference_height_m",
         "shear_exponent",
+        "wind_direction_deg",
+        "veer_deg_per_km",
         "wind_profile",
         "wind_format",
         "ground_altitude_m",
@@ -123,6 +131,8 @@ impl Overrides {
             "wind_speed_m_per_s" => &mut self.wind_speed_m_per_s,
             "reference_height_m" => &mut self.reference_height_m,
             "shear_exponent" => &mut self.shear_exponent,
+            "wind_direction_deg" => &mut self.wind_direction_deg,
+            "veer_deg_per_km" => &mut self.veer_deg_per_km,
             "ground_altitude_m" => &mut self.ground_altitude_m,
             "segment_length_m" => &mut self.segment_length_m,
             "initial_step_m" => &mut self.initial_step_m,
@@ -187,6 +197,8 @@ impl Overrides {
         set(&mut c.wind.reference_speed_m_per_s, self.wind_speed_m_per_s);
         set(&mut c.wind.reference_height_m, self.reference_height_m);
         set(&mut c.wind.shear_exponent, self.shear_exponent);
+        set(&mut c.wind.direction_deg, self.wind_direction_deg);
+        set(&mut c.wind.veer_deg_per_km, self.veer_deg_per_km);
         if self.wind_format.is_some() {
             c.wind.profile_format = self.wind_format;
         }

@@ -35,6 +35,15 @@ pub struct Wind {
     pub reference_height_m: f64,
     /// Shear exponent α [-]. Default 0.2.
     pub shear_exponent: f64,
+    /// The direction the wind blows from at the ground [deg clockwise from north, within
+    /// [0, 360]]. Default 270 (from the west: the drift points east). A profile whose levels
+    /// give directions blows from those instead.
+    #[serde(skip_serializing_if = "is_default_direction")]
+    pub direction_deg: f64,
+    /// The turn of the direction with height [deg per km, within [−360, 360]], clockwise
+    /// (veering) positive. Default 0. Not with a profile that gives its own directions.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub veer_deg_per_km: f64,
     /// `power` (default) or `table`.
     #[serde(skip_serializing_if = "WindProfileKind::is_power")]
     pub profile: WindProfileKind,
@@ -76,6 +85,8 @@ impl Default for Wind {
             reference_speed_m_per_s: 3.0,
             reference_height_m: 10.0,
             shear_exponent: 0.2,
+            direction_deg: DEFAULT_DIRECTION_DEG,
+            veer_deg_per_km: 0.0,
             profile: WindProfileKind::Power,
             profile_file: None,
             heights_m: Vec::new(),
@@ -86,6 +97,17 @@ impl Default for Wind {
             scaled: false,
         }
     }
+}
+
+/// The direction a wind blows from unless it is given [deg]: from the west.
+pub const DEFAULT_DIRECTION_DEG: f64 = 270.0;
+
+fn is_default_direction(d: &f64) -> bool {
+    *d == DEFAULT_DIRECTION_DEG
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// What an output records of a measured wind: its points and the file they came from.
@@ -149,10 +171,36 @@ impl Wind {
         })
     }
 
-    /// The measured profile, for a `table` wind.
+    /// The measured profile, for a `table` wind (with its directions, if it gives them).
     pub fn table(&self) -> Option<crate::atmosphere::WindTable> {
-        (self.profile == WindProfileKind::Table)
-            .then(|| crate::atmosphere::WindTable::new(&self.heights_m, &self.speeds_m_per_s))
+        (self.profile == WindProfileKind::Table).then(|| {
+            crate::atmosphere::WindTable::with_directions(
+                &self.heights_m,
+                &self.speeds_m_per_s,
+                &self.directions_deg,
+            )
+        })
+    }
+
+    /// The direction of the wind where it does not come from a turning table: the profile's
+    /// one direction if its moving levels give one, `direction_deg` otherwise, and the veer.
+    pub fn heading(&self) -> crate::atmosphere::Heading {
+        let profile_direction = self
+            .speeds_m_per_s
+            .iter()
+            .zip(&self.directions_deg)
+            .find(|(&s, _)| s > 0.0)
+            .map(|(_, &d)| d);
+        crate::atmosphere::Heading {
+            from_deg: profile_direction.unwrap_or(self.direction_deg),
+            veer_deg_per_km: self.veer_deg_per_km,
+        }
+    }
+
+    /// Whether the wind's direction changes with height (a veer, or a profile whose
+    /// directions turn): the tether then leaves the vertical plane.
+    pub fn turns(&self) -> bool {
+        self.veer_deg_per_km != 0.0 || self.table().is_some_and(|t| t.turns())
     }
 
     /// Use the measured profile in the file `path`: a CSV (`height_m,speed_m_per_s`, optionally
@@ -187,6 +235,17 @@ impl Wind {
             value,
             expected,
         };
+        within("wind.direction_deg", self.direction_deg, 0.0, 360.0)?;
+        within("wind.veer_deg_per_km", self.veer_deg_per_km, -360.0, 360.0)?;
+        if self.veer_deg_per_km != 0.0 && !self.directions_deg.is_empty() {
+            return Err(invalid(
+                "wind.veer_deg_per_km".into(),
+                self.veer_deg_per_km,
+                "0 with a profile that gives its own directions (its levels' directions \
+                 already turn the wind)"
+                    .into(),
+            ));
+        }
         if self.profile == WindProfileKind::Power {
             if !self.heights_m.is_empty() || !self.speeds_m_per_s.is_empty() {
                 return Err(invalid(

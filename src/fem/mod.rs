@@ -155,6 +155,22 @@ pub fn solve(
     start_shape: Option<&[Node]>,
 ) -> Result<FemSolution> {
     validate(length_m, options)?;
+    if model.tether_wind.turns() {
+        let w = &model.config.wind;
+        let (field, value) = if w.veer_deg_per_km != 0.0 {
+            ("wind.veer_deg_per_km", w.veer_deg_per_km)
+        } else {
+            ("wind.directions_deg", f64::NAN)
+        };
+        return Err(Error::InvalidParameter {
+            field: field.into(),
+            value,
+            expected: "a wind of one direction for the finite-element check, which is planar: \
+                       this wind turns with height (the segment and continuum marches solve it \
+                       in three dimensions; compare those with `profile --method segments`)"
+                .into(),
+        });
+    }
     let n = options.elements;
     let problem = Problem::new(model, length_m, n, options.gauss_points);
     let element = problem.element;
@@ -203,9 +219,12 @@ pub fn solve(
             }
             let s = element.length_m * k as f64 / samples as f64;
             let (x, z, t, theta) = element.point(state.forces[e], s);
+            let [de, dn] = model.tether_wind.planar_downwind();
             nodes.push(Node {
                 arc_length_m: length_m - (e as f64 * element.length_m + s),
                 drift_m: xi + x,
+                east_m: (xi + x) * de,
+                north_m: (xi + x) * dn,
                 altitude_m: zi + z,
                 tension_n: t,
                 angle_rad: theta,
