@@ -162,6 +162,7 @@ fn march_planar(
         max_steps: 200_000,
         event_tol: 1e-9,
         terminal_events: 2,
+        vectors: &[],
     };
     let mut nodes: Vec<Node> = Vec::new();
     let mut deformed = 0.0;

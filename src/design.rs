@@ -51,6 +51,10 @@ pub enum Column {
     MaxAltitudeM,
     /// Drift at L_max of the row's balloon at the row's wind [m] (wind-axis databases only).
     MaxDriftM,
+    /// The balloon east of the anchor [m] (databases built in a wind that turns only).
+    EastM,
+    /// The balloon north of the anchor [m] (databases built in a wind that turns only).
+    NorthM,
 }
 
 impl Column {
@@ -102,6 +106,10 @@ impl Column {
         Column::MaxDriftM,
     ];
 
+    /// The columns a database built in a wind that turns adds last (null for a failed
+    /// cell): where the balloon is, which its drift (the horizontal distance) no longer says.
+    pub const PLACE: [Column; 2] = [Column::EastM, Column::NorthM];
+
     /// The value columns the query engine reads.
     pub const QUERY: [Column; 4] = [
         Column::AltitudeM,
@@ -130,6 +138,7 @@ impl Column {
         Column::ALL
             .into_iter()
             .chain(Column::WIND_AXIS)
+            .chain(Column::PLACE)
             .find(|c| c.name() == name)
     }
 
@@ -144,7 +153,11 @@ impl Column {
         Column::VALUES.contains(&self)
             || matches!(
                 self,
-                Column::MaxLengthM | Column::MaxAltitudeM | Column::MaxDriftM
+                Column::MaxLengthM
+                    | Column::MaxAltitudeM
+                    | Column::MaxDriftM
+                    | Column::EastM
+                    | Column::NorthM
             )
     }
 
@@ -162,7 +175,11 @@ impl Column {
                 "m",
                 "balloon centre altitude H above the ground anchor",
             ),
-            Column::DriftM => ("drift_m", "m", "downwind drift X of the balloon"),
+            Column::DriftM => (
+                "drift_m",
+                "m",
+                "drift X of the balloon: its horizontal distance from the anchor",
+            ),
             Column::TensionTopN => ("tension_top_n", "N", "tether tension at the balloon"),
             Column::TensionGroundN => ("tension_ground_n", "N", "tether tension at the anchor"),
             Column::StressMaxPa => (
@@ -208,6 +225,8 @@ impl Column {
                 "m",
                 "drift at L_max of this balloon in this wind",
             ),
+            Column::EastM => ("east_m", "m", "the balloon east of the anchor"),
+            Column::NorthM => ("north_m", "m", "the balloon north of the anchor"),
         }
     }
 }
@@ -228,8 +247,14 @@ pub struct Design {
     pub tether_length_m: f64,
     /// Balloon centre altitude H [m above ground].
     pub altitude_m: f64,
-    /// Drift X [m].
+    /// Drift X: the balloon's horizontal distance from the anchor [m].
     pub drift_m: f64,
+    /// The balloon east of the anchor [m].
+    #[serde(default)]
+    pub east_m: f64,
+    /// The balloon north of the anchor [m].
+    #[serde(default)]
+    pub north_m: f64,
     /// Tension at the balloon [N].
     pub tension_top_n: f64,
     /// Tension at the anchor [N].
@@ -259,6 +284,8 @@ impl Design {
             Column::TetherLengthM => self.tether_length_m,
             Column::AltitudeM => self.altitude_m,
             Column::DriftM => self.drift_m,
+            Column::EastM => self.east_m,
+            Column::NorthM => self.north_m,
             Column::TensionTopN => self.tension_top_n,
             Column::TensionGroundN => self.tension_ground_n,
             Column::StressMaxPa => self.stress_max_pa,
@@ -351,6 +378,8 @@ impl Model {
             tether_length_m: s.released_length_m,
             altitude_m: s.altitude_m,
             drift_m: s.drift_m,
+            east_m: s.east_m,
+            north_m: s.north_m,
             tension_top_n: s.tension_top_n,
             tension_ground_n: s.tension_ground_n,
             stress_max_pa: stress,

@@ -39,6 +39,11 @@ use crate::numerics::ode::{self, Termination};
 use crate::tether::{Infeasible, March, Method, Node, TetherSolution};
 use crate::Error;
 
+/// The state's vectors for the integrator's error (the force; the horizontal offset), so
+/// that the error control does not depend on the frame: rotating the wind rotates the
+/// solution, and a component crossing zero is not held to the absolute tolerance.
+const VECTORS: &[(usize, usize)] = &[(0, 3), (3, 5)];
+
 /// |(a, b, c)|.
 #[inline]
 fn norm3(a: f64, b: f64, c: f64) -> f64 {
@@ -97,7 +102,7 @@ fn top_force(model: &Model, altitude_m: f64) -> Result<std::result::Result<Top, 
 }
 
 /// The solution once the tether has reached the ground at arc length `released` with force
-/// `fg` and anchor offset `rg`.
+/// `fg` (its vertical part > 0) and anchor offset `rg`.
 #[allow(clippy::too_many_arguments)]
 fn solution(
     model: &Model,
@@ -113,11 +118,10 @@ fn solution(
     mut nodes: Vec<Node>,
     evaluations: usize,
 ) -> March {
+    // No Eq 26 check: in the plane the drag only pulls the tether down, so a tether that
+    // reached the ground with F_z > 0 weighs less than the net lift; in a turning wind the
+    // drag may lift parts of it, and the anchor's vertical force (> 0 here) is the test.
     let f = b.forces;
-    let margin = f.net_lift_n - released * model.tether_weight_n_per_m;
-    if margin <= 0.0 {
-        return March::Infeasible(Infeasible::Overweight { margin_n: margin });
-    }
     place_nodes(&mut nodes, [rg[0], rg[1]]);
     let (east, north) = (-rg[0], -rg[1]);
     March::Grounded(TetherSolution {
@@ -212,7 +216,9 @@ pub(crate) fn march_continuous(
         let k = -stretch / t;
         [fe, fn_, fz, k * y[0], k * y[1], k * y[2]]
     };
-    let s_max = 1.0001 * f.net_lift_n / w + 1.0;
+    // The planar bound (the tether whose weight is the net lift) does not hold here: where the
+    // wind blows along the tether towards the anchor, its normal drag lifts the tether.
+    let s_max = 10.0 * (f.net_lift_n / w + 1.0);
     let inside = |x: f64, (lo, hi): (f64, f64)| -> [f64; 2] {
         [
             if lo.is_finite() { x - lo } else { 1.0 },
@@ -247,6 +253,7 @@ pub(crate) fn march_continuous(
         max_steps: 200_000,
         event_tol: 1e-9,
         terminal_events: 2,
+        vectors: VECTORS,
     };
     let y0 = [f0[0], f0[1], f0[2], 0.0, 0.0, top];
     pieces.set(FlowPieces {

@@ -46,8 +46,12 @@ pub struct PathPoint {
     pub tether_length_m: f64,
     /// Balloon centre height H above ground [m].
     pub altitude_m: f64,
-    /// Drift X [m].
+    /// Drift X: the balloon's horizontal distance from the anchor [m].
     pub drift_m: f64,
+    /// The balloon east of the anchor [m] (the ground track as tether is paid out).
+    pub east_m: f64,
+    /// The balloon north of the anchor [m].
+    pub north_m: f64,
     /// Tension at the balloon [N].
     pub tension_top_n: f64,
     /// Tension at the anchor [N].
@@ -181,6 +185,8 @@ fn path_point(model: &Model, s: &TetherSolution) -> PathPoint {
         tether_length_m: s.released_length_m,
         altitude_m: s.altitude_m,
         drift_m: s.drift_m,
+        east_m: s.east_m,
+        north_m: s.north_m,
         tension_top_n: s.tension_top_n,
         tension_ground_n: s.tension_ground_n,
         stress_max_pa: model.stress_pa(s.tension_max_n),

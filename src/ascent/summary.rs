@@ -17,8 +17,14 @@ pub struct ProfileSummary {
     pub tether_length_m: f64,
     /// Balloon centre height H above ground [m].
     pub altitude_m: f64,
-    /// Drift X [m].
+    /// Drift X: the balloon's horizontal distance from the anchor [m].
     pub drift_m: f64,
+    /// The balloon east of the anchor [m].
+    pub east_m: f64,
+    /// The balloon north of the anchor [m].
+    pub north_m: f64,
+    /// The bearing from the anchor to the balloon, clockwise from north [deg, within [0, 360)].
+    pub bearing_deg: f64,
     /// Tension at the balloon [N].
     pub tension_top_n: f64,
     /// Tension at the anchor [N].
@@ -56,8 +62,12 @@ pub struct ProfileSummary {
 pub struct NodeRow {
     /// Unstretched arc length s from the balloon [m].
     pub arc_length_m: f64,
-    /// Horizontal position x [m].
+    /// Horizontal position x: distance from the anchor [m].
     pub drift_m: f64,
+    /// Position east of the anchor [m].
+    pub east_m: f64,
+    /// Position north of the anchor [m].
+    pub north_m: f64,
     /// Height h above ground [m].
     pub altitude_m: f64,
     /// Tension T [N].
@@ -77,6 +87,9 @@ impl ProfileSummary {
             tether_length_m: d.tether_length_m,
             altitude_m: d.altitude_m,
             drift_m: d.drift_m,
+            east_m: d.east_m,
+            north_m: d.north_m,
+            bearing_deg: solution.bearing_deg(),
             tension_top_n: d.tension_top_n,
             tension_ground_n: d.tension_ground_n,
             angle_top_rad: d.angle_top_rad,
@@ -121,6 +134,8 @@ pub fn node_rows(model: &Model, solution: &TetherSolution) -> Vec<NodeRow> {
         .map(|n| NodeRow {
             arc_length_m: n.arc_length_m,
             drift_m: n.drift_m,
+            east_m: n.east_m,
+            north_m: n.north_m,
             altitude_m: n.altitude_m,
             tension_n: n.tension_n,
             angle_rad: n.angle_rad,

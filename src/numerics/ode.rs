@@ -49,6 +49,11 @@ pub struct Options {
     /// How many of the event functions are terminal (the first ones); the others are
     /// switching functions (see [`integrate`]).
     pub terminal_events: usize,
+    /// Components that are one vector (start, end): the error of each is measured against
+    /// the vector's length rather than its own size, so that a component passing through
+    /// zero (a vector turning through an axis) is not held to the absolute tolerance. Empty:
+    /// every component on its own.
+    pub vectors: &'static [(usize, usize)],
 }
 
 impl Default for Options {
@@ -61,6 +66,7 @@ impl Default for Options {
             max_steps: 100_000,
             event_tol: 1e-10,
             terminal_events: usize::MAX,
+            vectors: &[],
         }
     }
 }
@@ -313,10 +319,23 @@ where
         let t1 = if last { t_end } else { t + h };
         let k7 = eval(t1, &y1);
         let mut err = 0.0;
+        let size = |y: &[f64; N]| {
+            let mut m = y.map(f64::abs);
+            for &(a, b) in options.vectors {
+                let n = y[a..b].iter().map(|v| v * v).sum::<f64>().sqrt();
+                m[a..b].fill(n);
+            }
+            m
+        };
+        let (s0, s1) = if options.vectors.is_empty() {
+            (y, y1)
+        } else {
+            (size(&y), size(&y1))
+        };
         for i in 0..N {
             let e =
                 h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-            err += (e / scale(y[i], y1[i])).powi(2);
+            err += (e / scale(s0[i], s1[i])).powi(2);
         }
         let err = (err / N as f64).sqrt();
         if !err.is_finite() || y1.iter().any(|v| !v.is_finite()) {

@@ -61,11 +61,14 @@ pub struct DbMetadata {
 
 impl DbMetadata {
     /// The columns of this database's files: [`Column::ALL`], then [`Column::WIND_AXIS`] for
-    /// a database with a wind axis.
+    /// a database with a wind axis, then [`Column::PLACE`] for one built in a wind that turns.
     pub fn columns(&self) -> Vec<Column> {
         let mut c = Column::ALL.to_vec();
         if self.wind_axis_m_per_s.is_some() {
             c.extend(Column::WIND_AXIS);
+        }
+        if self.parameters.wind.turns() {
+            c.extend(Column::PLACE);
         }
         c
     }
@@ -242,6 +245,21 @@ pub fn read_metadata(path: &Path) -> Result<DbMetadata> {
     meta.parameters
         .validate()
         .map_err(|e| bad(format!("metadata parameters: {e}")))?;
+    // a database of a turning wind built before the tether was solved in three dimensions
+    // holds the planar model's rows (and no east_m / north_m columns)
+    let fields = reader
+        .metadata()
+        .file_metadata()
+        .schema_descr()
+        .columns()
+        .to_vec();
+    if meta.parameters.wind.turns() && !fields.iter().any(|c| c.name() == Column::EastM.name()) {
+        return Err(bad(
+            "built in a wind that turns with height by the planar model (no east_m column): \
+             rebuild it, this aerostat solves the tether in three dimensions"
+                .into(),
+        ));
+    }
     if let Some(axis) = &meta.wind_axis_m_per_s {
         let ascending = axis.windows(2).all(|w| w[0] < w[1]);
         let in_range = axis
