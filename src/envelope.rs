@@ -72,8 +72,12 @@ pub struct EnvelopeRow {
     pub status: String,
     /// Balloon altitude H [m above ground].
     pub altitude_m: Option<f64>,
-    /// Drift X [m].
+    /// Drift X: the balloon's horizontal distance from the anchor [m].
     pub drift_m: Option<f64>,
+    /// The balloon east of the anchor [m].
+    pub east_m: Option<f64>,
+    /// The balloon north of the anchor [m].
+    pub north_m: Option<f64>,
     /// Tension at the balloon [N].
     pub tension_top_n: Option<f64>,
     /// Tension at the anchor [N].
@@ -102,6 +106,8 @@ impl EnvelopeRow {
                 status: s.hang.name().into(),
                 altitude_m: Some(s.design.altitude_m),
                 drift_m: Some(s.design.drift_m),
+                east_m: Some(s.design.east_m),
+                north_m: Some(s.design.north_m),
                 tension_top_n: Some(s.design.tension_top_n),
                 tension_ground_n: Some(s.design.tension_ground_n),
                 stress_max_pa: Some(s.design.stress_max_pa),
@@ -115,6 +121,8 @@ impl EnvelopeRow {
                 status: e.to_string(),
                 altitude_m: None,
                 drift_m: None,
+                east_m: None,
+                north_m: None,
                 tension_top_n: None,
                 tension_ground_n: None,
                 stress_max_pa: None,

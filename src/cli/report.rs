@@ -168,6 +168,11 @@ impl Display for ProfileReport<'_> {
         writeln!(out, "  drift X                      {:>12.3} m", m.drift_m)?;
         writeln!(
             out,
+            "  position                     {:>12.3} m east, {:.3} m north (bearing {:.1}°)",
+            m.east_m, m.north_m, m.bearing_deg
+        )?;
+        writeln!(
+            out,
             "  tension at balloon           {:>12.3} N   ({:.2}° from vertical)",
             m.tension_top_n,
             m.angle_top_rad.to_degrees()

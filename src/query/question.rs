@@ -243,8 +243,14 @@ pub struct Solution {
     pub diameter_m: f64,
     /// Released length [m].
     pub tether_length_m: f64,
-    /// Drift [m].
+    /// Drift: the balloon's horizontal distance from the anchor [m] (what an X target asks).
     pub drift_m: f64,
+    /// The balloon east of the anchor [m].
+    pub east_m: f64,
+    /// The balloon north of the anchor [m].
+    pub north_m: f64,
+    /// The bearing from the anchor to the balloon, clockwise from north [deg].
+    pub bearing_deg: f64,
     /// Altitude [m above ground].
     pub altitude_m: f64,
     /// Euclidean distance of the given quantities from their targets [m].
@@ -266,6 +272,9 @@ impl Solution {
             diameter_m: design.diameter_m,
             tether_length_m: design.tether_length_m,
             drift_m: design.drift_m,
+            east_m: design.east_m,
+            north_m: design.north_m,
+            bearing_deg: crate::atmosphere::bearing_deg(design.east_m, design.north_m),
             altitude_m: design.altitude_m,
             distance_m: 0.0,
             tension_top_n: design.tension_top_n,

@@ -53,16 +53,28 @@ pub fn ascent(a: PlotAscentArgs) -> Result<u8> {
     let top = path
         .iter()
         .fold(1.0f64, |m, p| m.max(p.altitude_m).max(p.drift_m));
-    render!(&a.out, (1650, 560), |root| {
+    let turns = model.tether_wind.turns();
+    let size = if turns { (2200, 560) } else { (1650, 560) };
+    render!(&a.out, size, |root| {
         let title = format!(
             "Ascent of a D = {} m balloon (v_ref = {} m/s, model {})",
             config.balloon.diameter_m, config.wind.reference_speed_m_per_s, result.summary.model
         );
         let root = root.titled(&title, style(22)).map_err(err)?;
-        let panels = root.split_evenly((1, 3));
+        let panels = root.split_evenly((1, if turns { 4 } else { 3 }));
         drift_and_altitude(&panels[0], path, l_max, top)?;
         tension(&panels[1], &profiles, l_max)?;
-        stress(&panels[2], path, &profiles, top, &stress_mpa)
+        stress(&panels[2], path, &profiles, top, &stress_mpa)?;
+        if turns {
+            plan(
+                &panels[3],
+                &model,
+                path,
+                &profiles,
+                result.summary.max_altitude_m,
+            )?;
+        }
+        anyhow::Ok(())
     })?;
     Ok(0)
 }
@@ -190,4 +202,85 @@ fn stress<DB: DrawingBackend>(
         .map_err(err)?;
     }
     colour_bar(&bar, s_lo, s_hi, "stress [MPa]")
+}
+
+/// (d) Plan view, north up, for a wind that turns: the balloon's ground track as tether is
+/// paid out, the tether's ground projection at each profile's length, the anchor, and the
+/// wind by height (arrows from the anchor towards where it blows, length ∝ speed).
+fn plan<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    model: &Model,
+    path: &[PathPoint],
+    profiles: &[(f64, Vec<Node>)],
+    top_m: f64,
+) -> Result<()> {
+    let reach = path
+        .iter()
+        .map(|p| p.east_m.abs().max(p.north_m.abs()))
+        .chain(
+            profiles
+                .iter()
+                .flat_map(|(_, ns)| ns.iter().map(|n| n.east_m.abs().max(n.north_m.abs()))),
+        )
+        .fold(1.0f64, f64::max)
+        * 1.15;
+    let mut c = chart(
+        area,
+        Frame {
+            margin: 15,
+            caption_size: 18,
+            y_label_area: 60,
+        },
+        "(d) plan view, north up",
+        -reach..reach,
+        -reach..reach,
+        "east of the anchor [m]",
+        "north of the anchor [m]",
+    )?;
+    // the wind at a few heights up to the maximum altitude
+    let heights: Vec<f64> = (0..=5).map(|k| top_m * k as f64 / 5.0).collect();
+    let speeds: Vec<[f64; 2]> = heights
+        .iter()
+        .map(|&h| model.balloon_wind.velocity_m_per_s(h.max(1.0)))
+        .collect();
+    let fastest = speeds.iter().map(|v| v[0].hypot(v[1])).fold(1e-9, f64::max);
+    let scale = 0.45 * reach / fastest;
+    for (k, (h, v)) in heights.iter().zip(&speeds).enumerate() {
+        let col = colour(k as f64 / 5.0);
+        let tip = (v[0] * scale, v[1] * scale);
+        c.draw_series(std::iter::once(PathElement::new(
+            [(0.0, 0.0), tip],
+            col.stroke_width(1),
+        )))
+        .map_err(err)?;
+        c.draw_series(std::iter::once(Text::new(
+            format!("{h:.0} m, {:.1} m/s", v[0].hypot(v[1])),
+            tip,
+            style(11),
+        )))
+        .map_err(err)?;
+    }
+    c.draw_series(LineSeries::new(
+        path.iter().map(|p| (p.east_m, p.north_m)),
+        BLACK.stroke_width(2),
+    ))
+    .map_err(err)?
+    .label("balloon ground track")
+    .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+    for (k, (l, nodes)) in profiles.iter().enumerate() {
+        let col = Palette99::pick(k).to_rgba();
+        c.draw_series(LineSeries::new(
+            nodes.iter().map(|n| (n.east_m, n.north_m)),
+            col.stroke_width(2),
+        ))
+        .map_err(err)?
+        .label(format!("tether at L = {l:.1} m"))
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], col.stroke_width(2)));
+    }
+    c.draw_series(std::iter::once(Circle::new((0.0, 0.0), 5, BLACK.filled())))
+        .map_err(err)?
+        .label("anchor")
+        .legend(|(x, y)| Circle::new((x + 10, y), 4, BLACK.filled()));
+    legend(&mut c, SeriesLabelPosition::LowerLeft)?;
+    Ok(())
 }
