@@ -143,6 +143,16 @@ struct Components {
 /// The unit vector (east, north) towards which a wind from `from_deg` (clockwise from north)
 /// blows: (−sin ψ, −cos ψ).
 pub fn downwind(from_deg: f64) -> [f64; 2] {
+    // the compass points exactly (sin 270° in floating point is not −1 and cos not 0)
+    let quarter = from_deg / 90.0;
+    if quarter.fract() == 0.0 {
+        return match quarter.rem_euclid(4.0) as u8 {
+            0 => [0.0, -1.0],
+            1 => [-1.0, 0.0],
+            2 => [0.0, 1.0],
+            _ => [1.0, 0.0],
+        };
+    }
     let (s, c) = from_deg.to_radians().sin_cos();
     [-s, -c]
 }
@@ -263,7 +273,7 @@ impl WindTable {
             None => self.on_piece(&self.speeds_m_per_s, piece, height_m),
             Some(_) => {
                 let [e, n] = self.velocity_on_piece_m_per_s(piece, height_m);
-                crate::tether::norm(e, n)
+                (e * e + n * n).sqrt()
             }
         }
     }
@@ -404,7 +414,7 @@ impl WindProfile {
     /// zero drag is multiplied by does not matter, but it must be a direction).
     pub fn downwind_at(&self, height_m: f64) -> [f64; 2] {
         let [e, n] = self.velocity_m_per_s(height_m);
-        let s = crate::tether::norm(e, n);
+        let s = (e * e + n * n).sqrt();
         if s > 0.0 {
             return [e / s, n / s];
         }
@@ -416,7 +426,7 @@ impl WindProfile {
                     .map(|&h| self.velocity_m_per_s(h))
                     .find(|v| v[0] != 0.0 || v[1] != 0.0)
                     .unwrap_or([0.0, 1.0]);
-                let s = crate::tether::norm(probe[0], probe[1]);
+                let s = (probe[0] * probe[0] + probe[1] * probe[1]).sqrt();
                 [probe[0] / s, probe[1] / s]
             }
             _ => downwind(self.heading.from_at_deg(height_m.max(self.floor_m))),

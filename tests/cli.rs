@@ -66,7 +66,7 @@ mod ascent {
             .success();
         assert_eq!(
             csv_header(&out),
-            "tether_length_m,altitude_m,drift_m,tension_top_n,tension_ground_n,stress_max_pa,deformed_length_m"
+            "tether_length_m,altitude_m,drift_m,east_m,north_m,tension_top_n,tension_ground_n,stress_max_pa,deformed_length_m"
         );
         let rows = std::fs::read_to_string(&out).unwrap().lines().count() - 1;
         assert!(rows > 1000, "{rows} rows");
@@ -287,7 +287,7 @@ mod profile {
             .success();
         assert_eq!(
             csv_header(&out),
-            "arc_length_m,drift_m,altitude_m,tension_n,angle_rad,stress_pa"
+            "arc_length_m,drift_m,east_m,north_m,altitude_m,tension_n,angle_rad,stress_pa"
         );
         let text = std::fs::read_to_string(&out).unwrap();
         assert_eq!(text.lines().count(), 1 + 51);

@@ -77,12 +77,12 @@ pub struct DesignArgs {
     /// Wind shear exponent α [-] (Table 1: 0.2).
     #[arg(long, value_name = "ALPHA", allow_hyphen_values = true)]
     pub shear_exponent: Option<f64>,
-    /// The direction the wind blows from at the ground [deg clockwise from north] (270: from
-    /// the west, the drift points east). A profile whose levels give directions uses those.
+    /// The direction the wind blows from at the ground [deg clockwise from north]; a profile
+    /// whose levels give directions uses those. From the west, the drift pointing east (270).
     #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
     pub wind_direction_deg: Option<f64>,
     /// The turn of the wind's direction with height [deg per km], clockwise (veering)
-    /// positive (0). A wind that turns puts the tether in three dimensions.
+    /// positive; a wind that turns puts the tether in three dimensions (0).
     #[arg(long, value_name = "DEG_PER_KM", allow_hyphen_values = true)]
     pub veer_deg_per_km: Option<f64>,
     /// A measured wind profile, replacing the power law: a CSV with columns
