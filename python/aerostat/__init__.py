@@ -56,6 +56,8 @@ if TYPE_CHECKING:  # pragma: no cover
         wind_speed_m_per_s: float
         reference_height_m: float
         shear_exponent: float
+        wind_direction_deg: float
+        veer_deg_per_km: float
         wind_profile: Union[str, "os.PathLike[str]", Any]
         wind_format: str
         ground_altitude_m: float
@@ -100,6 +102,12 @@ DESIGN_DOC = """
         wind_speed_m_per_s: reference wind speed v_ref [m/s] (3).
         reference_height_m: height of v_ref [m above ground] (10).
         shear_exponent: power-law exponent alpha [-] (0.2).
+        wind_direction_deg: the direction the wind blows from at the ground [deg clockwise
+            from north] (270: from the west, the drift points east); a profile whose levels
+            give directions uses those.
+        veer_deg_per_km: the turn of the wind's direction with height [deg/km], clockwise
+            positive (0); a wind that turns puts the tether in three dimensions, and the
+            results' east_m, north_m say where the balloon is.
         wind_profile: a measured wind profile, replacing the power law: a CSV with columns
             height_m,speed_m_per_s[,direction_deg] (heights above ground; linear between
             points), a University of Wyoming TEXT:LIST or an SPC/SHARPpy %RAW% sounding (heights

@@ -13,7 +13,7 @@ use aerostat::config::{ModelProfile, Overrides};
 use crate::columns::{Column, Document, Table, Values};
 
 /// The design keywords, every one of them a CLI design flag without its dashes.
-pub const DESIGN_KEYWORDS: [&str; 22] = Overrides::KEYWORDS;
+pub const DESIGN_KEYWORDS: [&str; Overrides::KEYWORDS.len()] = Overrides::KEYWORDS;
 
 /// The design given as keywords (`None` values are absent).
 pub fn overrides(design: &Bound<'_, PyDict>) -> PyResult<Overrides> {
