@@ -67,7 +67,7 @@ def test_the_page_shows_the_cli_ascent_of_table_1(page, cli):
     assert value(page, "h-max") == doc["summary"]["max_altitude_m"]
     assert value(page, "l-max") == doc["summary"]["max_length_m"]
     # every chart drawn, every field labelled with its unit and default
-    for fig in ("fig-ascent-hx", "fig-ascent-tension", "fig-ascent-stress", "fig-tether-shape", "fig-map"):
+    for fig in ("fig-ascent-hx", "fig-ascent-tension", "fig-ascent-stress", "fig-ascent-plan", "fig-tether-shape", "fig-tether-plan", "fig-map"):
         assert page.find_elements(By.CSS_SELECTOR, f"#{fig} svg path"), fig
     diameter = page.find_element(By.ID, "p-diameter_m")
     assert diameter.get_attribute("value") == "5"
@@ -90,6 +90,18 @@ def test_changing_the_diameter_redraws_the_ascent(page, cli):
         lambda d: value(d, "tether-h") == cli("profile", "--length-m", "1000", "--diameter-m", "7")["summary"]["altitude_m"],
         "the tether at L = 1000 m redrawn",
     )
+
+
+def test_a_wind_direction_turns_the_tether_on_the_page(page, cli):
+    # the design panel's wind direction goes to the profile; its place is the CLI's
+    set_field(page, "p-wind_direction_deg", "200")
+    doc = cli("profile", "--length-m", "1000", "--wind-direction-deg", "200")["summary"]
+    wait(page, lambda d: value(d, "tether-east") == doc["east_m"], "the tether placed in the new wind")
+    assert value(page, "tether-north") == doc["north_m"]
+    assert value(page, "tether-bearing") == doc["bearing_deg"]
+    assert doc["north_m"] > 0 and doc["east_m"] > 0  # from 200°: towards 20°, north-north-east
+    assert page.find_elements(By.CSS_SELECTOR, "#fig-tether-plan svg path")
+    assert errors_in_console(page) == []
 
 
 def test_fields_are_validated_as_you_type(page, binary):

@@ -455,6 +455,15 @@ function drawAscent(doc) {
     title: "Largest tether stress", xLabel: "released tether length L [m]", yLabel: "stress [MPa]",
     series: [{ name: "max stress", points: path.map((r) => [r.tether_length_m, r.stress_max_pa / 1e6]) }],
   });
+  // plan view, north up: where the balloon goes as tether is paid out
+  const last = path[path.length - 1] || { east_m: 0, north_m: 0 };
+  lineChart($("fig-ascent-plan"), {
+    title: "Ground track (plan view, north up)", xLabel: "east of the winch [m]", yLabel: "north of the winch [m]",
+    series: [{ name: "balloon", points: path.map((r) => [r.east_m, r.north_m]) }],
+    markers: [{ x: 0, y: 0, label: "winch" }, { x: last.east_m, y: last.north_m, label: "at L_max" }],
+    equal: true, desc: "The balloon's position east and north of the winch as tether is paid out",
+    ...planRanges(path.map((r) => [r.east_m, r.north_m])),
+  });
   // the length slider runs to L_max
   const slider = $("length-slider");
   slider.max = String(Math.floor(s.max_length_m));
@@ -494,6 +503,9 @@ function drawTether(doc) {
   summaryList($("tether-summary"), [
     ["altitude H", s.altitude_m, "m", "tether-h"],
     ["drift X", s.drift_m, "m", "tether-x"],
+    ["east of the winch", s.east_m, "m", "tether-east"],
+    ["north of the winch", s.north_m, "m", "tether-north"],
+    ["bearing from the winch", s.bearing_deg, "° from north", "tether-bearing"],
     ["tension at the balloon", s.tension_top_n, "N"],
     ["tension at the winch", s.tension_ground_n, "N"],
     ["largest stress", s.stress_max_pa / 1e6, "MPa"],
@@ -511,6 +523,20 @@ function drawTether(doc) {
     title: "Tension along the tether", xLabel: "unstretched arc length from the balloon [m]", yLabel: "tension [N]",
     series: [{ name: "tension", points: nodes.map((n) => [n.arc_length_m, n.tension_n]) }],
   });
+  const ground = nodes.map((n) => [n.east_m, n.north_m]);
+  lineChart($("fig-tether-plan"), {
+    title: "Tether seen from above (north up)", xLabel: "east of the winch [m]", yLabel: "north of the winch [m]",
+    series: [{ name: "tether's ground projection", points: ground }],
+    markers: [{ x: 0, y: 0, label: "winch" }, { x: s.east_m, y: s.north_m, label: "balloon" }],
+    equal: true, desc: "The tether's ground projection from the balloon to the winch",
+    ...planRanges(ground),
+  });
+}
+
+/** Axis ranges for a plan view: both axes round the points and the winch, at least ±10 m. */
+function planRanges(points) {
+  const reach = Math.max(10, ...points.map(([e, n]) => Math.max(Math.abs(e), Math.abs(n)))) * 1.1;
+  return { xRange: [-reach, reach], yRange: [-reach, reach] };
 }
 
 // ---------------------------------------------------------------- the design map
