@@ -697,7 +697,7 @@ function drawAnswer(answer) {
   box.append(dl);
   if (answer.solutions.length > 1) {
     const t = document.createElement("div");
-    table(t, ["diameter_m", "tether_length_m", "drift_m", "altitude_m", "distance_m", "tension_top_n", "stress_max_pa", "safety_factor"], answer.solutions);
+    table(t, ["diameter_m", "tether_length_m", "drift_m", "east_m", "north_m", "altitude_m", "distance_m", "tension_top_n", "stress_max_pa", "safety_factor"], answer.solutions);
     box.append(t);
   }
   const use = document.createElement("button");

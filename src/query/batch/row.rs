@@ -25,8 +25,12 @@ pub struct BatchRow {
     pub diameter_m: Option<f64>,
     /// Answer: released length [m].
     pub tether_length_m: Option<f64>,
-    /// Answer: drift [m].
+    /// Answer: drift, the horizontal distance from the anchor [m].
     pub drift_m: Option<f64>,
+    /// Answer: the balloon east of the anchor [m].
+    pub east_m: Option<f64>,
+    /// Answer: the balloon north of the anchor [m].
+    pub north_m: Option<f64>,
     /// Answer: altitude [m].
     pub altitude_m: Option<f64>,
     /// Distance of the answer from the targets [m].
@@ -59,6 +63,8 @@ impl BatchRow {
             diameter_m: None,
             tether_length_m: None,
             drift_m: None,
+            east_m: None,
+            north_m: None,
             altitude_m: None,
             distance_m: None,
             tension_top_n: None,
@@ -95,6 +101,8 @@ impl BatchRow {
                     row.diameter_m = Some(s.diameter_m);
                     row.tether_length_m = Some(s.tether_length_m);
                     row.drift_m = Some(s.drift_m);
+                    row.east_m = Some(s.east_m);
+                    row.north_m = Some(s.north_m);
                     row.altitude_m = Some(s.altitude_m);
                     row.distance_m = Some(s.distance_m);
                     row.tension_top_n = Some(s.tension_top_n);
@@ -195,6 +203,10 @@ pub enum BatchColumn {
     TetherLengthM,
     /// `drift_m`.
     DriftM,
+    /// `east_m`.
+    EastM,
+    /// `north_m`.
+    NorthM,
     /// `altitude_m`.
     AltitudeM,
     /// `distance_m`.
@@ -226,7 +238,7 @@ pub enum BatchCell<'a> {
 
 impl BatchColumn {
     /// Every column, in file order.
-    pub const ALL: [BatchColumn; 17] = [
+    pub const ALL: [BatchColumn; 19] = [
         BatchColumn::Id,
         BatchColumn::TargetDriftM,
         BatchColumn::TargetAltitudeM,
@@ -236,6 +248,8 @@ impl BatchColumn {
         BatchColumn::DiameterM,
         BatchColumn::TetherLengthM,
         BatchColumn::DriftM,
+        BatchColumn::EastM,
+        BatchColumn::NorthM,
         BatchColumn::AltitudeM,
         BatchColumn::DistanceM,
         BatchColumn::TensionTopN,
@@ -259,6 +273,8 @@ impl BatchColumn {
             C::DiameterM => "diameter_m",
             C::TetherLengthM => "tether_length_m",
             C::DriftM => "drift_m",
+            C::EastM => "east_m",
+            C::NorthM => "north_m",
             C::AltitudeM => "altitude_m",
             C::DistanceM => "distance_m",
             C::TensionTopN => "tension_top_n",
@@ -284,6 +300,8 @@ impl BatchColumn {
             C::DiameterM => Number(r.diameter_m),
             C::TetherLengthM => Number(r.tether_length_m),
             C::DriftM => Number(r.drift_m),
+            C::EastM => Number(r.east_m),
+            C::NorthM => Number(r.north_m),
             C::AltitudeM => Number(r.altitude_m),
             C::DistanceM => Number(r.distance_m),
             C::TensionTopN => Number(r.tension_top_n),
