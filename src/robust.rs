@@ -77,10 +77,29 @@ pub struct Requirements {
     /// at the top level of a serialised set).
     #[serde(flatten)]
     pub limits: Limits,
+    /// Where the balloon may be: a box east and north of the anchor (the same names at the
+    /// top level of a serialised set).
+    #[serde(flatten)]
+    pub place: Place,
     /// Whether the tether may ground at some wind of the range.
     pub allow_grounded: bool,
     /// What to minimise.
     pub objective: Objective,
+}
+
+/// The box the balloon must stay in at every wind of the range, east and north of its anchor
+/// (each bound `None` when not given): what a user clearing an air-space volume around the
+/// winch asks. The bounds may be negative (west, south of the anchor).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Place {
+    /// The westmost place allowed: east ≥ this [m].
+    pub min_east_m: Option<f64>,
+    /// The eastmost place allowed: east ≤ this [m].
+    pub max_east_m: Option<f64>,
+    /// The southmost place allowed: north ≥ this [m].
+    pub min_north_m: Option<f64>,
+    /// The northmost place allowed: north ≤ this [m].
+    pub max_north_m: Option<f64>,
 }
 
 /// One requirement.
@@ -99,6 +118,14 @@ pub enum Requirement {
     MaxStressPa,
     /// safety factor ≥ limit.
     MinSafetyFactor,
+    /// east ≥ limit.
+    MinEastM,
+    /// east ≤ limit.
+    MaxEastM,
+    /// north ≥ limit.
+    MinNorthM,
+    /// north ≤ limit.
+    MaxNorthM,
     /// L ≤ L_max at every wind (unless grounding is allowed).
     Free,
 }
@@ -113,6 +140,10 @@ impl Requirement {
             Requirement::MaxDriftM => "max_drift_m",
             Requirement::MaxStressPa => "max_stress_pa",
             Requirement::MinSafetyFactor => "min_safety_factor",
+            Requirement::MinEastM => "min_east_m",
+            Requirement::MaxEastM => "max_east_m",
+            Requirement::MinNorthM => "min_north_m",
+            Requirement::MaxNorthM => "max_north_m",
             Requirement::Free => "free",
         }
     }
@@ -125,6 +156,10 @@ pub struct Quantities {
     pub altitude_m: f64,
     /// Drift [m].
     pub drift_m: f64,
+    /// The balloon east of the anchor [m].
+    pub east_m: f64,
+    /// The balloon north of the anchor [m].
+    pub north_m: f64,
     /// Largest stress [Pa].
     pub stress_max_pa: f64,
     /// Safety factor [-].
@@ -143,6 +178,8 @@ impl Quantities {
             Requirement::MinDriftM | Requirement::MaxDriftM => self.drift_m,
             Requirement::MaxStressPa => self.stress_max_pa,
             Requirement::MinSafetyFactor => self.safety_factor,
+            Requirement::MinEastM | Requirement::MaxEastM => self.east_m,
+            Requirement::MinNorthM | Requirement::MaxNorthM => self.north_m,
             Requirement::Free => self.max_length_m,
         }
     }
@@ -177,9 +214,22 @@ impl Requirements {
         check("min_drift_m", self.min_drift_m, false)?;
         check("max_drift_m", self.max_drift_m, true)?;
         self.limits.validate()?;
+        let p = &self.place;
+        for (name, v) in [
+            ("min_east_m", p.min_east_m),
+            ("max_east_m", p.max_east_m),
+            ("min_north_m", p.min_north_m),
+            ("max_north_m", p.max_north_m),
+        ] {
+            if let Some(v) = v {
+                crate::error::within(name, v, -1e7, 1e7)?;
+            }
+        }
         for (lo, hi, name) in [
             (self.min_altitude_m, self.max_altitude_m, "max_altitude_m"),
             (self.min_drift_m, self.max_drift_m, "max_drift_m"),
+            (p.min_east_m, p.max_east_m, "max_east_m"),
+            (p.min_north_m, p.max_north_m, "max_north_m"),
         ] {
             if let (Some(lo), Some(hi)) = (lo, hi) {
                 if hi < lo {
@@ -203,6 +253,10 @@ impl Requirements {
             (Requirement::MaxDriftM, self.max_drift_m),
             (Requirement::MaxStressPa, self.limits.max_stress_pa),
             (Requirement::MinSafetyFactor, self.limits.min_safety_factor),
+            (Requirement::MinEastM, self.place.min_east_m),
+            (Requirement::MaxEastM, self.place.max_east_m),
+            (Requirement::MinNorthM, self.place.min_north_m),
+            (Requirement::MaxNorthM, self.place.max_north_m),
         ]
         .into_iter()
         .filter_map(|(r, l)| l.map(|l| (r, l)))
@@ -222,6 +276,13 @@ impl Requirements {
             }
             Requirement::MaxAltitudeM | Requirement::MaxDriftM | Requirement::MaxStressPa => {
                 (limit - q.value(r)) / scale(limit)
+            }
+            // a place's bound may be 0 or negative: relative to it, but to at least 100 m
+            Requirement::MinEastM | Requirement::MinNorthM => {
+                (q.value(r) - limit) / limit.abs().max(100.0)
+            }
+            Requirement::MaxEastM | Requirement::MaxNorthM => {
+                (limit - q.value(r)) / limit.abs().max(100.0)
             }
             Requirement::Free => (q.max_length_m - q.tether_length_m) / q.tether_length_m.max(1.0),
         }
@@ -354,6 +415,8 @@ impl Quantities {
         Self {
             altitude_m: d.altitude_m,
             drift_m: d.drift_m,
+            east_m: d.east_m,
+            north_m: d.north_m,
             stress_max_pa: d.stress_max_pa,
             safety_factor: d.safety_factor,
             max_length_m,
@@ -453,6 +516,7 @@ mod tests {
             min_drift_m: None,
             max_drift_m: None,
             limits: Limits::default(),
+            place: Place::default(),
             allow_grounded: false,
             objective: Objective::Diameter,
         }
@@ -462,6 +526,8 @@ mod tests {
         Quantities {
             altitude_m: 2500.0,
             drift_m: 1200.0,
+            east_m: 1000.0,
+            north_m: -50.0,
             stress_max_pa: 80e6,
             safety_factor: 13.25,
             max_length_m: 4000.0,
@@ -479,6 +545,10 @@ mod tests {
             (Requirement::MaxDriftM, 1500.0, 0.2),     // 300 m inside
             (Requirement::MaxStressPa, 100e6, 0.2),    // 20 MPa under 100 MPa
             (Requirement::MinSafetyFactor, 10.0, 0.325), // 13.25 against 10
+            (Requirement::MaxEastM, 800.0, -0.25),     // 200 m east of 800 m
+            (Requirement::MinEastM, -400.0, 3.5),      // 1400 m east of −400 m
+            (Requirement::MinNorthM, 0.0, -0.5),       // 50 m south of 0, over 100 m
+            (Requirement::MaxNorthM, 50.0, 1.0),       // 100 m inside, over 100 m
             (Requirement::Free, f64::NAN, 1000.0 / 3000.0), // L_max − L over L
         ] {
             let m = Requirements::margin(r, limit, &q);

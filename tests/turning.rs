@@ -314,3 +314,183 @@ fn parquet_columns(path: &Path) -> Vec<String> {
         .map(|c| c.name().to_owned())
         .collect()
 }
+
+/// A small wind-axis seed database (2–5 m/s, 3 speeds) for `design`, in `wind`'s design flags.
+fn seed_db(name: &str, wind: &[&str]) -> PathBuf {
+    let db = scratch(name).join("seeds.parquet");
+    aerostat()
+        .args([
+            "build",
+            "--d-min-m",
+            "4",
+            "--d-max-m",
+            "9",
+            "--d-step-m",
+            "0.25",
+        ])
+        .args([
+            "--length-samples",
+            "21",
+            "--wind-m-per-s",
+            "2:5",
+            "--wind-samples",
+            "3",
+            "-o",
+        ])
+        .arg(&db)
+        .args(wind)
+        .assert()
+        .success();
+    db
+}
+
+fn design(db: &Path, args: &[&str]) -> Value {
+    let mut all = vec![
+        "design",
+        "--wind-m-per-s",
+        "2:5",
+        "--json",
+        "--db",
+        db.to_str().unwrap(),
+    ];
+    all.extend_from_slice(args);
+    json(&all)
+}
+
+/// A cleared box is a requirement like the others: from the west the east bound is the drift
+/// bound; from the north the south bound is; the answer is the same design.
+#[test]
+fn a_cleared_box_binds_the_robust_design_as_the_drift_does_in_a_wind_of_one_direction() {
+    let west = seed_db("box-west", &[]);
+    let by_drift = design(&west, &["--min-altitude-m", "500", "--max-drift-m", "900"]);
+    let by_east = design(&west, &["--min-altitude-m", "500", "--max-east-m", "900"]);
+    let north = seed_db("box-north", &["--wind-direction-deg", "0"]);
+    let by_south = design(
+        &north,
+        &[
+            "--min-altitude-m",
+            "500",
+            "--min-north-m",
+            "-900",
+            "--wind-direction-deg",
+            "0",
+        ],
+    );
+    let d = |v: &Value, k: &str| num(&v["design"], k);
+    for other in [&by_east, &by_south] {
+        assert_eq!(other["status"], "feasible", "{other}");
+        for k in ["diameter_m", "tether_length_m"] {
+            let (a, b) = (d(&by_drift, k), d(other, k));
+            assert!((a - b).abs() <= 1e-6 * a, "{k}: {a} vs {b}");
+        }
+    }
+    let binds = |v: &Value| -> Vec<String> {
+        v["binding"]
+            .as_array()
+            .expect("binding rows")
+            .iter()
+            .map(|b| b["requirement"].as_str().unwrap_or("").to_owned())
+            .collect()
+    };
+    assert!(
+        binds(&by_east).contains(&"max_east_m".to_owned()),
+        "{:?}",
+        binds(&by_east)
+    );
+    assert!(
+        binds(&by_south).contains(&"min_north_m".to_owned()),
+        "{:?}",
+        binds(&by_south)
+    );
+}
+
+/// In a turning wind the design keeps the balloon in the box at every wind of the range: the
+/// answer's own envelope (21 speeds, solved forward) stays inside it, and the box binds.
+#[test]
+fn a_robust_design_in_a_veering_wind_keeps_the_balloon_in_its_box() {
+    let veer = ["--veer-deg-per-km", "40"];
+    let db = seed_db("box-veer", &veer);
+    let free = design(&db, &["--min-altitude-m", "500", "--veer-deg-per-km", "40"]);
+    assert_eq!(free["status"], "feasible", "{free}");
+    let southmost = free["envelope"]
+        .as_array()
+        .expect("envelope rows")
+        .iter()
+        .filter_map(|r| r["north_m"].as_f64())
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        southmost < -200.0,
+        "the veer takes the balloon south: {southmost}"
+    );
+    let bound = 0.5 * southmost;
+    let boxed = design(
+        &db,
+        &[
+            "--min-altitude-m",
+            "500",
+            "--min-north-m",
+            &bound.to_string(),
+            "--veer-deg-per-km",
+            "40",
+        ],
+    );
+    assert_eq!(boxed["status"], "feasible", "{boxed}");
+    assert!(boxed["binding"]
+        .as_array()
+        .expect("binding rows")
+        .iter()
+        .any(|b| b["requirement"] == "min_north_m"));
+    for r in boxed["envelope"].as_array().expect("envelope rows") {
+        assert!(num(r, "north_m") >= bound - 1e-3, "{r}");
+        assert!(num(r, "altitude_m") >= 500.0 - 1e-3, "{r}");
+    }
+}
+
+/// Where the balloon's place jumps with the wind (the fixture's light air swinging round: a
+/// fold of the path between 4.25 and 4.4 m/s moves it 2 km), a design said to meet a box
+/// must meet it on the answer's own envelope; the search checks 41 speeds before it accepts.
+#[test]
+fn a_design_said_to_meet_a_box_in_a_swinging_wind_meets_it_at_every_speed() {
+    let wind = ["--wind-profile", TURNING];
+    let db = seed_db("box-turning", &wind);
+    let bound = -268.0;
+    let out = aerostat()
+        .args([
+            "design",
+            "--wind-m-per-s",
+            "2:5",
+            "--json",
+            "--db",
+            db.to_str().unwrap(),
+        ])
+        .args([
+            "--min-altitude-m",
+            "400",
+            "--min-north-m",
+            &bound.to_string(),
+        ])
+        .args(wind)
+        .output()
+        .expect("aerostat runs");
+    assert!(
+        matches!(out.status.code(), Some(0 | 1)),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    if doc["status"] == "feasible" {
+        for r in doc["envelope"].as_array().expect("envelope rows") {
+            assert!(num(r, "north_m") >= bound - 1e-3, "{r}");
+        }
+    } else {
+        // the least-violating design names the box as what it misses
+        assert!(
+            doc["binding"]
+                .as_array()
+                .expect("rows")
+                .iter()
+                .any(|b| b["requirement"] == "min_north_m"),
+            "{doc}"
+        );
+    }
+}

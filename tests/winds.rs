@@ -253,6 +253,7 @@ fn requirements() -> Requirements {
             max_stress_pa: Some(120e6),
             ..Limits::default()
         },
+        place: Default::default(),
         allow_grounded: false,
         objective: Objective::Diameter,
     }

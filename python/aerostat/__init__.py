@@ -713,6 +713,10 @@ class Database:
         min_safety_factor: Optional[float] = None,
         max_diameter_m: Optional[float] = None,
         max_length_m: Optional[float] = None,
+        min_east_m: Optional[float] = None,
+        max_east_m: Optional[float] = None,
+        min_north_m: Optional[float] = None,
+        max_north_m: Optional[float] = None,
         allow_grounded: bool = False,
         objective: str = "diameter",
     ) -> Result:
@@ -727,6 +731,8 @@ class Database:
             min_drift_m, max_drift_m: drift bounds [m].
             max_stress_pa, min_safety_factor: tether stress [Pa] and safety factor [-] limits.
             max_diameter_m, max_length_m: the largest balloon and longest tether [m].
+            min_east_m, max_east_m, min_north_m, max_north_m: the cleared box the balloon must
+                stay in at every wind, east and north of the anchor [m] (negative: west, south).
             allow_grounded: accept a design whose tether grounds (L > L_max) at some wind.
             objective: "diameter" (smallest balloon, then shortest tether) or "length".
 
@@ -743,8 +749,8 @@ class Database:
             if not (isinstance(wind_m_per_s, (tuple, list)) and len(wind_m_per_s) == 2):
                 raise TypeError(f"wind_m_per_s = {wind_m_per_s!r} is invalid: give a range (a, b) [m/s]")
             lo, hi = (float(_limit(v, "wind_m_per_s")) for v in wind_m_per_s)
-        names = ("min_altitude_m", "max_altitude_m", "min_drift_m", "max_drift_m", "max_stress_pa", "min_safety_factor", "max_diameter_m", "max_length_m")
-        values = (min_altitude_m, max_altitude_m, min_drift_m, max_drift_m, max_stress_pa, min_safety_factor, max_diameter_m, max_length_m)
+        names = ("min_altitude_m", "max_altitude_m", "min_drift_m", "max_drift_m", "max_stress_pa", "min_safety_factor", "max_diameter_m", "max_length_m", "min_east_m", "max_east_m", "min_north_m", "max_north_m")
+        values = (min_altitude_m, max_altitude_m, min_drift_m, max_drift_m, max_stress_pa, min_safety_factor, max_diameter_m, max_length_m, min_east_m, max_east_m, min_north_m, max_north_m)
         limits = [_limit(v, n) for v, n in zip(values, names)]
         return _result(self._db.design_doc(lo, hi, limits, _switch(allow_grounded, "allow_grounded"), objective), "envelope")
 

@@ -28,7 +28,7 @@ use aerostat::design::Column;
 use aerostat::query::batch::{self as qbatch, Targets};
 use aerostat::query::{Engine, Limits, Metric, Target};
 use aerostat::request::{self, Names};
-use aerostat::robust::{Objective, Requirements, Seeds};
+use aerostat::robust::{Objective, Place, Requirements, Seeds};
 use aerostat::store::{self, DbMetadata, DesignTable};
 use aerostat::Method;
 
@@ -574,7 +574,7 @@ impl Database {
         py: Python<'py>,
         wind_min_m_per_s: f64,
         wind_max_m_per_s: f64,
-        limits: [Option<f64>; 8],
+        limits: [Option<f64>; 12],
         allow_grounded: bool,
         objective: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
@@ -599,6 +599,12 @@ impl Database {
                 min_safety_factor: limits[5],
                 max_diameter_m: limits[6],
                 max_length_m: limits[7],
+            },
+            place: Place {
+                min_east_m: limits[8],
+                max_east_m: limits[9],
+                min_north_m: limits[10],
+                max_north_m: limits[11],
             },
             allow_grounded,
             objective,

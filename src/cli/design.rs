@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use aerostat::config::{Config, WindSpec};
 use aerostat::request::{self, DesignBatchRow, DesignBatchStatus, GridSpec, Names};
-use aerostat::robust::{self, DesignDoc, Objective, Requirements, Seeds};
+use aerostat::robust::{self, DesignDoc, Objective, Place, Requirements, Seeds};
 
 use super::flags::{DesignArgs, LimitArgs};
 use super::{database, output, report};
@@ -37,6 +37,20 @@ pub struct RequirementArgs {
     /// Largest allowed drift [m].
     #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub max_drift_m: Option<f64>,
+    /// The cleared box, west edge: the balloon east of the anchor by at least this, at every
+    /// wind [m] (negative: west of the anchor).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub min_east_m: Option<f64>,
+    /// The cleared box, east edge: the balloon at most this east of the anchor [m].
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub max_east_m: Option<f64>,
+    /// The cleared box, south edge: the balloon north of the anchor by at least this [m]
+    /// (negative: south of the anchor).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub min_north_m: Option<f64>,
+    /// The cleared box, north edge: the balloon at most this north of the anchor [m].
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub max_north_m: Option<f64>,
     /// The limits.
     #[command(flatten)]
     pub limits: LimitArgs,
@@ -206,6 +220,12 @@ impl RequirementArgs {
             min_drift_m: self.min_drift_m,
             max_drift_m: self.max_drift_m,
             limits: self.limits.limits(),
+            place: Place {
+                min_east_m: self.min_east_m,
+                max_east_m: self.max_east_m,
+                min_north_m: self.min_north_m,
+                max_north_m: self.max_north_m,
+            },
             allow_grounded: self.allow_grounded,
             objective: match self.objective {
                 ObjectiveArg::Diameter => Objective::Diameter,

@@ -11,7 +11,7 @@ use super::{Objective, Requirements, RobustDesign, Seeds};
 use crate::limits::Limits;
 
 /// The columns a requirement CSV may have.
-pub const COLUMNS: [&str; 13] = [
+pub const COLUMNS: [&str; 17] = [
     "id",
     "wind_min_m_per_s",
     "wind_max_m_per_s",
@@ -23,6 +23,10 @@ pub const COLUMNS: [&str; 13] = [
     "min_safety_factor",
     "max_diameter_m",
     "max_length_m",
+    "min_east_m",
+    "max_east_m",
+    "min_north_m",
+    "max_north_m",
     "allow_grounded",
     "objective",
 ];
@@ -130,6 +134,12 @@ fn parse_row(cell: &dyn Fn(&str) -> String) -> std::result::Result<Requirements,
             min_safety_factor: number("min_safety_factor")?,
             max_diameter_m: number("max_diameter_m")?,
             max_length_m: number("max_length_m")?,
+        },
+        place: super::Place {
+            min_east_m: number("min_east_m")?,
+            max_east_m: number("max_east_m")?,
+            min_north_m: number("min_north_m")?,
+            max_north_m: number("max_north_m")?,
         },
         allow_grounded,
         objective,

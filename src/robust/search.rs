@@ -19,6 +19,10 @@ const MISS_MARGIN: f64 = -1e-7;
 /// Rounds of the exchange (winds added where a requirement was missed between samples).
 const EXCHANGE_ROUNDS: usize = 4;
 
+/// The even grid of wind speeds an answer is checked on before it is accepted (what the
+/// robust tests hold it to).
+const CHECK_WINDS: usize = 41;
+
 /// `feasible` or `infeasible`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -248,12 +252,30 @@ pub fn design(config: &Config, req: &Requirements, seeds: &Seeds) -> Result<Robu
         rounds += 1;
         let worst = worst_over_range(config, req, d, l, &winds);
         last_worst = Some(worst.clone());
-        let missed: Vec<f64> = worst
-            .iter()
-            .filter(|b| b.margin < MISS_MARGIN)
-            .map(|b| b.wind_speed_m_per_s)
-            .filter(|v| !winds.iter().any(|x| (x - v).abs() < 1e-9))
-            .collect();
+        let new_misses = |worst: &[Binding]| -> Vec<f64> {
+            worst
+                .iter()
+                .filter(|b| b.margin < MISS_MARGIN)
+                .map(|b| b.wind_speed_m_per_s)
+                .filter(|v| !winds.iter().any(|x| (x - v).abs() < 1e-9))
+                .collect()
+        };
+        let mut missed = new_misses(&worst);
+        if missed.is_empty() && rounds <= EXCHANGE_ROUNDS {
+            // The worst case is refined next to the held winds' worst, which misses a minimum
+            // elsewhere when a quantity jumps with the wind (a fold of the ascent path; in a
+            // wind that turns, the balloon's place): check the candidate on an even grid of
+            // CHECK_WINDS speeds too, and hold it to any it fails.
+            let (a, b) = (req.wind_min_m_per_s, req.wind_max_m_per_s);
+            let check: Vec<f64> = (0..CHECK_WINDS)
+                .map(|k| a + (b - a) * k as f64 / (CHECK_WINDS - 1) as f64)
+                .collect();
+            let dense = worst_over_range(config, req, d, l, &check);
+            missed = new_misses(&dense);
+            if !missed.is_empty() {
+                last_worst = Some(dense);
+            }
+        }
         if missed.is_empty() || rounds > EXCHANGE_ROUNDS {
             break;
         }

@@ -55,6 +55,19 @@ impl Seeds {
     /// The seeds of a wind-axis table.
     pub fn from_axis(t: &AxisTable) -> Self {
         let at = |c: Column| AxisTable::column_index(c).unwrap_or(0);
+        // where the balloon is: the database's own columns in a wind that turns, else along
+        // the one direction of the wind
+        let [de, dn] = crate::atmosphere::downwind(t.meta.parameters.wind.heading().from_deg);
+        let place = |v: &[f64]| {
+            let column = |c: Column| AxisTable::column_index(c).and_then(|k| v.get(k).copied());
+            match (column(Column::EastM), column(Column::NorthM)) {
+                (Some(e), Some(n)) => (e, n),
+                _ => {
+                    let x = v[at(Column::DriftM)];
+                    (x * de, x * dn)
+                }
+            }
+        };
         let cells = t
             .values
             .iter()
@@ -66,6 +79,8 @@ impl Seeds {
                         v.as_ref().map(|v| Quantities {
                             altitude_m: v[at(Column::AltitudeM)],
                             drift_m: v[at(Column::DriftM)],
+                            east_m: place(v).0,
+                            north_m: place(v).1,
                             stress_max_pa: v[at(Column::StressMaxPa)],
                             safety_factor: v[at(Column::SafetyFactor)],
                             max_length_m: v[at(Column::MaxLengthM)],

@@ -72,7 +72,7 @@ pub fn load_at_wind(path: &Path, values: &[Column], speed_m_per_s: f64) -> Resul
     let speed = axis[w];
     let grid = meta.grid.clone();
     let (n_d, n_u) = (grid.diameter_count(), grid.length_samples);
-    let wanted = wanted();
+    let wanted = wanted_in(&meta);
     let at = |c: Column| wanted.iter().position(|&x| x == c).unwrap_or(0);
     let slots = std::mem::take(&mut slots[w]);
     let fractions = grid.fractions();
@@ -108,11 +108,22 @@ pub fn load_at_wind(path: &Path, values: &[Column], speed_m_per_s: f64) -> Resul
     })
 }
 
-/// Every value column and the wind-axis columns, in this order (what the readers here load).
-fn wanted() -> Vec<Column> {
+/// Every value column and the wind-axis columns, in this order (what the readers here load),
+/// then the place columns of a database built in a wind that turns.
+fn wanted_in(meta: &super::DbMetadata) -> Vec<Column> {
+    let mut c = all_wanted();
+    if !meta.parameters.wind.turns() {
+        c.truncate(c.len() - Column::PLACE.len());
+    }
+    c
+}
+
+/// [`wanted_in`] of a database with every column: the order [`AxisTable::column_index`] names.
+fn all_wanted() -> Vec<Column> {
     Column::VALUES
         .into_iter()
         .chain(Column::WIND_AXIS)
+        .chain(Column::PLACE)
         .collect()
 }
 
@@ -131,7 +142,7 @@ fn read_by_wind(path: &Path) -> Result<(super::DbMetadata, Vec<PathBuf>, Slots)>
     })?;
     let grid = &meta.grid;
     let (n_d, n_u) = (grid.diameter_count(), grid.length_samples);
-    let wanted = wanted();
+    let wanted = wanted_in(&meta);
     let at = |c: Column| wanted.iter().position(|&x| x == c).unwrap_or(0);
     let mut slots: Slots = vec![vec![None; n_d]; axis.len()];
     for f in &files {
@@ -208,7 +219,7 @@ pub struct AxisTable {
 impl AxisTable {
     /// Where `column` sits in a row of `values`.
     pub fn column_index(column: Column) -> Option<usize> {
-        wanted().iter().position(|&c| c == column)
+        all_wanted().iter().position(|&c| c == column)
     }
 }
 
