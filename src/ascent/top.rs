@@ -93,13 +93,37 @@ pub(super) fn top_by_root(
         }
         let mut points = vec![(0.0, 0.0)]; // u = 0: the balloon on the ground, no tether out
         let mut lower = None;
+        // (H, the anchor's vertical force) at each sample, for the dips below
+        let mut anchor = Vec::with_capacity(FOLD_SAMPLES);
         for k in 1..FOLD_SAMPLES {
             let u = k as f64 / FOLD_SAMPLES as f64;
             let h = path_altitude(lo, top.altitude_m, u);
             match at(h)? {
-                (_, March::Grounded(s)) => points.push((u, s.continuous_length_m)),
+                (_, March::Grounded(s)) => {
+                    points.push((u, s.continuous_length_m));
+                    anchor.push((h, s.vertical_force_ground_n));
+                }
                 _ => {
                     lower = Some(h);
+                    break;
+                }
+            }
+        }
+        // In a wind that turns, drag can lift the tether and the anchor's vertical force need
+        // not fall with H: it can dip to zero between two samples and recover (a gap of
+        // altitudes with no equilibrium, the first touchdown below the root found). Where the
+        // sampled force has a dip, minimise φ between the dip's neighbours; a negative
+        // minimum is a lower root.
+        if lower.is_none() && model.tether_wind.turns() {
+            for w in anchor.windows(3) {
+                let ((a, fa), (_, fm), (b, fb)) = (w[0], w[1], w[2]);
+                if !(fm < fa && fm < fb) {
+                    continue;
+                }
+                let m = crate::numerics::minimise::brent(phi, a, b, 1e-4 * (b - a), 60)
+                    .map_err(|e| e.into_error("a gap below the maximum altitude"))?;
+                if m.value < 0.0 {
+                    lower = Some(m.x);
                     break;
                 }
             }
