@@ -282,13 +282,27 @@ impl WindTable {
     /// component linear in height as [`Self::speed_on_piece_m_per_s`] [m/s]; for a profile
     /// that does not turn, (speed, 0) (its direction is the wind's [`Heading`]).
     pub(crate) fn velocity_on_piece_m_per_s(&self, piece: usize, height_m: f64) -> [f64; 2] {
-        match &self.components {
-            Some(c) => [
-                self.on_piece(&c.east_m_per_s, piece, height_m),
-                self.on_piece(&c.north_m_per_s, piece, height_m),
-            ],
-            None => [self.on_piece(&self.speeds_m_per_s, piece, height_m), 0.0],
+        let Some(c) = &self.components else {
+            return [self.on_piece(&self.speeds_m_per_s, piece, height_m), 0.0];
+        };
+        let (h, e, n) = (&self.heights_m, &c.east_m_per_s, &c.north_m_per_s);
+        let last = h.len().saturating_sub(1);
+        if h.is_empty() {
+            return [0.0, 0.0];
         }
+        if piece == 0 {
+            return [e[0], n[0]];
+        }
+        if piece > last {
+            return [e[last], n[last]];
+        }
+        // both components on one weight (the march evaluates this at every step stage)
+        let k = piece;
+        let w = (height_m - h[k - 1]) / (h[k] - h[k - 1]);
+        [
+            e[k - 1] + w * (e[k] - e[k - 1]),
+            n[k - 1] + w * (n[k] - n[k - 1]),
+        ]
     }
 
     /// The heights of the profile's points [m above ground], where its slope changes.

@@ -54,7 +54,8 @@ fn norm3(a: f64, b: f64, c: f64) -> f64 {
 /// t = −f/|f|): w_n = w − (w·t) t, and its length [m/s].
 #[inline]
 fn normal_wind(u: f64, v: f64, f: [f64; 3], tension_n: f64) -> ([f64; 3], f64) {
-    let t = [-f[0] / tension_n, -f[1] / tension_n, -f[2] / tension_n];
+    let inv = -1.0 / tension_n;
+    let t = [f[0] * inv, f[1] * inv, f[2] * inv];
     let along = u * t[0] + v * t[1];
     let wn = [u - along * t[0], v - along * t[1], -along * t[2]];
     (wn, norm3(wn[0], wn[1], wn[2]))
@@ -207,10 +208,11 @@ pub(crate) fn march_continuous(
             let (wn, vn) = normal(p.wind, y, t);
             if vn > 0.0 {
                 let q =
-                    model.tether_drag_of_normal_speed_n(Some(p.drag), y[5], vn, dd, stretch, air);
-                fe += q * wn[0] / vn;
-                fn_ += q * wn[1] / vn;
-                fz += q * wn[2] / vn;
+                    model.tether_drag_of_normal_speed_n(Some(p.drag), y[5], vn, dd, stretch, air)
+                        / vn;
+                fe += q * wn[0];
+                fn_ += q * wn[1];
+                fz += q * wn[2];
             }
         }
         let k = -stretch / t;
