@@ -76,6 +76,9 @@ def test_every_design_keyword_is_accepted_and_applied(cli, tmp_path):
                 "tether_diameter_m": base["tether"]["diameter_m"],
                 "tether_density_kg_per_m3": base["tether"]["density_kg_per_m3"],
                 "wind_speed_m_per_s": base["wind"]["reference_speed_m_per_s"],
+                # left out of the parameters at their defaults (outputs stay as they were)
+                "wind_direction_deg": base["wind"].get("direction_deg", 270.0),
+                "veer_deg_per_km": base["wind"].get("veer_deg_per_km", 0.0),
             }.get(keyword, flat.get(keyword))
             assert isinstance(default, float), keyword
             value = default * 1.25 if default else 120.0
@@ -90,7 +93,7 @@ def test_every_design_keyword_is_accepted_and_applied(cli, tmp_path):
         assert {s: {k: v for k, v in t.items() if v is not None} for s, t in py.items()} == want, keyword
         assert py != base, f"{keyword} changed nothing"
         checked += 1
-    assert checked == len(aerostat._native.design_keywords()) == 22
+    assert checked == len(aerostat._native.design_keywords()) == 24
 
 
 def test_the_module_example_runs():
