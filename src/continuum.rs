@@ -125,45 +125,15 @@ fn march_planar(
     };
     // No tether can be longer than the one whose weight equals the net lift.
     let s_max = 1.0001 * f.net_lift_n / w + 1.0;
-    // Terminal events, then the switching functions of the regime, positive inside it: the
-    // height within the wind piece's levels, the Reynolds number within the drag piece's.
-    let inside = |x: f64, (lo, hi): (f64, f64)| -> [f64; 2] {
-        [
-            if lo.is_finite() { x - lo } else { 1.0 },
-            if hi.is_finite() { hi - x } else { 1.0 },
-        ]
-    };
-    let drag_switches = model.options.tether_drag;
     let events = |_s: f64, y: &[f64; 4], g: &mut Vec<f64>| {
         g.clear();
         g.push(y[3]); // ground reached
         g.push(y[1]); // vertical force gone
         let p = pieces.get();
-        g.extend(inside(y[3], model.tether_wind.piece_bounds_m(p.wind)));
-        if drag_switches {
-            g.extend(inside(reynolds(p.wind, y), cylinder_piece_bounds(p.drag)));
-        }
+        push_switches(model, p, y[3], || reynolds(p.wind, y), g);
     };
-    let switch = |k: usize| {
-        let mut p = pieces.get();
-        match k {
-            2 => p.wind = p.wind.saturating_sub(1),
-            3 => p.wind += 1,
-            4 => p.drag = p.drag.saturating_sub(1),
-            _ => p.drag += 1,
-        }
-        pieces.set(p);
-    };
-    let opts = ode::Options {
-        rtol: model.config.numerics.ode_relative_tolerance,
-        atol: model.config.numerics.ode_relative_tolerance * 1e-2,
-        first_step: top.clamp(1e-6, 10.0),
-        max_step: f64::INFINITY,
-        max_steps: 200_000,
-        event_tol: 1e-9,
-        terminal_events: 2,
-        vectors: &[],
-    };
+    let switch = |k: usize| pieces.set(switched(pieces.get(), k));
+    let opts = march_options(model, top, &[]);
     let mut nodes: Vec<Node> = Vec::new();
     let mut deformed = 0.0;
     let mut tmax = f.tension_n;
@@ -280,6 +250,59 @@ fn march_planar(
         nodes,
         other_equilibria: false,
     }))
+}
+
+/// The switching functions of regime `p` after a march's two terminal events, positive inside
+/// it: the height `height_m` within the wind piece's levels, and (with tether drag) the
+/// Reynolds number, `reynolds()`, within the drag piece's (Eq 21).
+pub(crate) fn push_switches(
+    model: &Model,
+    p: FlowPieces,
+    height_m: f64,
+    reynolds: impl FnOnce() -> f64,
+    g: &mut Vec<f64>,
+) {
+    let inside = |x: f64, (lo, hi): (f64, f64)| -> [f64; 2] {
+        [
+            if lo.is_finite() { x - lo } else { 1.0 },
+            if hi.is_finite() { hi - x } else { 1.0 },
+        ]
+    };
+    g.extend(inside(height_m, model.tether_wind.piece_bounds_m(p.wind)));
+    if model.options.tether_drag {
+        g.extend(inside(reynolds(), cylinder_piece_bounds(p.drag)));
+    }
+}
+
+/// The regime after event `k` (one of [`push_switches`]' functions, after the two terminal
+/// events) reached zero: the neighbouring wind or drag piece.
+pub(crate) fn switched(mut p: FlowPieces, k: usize) -> FlowPieces {
+    match k {
+        2 => p.wind = p.wind.saturating_sub(1),
+        3 => p.wind += 1,
+        4 => p.drag = p.drag.saturating_sub(1),
+        _ => p.drag += 1,
+    }
+    p
+}
+
+/// The integrator's options for a march from the attachment point at height `top`, the
+/// state's `vectors` measured by their lengths ([`ode::Options::vectors`]).
+pub(crate) fn march_options(
+    model: &Model,
+    top: f64,
+    vectors: &'static [(usize, usize)],
+) -> ode::Options {
+    ode::Options {
+        rtol: model.config.numerics.ode_relative_tolerance,
+        atol: model.config.numerics.ode_relative_tolerance * 1e-2,
+        first_step: top.clamp(1e-6, 10.0),
+        max_step: f64::INFINITY,
+        max_steps: 200_000,
+        event_tol: 1e-9,
+        terminal_events: 2,
+        vectors,
+    }
 }
 
 #[cfg(test)]

@@ -130,17 +130,15 @@ impl Model {
         stretched_length_m: f64,
         balloon_air: (f64, f64),
     ) -> f64 {
-        if !self.options.tether_drag {
-            return 0.0;
-        }
-        let (rho, mu, vn) = self.normal_flow(None, height_m, normal_fraction, balloon_air);
-        crate::drag::cylinder_normal_drag_n_per_m(
-            rho,
+        let vn = self.tether_wind.speed_m_per_s(height_m) * normal_fraction;
+        self.tether_drag_of_normal_speed_n(
+            None,
+            height_m,
             vn,
             deformed_diameter_m,
-            mu,
-            self.options.cylinder_exponent,
-        ) * stretched_length_m
+            stretched_length_m,
+            balloon_air,
+        )
     }
 
     /// The Reynolds number of the wind's normal component on the tether (Eq 22) at
@@ -154,27 +152,11 @@ impl Model {
         deformed_diameter_m: f64,
         balloon_air: (f64, f64),
     ) -> f64 {
-        let (rho, mu, vn) =
-            self.normal_flow(Some(wind_piece), height_m, normal_fraction, balloon_air);
-        crate::drag::reynolds(rho, vn, deformed_diameter_m, mu)
-    }
-
-    /// The air (density, viscosity) along the tether at `height_m` and the wind's normal
-    /// component there, on piece `wind_piece` of a measured profile or wherever the height
-    /// falls.
-    fn normal_flow(
-        &self,
-        wind_piece: Option<usize>,
-        height_m: f64,
-        normal_fraction: f64,
-        balloon_air: (f64, f64),
-    ) -> (f64, f64, f64) {
-        let (rho, mu) = self.tether_air(balloon_air, height_m);
-        let v = match wind_piece {
-            Some(p) => self.tether_wind.speed_on_piece_m_per_s(p, height_m),
-            None => self.tether_wind.speed_m_per_s(height_m),
-        };
-        (rho, mu, v * normal_fraction)
+        let vn = self
+            .tether_wind
+            .speed_on_piece_m_per_s(wind_piece, height_m)
+            * normal_fraction;
+        self.tether_reynolds_of_normal_speed(height_m, vn, deformed_diameter_m, balloon_air)
     }
 
     /// [`Self::tether_normal_drag_n`] with the wind and the cylinder curve each kept to one
@@ -189,19 +171,18 @@ impl Model {
         stretched_length_m: f64,
         balloon_air: (f64, f64),
     ) -> f64 {
-        if !self.options.tether_drag {
-            return 0.0;
-        }
-        let (rho, mu, vn) =
-            self.normal_flow(Some(pieces.wind), height_m, normal_fraction, balloon_air);
-        crate::drag::cylinder_normal_drag_on_piece_n_per_m(
-            pieces.drag,
-            rho,
+        let vn = self
+            .tether_wind
+            .speed_on_piece_m_per_s(pieces.wind, height_m)
+            * normal_fraction;
+        self.tether_drag_of_normal_speed_n(
+            Some(pieces.drag),
+            height_m,
             vn,
             deformed_diameter_m,
-            mu,
-            self.options.cylinder_exponent,
-        ) * stretched_length_m
+            stretched_length_m,
+            balloon_air,
+        )
     }
 
     /// Normal drag on a piece of tether whose wind has normal component `normal_speed_m_per_s`

@@ -32,7 +32,8 @@
 use std::cell::Cell;
 
 use crate::config::StopRule;
-use crate::drag::{cylinder_piece, cylinder_piece_bounds};
+use crate::continuum::{march_options, push_switches, switched};
+use crate::drag::cylinder_piece;
 use crate::error::Result;
 use crate::model::{FlowPieces, Model};
 use crate::numerics::ode::{self, Termination};
@@ -221,42 +222,15 @@ pub(crate) fn march_continuous(
     // The planar bound (the tether whose weight is the net lift) does not hold here: where the
     // wind blows along the tether towards the anchor, its normal drag lifts the tether.
     let s_max = 10.0 * (f.net_lift_n / w + 1.0);
-    let inside = |x: f64, (lo, hi): (f64, f64)| -> [f64; 2] {
-        [
-            if lo.is_finite() { x - lo } else { 1.0 },
-            if hi.is_finite() { hi - x } else { 1.0 },
-        ]
-    };
     let events = |_s: f64, y: &[f64; 6], g: &mut Vec<f64>| {
         g.clear();
         g.push(y[5]); // ground reached
         g.push(y[2]); // vertical force gone
         let p = pieces.get();
-        g.extend(inside(y[5], wind.piece_bounds_m(p.wind)));
-        if drag_on {
-            g.extend(inside(reynolds(p.wind, y), cylinder_piece_bounds(p.drag)));
-        }
+        push_switches(model, p, y[5], || reynolds(p.wind, y), g);
     };
-    let switch = |k: usize| {
-        let mut p = pieces.get();
-        match k {
-            2 => p.wind = p.wind.saturating_sub(1),
-            3 => p.wind += 1,
-            4 => p.drag = p.drag.saturating_sub(1),
-            _ => p.drag += 1,
-        }
-        pieces.set(p);
-    };
-    let opts = ode::Options {
-        rtol: model.config.numerics.ode_relative_tolerance,
-        atol: model.config.numerics.ode_relative_tolerance * 1e-2,
-        first_step: top.clamp(1e-6, 10.0),
-        max_step: f64::INFINITY,
-        max_steps: 200_000,
-        event_tol: 1e-9,
-        terminal_events: 2,
-        vectors: VECTORS,
-    };
+    let switch = |k: usize| pieces.set(switched(pieces.get(), k));
+    let opts = march_options(model, top, VECTORS);
     let y0 = [f0[0], f0[1], f0[2], 0.0, 0.0, top];
     pieces.set(FlowPieces {
         drag: cylinder_piece(reynolds(pieces.get().wind, &y0)),
