@@ -171,3 +171,26 @@ def test_a_wind_profile_data_frame_is_the_same_as_its_file(tmp_path):
         assert by_frame.summary["wind_profile"]["speeds_m_per_s"] == rows["speed_m_per_s"]
     with pytest.raises(ValueError, match="no column height_m"):
         aerostat.ascent(wind_profile=pd.DataFrame({"h": [0.0, 1.0], "speed_m_per_s": [1.0, 2.0]}))
+
+
+def test_a_turning_wind_in_three_dimensions(cli_json, tmp_path):
+    """A data frame with directions that swing round: the tether in 3-D, the same as the CLI's
+    for the same levels, and the balloon placed east and north of the anchor."""
+    frame = pd.DataFrame(
+        {
+            "height_m": [0.0, 200.0, 570.0, 870.0, 1200.0, 2400.0],
+            "speed_m_per_s": [1.0, 6.0, 4.6, 4.6, 4.6, 6.0],
+            "direction_deg": [55.0, 137.0, 230.0, 350.0, 80.0, 240.0],
+        }
+    )
+    wind = tmp_path / "turning.csv"
+    frame.to_csv(wind, index=False)
+    r = aerostat.profile(1000, wind_profile=frame)
+    cli = cli_json("profile", "--length-m", "1000", "--wind-profile", str(wind))
+    for key in ("altitude_m", "drift_m", "east_m", "north_m", "bearing_deg", "tension_top_n"):
+        assert r.summary[key] == cli["summary"][key], key
+    s = r.summary
+    assert s["drift_m"] == pytest.approx(np.hypot(s["east_m"], s["north_m"]), rel=1e-12)
+    assert r.nodes["east_m"][-1] == pytest.approx(0.0, abs=1e-9)
+    veer = aerostat.ascent(veer_deg_per_km=60.0)
+    assert veer.path["north_m"][-1] < -10.0  # veering from the west: south of east
