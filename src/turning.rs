@@ -40,10 +40,13 @@ use crate::numerics::ode::{self, Termination};
 use crate::tether::{Infeasible, March, Method, Node, TetherSolution};
 use crate::Error;
 
-/// The state's vectors for the integrator's error (the force; the horizontal offset), so
-/// that the error control does not depend on the frame: rotating the wind rotates the
-/// solution, and a component crossing zero is not held to the absolute tolerance.
-const VECTORS: &[(usize, usize)] = &[(0, 3), (3, 5)];
+/// The state's vectors for the integrator's error: the force, and the position (the offset
+/// east and north with the height), each measured against its length, so that the error
+/// control does not depend on the frame (rotating the wind rotates the solution) and a
+/// component crossing zero is not held to the absolute tolerance. (The position as one
+/// vector, rather than its horizontal part alone, took a march on the OUN sounding from 198 to
+/// 155 evaluations; the planar reduction stays within 4e-9 at the default tolerance.)
+const VECTORS: &[(usize, usize)] = &[(0, 3), (3, 6)];
 
 /// |(a, b, c)|.
 #[inline]
