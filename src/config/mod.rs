@@ -16,8 +16,10 @@ use std::path::Path;
 use crate::error::{non_negative, within, within_open, Error, Result};
 use crate::units;
 
+pub mod igra;
 mod model;
 mod overrides;
+pub mod profiles;
 pub mod sounding;
 mod wind;
 

@@ -36,16 +36,20 @@ pub enum WindFormat {
     Wyoming,
     /// SPC / SHARPpy `%TITLE%` … `%RAW%` LEVEL, HGHT, TEMP, DWPT, WDIR, WSPD … `%END%`.
     Spc,
+    /// NOAA IGRA 2 station file ([`super::igra`]); as one profile, a file of one sounding.
+    Igra,
 }
 
 impl WindFormat {
     /// Every format, by name, for messages and the command line.
-    pub const NAMES: [&'static str; 3] = ["csv", "wyoming", "spc"];
+    pub const NAMES: [&'static str; 4] = ["csv", "wyoming", "spc", "igra"];
 
     /// The format a file's text is in: SPC if it has a `%RAW%` line, Wyoming if it has the
     /// TEXT:LIST header (a line naming PRES, HGHT and SKNT), CSV otherwise.
     pub fn detect(text: &str) -> WindFormat {
-        if text.lines().any(|l| l.trim() == "%RAW%") {
+        if super::igra::looks_like(text) {
+            WindFormat::Igra
+        } else if text.lines().any(|l| l.trim() == "%RAW%") {
             WindFormat::Spc
         } else if text.lines().any(is_wyoming_header) {
             WindFormat::Wyoming
@@ -61,6 +65,7 @@ impl std::fmt::Display for WindFormat {
             WindFormat::Csv => "csv",
             WindFormat::Wyoming => "wyoming",
             WindFormat::Spc => "spc",
+            WindFormat::Igra => "igra",
         })
     }
 }
@@ -73,6 +78,7 @@ impl std::str::FromStr for WindFormat {
             "csv" => Ok(WindFormat::Csv),
             "wyoming" => Ok(WindFormat::Wyoming),
             "spc" => Ok(WindFormat::Spc),
+            "igra" => Ok(WindFormat::Igra),
             _ => Err(Error::config(format!(
                 "wind_format \"{s}\" is not one of {}",
                 WindFormat::NAMES.join(", ")
@@ -160,15 +166,33 @@ pub fn parse(text: &str, format: Option<WindFormat>, name: &str) -> Result<Sound
         WindFormat::Csv => parse_csv(text, &bad)?,
         WindFormat::Wyoming => levels_above_ground(wyoming(text, &bad)?, &bad)?,
         WindFormat::Spc => levels_above_ground(spc(text, &bad)?, &bad)?,
+        WindFormat::Igra => return one_igra_sounding(text, &bad),
     };
     sounding.source.format = format;
     sounding.source.checksum_fnv1a64 = checksum;
     Ok(sounding)
 }
 
+/// The one sounding of an IGRA 2 file given as a single profile.
+fn one_igra_sounding(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Sounding> {
+    let mut reader = super::igra::IgraReader::new(text.as_bytes(), "");
+    let first = reader
+        .next_kept(&|_| true)
+        .ok_or_else(|| bad("no IGRA 2 sounding".into()))??;
+    let s = first.profile.map_err(bad)?;
+    let soundings = text.lines().filter(|l| super::igra::is_header(l)).count();
+    if soundings > 1 {
+        return Err(bad(format!(
+            "an IGRA 2 file of {soundings} soundings: --profiles reads them all; a single \
+             wind profile is a file of one"
+        )));
+    }
+    Ok(s)
+}
+
 impl Sounding {
     /// No levels yet, and a source that [`parse`] completes.
-    fn empty() -> Self {
+    pub(super) fn empty() -> Self {
         Sounding {
             heights_m: Vec::new(),
             speeds_m_per_s: Vec::new(),
@@ -235,20 +259,23 @@ fn parse_csv(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Sounding> {
     Ok(s)
 }
 
-/// One level of a sounding as the file gives it: height above sea level, speed in knots,
-/// direction; None where a value is missing.
-struct Level {
-    height_msl_m: Option<f64>,
-    speed_kt: Option<f64>,
-    direction_deg: Option<f64>,
+/// One level of a sounding as the file gives it: height above sea level, speed (converted
+/// to m/s from the file's unit), direction; None where a value is missing.
+pub(super) struct Level {
+    pub(super) height_msl_m: Option<f64>,
+    pub(super) speed_m_per_s: Option<f64>,
+    pub(super) direction_deg: Option<f64>,
 }
 
 /// A sounding's levels and what the file says of itself.
-struct Raw {
-    levels: Vec<Level>,
-    station: Option<String>,
-    time: Option<String>,
-    station_elevation_m: Option<f64>,
+pub(super) struct Raw {
+    pub(super) levels: Vec<Level>,
+    pub(super) station: Option<String>,
+    pub(super) time: Option<String>,
+    pub(super) station_elevation_m: Option<f64>,
+    /// The surface level's height when the file marks one (IGRA 2's LVLTYP2 = 1), else the
+    /// first level with a wind is the surface.
+    pub(super) surface_msl_m: Option<f64>,
 }
 
 /// A number, or None for a blank or missing value (−9999 and below, or not a number).
@@ -304,7 +331,7 @@ fn wyoming(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Raw> {
         }
         levels.push(Level {
             height_msl_m: cut(line, hg),
-            speed_kt: cut(line, sk),
+            speed_m_per_s: cut(line, sk).map(|v| v * M_PER_S_PER_KNOT),
             direction_deg: cut(line, dr),
         });
     }
@@ -324,6 +351,7 @@ fn wyoming(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Raw> {
         station,
         time: info("Observation time"),
         station_elevation_m: info("Station elevation").and_then(|v| value(&v)),
+        surface_msl_m: None,
     })
 }
 
@@ -370,7 +398,7 @@ fn spc(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Raw> {
         levels.push(Level {
             height_msl_m: value(cells[1]),
             direction_deg: value(cells[4]),
-            speed_kt: value(cells[5]),
+            speed_m_per_s: value(cells[5]).map(|v| v * M_PER_S_PER_KNOT),
         });
     }
     Ok(Raw {
@@ -378,16 +406,18 @@ fn spc(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Raw> {
         station,
         time,
         station_elevation_m: None,
+        surface_msl_m: None,
     })
 }
 
 /// A sounding's levels as a profile above ground (the module's conventions).
-fn levels_above_ground(raw: Raw, bad: &dyn Fn(String) -> Error) -> Result<Sounding> {
+pub(super) fn levels_above_ground(raw: Raw, bad: &dyn Fn(String) -> Error) -> Result<Sounding> {
     let mut s = Sounding::empty();
-    let mut surface: Option<f64> = None;
+    let mut surface: Option<f64> = raw.surface_msl_m;
     let mut skipped = 0;
     for level in &raw.levels {
-        let (Some(h), Some(v), Some(d)) = (level.height_msl_m, level.speed_kt, level.direction_deg)
+        let (Some(h), Some(v), Some(d)) =
+            (level.height_msl_m, level.speed_m_per_s, level.direction_deg)
         else {
             skipped += 1;
             continue;
@@ -398,13 +428,16 @@ fn levels_above_ground(raw: Raw, bad: &dyn Fn(String) -> Error) -> Result<Soundi
         }
         let ground = *surface.get_or_insert(h);
         let above = h - ground;
-        if v < 0.0 || !(0.0..=360.0).contains(&d) || s.heights_m.last().is_some_and(|&p| above <= p)
+        if v < 0.0
+            || above < 0.0
+            || !(0.0..=360.0).contains(&d)
+            || s.heights_m.last().is_some_and(|&p| above <= p)
         {
             skipped += 1;
             continue;
         }
         s.heights_m.push(above);
-        s.speeds_m_per_s.push(v * M_PER_S_PER_KNOT);
+        s.speeds_m_per_s.push(v);
         s.directions_deg.push(d);
     }
     if s.heights_m.len() < 2 {
