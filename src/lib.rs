@@ -69,6 +69,7 @@ pub mod ascent;
 pub mod atmosphere;
 pub mod balloon;
 pub mod cancel;
+pub mod climate;
 pub mod config;
 pub mod continuum;
 pub mod design;

@@ -15,7 +15,7 @@ const LAYERS: [(&str, &[&str]); 11] = [
     ("one design", &["design", "ascent", "verify"]),
     ("many designs", &["sweep", "envelope"]),
     ("files", &["store", "output", "explore"]),
-    ("inverse design", &["query", "robust"]),
+    ("inverse design", &["query", "robust", "climate"]),
     ("requests", &["request"]),
     ("front ends", &["cli", "main", "lib"]),
 ];

@@ -60,6 +60,22 @@ impl InWind {
         })
     }
 
+    /// The balloon of `config` in its wind as given (a measured profile unscaled; its
+    /// `wind_speed_m_per_s` the speed at the reference height): a site's measured profile,
+    /// where a calm at the reference height must not stop the rest of the profile.
+    ///
+    /// # Errors
+    /// As [`InWind::new`].
+    pub fn as_given(config: &Config) -> Result<Self> {
+        let model = Model::new(config)?;
+        let reach = reach(&model, Method::Continuous, None)?;
+        Ok(Self {
+            wind_speed_m_per_s: config.wind.speed_at_reference_m_per_s(),
+            model,
+            reach,
+        })
+    }
+
     /// The state on `length_m` of tether: free up to L_max, grounded beyond
     /// ([`grounded_at`]); `node_spacing_m` > 0 records the tether's nodes.
     ///

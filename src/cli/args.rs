@@ -58,6 +58,11 @@ pub enum Command {
     ///
     /// Example: aerostat design-batch queries/robust.csv -o robust-results.csv
     DesignBatch(super::design::DesignBatchArgs),
+    /// A design (D, L) in every measured profile of a site: availability, percentiles, the
+    /// worst profiles, what each requirement loses; one row per profile.
+    ///
+    /// Example: aerostat climate --d-m 8 --l-m 3000 --profiles USM00072357-data.txt --min-altitude-m 2000 -o rows.csv
+    Climate(super::climate::ClimateArgs),
     /// SQL over the design database (table `design`) and result files (needs the `polars`
     /// feature: cargo install --path . --features polars).
     ///

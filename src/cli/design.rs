@@ -22,9 +22,9 @@ pub enum ObjectiveArg {
     Length,
 }
 
-/// The requirements of a robust design.
+/// The requirements of a design, as `climate` checks them and `design` meets them.
 #[derive(Debug, Args, Clone)]
-pub struct RequirementArgs {
+pub struct ConstraintArgs {
     /// Lowest allowed altitude [m above ground], at every wind.
     #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub min_altitude_m: Option<f64>,
@@ -54,9 +54,18 @@ pub struct RequirementArgs {
     /// The limits.
     #[command(flatten)]
     pub limits: LimitArgs,
-    /// Accept a design whose tether grounds (L > L_max) at some wind of the range.
+    /// Accept a design whose tether grounds (L > L_max) at some wind of the range (or in
+    /// some profile).
     #[arg(long)]
     pub allow_grounded: bool,
+}
+
+/// The requirements of a robust design and what it minimises.
+#[derive(Debug, Args, Clone)]
+pub struct RequirementArgs {
+    /// The requirements.
+    #[command(flatten)]
+    pub constraints: ConstraintArgs,
     /// What to minimise.
     #[arg(long, value_enum, default_value = "diameter")]
     pub objective: ObjectiveArg,
@@ -212,6 +221,20 @@ fn evict(dir: &Path, entries: usize, keep: &Path) {
 impl RequirementArgs {
     /// The library's requirements over [a, b].
     pub fn resolve(&self, a: f64, b: f64) -> Requirements {
+        self.constraints.resolve(
+            a,
+            b,
+            match self.objective {
+                ObjectiveArg::Diameter => Objective::Diameter,
+                ObjectiveArg::Length => Objective::Length,
+            },
+        )
+    }
+}
+
+impl ConstraintArgs {
+    /// The library's requirements over [a, b], minimising `objective`.
+    pub fn resolve(&self, a: f64, b: f64, objective: Objective) -> Requirements {
         Requirements {
             wind_min_m_per_s: a,
             wind_max_m_per_s: b,
@@ -227,10 +250,7 @@ impl RequirementArgs {
                 max_north_m: self.max_north_m,
             },
             allow_grounded: self.allow_grounded,
-            objective: match self.objective {
-                ObjectiveArg::Diameter => Objective::Diameter,
-                ObjectiveArg::Length => Objective::Length,
-            },
+            objective,
         }
     }
 }

@@ -6,6 +6,7 @@ mod args;
 mod ascent;
 mod batch;
 mod build;
+mod climate;
 mod database;
 mod design;
 mod envelope;
@@ -56,6 +57,7 @@ pub fn run() -> Result<u8> {
         Command::Envelope(e) => envelope::run(e),
         Command::Design(d) => design::run(d),
         Command::DesignBatch(d) => design::batch(d),
+        Command::Climate(c) => climate::run(c),
         Command::Sql(s) => sql::run(s),
         Command::Serve(s) => serve::run(s),
         Command::Plot(p) => {

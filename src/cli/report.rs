@@ -497,3 +497,151 @@ impl Display for DesignReport<'_> {
         Ok(())
     }
 }
+
+/// `aerostat climate`'s report: the design, the availability and what loses it.
+pub struct ClimateReport<'a> {
+    /// The design and the set.
+    pub design: &'a aerostat::request::ClimateDesign,
+    /// The summary.
+    pub summary: &'a aerostat::climate::Summary,
+}
+
+impl Display for ClimateReport<'_> {
+    fn fmt(&self, out: &mut Formatter<'_>) -> fmt::Result {
+        let (d, s) = (self.design, self.summary);
+        writeln!(
+            out,
+            "aerostat climate: D = {} m, L = {} m over {} profiles of {}{}",
+            d.diameter_m,
+            d.tether_length_m,
+            s.profiles,
+            d.profiles,
+            if d.shard.is_empty() {
+                String::new()
+            } else {
+                format!(" (shard {})", d.shard)
+            }
+        )?;
+        writeln!(
+            out,
+            "  used {} (weight {}), skipped {}, solver failures {}, grounded {}, above their \
+             profile {}",
+            s.profiles - s.skipped,
+            s.weight_total,
+            s.skipped,
+            s.unsolved,
+            s.grounded,
+            s.above_profile
+        )?;
+        match s.availability {
+            Some(a) => writeln!(
+                out,
+                "  availability {:.2} % (every requirement met)",
+                100.0 * a
+            )?,
+            None => writeln!(out, "  availability: no usable profile")?,
+        }
+        for (name, p) in [
+            ("altitude_m", s.altitude_m),
+            ("drift_m", s.drift_m),
+            ("tension_top_n", s.tension_top_n),
+        ] {
+            if let Some(p) = p {
+                writeln!(
+                    out,
+                    "  {name:<14} p5 {:>10.1}  p50 {:>10.1}  p95 {:>10.1}",
+                    p.p5, p.p50, p.p95
+                )?;
+            }
+        }
+        for w in &s.worst {
+            writeln!(
+                out,
+                "  {:<22} {:>14.6}  in {}{}",
+                w.quantity,
+                w.value,
+                w.profile_id,
+                w.time.as_ref().map_or(String::new(), |t| format!(" ({t})"))
+            )?;
+        }
+        for l in &s.lost_to {
+            writeln!(
+                out,
+                "  lost to {:<16} {:>7.2} % ({} profiles)",
+                l.requirement,
+                100.0 * l.share,
+                l.profiles
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// `aerostat design --profiles … --availability A`'s report.
+pub struct AvailabilityReport<'a>(pub &'a aerostat::request::AvailabilityDoc);
+
+impl Display for AvailabilityReport<'_> {
+    fn fmt(&self, out: &mut Formatter<'_>) -> fmt::Result {
+        let d = self.0;
+        let feasible = d.status == aerostat::robust::search::Feasibility::Feasible;
+        writeln!(
+            out,
+            "aerostat design: {} {:.2} % of {} profiles{}",
+            if feasible {
+                "availability at least"
+            } else {
+                "NO design reaches the availability; the best found flies in"
+            },
+            100.0
+                * if feasible {
+                    d.availability_target
+                } else {
+                    d.availability
+                },
+            d.summary.profiles,
+            if d.skipped_profiles.is_empty() {
+                String::new()
+            } else {
+                format!(" ({} skipped as unusable)", d.skipped_profiles.len())
+            }
+        )?;
+        writeln!(
+            out,
+            "  D = {:.4} m, L = {:.2} m: availability {:.2} % (counted on the design's climate)",
+            d.design.diameter_m,
+            d.design.tether_length_m,
+            100.0 * d.availability
+        )?;
+        if let Some(b) = &d.binding {
+            writeln!(out, "  binding: {b}")?;
+        }
+        for l in &d.summary.lost_to {
+            writeln!(
+                out,
+                "  lost to {:<16} {:>7.2} % ({} profiles)",
+                l.requirement,
+                100.0 * l.share,
+                l.profiles
+            )?;
+        }
+        if !d.lost_profiles.is_empty() {
+            let shown: Vec<&str> = d
+                .lost_profiles
+                .iter()
+                .take(10)
+                .map(String::as_str)
+                .collect();
+            writeln!(
+                out,
+                "  profiles lost: {}{}",
+                shown.join(", "),
+                if d.lost_profiles.len() > 10 {
+                    format!(", … ({} in all; --json lists them)", d.lost_profiles.len())
+                } else {
+                    String::new()
+                }
+            )?;
+        }
+        Ok(())
+    }
+}

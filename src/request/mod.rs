@@ -19,12 +19,16 @@
 //! | [`Batch`] | `batch` | [`crate::query::batch::BatchRow`]s |
 //! | [`Design`] | `design`, `plot design` | [`crate::robust::DesignDoc`] |
 //! | [`DesignBatch`] | `design-batch` | [`DesignBatchRow`]s |
+//! | [`Climate`] | `climate` | [`ClimateDoc`] (rows to a sink, and the summary) |
+//! | [`Availability`] | `design --profiles … --availability A` | [`AvailabilityDoc`] |
 
+mod climate;
 mod database;
 mod robust;
 mod single;
 
 pub use crate::error::Names;
+pub use climate::{Availability, AvailabilityDoc, Climate, ClimateDesign, ClimateDoc};
 pub use database::{Batch, Build, GridSpec, Query};
 pub use robust::{Design, DesignBatch, DesignBatchRow, DesignBatchStatus};
 pub use single::{Answered, Ascent, Envelope, EnvelopeAnswer, Profile, Verify};

@@ -1,0 +1,334 @@
+//! `aerostat climate`: one design (D, L) in every profile of a set — rows to a file as they
+//! are computed, the summary printed; `--shard I/N` for one part of the set, `--merge` to
+//! combine the parts.
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use aerostat::climate::{self, ClimateRow, Summary};
+use aerostat::config::profiles::{Filters, ProfileSet};
+use aerostat::request::{self, ClimateDesign, Names};
+use aerostat::robust::Objective;
+use aerostat::sweep::Shard;
+
+use super::design::ConstraintArgs;
+use super::flags::DesignArgs;
+use super::report;
+
+pub mod parquet;
+
+/// A set of measured profiles and the filters that select from it.
+#[derive(Debug, Args, Clone, Default)]
+pub struct ProfileSetArgs {
+    /// A site's measured profiles: a folder of sounding files (any format --wind-profile
+    /// reads), an IGRA 2 station file, or a long table (CSV or Parquet: profile_id, height_m,
+    /// speed_m_per_s[, direction_deg][, weight][, time]).
+    #[arg(long, value_name = "SOURCE")]
+    pub profiles: Option<PathBuf>,
+    /// Keep profiles from this day on (UTC).
+    #[arg(long, value_name = "YYYY-MM-DD", requires = "profiles")]
+    pub from: Option<String>,
+    /// Keep profiles up to this day (inclusive).
+    #[arg(long, value_name = "YYYY-MM-DD", requires = "profiles")]
+    pub to: Option<String>,
+    /// Keep profiles at these hours (UTC), e.g. 0,12.
+    #[arg(long, value_name = "H,H", requires = "profiles")]
+    pub hours: Option<String>,
+    /// Keep profiles in these months, e.g. 6-8 or 12,1,2.
+    #[arg(long, value_name = "M-M", requires = "profiles")]
+    pub months: Option<String>,
+}
+
+impl ProfileSetArgs {
+    /// The set, checked (None without --profiles).
+    pub fn set(&self) -> aerostat::Result<Option<ProfileSet>> {
+        let Some(path) = &self.profiles else {
+            return Ok(None);
+        };
+        let filters = Filters::parse(
+            self.from.as_deref(),
+            self.to.as_deref(),
+            self.hours.as_deref(),
+            self.months.as_deref(),
+            ["--from", "--to", "--hours", "--months"],
+        )?;
+        Ok(Some(ProfileSet::open(path, filters)?))
+    }
+}
+
+/// `aerostat climate`.
+#[derive(Debug, Args)]
+pub struct ClimateArgs {
+    /// Balloon diameter D [m].
+    #[arg(
+        long = "d-m",
+        value_name = "M",
+        allow_hyphen_values = true,
+        required_unless_present = "merge"
+    )]
+    pub d_m: Option<f64>,
+    /// Released tether length L [m].
+    #[arg(
+        long = "l-m",
+        value_name = "M",
+        allow_hyphen_values = true,
+        required_unless_present = "merge"
+    )]
+    pub l_m: Option<f64>,
+    /// The profiles.
+    #[command(flatten)]
+    pub profiles: ProfileSetArgs,
+    /// The requirements each profile is checked against.
+    #[command(flatten)]
+    pub requirements: ConstraintArgs,
+    /// Print {"design", "summary", "rows"} as JSON (rows left out when -o writes them).
+    #[arg(long)]
+    pub json: bool,
+    /// Write the rows (.csv, .parquet or .json by extension), one per profile.
+    #[arg(long, short = 'o', value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Evaluate one part of the set: I/N (blocks of profiles, round robin); needs
+    /// -o PART.parquet, combined by --merge.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Combine Parquet parts (files, or folders of them) written with --shard: their rows in
+    /// the source's order and the summary of them all.
+    #[arg(long, value_name = "PART", num_args = 1.., conflicts_with_all = ["d_m", "l_m", "profiles", "shard"])]
+    pub merge: Vec<PathBuf>,
+    /// The design parameters (all but the diameter, which is --d-m).
+    #[command(flatten)]
+    pub design: DesignArgs,
+}
+
+/// What the JSON prints.
+#[derive(serde::Serialize)]
+struct Doc<'a> {
+    design: &'a ClimateDesign,
+    summary: &'a Summary,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rows: Option<&'a [ClimateRow]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rows_file: Option<String>,
+}
+
+impl TryFrom<&ClimateArgs> for request::Climate {
+    type Error = anyhow::Error;
+
+    fn try_from(a: &ClimateArgs) -> Result<Self> {
+        let Some(set) = a.profiles.set()? else {
+            bail!("aerostat climate needs --profiles SOURCE (or --merge PARTS)");
+        };
+        let shard = a.shard.as_deref().map(Shard::parse).transpose()?;
+        let requirements = a.requirements.resolve(0.0, 0.0, Objective::Diameter);
+        Ok(Self::new(
+            &a.design.overrides(),
+            a.d_m.unwrap_or(f64::NAN),
+            a.l_m.unwrap_or(f64::NAN),
+            set,
+            requirements,
+            shard,
+            Names::Flags,
+        )?)
+    }
+}
+
+/// The kinds of rows file.
+enum RowsFile {
+    Csv,
+    Parquet,
+    Json,
+}
+
+fn rows_file(path: &Path) -> Result<RowsFile> {
+    Ok(match path.extension().and_then(|e| e.to_str()) {
+        Some("csv") => RowsFile::Csv,
+        Some("parquet") => RowsFile::Parquet,
+        Some("json") => RowsFile::Json,
+        _ => bail!(
+            "-o {}: the extension must be .csv, .parquet or .json",
+            path.display()
+        ),
+    })
+}
+
+/// Stream the rows of `produce` to `path` (atomically) as they come.
+fn write_rows(
+    path: &Path,
+    meta: &ClimateDesign,
+    produce: &mut dyn FnMut(
+        &mut dyn FnMut(&[ClimateRow]) -> aerostat::Result<()>,
+    ) -> aerostat::Result<Summary>,
+) -> Result<Summary> {
+    let kind = rows_file(path)?;
+    let mut summary = None;
+    aerostat::output::write_atomically(path, |file| {
+        let fail = |e: aerostat::Error| e.to_string();
+        match kind {
+            RowsFile::Csv => {
+                let mut w = csv::Writer::from_writer(file);
+                summary = Some(
+                    produce(&mut |rows| {
+                        for r in rows {
+                            w.serialize(r)
+                                .map_err(|e| aerostat::Error::io_from(e.to_string(), e))?;
+                        }
+                        Ok(())
+                    })
+                    .map_err(fail)?,
+                );
+                w.flush().map_err(|e| e.to_string())
+            }
+            RowsFile::Parquet => {
+                let json = serde_json::to_string(meta).map_err(|e| e.to_string())?;
+                let mut w = parquet::ClimateParquet::new(file, &json).map_err(fail)?;
+                summary = Some(produce(&mut |rows| w.write(rows)).map_err(fail)?);
+                w.finish().map_err(fail)
+            }
+            RowsFile::Json => {
+                let mut all = Vec::new();
+                summary = Some(
+                    produce(&mut |rows| {
+                        all.extend_from_slice(rows);
+                        Ok(())
+                    })
+                    .map_err(fail)?,
+                );
+                serde_json::to_writer(file, &all).map_err(|e| e.to_string())
+            }
+        }
+    })?;
+    summary.context("no summary")
+}
+
+pub fn run(a: ClimateArgs) -> Result<u8> {
+    if !a.merge.is_empty() {
+        return merge(&a);
+    }
+    let request = request::Climate::try_from(&a)?;
+    if request.shard.is_some()
+        && !matches!(a.out.as_deref().map(rows_file), Some(Ok(RowsFile::Parquet)))
+    {
+        bail!("--shard writes a part: give -o PART.parquet (combined by aerostat climate --merge)");
+    }
+    let design = request.design();
+    let (summary, rows) = match &a.out {
+        Some(path) => {
+            let s = write_rows(path, &design, &mut |sink| request.answer(sink))?;
+            (s, None)
+        }
+        None => {
+            let doc = request.document()?;
+            (doc.summary, Some(doc.rows))
+        }
+    };
+    print(&a, &design, &summary, rows.as_deref())
+}
+
+fn print(
+    a: &ClimateArgs,
+    design: &ClimateDesign,
+    summary: &Summary,
+    rows: Option<&[ClimateRow]>,
+) -> Result<u8> {
+    let mut out = std::io::stdout().lock();
+    if a.json {
+        let doc = Doc {
+            design,
+            summary,
+            rows,
+            rows_file: a.out.as_ref().map(|p| p.display().to_string()),
+        };
+        serde_json::to_writer(&mut out, &doc)?;
+        writeln!(out)?;
+    } else {
+        write!(out, "{}", report::ClimateReport { design, summary })?;
+        if let Some(p) = &a.out {
+            writeln!(out, "rows → {}", p.display())?;
+        }
+    }
+    Ok(0)
+}
+
+/// The part files of `paths` (files as given, folders' `.parquet` files by name).
+fn parts(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let mut files: Vec<PathBuf> = std::fs::read_dir(p)
+                .with_context(|| format!("--merge {}: cannot list", p.display()))?
+                .flatten()
+                .map(|e| e.path())
+                .filter(|f| f.extension().is_some_and(|e| e == "parquet"))
+                .collect();
+            files.sort();
+            out.extend(files);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    if out.is_empty() {
+        bail!("--merge: no .parquet parts in {:?}", paths);
+    }
+    Ok(out)
+}
+
+fn merge(a: &ClimateArgs) -> Result<u8> {
+    let mut rows = Vec::new();
+    let mut design: Option<ClimateDesign> = None;
+    let mut shards: Vec<Shard> = Vec::new();
+    for part in parts(&a.merge)? {
+        let (meta, mut r) = parquet::read(&part)?;
+        let d: ClimateDesign = serde_json::from_str(&meta)
+            .with_context(|| format!("{}: the climate metadata cannot be read", part.display()))?;
+        let shard = Shard::parse(&d.shard).with_context(|| {
+            format!("{}: not a shard (written without --shard)", part.display())
+        })?;
+        let same = ClimateDesign {
+            shard: String::new(),
+            ..d.clone()
+        };
+        match &design {
+            None => design = Some(same),
+            Some(first) if *first != same => bail!(
+                "{}: a part of another climate (design, requirements or profiles differ from \
+                 the first part's)",
+                part.display()
+            ),
+            Some(_) => {}
+        }
+        if shards.iter().any(|s| *s == shard) {
+            bail!("{}: shard {} given twice", part.display(), d.shard);
+        }
+        shards.push(shard);
+        rows.append(&mut r);
+    }
+    let design = design.context("no parts")?;
+    let n = shards[0].count;
+    let mut have: Vec<usize> = shards.iter().map(|s| s.index).collect();
+    have.sort_unstable();
+    if shards.iter().any(|s| s.count != n) || have != (1..=n).collect::<Vec<_>>() {
+        bail!(
+            "--merge: the parts are shards {:?} of {n}; every shard 1..={n} is needed once",
+            have
+        );
+    }
+    let (rows, summary) = climate::merge(rows, design.tether_length_m)?;
+    if let Some(path) = &a.out {
+        let mut once = Some(rows.clone());
+        let s = summary.clone();
+        write_rows(path, &design, &mut |sink| {
+            if let Some(r) = once.take() {
+                sink(&r)?;
+            }
+            Ok(s.clone())
+        })?;
+    }
+    print(
+        a,
+        &design,
+        &summary,
+        (a.out.is_none()).then_some(rows.as_slice()),
+    )
+}
