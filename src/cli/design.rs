@@ -10,6 +10,7 @@ use aerostat::config::{Config, WindSpec};
 use aerostat::request::{self, DesignBatchRow, DesignBatchStatus, GridSpec, Names};
 use aerostat::robust::{self, DesignDoc, Objective, Place, Requirements, Seeds};
 
+use super::climate::ProfileSetArgs;
 use super::flags::{DesignArgs, LimitArgs};
 use super::{database, output, report};
 
@@ -75,8 +76,35 @@ pub struct RequirementArgs {
 #[derive(Debug, Args)]
 pub struct DesignCommandArgs {
     /// The reference wind range [m/s], A:B: every requirement must hold at every speed in it.
-    #[arg(long, value_name = "A:B", allow_hyphen_values = true)]
-    pub wind_m_per_s: String,
+    #[arg(
+        long,
+        value_name = "A:B",
+        allow_hyphen_values = true,
+        required_unless_present = "profiles",
+        conflicts_with = "profiles"
+    )]
+    pub wind_m_per_s: Option<String>,
+    /// A site's profiles (with --availability): the smallest design meeting every
+    /// requirement in at least that share of them.
+    #[command(flatten)]
+    pub profiles: ProfileSetArgs,
+    /// The share of the profiles (by weight) the design must fly in, within (0, 1].
+    #[arg(
+        long,
+        value_name = "A",
+        allow_hyphen_values = true,
+        requires = "profiles"
+    )]
+    pub availability: Option<f64>,
+    /// The step of the availability design's scan in diameter [m] (then bisected).
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 0.25,
+        allow_hyphen_values = true,
+        requires = "profiles"
+    )]
+    pub d_step_m: f64,
     /// The requirements.
     #[command(flatten)]
     pub requirements: RequirementArgs,
@@ -259,7 +287,8 @@ impl TryFrom<&DesignCommandArgs> for request::Design {
     type Error = aerostat::Error;
 
     fn try_from(a: &DesignCommandArgs) -> aerostat::Result<Self> {
-        let winds = WindSpec::parse_range("--wind-m-per-s", &a.wind_m_per_s)?;
+        let winds =
+            WindSpec::parse_range("--wind-m-per-s", a.wind_m_per_s.as_deref().unwrap_or(""))?;
         let (lo, hi) = winds.bounds();
         let requirements = a.requirements.resolve(lo, hi);
         Self::new(&a.design.overrides(), winds, requirements, Names::Flags)
@@ -287,7 +316,41 @@ pub fn json(a: &DesignCommandArgs, store: SeedStore<'_>) -> Result<(Vec<u8>, u8)
     Ok((serde_json::to_vec(&doc)?, exit_code(&doc)))
 }
 
+/// `design --profiles … --availability A`.
+fn availability(a: &DesignCommandArgs) -> Result<u8> {
+    let Some(set) = a.profiles.set()? else {
+        bail!("--availability needs --profiles SOURCE");
+    };
+    let Some(target) = a.availability else {
+        bail!("--profiles needs --availability A (the share of the profiles to fly in)");
+    };
+    let requirements = a.requirements.resolve(0.0, 0.0);
+    let request = request::Availability::new(
+        &a.design.overrides(),
+        set,
+        requirements,
+        target,
+        a.d_step_m,
+        Names::Flags,
+    )?;
+    let (_, doc) = request.answer()?;
+    let mut out = std::io::stdout().lock();
+    if a.json {
+        serde_json::to_writer(&mut out, &doc)?;
+        writeln!(out)?;
+    } else {
+        write!(out, "{}", report::AvailabilityReport(&doc))?;
+    }
+    Ok(match doc.status {
+        robust::search::Feasibility::Feasible => 0,
+        robust::search::Feasibility::Infeasible => 1,
+    })
+}
+
 pub fn run(a: DesignCommandArgs) -> Result<u8> {
+    if a.profiles.profiles.is_some() {
+        return availability(&a);
+    }
     let doc = compute(&a, SeedStore::Data)?;
     let mut out = std::io::stdout().lock();
     if a.json {

@@ -1,0 +1,520 @@
+//! A site's climate through the real binary: a design in every profile of a set (`climate`),
+//! the availability design (`design --profiles --availability`), checked against independent
+//! counts — each profile solved on its own by `aerostat profile`, a brute-force grid, the same
+//! profiles as an IGRA 2 file and as a long table, a weight against a repeated profile, shards
+//! against the whole.
+
+use assert_cmd::Command;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+const IGRA: &str = "tests/fixtures/climate/igra2-station.txt";
+const LONG: &str = "tests/fixtures/climate/long.csv";
+
+fn aerostat() -> Command {
+    Command::cargo_bin("aerostat").expect("the aerostat binary")
+}
+
+fn run(args: &[&str]) -> (i32, Value, String) {
+    let out = aerostat().args(args).output().expect("aerostat runs");
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    let code = out.status.code().unwrap_or(-1);
+    let doc = serde_json::from_slice(&out.stdout).unwrap_or(Value::Null);
+    (code, doc, stderr)
+}
+
+fn json(args: &[&str]) -> Value {
+    let (code, doc, stderr) = run(args);
+    assert!(code == 0 || code == 1, "{args:?}: {stderr}");
+    doc
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).expect("a scratch folder");
+    dir
+}
+
+fn num(v: &Value, key: &str) -> f64 {
+    v[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key} is not a number in {v}"))
+}
+
+const DESIGN: [&str; 4] = ["--d-m", "6", "--l-m", "1500"];
+
+/// The long table's profiles, each as its own CSV (height_m, speed_m_per_s, direction_deg).
+fn profiles_of_long_table(dir: &Path) -> Vec<(String, PathBuf)> {
+    let text = std::fs::read_to_string(LONG).expect("the long table");
+    let mut out: Vec<(String, String)> = Vec::new();
+    for line in text.lines().skip(1) {
+        let c: Vec<&str> = line.split(',').collect();
+        let row = format!("{},{},{}\n", c[2], c[3], c[4]);
+        match out.last_mut() {
+            Some((id, body)) if id == c[0] => body.push_str(&row),
+            _ => out.push((
+                c[0].to_owned(),
+                format!("height_m,speed_m_per_s,direction_deg\n{row}"),
+            )),
+        }
+    }
+    out.into_iter()
+        .enumerate()
+        .map(|(k, (id, body))| {
+            let p = dir.join(format!("p{k:03}.csv"));
+            std::fs::write(&p, body).expect("a profile file");
+            (id, p)
+        })
+        .collect()
+}
+
+#[test]
+fn the_availability_is_the_count_of_profiles_each_solved_on_its_own() {
+    let dir = scratch("climate-count");
+    let min_altitude = 1200.0;
+    let max_drift = 900.0;
+    let doc = json(
+        &[
+            &["climate", "--profiles", IGRA, "--json"][..],
+            &DESIGN,
+            &[
+                "--min-altitude-m",
+                &min_altitude.to_string(),
+                "--max-drift-m",
+                &max_drift.to_string(),
+            ],
+        ]
+        .concat(),
+    );
+    let rows = doc["rows"].as_array().expect("rows");
+    assert_eq!(
+        rows.len(),
+        26,
+        "every sounding of the file, the unusable one too"
+    );
+    let skipped: Vec<&Value> = rows.iter().filter(|r| r["status"] == "skipped").collect();
+    assert_eq!(skipped.len(), 1);
+    assert!(
+        skipped[0]["reason"]
+            .as_str()
+            .is_some_and(|r| r.contains("usable levels")),
+        "{}",
+        skipped[0]
+    );
+    // each usable profile on its own through `aerostat profile` (the station at 357 m)
+    let mut met = 0;
+    let mut used = 0;
+    for (k, (id, path)) in profiles_of_long_table(&dir).iter().enumerate() {
+        let row = rows
+            .iter()
+            .find(|r| r["profile_id"] == id.as_str())
+            .unwrap_or_else(|| panic!("a row for {id}"));
+        if row["status"] == "skipped" {
+            continue;
+        }
+        used += 1;
+        let p = json(&[
+            "profile",
+            "--diameter-m",
+            "6",
+            "--length-m",
+            "1500",
+            "--wind-profile",
+            path.to_str().expect("a path"),
+            "--ground-altitude-m",
+            "357",
+            "--json",
+        ]);
+        let s = &p["summary"];
+        let (h, x) = (num(s, "altitude_m"), num(s, "drift_m"));
+        assert!(
+            (h - num(row, "altitude_m")).abs() < 1e-6 * h,
+            "profile {k} {id}: H {h} against the climate's {}",
+            row["altitude_m"]
+        );
+        assert!((x - num(row, "drift_m")).abs() < 1e-6 * h.max(x), "{id}: X");
+        let free = s["status"] != "grounded";
+        if h >= min_altitude && x <= max_drift && free {
+            met += 1;
+        }
+        assert_eq!(
+            row["meets"].as_bool(),
+            Some(h >= min_altitude && x <= max_drift && free),
+            "{id}"
+        );
+    }
+    assert_eq!(used, 25);
+    let a = num(&doc["summary"], "availability");
+    assert!(
+        (a - f64::from(met) / 25.0).abs() < 1e-12,
+        "availability {a} against {met} of 25"
+    );
+    assert!(
+        met > 3 && met < 22,
+        "a set that tests something: {met} of 25"
+    );
+}
+
+#[test]
+fn an_igra_file_and_the_long_table_of_its_levels_give_the_same_climate() {
+    let igra = json(&[&["climate", "--profiles", IGRA, "--json"][..], &DESIGN].concat());
+    let long = json(
+        &[
+            &[
+                "climate",
+                "--profiles",
+                LONG,
+                "--ground-altitude-m",
+                "357",
+                "--json",
+            ][..],
+            &DESIGN,
+        ]
+        .concat(),
+    );
+    let (a, b) = (
+        igra["rows"].as_array().expect("rows"),
+        long["rows"].as_array().expect("rows"),
+    );
+    // the table has no row for the sounding whose winds were all removed but the surface's:
+    // it is skipped there too (one level)
+    let solved = |rows: &[Value]| -> Vec<(String, f64, f64, f64)> {
+        rows.iter()
+            .filter(|r| r["status"] == "free" || r["status"] == "grounded")
+            .map(|r| {
+                (
+                    r["profile_id"].as_str().unwrap_or("").to_owned(),
+                    num(r, "altitude_m"),
+                    num(r, "east_m"),
+                    num(r, "north_m"),
+                )
+            })
+            .collect()
+    };
+    let (sa, sb) = (solved(a), solved(b));
+    assert_eq!(sa.len(), 25);
+    assert_eq!(sa, sb, "the same numbers from the two formats");
+    assert_eq!(
+        igra["summary"]["availability"],
+        long["summary"]["availability"]
+    );
+}
+
+#[test]
+fn a_weight_of_two_is_the_profile_twice() {
+    let dir = scratch("climate-weight");
+    let text = std::fs::read_to_string(LONG).expect("the long table");
+    let lines: Vec<&str> = text.lines().collect();
+    let first_id = lines[1].split(',').next().expect("an id");
+    // weighted: the first profile weight 2; repeated: its rows again under another id
+    let mut weighted =
+        String::from("profile_id,time,height_m,speed_m_per_s,direction_deg,weight\n");
+    let mut repeated = format!("{}\n", lines[0]);
+    let mut again = String::new();
+    for l in &lines[1..] {
+        let w = if l.starts_with(first_id) { 2 } else { 1 };
+        weighted.push_str(&format!("{l},{w}\n"));
+        repeated.push_str(&format!("{l}\n"));
+        if l.starts_with(first_id) {
+            again.push_str(&format!("{}\n", l.replacen(first_id, "copy", 1)));
+        }
+    }
+    repeated.push_str(&again);
+    let (w, r) = (dir.join("weighted.csv"), dir.join("repeated.csv"));
+    std::fs::write(&w, weighted).expect("a table");
+    std::fs::write(&r, repeated).expect("a table");
+    let req = ["--min-altitude-m", "1200", "--max-drift-m", "900"];
+    let summary = |p: &Path| {
+        json(
+            &[
+                &[
+                    "climate",
+                    "--profiles",
+                    p.to_str().expect("a path"),
+                    "--json",
+                ][..],
+                &DESIGN,
+                &req,
+            ]
+            .concat(),
+        )["summary"]
+            .clone()
+    };
+    let (sw, sr) = (summary(&w), summary(&r));
+    for key in [
+        "availability",
+        "weight_total",
+        "altitude_m",
+        "drift_m",
+        "tension_top_n",
+        "lost_to",
+    ] {
+        let (a, b) = (&sw[key], &sr[key]);
+        if key == "lost_to" {
+            let share = |v: &Value| -> Vec<(String, f64)> {
+                v.as_array()
+                    .expect("a list")
+                    .iter()
+                    .map(|l| (l["requirement"].to_string(), num(l, "share")))
+                    .collect()
+            };
+            assert_eq!(share(a), share(b));
+        } else {
+            assert_eq!(a, b, "{key}");
+        }
+    }
+    assert_ne!(
+        sw["availability"],
+        json(
+            &[
+                &["climate", "--profiles", LONG, "--json"][..],
+                &DESIGN,
+                &req
+            ]
+            .concat()
+        )["summary"]["availability"],
+        "the weight changes the availability of this set"
+    );
+}
+
+#[test]
+fn filters_keep_the_profiles_of_their_dates_hours_and_months() {
+    let rows = |extra: &[&str]| -> Vec<String> {
+        json(
+            &[
+                &["climate", "--profiles", IGRA, "--json"][..],
+                &DESIGN,
+                extra,
+            ]
+            .concat(),
+        )["rows"]
+            .as_array()
+            .expect("rows")
+            .iter()
+            .map(|r| r["profile_id"].as_str().unwrap_or("").to_owned())
+            .collect()
+    };
+    assert_eq!(
+        rows(&["--months", "1"]),
+        ["ZZM00099999:2019010100", "ZZM00099999:2019010112"]
+    );
+    let noon = rows(&["--hours", "12", "--from", "2018-12-30"]);
+    assert_eq!(
+        noon,
+        [
+            "ZZM00099999:2018123012",
+            "ZZM00099999:2018123112",
+            "ZZM00099999:2019010112"
+        ]
+    );
+    assert_eq!(rows(&["--to", "2018-12-20"]).len(), 2);
+    let (code, _, stderr) = run(&[
+        &["climate", "--profiles", IGRA][..],
+        &DESIGN,
+        &["--months", "13"],
+    ]
+    .concat());
+    assert_eq!(code, 2);
+    assert!(stderr.contains("--months"), "{stderr}");
+}
+
+#[test]
+fn shards_merged_are_the_whole_set() {
+    let dir = scratch("climate-shards");
+    // 26 soundings in blocks of 8: three shards of 8, 8 and 10 profiles… of 4: 1/4 gets 2 blocks
+    let req = ["--min-altitude-m", "1200"];
+    let whole = json(
+        &[
+            &["climate", "--profiles", IGRA, "--json"][..],
+            &DESIGN,
+            &req,
+        ]
+        .concat(),
+    );
+    let mut parts = Vec::new();
+    for i in 1..=3 {
+        let part = dir.join(format!("part-{i}.parquet"));
+        let shard = format!("{i}/3");
+        let args = [
+            &["climate", "--profiles", IGRA, "--shard", &shard, "-o"][..],
+            &[part.to_str().expect("a path")],
+            &DESIGN,
+            &req,
+        ]
+        .concat();
+        let (code, _, stderr) = run(&args);
+        assert_eq!(code, 0, "{stderr}");
+        parts.push(part);
+    }
+    let merged = json(&[
+        "climate",
+        "--merge",
+        dir.to_str().expect("a path"),
+        "--json",
+    ]);
+    assert_eq!(merged["rows"], whole["rows"]);
+    assert_eq!(merged["summary"], whole["summary"]);
+    // a part missing, or one of another design, is refused
+    let (code, _, stderr) = run(&[
+        "climate",
+        "--merge",
+        parts[0].to_str().expect("a path"),
+        parts[1].to_str().expect("a path"),
+    ]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("every shard 1..=3"), "{stderr}");
+    let other = dir.join("other").join("part-3.parquet");
+    std::fs::create_dir_all(other.parent().expect("a folder")).expect("a folder");
+    let (code, _, stderr) = run(&[
+        &["climate", "--profiles", IGRA, "--shard", "3/3", "-o"][..],
+        &[other.to_str().expect("a path")],
+        &["--d-m", "7", "--l-m", "1500"],
+    ]
+    .concat());
+    assert_eq!(code, 0, "{stderr}");
+    let (code, _, stderr) = run(&[
+        "climate",
+        "--merge",
+        parts[0].to_str().expect("a path"),
+        parts[1].to_str().expect("a path"),
+        other.to_str().expect("a path"),
+    ]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("another climate"), "{stderr}");
+}
+
+#[test]
+fn the_availability_design_is_the_smallest_balloon_of_a_brute_force_grid() {
+    let target = 0.8;
+    let req = ["--min-altitude-m", "1000", "--max-stress-pa", "200e6"];
+    let doc = json(
+        &[
+            &[
+                "design",
+                "--profiles",
+                IGRA,
+                "--availability",
+                &target.to_string(),
+                "--json",
+            ][..],
+            &req,
+        ]
+        .concat(),
+    );
+    assert_eq!(doc["status"], "feasible");
+    let (d, l) = (
+        num(&doc["design"], "diameter_m"),
+        num(&doc["design"], "tether_length_m"),
+    );
+    assert!(num(&doc, "availability") >= target);
+    // the answer's climate, by `climate`
+    let at = |d: f64, l: f64| -> f64 {
+        num(
+            &json(
+                &[
+                    &[
+                        "climate",
+                        "--profiles",
+                        IGRA,
+                        "--json",
+                        "--d-m",
+                        &d.to_string(),
+                        "--l-m",
+                        &l.to_string(),
+                    ][..],
+                    &req,
+                ]
+                .concat(),
+            )["summary"],
+            "availability",
+        )
+    };
+    assert!(at(d, l) >= target, "the answer meets the target");
+    // brute force: no design of a grid of smaller balloons (0.05 to 1.5 m smaller) and
+    // lengths (every 100 m to 3 km, beyond every L_max here) reaches the target
+    for smaller in [d - 0.05, d - 0.2, d - 0.5, d - 1.0, d - 1.5] {
+        for k in 1..=30 {
+            let l = 100.0 * f64::from(k);
+            let a = at(smaller, l);
+            assert!(
+                a < target,
+                "D = {smaller} m, L = {l} m reaches {a} ≥ {target}: the search missed it"
+            );
+        }
+    }
+    // and the search says what it loses
+    let lost = doc["lost_profiles"].as_array().expect("a list").len();
+    assert!(((1.0 - num(&doc, "availability")) * 25.0 - lost as f64).abs() < 1e-9);
+}
+
+#[test]
+fn bad_sets_and_questions_are_refused_naming_the_field() {
+    for (args, says) in [
+        (
+            vec![
+                "climate",
+                "--profiles",
+                "no/such/folder",
+                "--d-m",
+                "6",
+                "--l-m",
+                "1000",
+            ],
+            "no/such/folder",
+        ),
+        (
+            vec!["climate", "--profiles", IGRA, "--d-m", "6", "--l-m", "-5"],
+            "--l-m",
+        ),
+        (
+            vec![
+                "climate",
+                "--profiles",
+                IGRA,
+                "--d-m",
+                "0.5",
+                "--l-m",
+                "1000",
+            ],
+            "",
+        ),
+        (
+            vec![
+                "climate",
+                "--profiles",
+                IGRA,
+                "--d-m",
+                "6",
+                "--l-m",
+                "1000",
+                "--wind-profile",
+                "tests/fixtures/wind-turning.csv",
+            ],
+            "--wind-profile",
+        ),
+        (
+            vec!["design", "--profiles", IGRA, "--availability", "1.5"],
+            "--availability",
+        ),
+        (
+            vec![
+                "climate",
+                "--profiles",
+                IGRA,
+                "--d-m",
+                "6",
+                "--l-m",
+                "1000",
+                "--shard",
+                "1/2",
+            ],
+            "-o PART.parquet",
+        ),
+    ] {
+        let (code, _, stderr) = run(&args);
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert!(stderr.contains(says), "{args:?}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
+}
