@@ -518,3 +518,63 @@ fn bad_sets_and_questions_are_refused_naming_the_field() {
         assert!(!stderr.contains("panicked"), "{stderr}");
     }
 }
+
+#[test]
+fn the_climate_figure_draws_a_point_per_profile_and_the_rose_every_sector() {
+    let dir = scratch("climate-plot");
+    let svg = dir.join("climate.svg");
+    let req = ["--min-altitude-m", "1000", "--max-east-m", "800"];
+    let args = [
+        &["plot", "climate", "--profiles", IGRA, "-o"][..],
+        &[svg.to_str().expect("a path")],
+        &DESIGN,
+        &req,
+    ]
+    .concat();
+    let (code, _, stderr) = run(&args);
+    assert_eq!(code, 0, "{stderr}");
+    let doc = json(
+        &[
+            &["climate", "--profiles", IGRA, "--json"][..],
+            &DESIGN,
+            &req,
+        ]
+        .concat(),
+    );
+    let met = doc["rows"]
+        .as_array()
+        .expect("rows")
+        .iter()
+        .filter(|r| r["meets"] == true)
+        .count();
+    let text = std::fs::read_to_string(&svg).expect("the figure");
+    let tree = roxmltree::Document::parse(&text).expect("SVG");
+    let circles = tree
+        .descendants()
+        .filter(|n| n.has_tag_name("circle"))
+        .count();
+    // one per profile that meets every requirement, and the legend's
+    assert_eq!(circles, met + 1, "{met} profiles meet");
+    assert!(met > 0 && met < 25);
+    let rose = dir.join("rose.svg");
+    let (code, _, stderr) = run(&[
+        "plot",
+        "windrose",
+        "--profiles",
+        IGRA,
+        "--height-m",
+        "0",
+        "-o",
+        rose.to_str().expect("a path"),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let text = std::fs::read_to_string(&rose).expect("the rose");
+    let tree = roxmltree::Document::parse(&text).expect("SVG");
+    // at the ground every sounding blows from 180° + its turn (137.5° apart): wedges in many
+    // sectors, one polygon per sector and speed class present
+    let polygons = tree
+        .descendants()
+        .filter(|n| n.has_tag_name("polygon"))
+        .count();
+    assert!(polygons >= 10, "{polygons} wedges");
+}

@@ -27,6 +27,11 @@ pub enum PlotCommand {
     /// A robust design in the (D, L) plane: each requirement's boundary at its worst wind, the
     /// feasible region, the answer.
     Design(super::plot::PlotDesignArgs),
+    /// A design's climate: the balloon's place in every profile of a set (plan view, with the
+    /// cleared box) and histograms of altitude and drift.
+    Climate(super::plot::PlotClimateArgs),
+    /// The wind rose of a set of profiles at one height.
+    Windrose(super::plot::PlotWindroseArgs),
 }
 
 /// `aerostat plot ascent`.
@@ -155,11 +160,13 @@ macro_rules! render {
 }
 
 mod ascent;
+mod climate;
 mod map;
 mod verify;
 mod wind;
 
 pub use ascent::ascent;
+pub use climate::{climate, windrose, PlotClimateArgs, PlotWindroseArgs};
 pub use map::{map, map_doc, query};
 pub use verify::verify;
 pub use wind::{design, envelope, PlotDesignArgs, PlotEnvelopeArgs};
@@ -174,6 +181,8 @@ pub fn draw(p: PlotCommand) -> Result<(&'static str, std::path::PathBuf, u8)> {
         PlotCommand::Verify(a) => ("verify", a.out.clone(), verify(a)),
         PlotCommand::Envelope(a) => ("envelope", a.out.clone(), envelope(a)),
         PlotCommand::Design(a) => ("design", a.out.clone(), design(a)),
+        PlotCommand::Climate(a) => ("climate", a.out.clone(), climate(a)),
+        PlotCommand::Windrose(a) => ("windrose", a.out.clone(), windrose(a)),
     };
     Ok((kind, out, drawn?))
 }
