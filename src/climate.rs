@@ -376,9 +376,13 @@ pub struct SummaryBuilder {
     weight: f64,
     met: f64,
     values: [Vec<(f64, f64)>; 3],
-    worst: Vec<(String, bool, Option<(f64, u64, String, Option<String>)>)>,
+    worst: Vec<WorstSoFar>,
     lost: Vec<(String, f64, usize)>,
 }
+
+/// A quantity's name, whether larger is worse, and its worst row so far (value, index, id,
+/// time).
+type WorstSoFar = (String, bool, Option<(f64, u64, String, Option<String>)>);
 
 /// The quantities whose worst profile a summary names: (column, worse is larger).
 const WORST: [(&str, bool); 5] = [
@@ -475,7 +479,7 @@ impl SummaryBuilder {
         let share = |x: f64| if w > 0.0 { x / w } else { 0.0 };
         self.lost
             .sort_by(|a, b| b.1.total_cmp(&a.1).then_with(|| a.0.cmp(&b.0)));
-        let [h, x, t] = self.values.map(|v| percentiles(v));
+        let [h, x, t] = self.values.map(percentiles);
         Summary {
             profiles: self.profiles,
             skipped: self.skipped,

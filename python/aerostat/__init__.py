@@ -80,7 +80,9 @@ __all__ = [
     "Result",
     "SolverError",
     "ascent",
+    "availability_design",
     "build",
+    "climate",
     "envelope",
     "open",
     "parameters",
@@ -479,6 +481,130 @@ def envelope(
     if diameter_m is not None:
         d["diameter_m"] = diameter_m
     return _result(_native.envelope_doc(d, float(tether_length_m), _winds(wind_m_per_s), _whole(samples, "samples")), "rows")
+
+
+# --- a site's climate ----------------------------------------------------------------------
+
+_LIMIT_NAMES = ("min_altitude_m", "max_altitude_m", "min_drift_m", "max_drift_m", "max_stress_pa", "min_safety_factor", "max_diameter_m", "max_length_m", "min_east_m", "max_east_m", "min_north_m", "max_north_m")
+
+
+def _profile_set(profiles: Any) -> str:
+    """A set of profiles: a path (folder, IGRA 2 file, long table), or a pandas / polars data
+    frame in the long table's columns (profile_id, height_m, speed_m_per_s[, direction_deg]
+    [, weight][, time]), written to a CSV the CLI's reader reads."""
+    if profiles is None:
+        raise TypeError("profiles is required: a folder of soundings, an IGRA 2 file, a long table or a data frame")
+    if hasattr(profiles, "to_csv") or hasattr(profiles, "write_csv"):
+        return _profile_file(profiles)
+    return os.fspath(profiles)
+
+
+def _filters(from_date: Any, to_date: Any, hours: Any, months: Any) -> List[Optional[str]]:
+    def text(v: Any) -> Optional[str]:
+        if v is None:
+            return None
+        if isinstance(v, (list, tuple, range)):
+            return ",".join(str(int(x)) for x in v)
+        return str(v)
+
+    return [text(from_date), text(to_date), text(hours), text(months)]
+
+
+@_document
+def climate(
+    diameter_m: Optional[float] = None,
+    tether_length_m: Optional[float] = None,
+    *,
+    profiles: Any = None,
+    from_date: Any = None,
+    to_date: Any = None,
+    hours: Any = None,
+    months: Any = None,
+    allow_grounded: bool = False,
+    **design_and_limits: Any,
+) -> Result:
+    """A design (D, L) in every measured profile of a site (``aerostat climate --json``): one
+    row per profile and the availability — the weighted share of the usable profiles where
+    every requirement is met.
+
+    Args:
+        diameter_m: balloon diameter D [m] (required).   tether_length_m: released length L [m].
+        profiles: a folder of soundings, an IGRA 2 station file, a long table (CSV or Parquet:
+            profile_id, height_m, speed_m_per_s[, direction_deg][, weight][, time]) or a data
+            frame with the long table's columns.
+        from_date, to_date: keep profiles from / up to these days ("YYYY-MM-DD", inclusive).
+        hours: keep these hours (UTC), e.g. (0, 12) or "0,12".   months: e.g. "6-8" or (12, 1, 2).
+        min_altitude_m … max_north_m: the requirements, as :meth:`Database.design` takes them.
+        allow_grounded: count a grounded tether (L > L_max) as flying.
+
+    Returns:
+        ``summary``: ``design`` (diameter_m, tether_length_m, requirements, profiles …) and
+        ``summary`` (availability, percentiles of altitude_m, drift_m, tension_top_n, worst,
+        lost_to); table ``rows`` (main): profile_id, time, weight, status (free / grounded /
+        skipped / error), reason, altitude_m, drift_m, east_m, north_m, tensions, stress,
+        safety factor, L_max, H_max, meets, misses.
+    """
+    if diameter_m is None or tether_length_m is None:
+        raise TypeError("climate() needs diameter_m and tether_length_m [m]")
+    limits = [_limit(design_and_limits.pop(n, None), n) for n in _LIMIT_NAMES]
+    return _result(
+        _native.climate_doc(
+            _design(design_and_limits),
+            float(diameter_m),
+            float(tether_length_m),
+            _profile_set(profiles),
+            _filters(from_date, to_date, hours, months),
+            limits,
+            _switch(allow_grounded, "allow_grounded"),
+        ),
+        "rows",
+    )
+
+
+@_document
+def availability_design(
+    availability: float,
+    *,
+    profiles: Any = None,
+    from_date: Any = None,
+    to_date: Any = None,
+    hours: Any = None,
+    months: Any = None,
+    allow_grounded: bool = False,
+    objective: str = "diameter",
+    d_step_m: float = 0.25,
+    **design_and_limits: Any,
+) -> Dict[str, Any]:
+    """The smallest balloon (then the shortest tether) that meets every requirement in at least
+    ``availability`` of a site's profiles (``aerostat design --profiles … --availability A
+    --json``).
+
+    Args:
+        availability: the share of the profiles (by weight) to fly in, within (0, 1].
+        profiles, from_date, to_date, hours, months: the set, as :func:`climate` takes it.
+        min_altitude_m … max_north_m, allow_grounded: the requirements.
+        objective: "diameter" (smallest balloon, then shortest tether) or "length".
+        d_step_m: the scan's step in diameter [m] before the bisection.
+
+    Returns:
+        A dict: status, design (diameter_m, tether_length_m), availability (counted on the
+        answer's climate), availability_target, binding, requirements, lost_profiles,
+        skipped_profiles, summary, scan.
+    """
+    limits = [_limit(design_and_limits.pop(n, None), n) for n in _LIMIT_NAMES]
+    result = _result(
+        _native.availability_doc(
+            _design(design_and_limits),
+            _profile_set(profiles),
+            _filters(from_date, to_date, hours, months),
+            float(availability),
+            limits,
+            _switch(allow_grounded, "allow_grounded"),
+            objective,
+            float(d_step_m),
+        )
+    )
+    return result.to_dict()
 
 
 # --- databases -----------------------------------------------------------------------------

@@ -22,6 +22,25 @@ def profile_doc(
 ) -> _Document: ...
 def verify_doc(design: Dict[str, Any], length_m: float, elements: int, vertical_start: bool) -> _Document: ...
 def envelope_doc(design: Dict[str, Any], tether_length_m: float, winds: str, samples: int) -> _Document: ...
+def climate_doc(
+    design: Dict[str, Any],
+    diameter_m: float,
+    tether_length_m: float,
+    profiles: str,
+    filters: List[Optional[str]],
+    limits: List[Optional[float]],
+    allow_grounded: bool,
+) -> _Document: ...
+def availability_doc(
+    design: Dict[str, Any],
+    profiles: str,
+    filters: List[Optional[str]],
+    availability: float,
+    limits: List[Optional[float]],
+    allow_grounded: bool,
+    objective: str,
+    d_step_m: float,
+) -> _Document: ...
 def build(
     path: str,
     design: Dict[str, Any],

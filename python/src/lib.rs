@@ -23,6 +23,7 @@ use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use aerostat::config::profiles::{Filters, ProfileSet};
 use aerostat::config::{Config, WindSpec};
 use aerostat::design::Column;
 use aerostat::query::batch::{self as qbatch, Targets};
@@ -625,6 +626,118 @@ impl Database {
     }
 }
 
+/// The requirements of a climate or availability design from the Python keywords: the 12
+/// limits in the order of `Database.design`'s.
+fn site_requirements(
+    limits: [Option<f64>; 12],
+    allow_grounded: bool,
+    objective: Objective,
+) -> Requirements {
+    Requirements {
+        wind_min_m_per_s: 0.0,
+        wind_max_m_per_s: 0.0,
+        min_altitude_m: limits[0],
+        max_altitude_m: limits[1],
+        min_drift_m: limits[2],
+        max_drift_m: limits[3],
+        limits: Limits {
+            max_stress_pa: limits[4],
+            min_safety_factor: limits[5],
+            max_diameter_m: limits[6],
+            max_length_m: limits[7],
+        },
+        place: Place {
+            min_east_m: limits[8],
+            max_east_m: limits[9],
+            min_north_m: limits[10],
+            max_north_m: limits[11],
+        },
+        allow_grounded,
+        objective,
+    }
+}
+
+/// A set of profiles and its filters (`from`, `to`, `hours`, `months` as the CLI's text).
+fn profile_set(path: PathBuf, filters: [Option<String>; 4]) -> aerostat::Result<ProfileSet> {
+    let f = Filters::parse(
+        filters[0].as_deref(),
+        filters[1].as_deref(),
+        filters[2].as_deref(),
+        filters[3].as_deref(),
+        ["from_date", "to_date", "hours", "months"],
+    )?;
+    ProfileSet::open(&path, f)
+}
+
+/// A design's climate over a set of profiles (`aerostat climate --json`): `design`,
+/// `summary`, table `rows`.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+fn climate_doc<'py>(
+    py: Python<'py>,
+    design: &Bound<'py, PyDict>,
+    diameter_m: f64,
+    tether_length_m: f64,
+    profiles: PathBuf,
+    filters: [Option<String>; 4],
+    limits: [Option<f64>; 12],
+    allow_grounded: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let o = overrides(design)?;
+    let doc = interruptible(py, None, 0, |_, _| {
+        let request = request::Climate::new(
+            &o,
+            diameter_m,
+            tether_length_m,
+            profile_set(profiles, filters)?,
+            site_requirements(limits, allow_grounded, Objective::Diameter),
+            None,
+            Names::Keywords,
+        )?;
+        Ok(Document::of(&request.document()?))
+    })?;
+    document(py, &doc)
+}
+
+/// The smallest design flying in a share of a set's profiles (`aerostat design --profiles
+/// … --availability A --json`).
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+fn availability_doc<'py>(
+    py: Python<'py>,
+    design: &Bound<'py, PyDict>,
+    profiles: PathBuf,
+    filters: [Option<String>; 4],
+    availability: f64,
+    limits: [Option<f64>; 12],
+    allow_grounded: bool,
+    objective: &str,
+    d_step_m: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let objective = match objective {
+        "diameter" => Objective::Diameter,
+        "length" => Objective::Length,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "objective = {other:?} is invalid: must be \"diameter\" or \"length\""
+            )))
+        }
+    };
+    let o = overrides(design)?;
+    let doc = interruptible(py, None, 0, |_, _| {
+        let request = request::Availability::new(
+            &o,
+            profile_set(profiles, filters)?,
+            site_requirements(limits, allow_grounded, objective),
+            availability,
+            d_step_m,
+            Names::Keywords,
+        )?;
+        Ok(Document::of(&request.answer()?.1))
+    })?;
+    document(py, &doc)
+}
+
 /// The compiled part of the `aerostat` package.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -638,6 +751,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(profile_doc, m)?)?;
     m.add_function(wrap_pyfunction!(verify_doc, m)?)?;
     m.add_function(wrap_pyfunction!(envelope_doc, m)?)?;
+    m.add_function(wrap_pyfunction!(climate_doc, m)?)?;
+    m.add_function(wrap_pyfunction!(availability_doc, m)?)?;
     m.add_function(wrap_pyfunction!(build, m)?)?;
     m.add_function(wrap_pyfunction!(batch_columns, m)?)?;
     m.add_function(wrap_pyfunction!(design_keywords, m)?)?;

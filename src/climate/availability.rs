@@ -88,7 +88,7 @@ pub fn feasible_lengths(config: &Config, req: &Requirements, grounded_to_m: f64)
     } else {
         top
     };
-    if !(end > 0.0) {
+    if end.is_nan() || end <= 0.0 {
         return Vec::new();
     }
     let mut ls: Vec<f64> = (1..=LENGTH_SAMPLES)

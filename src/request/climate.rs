@@ -177,6 +177,9 @@ impl Climate {
     }
 }
 
+/// A profile that could not be used: its id and why.
+pub type Skipped = (String, String);
+
 /// `aerostat design --profiles … --availability A`.
 #[derive(Debug, Clone)]
 pub struct Availability {
@@ -264,7 +267,7 @@ impl Availability {
     ///
     /// # Errors
     /// A source that cannot be read.
-    pub fn profiles(&self) -> Result<(Vec<Profile>, Vec<(String, String)>)> {
+    pub fn profiles(&self) -> Result<(Vec<Profile>, Vec<Skipped>)> {
         let (mut used, mut skipped) = (Vec::new(), Vec::new());
         for item in self.set.items()? {
             match item? {

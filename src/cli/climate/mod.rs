@@ -153,13 +153,14 @@ fn rows_file(path: &Path) -> Result<RowsFile> {
     })
 }
 
+/// Where a climate's rows go, a chunk at a time.
+type Sink<'a> = dyn FnMut(&[ClimateRow]) -> aerostat::Result<()> + 'a;
+
 /// Stream the rows of `produce` to `path` (atomically) as they come.
 fn write_rows(
     path: &Path,
     meta: &ClimateDesign,
-    produce: &mut dyn FnMut(
-        &mut dyn FnMut(&[ClimateRow]) -> aerostat::Result<()>,
-    ) -> aerostat::Result<Summary>,
+    produce: &mut dyn FnMut(&mut Sink<'_>) -> aerostat::Result<Summary>,
 ) -> Result<Summary> {
     let kind = rows_file(path)?;
     let mut summary = None;
@@ -298,7 +299,7 @@ fn merge(a: &ClimateArgs) -> Result<u8> {
             ),
             Some(_) => {}
         }
-        if shards.iter().any(|s| *s == shard) {
+        if shards.contains(&shard) {
             bail!("{}: shard {} given twice", part.display(), d.shard);
         }
         shards.push(shard);
