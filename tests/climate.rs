@@ -578,3 +578,49 @@ fn the_climate_figure_draws_a_point_per_profile_and_the_rose_every_sector() {
         .count();
     assert!(polygons >= 10, "{polygons} wedges");
 }
+
+#[test]
+fn the_local_shard_script_gives_the_climate_of_the_whole_set() {
+    // deploy/local/climate-shards.sh: the commands a Slurm array or a Kubernetes Indexed Job
+    // runs, as N processes at once into one folder, then merged
+    let dir = scratch("climate-deploy");
+    let parts = dir.join("parts");
+    let req = ["--min-altitude-m", "1200", "--max-drift-m", "900"];
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("deploy/local/climate-shards.sh");
+    let out = std::process::Command::new("bash")
+        .arg(&script)
+        .arg("4")
+        .arg(&parts)
+        .args(["--profiles", IGRA])
+        .args(DESIGN)
+        .args(req)
+        .env("AEROSTAT", env!("CARGO_BIN_EXE_aerostat"))
+        .output()
+        .expect("the script runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("availability"));
+    assert_eq!(std::fs::read_dir(&parts).expect("parts").count(), 4);
+    // a temporary sibling of a part being written is not a part
+    std::fs::write(parts.join(".part-1-of-4.parquet.tmp-1.parquet"), b"partial")
+        .expect("a stray file");
+    let merged = json(&[
+        "climate",
+        "--merge",
+        parts.to_str().expect("a path"),
+        "--json",
+    ]);
+    let whole = json(
+        &[
+            &["climate", "--profiles", IGRA, "--json"][..],
+            &DESIGN,
+            &req,
+        ]
+        .concat(),
+    );
+    assert_eq!(merged["rows"], whole["rows"]);
+    assert_eq!(merged["summary"], whole["summary"]);
+}

@@ -408,3 +408,47 @@ fn the_sounding_readers_survive_mutated_wyoming_and_spc_files() {
         fuzz(name, &base, &path, 40 + k as u64, wind_file_flies);
     }
 }
+
+/// A set of profiles read to its end: accepted when it yields at least one usable profile and
+/// no error (every profile an item, usable or skipped with its reason).
+fn profile_set_reads(p: &Path) -> bool {
+    use aerostat::config::profiles::{Filters, Item, ProfileSet};
+    let Ok(set) = ProfileSet::open(p, Filters::default()) else {
+        return false;
+    };
+    let Ok(items) = set.items() else {
+        return false;
+    };
+    let mut usable = 0;
+    for item in items {
+        match item {
+            Ok(Item::Profile(profile)) => {
+                let s = &profile.sounding;
+                // what a usable profile promises the model
+                assert!(s.heights_m.len() >= 2, "{}", profile.id);
+                assert!(
+                    s.heights_m.windows(2).all(|w| w[1] > w[0]),
+                    "{}",
+                    profile.id
+                );
+                assert!(s.speeds_m_per_s.iter().all(|v| v.is_finite() && *v >= 0.0));
+                assert!(s.directions_deg.iter().all(|d| (0.0..=360.0).contains(d)));
+                usable += 1;
+            }
+            Ok(Item::Skipped { reason, .. }) => assert!(!reason.is_empty()),
+            Err(_) => return false,
+        }
+    }
+    usable > 0
+}
+
+#[test]
+fn the_profile_set_readers_survive_mutated_igra_files_and_long_tables() {
+    let dir = scratch("fuzz-profiles");
+    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/climate");
+    for (k, name) in ["igra2-station.txt", "long.csv"].iter().enumerate() {
+        let base = std::fs::read(fixtures.join(name)).unwrap();
+        let path = dir.join(name);
+        fuzz(name, &base, &path, 60 + k as u64, profile_set_reads);
+    }
+}

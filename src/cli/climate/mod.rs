@@ -261,7 +261,14 @@ fn parts(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
                 .with_context(|| format!("--merge {}: cannot list", p.display()))?
                 .flatten()
                 .map(|e| e.path())
-                .filter(|f| f.extension().is_some_and(|e| e == "parquet"))
+                // a temporary sibling of a part being written starts with a dot
+                .filter(|f| {
+                    f.extension().is_some_and(|e| e == "parquet")
+                        && !f
+                            .file_name()
+                            .and_then(|n| n.to_str())
+                            .is_some_and(|n| n.starts_with('.'))
+                })
                 .collect();
             files.sort();
             out.extend(files);
