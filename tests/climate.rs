@@ -624,3 +624,79 @@ fn the_local_shard_script_gives_the_climate_of_the_whole_set() {
     assert_eq!(merged["rows"], whole["rows"]);
     assert_eq!(merged["summary"], whole["summary"]);
 }
+
+#[test]
+fn a_design_batch_row_with_an_availability_is_the_availability_design() {
+    let dir = scratch("climate-design-batch");
+    let list = dir.join("sets.csv");
+    std::fs::write(
+        &list,
+        "id,availability,min_altitude_m,max_stress_pa\n\
+         eighty,0.8,1000,200e6\n\
+         too-much,1.5,1000,200e6\n\
+         ninety,0.9,1000,\n",
+    )
+    .expect("a list");
+    let out = dir.join("out.csv");
+    let (code, _, stderr) = run(&[
+        "design-batch",
+        list.to_str().expect("a path"),
+        "--profiles",
+        IGRA,
+        "-o",
+        out.to_str().expect("a path"),
+    ]);
+    assert_eq!(code, 2, "one row is bad: {stderr}");
+    let text = std::fs::read_to_string(&out).expect("the output");
+    let rows: Vec<Vec<String>> = text
+        .lines()
+        .map(|l| l.split(',').map(str::to_owned).collect())
+        .collect();
+    let col = |name: &str| rows[0].iter().position(|h| h == name).expect(name);
+    let (status, d, l, a) = (
+        col("status"),
+        col("diameter_m"),
+        col("tether_length_m"),
+        col("availability"),
+    );
+    assert_eq!(rows.len(), 4);
+    assert!(
+        rows[2][status].contains("availability = 1.5"),
+        "{:?}",
+        rows[2]
+    );
+    for (row, target, req) in [
+        (
+            &rows[1],
+            "0.8",
+            vec!["--min-altitude-m", "1000", "--max-stress-pa", "200e6"],
+        ),
+        (&rows[3], "0.9", vec!["--min-altitude-m", "1000"]),
+    ] {
+        let doc = json(
+            &[
+                &[
+                    "design",
+                    "--profiles",
+                    IGRA,
+                    "--availability",
+                    target,
+                    "--json",
+                ][..],
+                &req,
+            ]
+            .concat(),
+        );
+        assert_eq!(row[status], "feasible");
+        let same = |cell: &str, v: &Value| {
+            let x: f64 = cell.parse().expect("a number");
+            (x - v.as_f64().expect("a number")).abs() <= 1e-9 * x.abs()
+        };
+        assert!(
+            same(&row[d], &doc["design"]["diameter_m"]),
+            "{row:?} vs {doc}"
+        );
+        assert!(same(&row[l], &doc["design"]["tether_length_m"]));
+        assert!(same(&row[a], &doc["availability"]));
+    }
+}

@@ -124,11 +124,15 @@ pub struct DesignCommandArgs {
 #[derive(Debug, Args)]
 pub struct DesignBatchArgs {
     /// CSV of requirement sets: wind_min_m_per_s, wind_max_m_per_s, any of the requirement
-    /// flags' names (min_altitude_m, …, allow_grounded, objective), optional id.
+    /// flags' names (min_altitude_m, …, allow_grounded, objective), optional id; a row with
+    /// an availability (and no wind range) is an availability design over --profiles.
     pub requirements: PathBuf,
     /// Output (.csv, .parquet or .json by extension).
     #[arg(long, short = 'o', value_name = "FILE")]
     pub out: PathBuf,
+    /// A site's profiles, for the rows that give an availability.
+    #[command(flatten)]
+    pub profiles: ProfileSetArgs,
     /// The design parameters (all but the diameter).
     #[command(flatten)]
     pub design: DesignArgs,
@@ -363,7 +367,12 @@ pub fn run(a: DesignCommandArgs) -> Result<u8> {
 }
 
 pub fn batch(a: DesignBatchArgs) -> Result<u8> {
-    let request = request::DesignBatch::new(&a.design.overrides(), &a.requirements, Names::Flags)?;
+    let request = request::DesignBatch::new(
+        &a.design.overrides(),
+        &a.requirements,
+        a.profiles.set()?,
+        Names::Flags,
+    )?;
     let mut seeds_by_range = Vec::new();
     for (lo, hi) in request.ranges() {
         seeds_by_range.push(((lo, hi), seeds(&request.config, None, lo, hi)));
@@ -426,6 +435,7 @@ fn write_parquet(path: &Path, rows: &[DesignBatchRow]) -> Result<()> {
         ("tether_length_m", number(|r| r.tether_length_m)),
         ("binding", text(|r| &r.binding)),
         ("worst_margin", number(|r| r.worst_margin)),
+        ("availability", number(|r| r.availability)),
     ])?;
     aerostat::output::write_atomically(path, |file| {
         let mut w = parquet::arrow::ArrowWriter::try_new(file, batch.schema(), None)

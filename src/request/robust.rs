@@ -86,13 +86,16 @@ impl Design {
     }
 }
 
-/// `aerostat design-batch`: robust designs for every row of a CSV of requirement sets.
+/// `aerostat design-batch`: robust designs for every row of a CSV of requirement sets, and
+/// availability designs over a site's profiles for the rows that give an `availability`.
 #[derive(Debug, Clone)]
 pub struct DesignBatch {
     /// The resolved design (without a diameter).
     pub config: Config,
     /// The rows, each its requirements or what is wrong with it.
     pub sets: Vec<RequirementSet>,
+    /// The site's usable profiles (read once), for the availability rows.
+    pub profiles: Option<Vec<crate::config::profiles::Profile>>,
 }
 
 /// How a row of a design batch was answered.
@@ -125,6 +128,8 @@ pub struct DesignBatchRow {
     pub binding: String,
     /// The smallest margin over the requirements and speeds [-].
     pub worst_margin: Option<f64>,
+    /// An availability row's availability reached, counted on the answer's climate [-].
+    pub availability: Option<f64>,
     /// How the row was answered (not written: [`DesignBatchRow::status`] says it).
     #[serde(skip)]
     pub outcome: DesignBatchStatus,
@@ -136,11 +141,83 @@ impl DesignBatch {
     ///
     /// # Errors
     /// As [`Overrides::check_swept`], the design's errors, a file that cannot be read.
-    pub fn new(design: &Overrides, path: &Path, names: Names) -> Result<Self> {
+    pub fn new(
+        design: &Overrides,
+        path: &Path,
+        profiles: Option<crate::config::profiles::ProfileSet>,
+        names: Names,
+    ) -> Result<Self> {
         design.check_swept("design-batch", names)?;
         let config = design.resolve()?;
         let sets = robust::batch::read(path)?;
-        Ok(Self { config, sets })
+        let profiles = match profiles {
+            None => None,
+            Some(set) => {
+                let mut used = Vec::new();
+                for item in set.items()? {
+                    if let crate::config::profiles::Item::Profile(p) = item? {
+                        used.push(p);
+                    }
+                }
+                Some(used)
+            }
+        };
+        Ok(Self {
+            config,
+            sets,
+            profiles,
+        })
+    }
+
+    /// The availability design of row `set` over the batch's profiles.
+    fn by_availability(&self, set: &RequirementSet, target: f64) -> DesignBatchRow {
+        let base = DesignBatchRow {
+            id: set.id.clone(),
+            wind_min_m_per_s: None,
+            wind_max_m_per_s: None,
+            status: String::new(),
+            diameter_m: None,
+            tether_length_m: None,
+            binding: String::new(),
+            worst_margin: None,
+            availability: None,
+            outcome: DesignBatchStatus::Error,
+        };
+        let answer = (|| -> std::result::Result<_, String> {
+            let req = set.requirements.clone()?;
+            let profiles = self.profiles.as_ref().ok_or(
+                "an availability row needs a set of profiles (design-batch --profiles SOURCE)",
+            )?;
+            let d_lo = crate::sweep::smallest_flying_diameter_m(&self.config, 0.01)
+                .map_err(|e| e.to_string())?;
+            let d_hi = req.limits.max_diameter_m.unwrap_or(15.0).max(d_lo);
+            let t = crate::climate::availability::Target {
+                config: self.config.clone(),
+                requirements: req,
+                availability: target,
+                ground_from_profiles: self.config.site.ground_altitude_m == 0.0,
+                diameters_m: (d_lo, d_hi, 0.25),
+            };
+            crate::climate::availability::design(&t, profiles).map_err(|e| e.to_string())
+        })();
+        match answer {
+            Ok(d) => DesignBatchRow {
+                status: format!("{:?}", d.status).to_lowercase(),
+                diameter_m: Some(d.diameter_m),
+                tether_length_m: Some(d.tether_length_m),
+                binding: d.binding.unwrap_or_default(),
+                availability: Some(d.availability),
+                outcome: match d.status {
+                    Feasibility::Feasible => DesignBatchStatus::Feasible,
+                    Feasibility::Infeasible => DesignBatchStatus::Infeasible,
+                },
+                ..base
+            },
+            Err(e) => DesignBatchRow {
+                status: format!("error: {e}"),
+                ..base
+            },
+        }
     }
 
     /// The wind ranges the rows ask for, each once, ascending.
@@ -148,6 +225,7 @@ impl DesignBatch {
         let mut ranges: Vec<(f64, f64)> = self
             .sets
             .iter()
+            .filter(|s| s.availability.is_none())
             .filter_map(|s| s.requirements.as_ref().ok())
             .map(|r| (r.wind_min_m_per_s, r.wind_max_m_per_s))
             .collect();
@@ -167,6 +245,9 @@ impl DesignBatch {
             .iter()
             .zip(&answers)
             .map(|(set, answer)| {
+                if let Some(target) = set.availability {
+                    return self.by_availability(set, target);
+                }
                 let range = set.requirements.as_ref().ok();
                 let base = DesignBatchRow {
                     id: set.id.clone(),
@@ -177,6 +258,7 @@ impl DesignBatch {
                     tether_length_m: None,
                     binding: String::new(),
                     worst_margin: None,
+                    availability: None,
                     outcome: DesignBatchStatus::Error,
                 };
                 match answer {

@@ -11,7 +11,7 @@ use super::{Objective, Requirements, RobustDesign, Seeds};
 use crate::limits::Limits;
 
 /// The columns a requirement CSV may have.
-pub const COLUMNS: [&str; 17] = [
+pub const COLUMNS: [&str; 18] = [
     "id",
     "wind_min_m_per_s",
     "wind_max_m_per_s",
@@ -29,6 +29,7 @@ pub const COLUMNS: [&str; 17] = [
     "max_north_m",
     "allow_grounded",
     "objective",
+    "availability",
 ];
 
 /// One row: its id (the `id` cell, else the row number) and its requirements or why not.
@@ -38,9 +39,14 @@ pub struct RequirementSet {
     pub id: String,
     /// The requirements, or what is wrong with the row (naming the column and value).
     pub requirements: std::result::Result<Requirements, String>,
+    /// The availability to reach over a site's profiles (`design-batch --profiles`), within
+    /// (0, 1]; None for a design over a wind range.
+    pub availability: Option<f64>,
 }
 
-/// Read a requirement CSV (header row; `wind_min_m_per_s` and `wind_max_m_per_s` required).
+/// Read a requirement CSV (header row; `wind_min_m_per_s` and `wind_max_m_per_s` required,
+/// unless an `availability` column asks for availability designs, where a row without a wind
+/// range is one).
 ///
 /// # Errors
 /// [`Error::Config`] for a file that cannot be read, an unknown column (listing the known
@@ -64,9 +70,12 @@ pub fn read(path: &Path) -> Result<Vec<RequirementSet>> {
             )));
         }
     }
+    let by_availability = header.iter().any(|h| h == "availability");
     for need in ["wind_min_m_per_s", "wind_max_m_per_s"] {
-        if !header.iter().any(|h| h == need) {
-            return Err(bad(format!("no column {need}")));
+        if !by_availability && !header.iter().any(|h| h == need) {
+            return Err(bad(format!(
+                "no column {need} (or an availability column, with design-batch --profiles)"
+            )));
         }
     }
     let mut sets = Vec::new();
@@ -76,6 +85,7 @@ pub fn read(path: &Path) -> Result<Vec<RequirementSet>> {
             Err(e) => RequirementSet {
                 id: row.to_string(),
                 requirements: Err(format!("row {row}: {e}")),
+                availability: None,
             },
             Ok(r) => {
                 let cell = |name: &str| -> String {
@@ -90,9 +100,17 @@ pub fn read(path: &Path) -> Result<Vec<RequirementSet>> {
                     "" => row.to_string(),
                     s => s.to_owned(),
                 };
-                RequirementSet {
-                    requirements: parse_row(&cell).map_err(|e| format!("row {row}: {e}")),
-                    id,
+                match parse_row(&cell) {
+                    Ok((requirements, availability)) => RequirementSet {
+                        requirements: Ok(requirements),
+                        availability,
+                        id,
+                    },
+                    Err(e) => RequirementSet {
+                        requirements: Err(format!("row {row}: {e}")),
+                        availability: None,
+                        id,
+                    },
                 }
             }
         };
@@ -101,7 +119,9 @@ pub fn read(path: &Path) -> Result<Vec<RequirementSet>> {
     Ok(sets)
 }
 
-fn parse_row(cell: &dyn Fn(&str) -> String) -> std::result::Result<Requirements, String> {
+fn parse_row(
+    cell: &dyn Fn(&str) -> String,
+) -> std::result::Result<(Requirements, Option<f64>), String> {
     let number = |name: &str| -> std::result::Result<Option<f64>, String> {
         match cell(name).as_str() {
             "" => Ok(None),
@@ -122,9 +142,22 @@ fn parse_row(cell: &dyn Fn(&str) -> String) -> std::result::Result<Requirements,
         "length" => Objective::Length,
         t => return Err(format!("objective = \"{t}\" is not diameter or length")),
     };
+    let availability = number("availability")?;
+    if let Some(a) = availability {
+        if !(a > 0.0 && a <= 1.0) {
+            return Err(format!(
+                "availability = {a} is invalid: must be within (0, 1]"
+            ));
+        }
+    }
+    let wind = |name: &str| match availability {
+        // an availability design has no wind range: each profile is its wind
+        Some(_) => number(name).map(|v| v.unwrap_or(0.0)),
+        None => required(name),
+    };
     let req = Requirements {
-        wind_min_m_per_s: required("wind_min_m_per_s")?,
-        wind_max_m_per_s: required("wind_max_m_per_s")?,
+        wind_min_m_per_s: wind("wind_min_m_per_s")?,
+        wind_max_m_per_s: wind("wind_max_m_per_s")?,
         min_altitude_m: number("min_altitude_m")?,
         max_altitude_m: number("max_altitude_m")?,
         min_drift_m: number("min_drift_m")?,
@@ -145,13 +178,13 @@ fn parse_row(cell: &dyn Fn(&str) -> String) -> std::result::Result<Requirements,
         objective,
     };
     req.validate().map_err(|e| e.to_string())?;
-    if req.wind_max_m_per_s <= req.wind_min_m_per_s {
+    if availability.is_none() && req.wind_max_m_per_s <= req.wind_min_m_per_s {
         return Err(format!(
             "wind_max_m_per_s = {} must be above wind_min_m_per_s = {}",
             req.wind_max_m_per_s, req.wind_min_m_per_s
         ));
     }
-    Ok(req)
+    Ok((req, availability))
 }
 
 /// Answer every set in parallel on the current rayon pool, in input order; `seeds(A, B)` gives
@@ -164,6 +197,9 @@ pub fn run<'s>(
     sets.par_iter()
         .map(crate::cancel::carry(|set: &RequirementSet| {
             let req = set.requirements.as_ref().map_err(Clone::clone)?;
+            if set.availability.is_some() {
+                return Err("an availability row is answered over profiles, not here".into());
+            }
             let s = seeds(req.wind_min_m_per_s, req.wind_max_m_per_s).ok_or_else(|| {
                 format!(
                     "no seed database for {}:{} m/s",
