@@ -293,6 +293,85 @@ fn every_endpoint_answers_as_the_cli() {
 }
 
 #[test]
+fn a_site_s_profiles_posted_answer_as_the_cli() {
+    let db = common::build_small_db("serve-climate");
+    let s = serve(&db, &[]);
+    let fixture = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/climate/igra2-station.txt");
+    let igra = std::fs::read(&fixture).unwrap();
+    let path = fixture.to_str().unwrap();
+    let (status, _, body) = request(
+        s.port,
+        "POST",
+        "/api/climate?d_m=6&l_m=1500&min_altitude_m=1200",
+        &igra,
+    );
+    assert_eq!(status, 200, "{}", String::from_utf8_lossy(&body));
+    let doc: serde_json::Value = serde_json::from_slice(&body).unwrap();
+    let cli = cli_json(&[
+        "climate",
+        "--profiles",
+        path,
+        "--d-m",
+        "6",
+        "--l-m",
+        "1500",
+        "--min-altitude-m",
+        "1200",
+    ]);
+    // the same rows and summary; the design names the server's copy of the set, never shown
+    assert_eq!(doc["rows"], cli["rows"]);
+    assert_eq!(doc["summary"], cli["summary"]);
+    assert!(
+        !doc["design"]["profiles"]
+            .as_str()
+            .unwrap()
+            .contains("aerostat-serve"),
+        "{}",
+        doc["design"]
+    );
+    let (status, _, body) = request(
+        s.port,
+        "POST",
+        "/api/design?availability=0.8&min_altitude_m=1000&max_stress_pa=2e8",
+        &igra,
+    );
+    assert_eq!(status, 200, "{}", String::from_utf8_lossy(&body));
+    let doc: serde_json::Value = serde_json::from_slice(&body).unwrap();
+    let cli = cli_json(&[
+        "design",
+        "--profiles",
+        path,
+        "--availability",
+        "0.8",
+        "--min-altitude-m",
+        "1000",
+        "--max-stress-pa",
+        "2e8",
+    ]);
+    assert_eq!(doc["design"], cli["design"]);
+    assert_eq!(doc["availability"], cli["availability"]);
+    for target in [
+        "/api/plot/windrose?height_m=300",
+        "/api/plot/climate?d_m=6&l_m=1500",
+    ] {
+        let (status, content_type, body) = request(s.port, "POST", target, &igra);
+        assert_eq!(status, 200, "{target}: {}", String::from_utf8_lossy(&body));
+        assert_eq!(content_type, "image/svg+xml");
+    }
+    // without a body: what to send
+    let (status, doc) = get_json(s.port, "/api/climate?d_m=6&l_m=1500");
+    assert_eq!(status, 400);
+    assert!(
+        doc["error"]
+            .as_str()
+            .unwrap()
+            .contains("as the request's body"),
+        "{doc}"
+    );
+}
+
+#[test]
 fn bad_input_is_a_400_with_the_cli_message() {
     let db = common::build_small_db("serve-errors");
     let s = serve(&db, &["--max-body-bytes", "1000"]);
@@ -762,6 +841,41 @@ fn no_parameter_reaches_a_file_in_any_spelling() {
             assert!(!body.contains("SECRET"), "{t} leaked the file: {body}");
             tried += 1;
         }
+    }
+    // the climate, whose profiles are the body: every file flag (--profiles, --merge, -o) in
+    // every spelling, with a real set posted, is refused
+    let igra = std::fs::read(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/fixtures/climate/igra2-station.txt"),
+    )
+    .unwrap();
+    let files = file_flags(&["climate"]);
+    assert!(files.len() >= 3, "{files:?}");
+    for h in switches(&["climate"]).iter().chain(&["hours".to_owned()]) {
+        for (long, short) in &files {
+            let mut spellings = vec![format!("--{long}={v}"), format!("--{long}")];
+            if let Some(c) = short {
+                spellings.push(format!("-{c}{v}"));
+            }
+            for sp in spellings {
+                let t = format!("/api/climate?d_m=6&l_m=1000&{h}={}", encode(&sp));
+                let (status, _, body) = request(s.port, "POST", &t, &igra);
+                let body = String::from_utf8_lossy(&body);
+                assert_eq!(status, 400, "{t}: {body}");
+                assert!(!body.contains("SECRET"), "{t} leaked the file: {body}");
+                tried += 1;
+            }
+        }
+    }
+    for (long, _) in &files {
+        let t = format!(
+            "/api/climate?d_m=6&l_m=1000&{}={}",
+            long.replace('-', "_"),
+            encode(v)
+        );
+        let (status, _, _) = request(s.port, "POST", &t, &igra);
+        assert_eq!(status, 400, "{t}");
+        tried += 1;
     }
     // and the batch, whose target list is the body
     for h in switches(&["batch"]) {

@@ -316,12 +316,20 @@ fn exit_code(doc: &DesignDoc) -> u8 {
 
 /// The `--json` document and the exit code.
 pub fn json(a: &DesignCommandArgs, store: SeedStore<'_>) -> Result<(Vec<u8>, u8)> {
+    if a.profiles.profiles.is_some() {
+        let doc = availability_doc(a)?;
+        let code = match doc.status {
+            robust::search::Feasibility::Feasible => 0,
+            robust::search::Feasibility::Infeasible => 1,
+        };
+        return Ok((serde_json::to_vec(&doc)?, code));
+    }
     let doc = compute(a, store)?;
     Ok((serde_json::to_vec(&doc)?, exit_code(&doc)))
 }
 
-/// `design --profiles … --availability A`.
-fn availability(a: &DesignCommandArgs) -> Result<u8> {
+/// `design --profiles … --availability A`: the answer's document.
+fn availability_doc(a: &DesignCommandArgs) -> Result<request::AvailabilityDoc> {
     let Some(set) = a.profiles.set()? else {
         bail!("--availability needs --profiles SOURCE");
     };
@@ -337,7 +345,12 @@ fn availability(a: &DesignCommandArgs) -> Result<u8> {
         a.d_step_m,
         Names::Flags,
     )?;
-    let (_, doc) = request.answer()?;
+    Ok(request.answer()?.1)
+}
+
+/// `design --profiles … --availability A`.
+fn availability(a: &DesignCommandArgs) -> Result<u8> {
+    let doc = availability_doc(a)?;
     let mut out = std::io::stdout().lock();
     if a.json {
         serde_json::to_writer(&mut out, &doc)?;

@@ -345,3 +345,25 @@ setTimeout(() => document.getElementById("f").submit(), 300);
     wait(browser, lambda d: value(d, "h-max") is not None, "the first ascent")
     own = server_log.read_text()
     assert "GET /api/flags → 200" in own and "GET /api/ascent" in own
+
+
+def test_a_site_s_profiles_give_the_availability_and_the_smallest_design(page, cli):
+    igra = Path(__file__).resolve().parents[1] / "fixtures" / "climate" / "igra2-station.txt"
+    errors_in_console(page)  # (the log so far: other tests' refused fields)
+    page.find_element(By.ID, "cl-file").send_keys(str(igra))
+    set_field(page, "length", "1500")
+    set_field(page, "p-diameter_m", "6")
+    page.find_element(By.ID, "climate-run").click()
+    wait(page, lambda d: value(d, "climate-availability") is not None, "the climate")
+    doc = cli("climate", "--profiles", str(igra), "--d-m", "6", "--l-m", "1500", "--min-altitude-m", "1000")
+    assert value(page, "climate-availability") == pytest.approx(100 * doc["summary"]["availability"], rel=1e-12)
+    wait(page, lambda d: d.find_elements(By.CSS_SELECTOR, "#fig-climate img"), "the climate figure")
+    assert "aerostat climate --profiles igra2-station.txt" in text(page, "cli-commands")
+    # the smallest design for 95 %, shown and put into the parameters
+    page.find_element(By.ID, "climate-design").click()
+    wait(page, lambda d: value(d, "climate-d") not in (None, 6.0), "the availability design")
+    best = cli("design", "--profiles", str(igra), "--availability", "0.95", "--min-altitude-m", "1000")
+    assert value(page, "climate-d") == best["design"]["diameter_m"]
+    assert value(page, "climate-l") == best["design"]["tether_length_m"]
+    assert value(page, "climate-availability") >= 95.0
+    assert not errors_in_console(page)

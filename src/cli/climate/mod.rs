@@ -203,6 +203,24 @@ fn write_rows(
     summary.context("no summary")
 }
 
+/// The `--json` document of a climate (rows included) and the exit code: what `/api/climate`
+/// answers.
+pub fn json(a: &ClimateArgs) -> Result<(Vec<u8>, u8)> {
+    if !a.merge.is_empty() || a.out.is_some() || a.shard.is_some() {
+        bail!("--merge, -o and --shard write or read files: not for a JSON answer");
+    }
+    let request = request::Climate::try_from(a)?;
+    let doc = request.document()?;
+    let design = request.design();
+    let body = Doc {
+        design: &design,
+        summary: &doc.summary,
+        rows: Some(&doc.rows),
+        rows_file: None,
+    };
+    Ok((serde_json::to_vec(&body)?, 0))
+}
+
 pub fn run(a: ClimateArgs) -> Result<u8> {
     if !a.merge.is_empty() {
         return merge(&a);

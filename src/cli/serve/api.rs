@@ -6,14 +6,15 @@ use anyhow::{anyhow, bail, Context, Result};
 use clap::{CommandFactory, FromArgMatches};
 use std::path::{Path, PathBuf};
 
-use super::scratch::{Scratch, TARGETS_FILE, WIND_FILE};
+use super::scratch::{Scratch, PROFILES_FILE, PROFILES_PARQUET, TARGETS_FILE, WIND_FILE};
 use super::{Reply, Server};
 use crate::cli::args::{Cli, Command};
 use crate::cli::plot::PlotCommand;
 
 /// Commands `GET /api/NAME` runs.
-pub(super) const COMMANDS: [&str; 6] =
-    ["ascent", "profile", "verify", "envelope", "query", "design"];
+pub(super) const COMMANDS: [&str; 7] = [
+    "ascent", "profile", "verify", "envelope", "query", "design", "climate",
+];
 
 /// Flags a request may not give: they name files of the server's machine (the database is the
 /// server's own), or choose the output format, which the API fixes.
@@ -192,11 +193,31 @@ impl Server {
             }
             _ => {}
         }
-        // a measured wind profile given as the body of a model request
+        // a site's set of profiles given as the body (a long table, CSV or Parquet, or an
+        // IGRA 2 file) of a climate, an availability design or their figures; else a measured
+        // wind profile given as the body of a model request
+        let takes_profiles = matches!(name, "climate" | "plot/climate" | "plot/windrose")
+            || (name == "design" && value("availability").is_some());
         if name != "batch" {
             if let Some(b) = body.filter(|b| !b.is_empty()) {
-                let profile = scratch.write(WIND_FILE, b)?;
-                give(&mut argv, &mut given, "--wind-profile", &profile);
+                if takes_profiles {
+                    let file = if b.starts_with(b"PAR1") {
+                        PROFILES_PARQUET
+                    } else {
+                        PROFILES_FILE
+                    };
+                    let set = scratch.write(file, b)?;
+                    give(&mut argv, &mut given, "--profiles", &set);
+                } else {
+                    let profile = scratch.write(WIND_FILE, b)?;
+                    give(&mut argv, &mut given, "--wind-profile", &profile);
+                }
+            } else if takes_profiles {
+                bail!(
+                    "/api/{name} needs the profiles as the request's body (POST): a long table \
+                     (CSV or Parquet: profile_id, height_m, speed_m_per_s[, direction_deg]) or \
+                     an IGRA 2 station file"
+                );
             }
         }
         if matches!(name, "query" | "batch" | "map" | "plot/map" | "plot/query") {
@@ -228,6 +249,12 @@ impl Server {
         };
         Ok(Box::new(move || {
             let reply = match run_parsed(cli.command, output, &seeds) {
+                // a document that names the request's files (a climate's record of its set)
+                // names them as the body instead
+                Ok(r) if r.content_type == "application/json" => Reply {
+                    body: scratch.hide(&String::from_utf8_lossy(&r.body)).into_bytes(),
+                    ..r
+                },
                 Ok(r) => r,
                 Err(e) => Reply::error(status_of(&e), &scratch.hide(&crate::cli::message(&e))),
             };
@@ -289,6 +316,7 @@ fn run_parsed(command: Command, output: Output, seeds: &Seeds) -> Result<Reply> 
         Command::Verify(v) => crate::cli::verify::json(&v)?,
         Command::Envelope(e) => crate::cli::envelope::json(&e)?,
         Command::Query(q) => crate::cli::query::json(&q)?,
+        Command::Climate(c) => crate::cli::climate::json(&c)?,
         Command::Design(d) => {
             use crate::cli::design::SeedStore;
             let store = match seeds {

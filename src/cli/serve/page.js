@@ -826,6 +826,76 @@ function drawRobust(doc) {
   page.tables.robust = { name: "design-worst.csv", rows: doc.worst.map((r) => ({ diameter_m: doc.design.diameter_m, tether_length_m: doc.design.tether_length_m, status: doc.status, ...r })) };
 }
 
+// ---------------------------------------------------------------- a site's climate
+
+/** The climate form's parameters: the requirements and filters given (never the target, which
+ *  only the design takes). */
+function climateParams() {
+  const out = [];
+  for (const input of $("climate-form").querySelectorAll("input[name]")) {
+    const v = input.value.trim();
+    if (v !== "" && input.name !== "availability") out.push([input.name, v]);
+  }
+  return out;
+}
+
+/** POST the profiles to a figure endpoint; the SVG into `figure`. */
+async function climateFigure(figure, name, params, body) {
+  const r = await fetch(`/api/plot/${name}?${query(params)}`, { mode: "same-origin", credentials: "omit", method: "POST", body });
+  figure.textContent = "";
+  if (!r.ok) return;
+  const img = document.createElement("img");
+  img.alt = name === "climate" ? "the balloon's place in every profile, and histograms of altitude and drift" : "wind rose of the profiles";
+  img.src = URL.createObjectURL(new Blob([await r.arrayBuffer()], { type: "image/svg+xml" }));
+  img.style.maxWidth = "100%";
+  figure.append(img);
+}
+
+async function runClimate(event, { design = false } = {}) {
+  event?.preventDefault();
+  const file = $("cl-file").files[0];
+  const err = $("climate-err");
+  err.textContent = "";
+  if (!file) { err.textContent = "Choose the site's profiles first."; return; }
+  const params = designParams({ swept: true });
+  if (!params) return;
+  const body = await file.arrayBuffer();
+  const design0 = params.filter(([k]) => !["wind_speed_m_per_s", "wind_profile", "veer_deg_per_km"].includes(k));
+  $("climate-run").disabled = $("climate-design").disabled = true;
+  try {
+    let d = Number($("p-diameter_m").value || 5), l = Number($("length").value);
+    if (design) {
+      const target = $("cl-target").value.trim();
+      const doc = await api("design", [["availability", target], ...climateParams(), ...design0], { body, wind: false });
+      d = doc.design.diameter_m; l = doc.design.tether_length_m;
+      $("p-diameter_m").value = String(Number(d.toFixed(4)));
+      $("length").value = String(Number(l.toFixed(2)));
+    }
+    const doc = await api("climate", [["d_m", String(d)], ["l_m", String(l)], ...climateParams(), ...design0], { body, wind: false });
+    const s = doc.summary;
+    summaryList($("climate-summary"), [
+      ["balloon diameter D", d, "m", "climate-d"],
+      ["released length L", l, "m", "climate-l"],
+      ["availability", s.availability === null ? null : 100 * s.availability, "%", "climate-availability"],
+      ["profiles used / skipped", `${s.profiles - s.skipped} / ${s.skipped}`, ""],
+      ["altitude p5 / p50 / p95", s.altitude_m ? `${fmt(s.altitude_m.p5)} / ${fmt(s.altitude_m.p50)} / ${fmt(s.altitude_m.p95)}` : "—", "m"],
+      ["drift p5 / p50 / p95", s.drift_m ? `${fmt(s.drift_m.p5)} / ${fmt(s.drift_m.p50)} / ${fmt(s.drift_m.p95)}` : "—", "m"],
+      ["lost to", s.lost_to.map((x) => `${x.requirement} ${fmt(100 * x.share, 3)} %`).join("; ") || "nothing", ""],
+    ]);
+    page.tables.climate = { name: file.name.replace(/\.[a-z]+$/i, "") + "-climate.csv", rows: doc.rows };
+    await Promise.all([
+      climateFigure($("fig-climate"), "climate", [["d_m", String(d)], ["l_m", String(l)], ...climateParams(), ...design0], body),
+      climateFigure($("fig-windrose"), "windrose", [["height_m", String(Math.max(10, Math.round(s.altitude_m ? s.altitude_m.p50 : 500)))], ...climateParams().filter(([k]) => k === "months" || k === "hours")], body),
+    ]);
+    if (design) changed({});
+  } catch (e) {
+    err.textContent = e.message;
+  } finally {
+    $("climate-run").disabled = $("climate-design").disabled = !$("cl-file").files.length;
+  }
+  updateCli();
+}
+
 // ---------------------------------------------------------------- the batch
 
 async function runBatch() {
@@ -969,6 +1039,12 @@ function updateCli() {
   const envRest = params.filter(([k]) => k !== "diameter_m" && k !== "wind_speed_m_per_s" && k !== "method");
   lines.push(`aerostat envelope --d-m ${value("diameter_m")} --l-m ${L} --wind-m-per-s ${shellWord($("env-wind").value.trim())} --samples ${$("env-samples").value.trim()} ${flags([...envRest, ...wind])} -o envelope.csv`);
   lines.push(`aerostat design ${flags(robustParams())}`);
+  if (page.tables.climate) {
+    const set = shellWord($("cl-file").files[0]?.name ?? "profiles.txt");
+    const rest = swept.filter(([k]) => !["wind_speed_m_per_s", "veer_deg_per_km"].includes(k));
+    lines.push(`aerostat climate --profiles ${set} --d-m ${value("diameter_m")} --l-m ${L} ${flags([...climateParams(), ...rest])} -o ${page.tables.climate.name}`);
+    lines.push(`aerostat design --profiles ${set} --availability ${shellWord($("cl-target").value.trim())} ${flags([...climateParams(), ...rest])}`);
+  }
   if (page.tables.batch) lines.push(`aerostat batch ${page.tables.batch.name.replace("-results", "")} ${flags([...swept])} -o ${page.tables.batch.name}`);
   $("cli-commands").textContent = lines.map((l) => l.replace(/\s+/g, " ").trim()).join("\n");
 }
@@ -1026,6 +1102,9 @@ async function start() {
   $("find").addEventListener("click", refreshMap);
   $("robust-form").addEventListener("submit", runRobust);
   $("robust-form").addEventListener("input", updateCli);
+  $("cl-file").addEventListener("change", () => { $("climate-run").disabled = $("climate-design").disabled = !$("cl-file").files.length; });
+  $("climate-form").addEventListener("submit", runClimate);
+  $("climate-design").addEventListener("click", (e) => runClimate(e, { design: true }));
   $("batch-file").addEventListener("change", () => { $("batch-run").disabled = !$("batch-file").files.length; });
   $("batch-run").addEventListener("click", runBatch);
   $("batch-example").addEventListener("click", () => save("targets.csv", new Blob(["id,drift_m,altitude_m,diameter_m,tether_length_m\npaper-a,4000,4000,,\npaper-b,2000,1500,,\npaper-c,150,,,267\npaper-d,,4000,8,\n"], { type: "text/csv" })));

@@ -11,6 +11,11 @@ use std::path::{Path, PathBuf};
 pub(super) const TARGETS_FILE: &str = "targets.csv";
 /// The name of an uploaded wind profile in the folder.
 pub(super) const WIND_FILE: &str = "wind.csv";
+/// The name of an uploaded set of profiles (a long table in CSV, or an IGRA 2 file: told
+/// apart by their content) in the folder.
+pub(super) const PROFILES_FILE: &str = "profiles.txt";
+/// The name of an uploaded set of profiles in Parquet (its magic bytes `PAR1`).
+pub(super) const PROFILES_PARQUET: &str = "profiles.parquet";
 
 /// A request's private folder (0700, a random name, created exclusively, and only once a file
 /// is needed) and its files, removed with it.
@@ -68,6 +73,8 @@ impl Scratch {
         for (name, what) in [
             (TARGETS_FILE, "the request body (target list)"),
             (WIND_FILE, "the request body (wind profile)"),
+            (PROFILES_FILE, "the request body (profiles)"),
+            (PROFILES_PARQUET, "the request body (profiles)"),
         ] {
             m = m.replace(&dir.join(name).display().to_string(), what);
         }
