@@ -6,7 +6,8 @@
 //! - an **IGRA 2** station file ([`super::igra`]);
 //! - a **long table**, CSV or Parquet: `profile_id, height_m, speed_m_per_s[, direction_deg]
 //!   [, weight][, time]`, one row per level, the rows of a profile together (heights above
-//!   ground, sorted here; the first row's weight and time are the profile's).
+//!   ground, sorted here, a level below the ground or at a height already given skipped; the
+//!   first row's weight and time are the profile's).
 //!
 //! The filters (`--from`, `--to`, `--hours`, `--months`) keep the profiles whose time passes
 //! them; a profile that cannot be used (too few levels, no wind near the ground, a bad cell)
@@ -541,9 +542,9 @@ fn profile_of_rows(rows: &[TableRow], id: String, time: Option<String>) -> Item 
                 r.row
             ));
         }
-        if !h.is_finite() || h < 0.0 {
+        if !h.is_finite() {
             return skip(format!(
-                "row {}: height_m = {h} is invalid: must be finite and ≥ 0 (above ground)",
+                "row {}: height_m = {h} is invalid: must be finite (m above ground)",
                 r.row
             ));
         }
@@ -568,7 +569,9 @@ fn profile_of_rows(rows: &[TableRow], id: String, time: Option<String>) -> Item 
     let mut s = Sounding::empty();
     let mut skipped = 0;
     for (h, v, d) in levels {
-        if s.heights_m.last().is_some_and(|&p| h <= p) {
+        // a level below the ground (a reanalysis's pressure level under a high site) or at a
+        // height already given is skipped, as a sounding's are
+        if h < 0.0 || s.heights_m.last().is_some_and(|&p| h <= p) {
             skipped += 1;
             continue;
         }
@@ -922,6 +925,9 @@ mod tests {
              c,0,3,270,1,2018-12-23T12:00:00\n\
              d,800,3,270,1,2018-12-24T00:00:00\n\
              d,1500,3,270,1,2018-12-24T00:00:00\n\
+             e,-120,3,270,1,2018-12-24T12:00:00\n\
+             e,0,3,270,1,2018-12-24T12:00:00\n\
+             e,900,5,280,1,2018-12-24T12:00:00\n\
              a,0,3,270,1,2018-12-25T00:00:00\n\
              a,10,3,270,1,2018-12-25T00:00:00\n",
         )]);
@@ -947,8 +953,14 @@ mod tests {
         );
         assert!(reason(2).contains("1 usable levels"), "{}", reason(2));
         assert!(reason(3).contains("no wind below 800 m"), "{}", reason(3));
-        assert!(reason(4).contains("again at row 9"), "{}", reason(4));
-        assert_eq!(items.len(), 5);
+        // a level below the ground is skipped, not the profile
+        let Item::Profile(e) = &items[4] else {
+            panic!("{:?}", items[4])
+        };
+        assert_eq!(e.sounding.heights_m, vec![0.0, 900.0]);
+        assert_eq!(e.sounding.source.levels_skipped, 1);
+        assert!(reason(5).contains("again at row 12"), "{}", reason(5));
+        assert_eq!(items.len(), 6);
         // a month filter
         let dec22 =
             Filters::parse(Some("2018-12-22"), Some("2018-12-22"), None, None, ["a"; 4]).unwrap();
