@@ -591,24 +591,7 @@ impl Database {
         let req = Requirements {
             wind_min_m_per_s,
             wind_max_m_per_s,
-            min_altitude_m: limits[0],
-            max_altitude_m: limits[1],
-            min_drift_m: limits[2],
-            max_drift_m: limits[3],
-            limits: Limits {
-                max_stress_pa: limits[4],
-                min_safety_factor: limits[5],
-                max_diameter_m: limits[6],
-                max_length_m: limits[7],
-            },
-            place: Place {
-                min_east_m: limits[8],
-                max_east_m: limits[9],
-                min_north_m: limits[10],
-                max_north_m: limits[11],
-            },
-            allow_grounded,
-            objective,
+            ..requirements_of(limits, allow_grounded, objective)
         };
         let doc = guarded(py, || {
             req.validate()?;
@@ -626,9 +609,9 @@ impl Database {
     }
 }
 
-/// The requirements of a climate or availability design from the Python keywords: the 12
-/// limits in the order of `Database.design`'s.
-fn site_requirements(
+/// The requirements from the Python keywords: the 12 limits in the order of
+/// `Database.design`'s (no wind range: a robust design sets one, a climate needs none).
+fn requirements_of(
     limits: [Option<f64>; 12],
     allow_grounded: bool,
     objective: Objective,
@@ -690,7 +673,7 @@ fn climate_doc<'py>(
             diameter_m,
             tether_length_m,
             profile_set(profiles, filters)?,
-            site_requirements(limits, allow_grounded, Objective::Diameter),
+            requirements_of(limits, allow_grounded, Objective::Diameter),
             None,
             Names::Keywords,
         )?;
@@ -728,7 +711,7 @@ fn availability_doc<'py>(
         let request = request::Availability::new(
             &o,
             profile_set(profiles, filters)?,
-            site_requirements(limits, allow_grounded, objective),
+            requirements_of(limits, allow_grounded, objective),
             availability,
             d_step_m,
             Names::Keywords,

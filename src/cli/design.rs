@@ -308,7 +308,12 @@ fn compute(a: &DesignCommandArgs, store: SeedStore<'_>) -> Result<DesignDoc> {
 }
 
 fn exit_code(doc: &DesignDoc) -> u8 {
-    match doc.status {
+    status_code(doc.status)
+}
+
+/// 0 for a feasible answer, 1 for the least-violating one (README, exit codes).
+fn status_code(status: robust::search::Feasibility) -> u8 {
+    match status {
         robust::search::Feasibility::Feasible => 0,
         robust::search::Feasibility::Infeasible => 1,
     }
@@ -318,11 +323,7 @@ fn exit_code(doc: &DesignDoc) -> u8 {
 pub fn json(a: &DesignCommandArgs, store: SeedStore<'_>) -> Result<(Vec<u8>, u8)> {
     if a.profiles.profiles.is_some() {
         let doc = availability_doc(a)?;
-        let code = match doc.status {
-            robust::search::Feasibility::Feasible => 0,
-            robust::search::Feasibility::Infeasible => 1,
-        };
-        return Ok((serde_json::to_vec(&doc)?, code));
+        return Ok((serde_json::to_vec(&doc)?, status_code(doc.status)));
     }
     let doc = compute(a, store)?;
     Ok((serde_json::to_vec(&doc)?, exit_code(&doc)))
@@ -358,10 +359,7 @@ fn availability(a: &DesignCommandArgs) -> Result<u8> {
     } else {
         write!(out, "{}", report::AvailabilityReport(&doc))?;
     }
-    Ok(match doc.status {
-        robust::search::Feasibility::Feasible => 0,
-        robust::search::Feasibility::Infeasible => 1,
-    })
+    Ok(status_code(doc.status))
 }
 
 pub fn run(a: DesignCommandArgs) -> Result<u8> {

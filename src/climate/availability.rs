@@ -246,6 +246,9 @@ pub struct AvailabilityDesign {
     pub binding: Option<String>,
     /// The profiles the answer loses (ids, in source order).
     pub lost_profiles: Vec<String>,
+    /// Profiles that cannot be flown in this design (a level out of the design's range):
+    /// (id, why); left out of the search and of the availability.
+    pub skipped_profiles: Vec<(String, String)>,
     /// The answer's climate summary.
     pub summary: Summary,
     /// The diameters evaluated and the best availability at each: (D [m], max over L of A).
@@ -379,6 +382,11 @@ pub fn design(target: &Target, profiles: &[Profile]) -> Result<AvailabilityDesig
             .iter()
             .filter(|r| r.meets == Some(false))
             .map(|r| r.profile_id.clone())
+            .collect(),
+        skipped_profiles: rows
+            .iter()
+            .filter(|r| !r.used())
+            .map(|r| (r.profile_id.clone(), r.reason.clone()))
             .collect(),
         summary,
         scan: scan.iter().map(|r| (r.d, r.best)).collect(),

@@ -42,6 +42,29 @@ fn site_design(design: &Overrides, names: Names) -> Result<Config> {
     Ok(config)
 }
 
+/// What an availability design of `config` searches: the diameters from the smallest balloon
+/// that flies to `max_diameter_m` of the limits (default 15 m) every `d_step_m`, the ground
+/// from the profiles unless one was set.
+///
+/// # Errors
+/// The balloon's errors (too small to fly at any size).
+pub(super) fn target(
+    config: Config,
+    requirements: Requirements,
+    availability: f64,
+    d_step_m: f64,
+) -> Result<Target> {
+    let d_lo = crate::sweep::smallest_flying_diameter_m(&config, 0.01)?;
+    let d_hi = requirements.limits.max_diameter_m.unwrap_or(15.0).max(d_lo);
+    Ok(Target {
+        ground_from_profiles: config.site.ground_altitude_m == 0.0,
+        config,
+        requirements,
+        availability,
+        diameters_m: (d_lo, d_hi, d_step_m),
+    })
+}
+
 /// `aerostat climate`: design (D, L) in every profile of a set.
 #[derive(Debug, Clone)]
 pub struct Climate {
@@ -225,8 +248,7 @@ pub struct AvailabilityPoint {
 
 impl Availability {
     /// The request, checked: no diameter (it is the answer), no wind of its own, the target
-    /// within (0, 1], the requirements; the diameters from the smallest balloon that flies to
-    /// `max_diameter_m` of the limits (default 15 m) in steps of `d_step_m`.
+    /// within (0, 1], the requirements; the diameters as [`target`] scans them.
     ///
     /// # Errors
     /// The design's errors, a target outside (0, 1], [`Requirements::validate`].
@@ -249,16 +271,8 @@ impl Availability {
         }
         crate::error::within(&names.field("d_step_m"), d_step_m, 1e-3, 5.0)?;
         requirements.validate()?;
-        let d_lo = crate::sweep::smallest_flying_diameter_m(&config, 0.01)?;
-        let d_hi = requirements.limits.max_diameter_m.unwrap_or(15.0).max(d_lo);
         Ok(Self {
-            target: Target {
-                ground_from_profiles: config.site.ground_altitude_m == 0.0,
-                config,
-                requirements,
-                availability,
-                diameters_m: (d_lo, d_hi, d_step_m),
-            },
+            target: target(config, requirements, availability, d_step_m)?,
             set,
         })
     }
@@ -283,8 +297,9 @@ impl Availability {
     /// # Errors
     /// As [`Availability::profiles`], [`availability::design`].
     pub fn answer(&self) -> Result<(AvailabilityDesign, AvailabilityDoc)> {
-        let (profiles, skipped) = self.profiles()?;
+        let (profiles, mut skipped) = self.profiles()?;
         let d = availability::design(&self.target, &profiles)?;
+        skipped.extend(d.skipped_profiles.iter().cloned());
         let doc = AvailabilityDoc {
             status: d.status,
             design: AvailabilityPoint {

@@ -109,6 +109,16 @@ pub enum DesignBatchStatus {
     Error,
 }
 
+impl DesignBatchStatus {
+    /// The status of an answer.
+    fn of(status: Feasibility) -> Self {
+        match status {
+            Feasibility::Feasible => DesignBatchStatus::Feasible,
+            Feasibility::Infeasible => DesignBatchStatus::Infeasible,
+        }
+    }
+}
+
 /// One row of a design batch's output (CSV, Parquet and JSON columns, in order).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DesignBatchRow {
@@ -133,6 +143,24 @@ pub struct DesignBatchRow {
     /// How the row was answered (not written: [`DesignBatchRow::status`] says it).
     #[serde(skip)]
     pub outcome: DesignBatchStatus,
+}
+
+impl DesignBatchRow {
+    /// The row `id` without an answer yet (an error until one is set), over `range` if any.
+    fn empty(id: &str, range: Option<(f64, f64)>) -> Self {
+        Self {
+            id: id.to_owned(),
+            wind_min_m_per_s: range.map(|r| r.0),
+            wind_max_m_per_s: range.map(|r| r.1),
+            status: String::new(),
+            diameter_m: None,
+            tether_length_m: None,
+            binding: String::new(),
+            worst_margin: None,
+            availability: None,
+            outcome: DesignBatchStatus::Error,
+        }
+    }
 }
 
 impl DesignBatch {
@@ -171,33 +199,14 @@ impl DesignBatch {
 
     /// The availability design of row `set` over the batch's profiles.
     fn by_availability(&self, set: &RequirementSet, target: f64) -> DesignBatchRow {
-        let base = DesignBatchRow {
-            id: set.id.clone(),
-            wind_min_m_per_s: None,
-            wind_max_m_per_s: None,
-            status: String::new(),
-            diameter_m: None,
-            tether_length_m: None,
-            binding: String::new(),
-            worst_margin: None,
-            availability: None,
-            outcome: DesignBatchStatus::Error,
-        };
+        let base = DesignBatchRow::empty(&set.id, None);
         let answer = (|| -> std::result::Result<_, String> {
             let req = set.requirements.clone()?;
             let profiles = self.profiles.as_ref().ok_or(
                 "an availability row needs a set of profiles (design-batch --profiles SOURCE)",
             )?;
-            let d_lo = crate::sweep::smallest_flying_diameter_m(&self.config, 0.01)
+            let t = super::climate::target(self.config.clone(), req, target, 0.25)
                 .map_err(|e| e.to_string())?;
-            let d_hi = req.limits.max_diameter_m.unwrap_or(15.0).max(d_lo);
-            let t = crate::climate::availability::Target {
-                config: self.config.clone(),
-                requirements: req,
-                availability: target,
-                ground_from_profiles: self.config.site.ground_altitude_m == 0.0,
-                diameters_m: (d_lo, d_hi, 0.25),
-            };
             crate::climate::availability::design(&t, profiles).map_err(|e| e.to_string())
         })();
         match answer {
@@ -207,10 +216,7 @@ impl DesignBatch {
                 tether_length_m: Some(d.tether_length_m),
                 binding: d.binding.unwrap_or_default(),
                 availability: Some(d.availability),
-                outcome: match d.status {
-                    Feasibility::Feasible => DesignBatchStatus::Feasible,
-                    Feasibility::Infeasible => DesignBatchStatus::Infeasible,
-                },
+                outcome: DesignBatchStatus::of(d.status),
                 ..base
             },
             Err(e) => DesignBatchRow {
@@ -248,19 +254,12 @@ impl DesignBatch {
                 if let Some(target) = set.availability {
                     return self.by_availability(set, target);
                 }
-                let range = set.requirements.as_ref().ok();
-                let base = DesignBatchRow {
-                    id: set.id.clone(),
-                    wind_min_m_per_s: range.map(|r| r.wind_min_m_per_s),
-                    wind_max_m_per_s: range.map(|r| r.wind_max_m_per_s),
-                    status: String::new(),
-                    diameter_m: None,
-                    tether_length_m: None,
-                    binding: String::new(),
-                    worst_margin: None,
-                    availability: None,
-                    outcome: DesignBatchStatus::Error,
-                };
+                let range = set
+                    .requirements
+                    .as_ref()
+                    .ok()
+                    .map(|r| (r.wind_min_m_per_s, r.wind_max_m_per_s));
+                let base = DesignBatchRow::empty(&set.id, range);
                 match answer {
                     Ok(d) => DesignBatchRow {
                         status: format!("{:?}", d.status).to_lowercase(),
@@ -273,10 +272,7 @@ impl DesignBatch {
                             .collect::<Vec<_>>()
                             .join(";"),
                         worst_margin: d.requirements.first().map(|b| b.margin),
-                        outcome: match d.status {
-                            Feasibility::Feasible => DesignBatchStatus::Feasible,
-                            Feasibility::Infeasible => DesignBatchStatus::Infeasible,
-                        },
+                        outcome: DesignBatchStatus::of(d.status),
                         ..base
                     },
                     Err(e) => DesignBatchRow {
