@@ -302,7 +302,7 @@ pub fn looks_like(text: &str) -> bool {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// A data record written column by column from the format's table (1-based columns).

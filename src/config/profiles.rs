@@ -339,8 +339,17 @@ fn igra_items<'a, R: BufRead + Send + 'a>(
 ) -> impl Iterator<Item = Result<Item>> + Send + 'a {
     let mut r = IgraReader::new(reader, &name);
     let mut line = 0usize;
+    // a sounding without an hour (99) that the other filters keep is reported under --hours
+    let hourless = |h: &igra::Header| {
+        h.stamp.hour.is_none()
+            && !filters.hours.is_empty()
+            && filters.keeps(Some(&Stamp {
+                hour: Some(filters.hours[0]),
+                ..h.stamp
+            }))
+    };
     std::iter::from_fn(move || {
-        let s = match r.next_kept(&|h| filters.keeps(Some(&h.stamp)))? {
+        let s = match r.next_kept(&|h| filters.keeps(Some(&h.stamp)) || hourless(h))? {
             Ok(s) => s,
             Err(e) => return Some(Err(e)),
         };
@@ -349,6 +358,13 @@ fn igra_items<'a, R: BufRead + Send + 'a>(
             || (format!("{name} sounding {line}"), None),
             |h| (h.id(), Some(h.stamp.to_string())),
         );
+        if s.header.as_ref().is_some_and(hourless) {
+            return Some(Ok(Item::Skipped {
+                id,
+                time,
+                reason: "no hour (HOUR 99, RELTIME 9999), and --hours selects by hour".into(),
+            }));
+        }
         Some(Ok(match s.profile {
             Ok(p) => usable(p, id, time, 1.0),
             Err(reason) => Item::Skipped { id, time, reason },
@@ -966,6 +982,34 @@ mod tests {
             Filters::parse(Some("2018-12-22"), Some("2018-12-22"), None, None, ["a"; 4]).unwrap();
         let set = ProfileSet::open(&d.path().join("t.csv"), dec22).unwrap();
         assert_eq!(ids(&set), vec![("a".to_owned(), true)]);
+    }
+
+    #[test]
+    fn an_igra_sounding_without_an_hour_is_reported_under_an_hour_filter() {
+        use crate::config::igra::tests::{header, record};
+        let mut text = String::new();
+        for (day, hour) in [(1, 0), (2, 99), (3, 12)] {
+            text.push_str(&header("X", 2000, 1, day, hour, 2));
+            text.push('\n');
+            text.push_str(&record((2, 1), 97_000, 100, 90, 10));
+            text.push('\n');
+            text.push_str(&record((1, 0), 85_000, 1500, 90, 20));
+            text.push('\n');
+        }
+        // RELTIME is written as 1115 by the helper: an unknown HOUR takes its hour (11)
+        let text = text.replace("02 99 1115", "02 99 9999");
+        let d = dir_with(&[("x.txt", &text)]);
+        let midnight = Filters::parse(None, None, Some("0"), None, ["a"; 4]).unwrap();
+        let set = ProfileSet::open(&d.path().join("x.txt"), midnight).unwrap();
+        assert_eq!(set.format, SetFormat::Igra);
+        let items: Vec<Item> = set.items().unwrap().map(|i| i.unwrap()).collect();
+        assert_eq!(items.len(), 2, "{items:?}");
+        assert!(matches!(&items[0], Item::Profile(p) if p.id == "X:2000010100"));
+        assert!(
+            matches!(&items[1], Item::Skipped { reason, .. } if reason.contains("no hour")),
+            "{:?}",
+            items[1]
+        );
     }
 
     #[test]
