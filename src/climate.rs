@@ -19,7 +19,7 @@
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::ascent::{Hang, InWind};
+use crate::ascent::InWind;
 use crate::config::profiles::{Item, Profile};
 use crate::config::{Config, WindProfileKind};
 use crate::error::{Error, Result};
@@ -150,20 +150,6 @@ impl ClimateRow {
     pub fn used(&self) -> bool {
         self.status != "skipped"
     }
-
-    /// The quantities the requirements look at (None unless free or grounded).
-    pub fn quantities(&self, tether_length_m: f64) -> Option<Quantities> {
-        Some(Quantities {
-            altitude_m: self.altitude_m?,
-            drift_m: self.drift_m?,
-            east_m: self.east_m?,
-            north_m: self.north_m?,
-            stress_max_pa: self.stress_max_pa?,
-            safety_factor: self.safety_factor?,
-            max_length_m: self.max_length_m?,
-            tether_length_m,
-        })
-    }
 }
 
 /// The requirements `q` misses (their names; `free`'s limit is the length).
@@ -224,11 +210,7 @@ pub fn evaluate(q: &Question, index: u64, item: &Item) -> ClimateRow {
             let quantities = Quantities::of(&d, top.max_length_m);
             let missed = misses(&q.requirements, &quantities);
             ClimateRow {
-                status: match hang {
-                    Hang::Free => "free",
-                    Hang::Grounded => "grounded",
-                }
-                .into(),
+                status: hang.name().into(),
                 altitude_m: Some(d.altitude_m),
                 drift_m: Some(d.drift_m),
                 east_m: Some(d.east_m),
@@ -264,7 +246,7 @@ pub fn run(
     keep: &dyn Fn(u64) -> bool,
     sink: &mut dyn FnMut(&[ClimateRow]) -> Result<()>,
 ) -> Result<Summary> {
-    let mut summary = SummaryBuilder::new(q.tether_length_m);
+    let mut summary = SummaryBuilder::new();
     let mut chunk: Vec<(u64, Item)> = Vec::with_capacity(CHUNK);
     let mut flush = |chunk: &mut Vec<(u64, Item)>, summary: &mut SummaryBuilder| -> Result<()> {
         crate::cancel::check()?;
@@ -367,7 +349,6 @@ pub struct Summary {
 /// Builds a [`Summary`] from rows in any order (it keeps three values and a weight per
 /// solved profile for the percentiles; everything else is running).
 pub struct SummaryBuilder {
-    tether_length_m: f64,
     profiles: usize,
     skipped: usize,
     unsolved: usize,
@@ -393,11 +374,16 @@ const WORST: [(&str, bool); 5] = [
     ("safety_factor", false),
 ];
 
+impl Default for SummaryBuilder {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 impl SummaryBuilder {
-    /// An empty summary of a design on `tether_length_m` of tether.
-    pub fn new(tether_length_m: f64) -> Self {
+    /// An empty summary.
+    pub fn new() -> Self {
         Self {
-            tether_length_m,
             profiles: 0,
             skipped: 0,
             unsolved: 0,
@@ -442,9 +428,9 @@ impl SummaryBuilder {
                 None => self.lost.push((name.to_owned(), r.weight, 1)),
             }
         }
-        let Some(_) = r.quantities(self.tether_length_m) else {
-            return;
-        };
+        if r.altitude_m.is_none() {
+            return; // skipped or unsolved: no quantities
+        }
         for (k, v) in [r.altitude_m, r.drift_m, r.tension_top_n]
             .iter()
             .enumerate()
@@ -548,10 +534,7 @@ fn percentiles(mut v: Vec<(f64, f64)>) -> Option<Percentiles> {
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] when two rows claim one index (a shard given twice).
-pub fn merge(
-    mut rows: Vec<ClimateRow>,
-    tether_length_m: f64,
-) -> Result<(Vec<ClimateRow>, Summary)> {
+pub fn merge(mut rows: Vec<ClimateRow>) -> Result<(Vec<ClimateRow>, Summary)> {
     rows.sort_by_key(|r| r.index);
     if let Some(w) = rows.windows(2).find(|w| w[0].index == w[1].index) {
         return Err(Error::InvalidParameter {
@@ -560,7 +543,7 @@ pub fn merge(
             expected: "each profile in one part only (a shard given twice?)".into(),
         });
     }
-    let mut b = SummaryBuilder::new(tether_length_m);
+    let mut b = SummaryBuilder::new();
     for r in &rows {
         b.add(r);
     }
@@ -631,7 +614,7 @@ mod tests {
             row(4, "error", 1.0, 0.0, "unsolved"),
             row(5, "free", 3.0, 600.0, ""),
         ];
-        let mut b = SummaryBuilder::new(1000.0);
+        let mut b = SummaryBuilder::new();
         for r in &rows {
             b.add(r);
         }
@@ -665,11 +648,11 @@ mod tests {
         // any row order (shards merged) gives the same summary
         let mut shuffled = rows.clone();
         shuffled.reverse();
-        let (merged, again) = merge(shuffled, 1000.0).unwrap();
+        let (merged, again) = merge(shuffled).unwrap();
         assert_eq!(merged, rows);
         assert_eq!(again, s);
         let mut twice = rows.clone();
         twice.push(rows[0].clone());
-        assert!(merge(twice, 1000.0).is_err());
+        assert!(merge(twice).is_err());
     }
 }

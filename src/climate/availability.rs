@@ -64,25 +64,21 @@ pub struct Target {
 /// The feasible lengths of one profile at one diameter: closed intervals, ascending.
 pub type Lengths = Vec<(f64, f64)>;
 
-/// The margin of every requirement's smallest at a state (+∞ without requirements).
-fn margin(req: &Requirements, active: &[(crate::robust::Requirement, f64)], q: &Quantities) -> f64 {
-    req.min_margin(active, q)
-}
-
-/// The feasible lengths of profile `p` on the balloon of `config` (its diameter set), with
-/// lengths up to `grounded_to_m` when grounding is allowed.
+/// The feasible lengths of the balloon of `config` (its diameter set, its wind one profile),
+/// with lengths up to `grounded_to_m` when grounding is allowed.
 pub fn feasible_lengths(config: &Config, req: &Requirements, grounded_to_m: f64) -> Lengths {
     let Ok(w) = InWind::as_given(config) else {
         return Vec::new();
     };
     let active = req.active();
     let top = w.reach.top.max_length_m;
-    let at = |l: f64| -> f64 {
-        match w.at(l, 0.0) {
-            Ok((_, s)) => margin(req, &active, &Quantities::of(&w.model.design(&s), top)),
-            Err(_) => f64::NEG_INFINITY,
-        }
+    // the smallest requirement margin of a state (−∞ where it is unsolved)
+    let margin = |state: Result<(crate::ascent::Hang, crate::TetherSolution)>| -> f64 {
+        state.map_or(f64::NEG_INFINITY, |(_, s)| {
+            req.min_margin(&active, &Quantities::of(&w.model.design(&s), top))
+        })
     };
+    let at = |l: f64| margin(w.at(l, 0.0));
     let end = if req.allow_grounded {
         grounded_to_m.max(top)
     } else {
@@ -100,14 +96,7 @@ pub fn feasible_lengths(config: &Config, req: &Requirements, grounded_to_m: f64)
                 .map(|k| top + (end - top) * k as f64 / (LENGTH_SAMPLES / 2) as f64),
         );
     }
-    let ms: Vec<f64> = w
-        .at_lengths(&ls)
-        .into_iter()
-        .map(|s| match s {
-            Ok((_, s)) => margin(req, &active, &Quantities::of(&w.model.design(&s), top)),
-            Err(_) => f64::NEG_INFINITY,
-        })
-        .collect();
+    let ms: Vec<f64> = w.at_lengths(&ls).into_iter().map(margin).collect();
     // the boundary between an infeasible `a` and a feasible `b`, on the feasible side
     let boundary = |a: f64, b: f64| -> f64 {
         let f = |l: f64| -> std::result::Result<f64, std::convert::Infallible> {
@@ -366,7 +355,7 @@ pub fn design(target: &Target, profiles: &[Profile]) -> Result<AvailabilityDesig
         }))
         .collect();
     crate::cancel::check()?;
-    let mut b = SummaryBuilder::new(q.tether_length_m);
+    let mut b = SummaryBuilder::new();
     for r in &rows {
         b.add(r);
     }

@@ -340,7 +340,7 @@ fn merge(a: &ClimateArgs) -> Result<u8> {
             have
         );
     }
-    let (rows, summary) = climate::merge(rows, design.tether_length_m)?;
+    let (rows, summary) = climate::merge(rows)?;
     if let Some(path) = &a.out {
         let mut once = Some(rows.clone());
         let s = summary.clone();
