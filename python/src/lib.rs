@@ -579,15 +579,7 @@ impl Database {
         allow_grounded: bool,
         objective: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let objective = match objective {
-            "diameter" => Objective::Diameter,
-            "length" => Objective::Length,
-            other => {
-                return Err(PyValueError::new_err(format!(
-                    "objective = {other:?} is invalid: must be \"diameter\" or \"length\""
-                )))
-            }
-        };
+        let objective = objective_of(objective)?;
         let req = Requirements {
             wind_min_m_per_s,
             wind_max_m_per_s,
@@ -606,6 +598,17 @@ impl Database {
             Ok(Document::of(&request.answer(&seeds)?.1))
         })?;
         document(py, &doc)
+    }
+}
+
+/// The `objective` keyword: "diameter" or "length".
+fn objective_of(name: &str) -> PyResult<Objective> {
+    match name {
+        "diameter" => Ok(Objective::Diameter),
+        "length" => Ok(Objective::Length),
+        other => Err(PyValueError::new_err(format!(
+            "objective = {other:?} is invalid: must be \"diameter\" or \"length\""
+        ))),
     }
 }
 
@@ -697,15 +700,7 @@ fn availability_doc<'py>(
     objective: &str,
     d_step_m: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let objective = match objective {
-        "diameter" => Objective::Diameter,
-        "length" => Objective::Length,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "objective = {other:?} is invalid: must be \"diameter\" or \"length\""
-            )))
-        }
-    };
+    let objective = objective_of(objective)?;
     let o = overrides(design)?;
     let doc = interruptible(py, None, 0, |_, _| {
         let request = request::Availability::new(
