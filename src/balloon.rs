@@ -14,9 +14,13 @@ pub struct BalloonForces {
     pub buoyancy_n: f64,
     /// Weight W_bal = (m_env + m_load + ρ_He V) g (Eq 9) [N].
     pub weight_n: f64,
-    /// Aerodynamic drag F_D = ½ ρ v² A_bal C_D (Eq 11) [N].
+    /// Aerodynamic drag F_D = ½ ρ v² A_bal C_D (Eq 11), or a body's from its table [N].
     pub drag_n: f64,
-    /// Net lift F_B − W_bal [N].
+    /// Aerodynamic lift of a body in its trim, perpendicular to the wind (0 for the sphere)
+    /// [N].
+    pub lift_n: f64,
+    /// Net lift F_B − W_bal, plus a body's aerodynamic lift: the vertical force on the
+    /// tether at the attachment point [N].
     pub net_lift_n: f64,
     /// Tether tension at the attachment point, T = (F_B − W_bal)/cos θ (Eq 8) [N].
     pub tension_n: f64,
@@ -25,6 +29,32 @@ pub struct BalloonForces {
     pub angle_rad: f64,
     /// Wind speed at the centre [m/s].
     pub wind_speed_m_per_s: f64,
+    /// A body's trim angle of attack (its pitch attitude in a horizontal wind); `None` for
+    /// the sphere [deg].
+    pub trim_alpha_deg: Option<f64>,
+}
+
+impl BalloonForces {
+    /// Buoyancy minus weight, F_B − W_bal: the balloon's lift in still air [N].
+    pub fn static_lift_n(&self) -> f64 {
+        self.buoyancy_n - self.weight_n
+    }
+
+    /// The same balloon as a lifting body trimmed at `trim` ([`crate::body::Body::trim`]):
+    /// its lift added to the vertical force, its drag replacing the sphere's, and the top
+    /// tension and angle of Eq 8 from those.
+    pub fn trimmed(self, trim: &crate::body::Trim) -> Self {
+        let net_lift_n = self.static_lift_n() + trim.lift_n;
+        Self {
+            drag_n: trim.drag_n,
+            lift_n: trim.lift_n,
+            net_lift_n,
+            tension_n: net_lift_n.hypot(trim.drag_n),
+            angle_rad: trim.drag_n.atan2(net_lift_n),
+            trim_alpha_deg: Some(trim.alpha_deg),
+            ..self
+        }
+    }
 }
 
 /// Volume of a sphere V = π D³/6 [m³].
@@ -55,10 +85,12 @@ pub fn forces(
         buoyancy_n,
         weight_n,
         drag_n,
+        lift_n: 0.0,
         net_lift_n,
         tension_n: net_lift_n.hypot(drag_n),
         angle_rad: drag_n.atan2(net_lift_n),
         wind_speed_m_per_s: v,
+        trim_alpha_deg: None,
     }
 }
 

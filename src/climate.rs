@@ -199,6 +199,13 @@ pub fn evaluate(q: &Question, index: u64, item: &Item) -> ClimateRow {
         Ok((hang, w.model.design(&s), w.reach.top))
     });
     match solved {
+        Err(e @ crate::Error::NoStableTrim { .. }) => ClimateRow {
+            status: e.status(),
+            reason: e.to_string(),
+            meets: Some(false),
+            misses: e.status(),
+            ..row
+        },
         Err(e) => ClimateRow {
             status: "error".into(),
             reason: e.to_string(),

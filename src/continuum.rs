@@ -246,6 +246,8 @@ fn march_planar(
         tension_max_n: tmax,
         net_lift_n: f.net_lift_n,
         balloon_drag_n: f.drag_n,
+        balloon_lift_n: f.lift_n,
+        trim_alpha_deg: f.trim_alpha_deg,
         evaluations: out.evaluations,
         nodes,
         other_equilibria: false,

@@ -95,13 +95,27 @@ pub struct EnvelopeRow {
     /// false.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub multiple_equilibria: bool,
+    /// A lifting body's trim angle of attack [deg]; the column is absent for the sphere, empty
+    /// where the speed failed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trim_alpha_deg: Option<Option<f64>>,
+    /// A lifting body's aerodynamic lift [N] (as `trim_alpha_deg`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lift_n: Option<Option<f64>>,
+    /// A lifting body's aerodynamic drag [N] (as `trim_alpha_deg`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub drag_n: Option<Option<f64>>,
 }
 
 impl EnvelopeRow {
-    /// The row of a state, or of a speed that failed.
-    pub fn of(wind_speed_m_per_s: f64, state: &Result<WindState>) -> Self {
+    /// The row of a state, or of a speed that failed; `body` adds the trim's columns.
+    pub fn of(wind_speed_m_per_s: f64, state: &Result<WindState>, body: bool) -> Self {
+        let trim = |v: Option<f64>| body.then_some(v);
         match state {
             Ok(s) => Self {
+                trim_alpha_deg: trim(s.solution.trim_alpha_deg),
+                lift_n: trim(Some(s.solution.balloon_lift_n)),
+                drag_n: trim(Some(s.solution.balloon_drag_n)),
                 wind_speed_m_per_s,
                 status: s.hang.name().into(),
                 altitude_m: Some(s.design.altitude_m),
@@ -118,7 +132,7 @@ impl EnvelopeRow {
             },
             Err(e) => Self {
                 wind_speed_m_per_s,
-                status: e.to_string(),
+                status: e.status(),
                 altitude_m: None,
                 drift_m: None,
                 east_m: None,
@@ -130,6 +144,9 @@ impl EnvelopeRow {
                 max_length_m: None,
                 max_altitude_m: None,
                 multiple_equilibria: false,
+                trim_alpha_deg: trim(None),
+                lift_n: trim(None),
+                drag_n: trim(None),
             },
         }
     }
@@ -302,10 +319,14 @@ impl Envelope {
 
     /// Rows for output, one per speed.
     pub fn rows(&self) -> Vec<EnvelopeRow> {
+        let body = self.states.iter().any(|s| match s {
+            Ok(w) => w.solution.trim_alpha_deg.is_some(),
+            Err(e) => matches!(e, Error::NoStableTrim { .. }),
+        });
         self.speeds_m_per_s
             .iter()
             .zip(&self.states)
-            .map(|(&v, s)| EnvelopeRow::of(v, s))
+            .map(|(&v, s)| EnvelopeRow::of(v, s, body))
             .collect()
     }
 

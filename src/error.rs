@@ -57,6 +57,18 @@ pub enum Error {
         /// The largest released length with an equilibrium [m].
         max_length_m: f64,
     },
+    /// A lifting body with no statically stable trim within its table's angles.
+    #[error("no_stable_trim: the body (body.alpha_deg, body.moment_coefficient) has no statically stable trim in a wind of {wind_speed_m_per_s:.3} m/s at {altitude_m:.2} m above ground: its pitching moment about the confluence point has no zero with dM/dα < 0 within the table's angles [{alpha_min_deg}, {alpha_max_deg}]° (the table is not extrapolated)")]
+    NoStableTrim {
+        /// Wind speed at the balloon [m/s].
+        wind_speed_m_per_s: f64,
+        /// Centre height [m above ground].
+        altitude_m: f64,
+        /// The table's first angle [deg].
+        alpha_min_deg: f64,
+        /// The table's last angle [deg].
+        alpha_max_deg: f64,
+    },
     /// A numerical method failed to converge; `what` says which and why.
     #[error("{what} did not converge: {detail}")]
     NoConvergence {
@@ -138,6 +150,15 @@ impl Names {
 }
 
 impl Error {
+    /// The bare status of a row that failed with this error: `no_stable_trim` for a body
+    /// without a stable trim, otherwise the message.
+    pub fn status(&self) -> String {
+        match self {
+            Error::NoStableTrim { .. } => "no_stable_trim".into(),
+            other => other.to_string(),
+        }
+    }
+
     /// [`Error::Io`] with `message` (which names the file and says what went wrong).
     pub fn io(message: impl Into<String>) -> Self {
         Error::Io(message.into(), None)

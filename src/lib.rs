@@ -68,6 +68,7 @@
 pub mod ascent;
 pub mod atmosphere;
 pub mod balloon;
+pub mod body;
 pub mod cancel;
 pub mod climate;
 pub mod config;

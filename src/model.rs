@@ -231,19 +231,162 @@ impl Model {
     ///
     /// # Errors
     /// [`Error::AltitudeOutOfRange`] outside the troposphere.
+    ///
+    /// A lifting body ([`crate::body`]) is trimmed first: its lift joins the vertical force
+    /// and its drag replaces the sphere's.
+    ///
+    /// # Errors
+    /// [`Error::AltitudeOutOfRange`] outside the troposphere; [`Error::NoStableTrim`] for a
+    /// body with no statically stable trim in this wind.
     pub fn balloon_at(&self, centre_height_m: f64) -> Result<BalloonState> {
         let air = self.atmosphere.at(centre_height_m)?;
-        Ok(BalloonState {
-            air,
-            forces: balloon::forces(
+        let forces = balloon::forces(
+            self.diameter_m(),
+            self.config.balloon_mass_kg(),
+            self.options.gravity_m_per_s2,
+            &air,
+            &self.balloon_wind,
+            centre_height_m,
+        );
+        let forces = if self.config.body.is_table() {
+            let trim = self.trim_of(&air, &forces, centre_height_m)?;
+            forces.trimmed(&trim)
+        } else {
+            forces
+        };
+        Ok(BalloonState { air, forces })
+    }
+
+    /// The trim of a lifting body whose sphere-law `forces` at `centre_height_m` in `air` are
+    /// given ([`crate::body::Body::trim`]).
+    ///
+    /// # Errors
+    /// [`Error::NoStableTrim`].
+    fn trim_of(
+        &self,
+        air: &AirState,
+        forces: &BalloonForces,
+        centre_height_m: f64,
+    ) -> Result<crate::body::Trim> {
+        let v = forces.wind_speed_m_per_s;
+        let input = crate::body::TrimInput {
+            dynamic_pressure_pa: 0.5 * air.density_kg_per_m3 * v * v,
+            diameter_m: self.diameter_m(),
+            buoyancy_n: forces.buoyancy_n,
+            weight_n: forces.weight_n,
+            sphere_drag_n: forces.drag_n,
+        };
+        self.config
+            .body
+            .trim(&input)
+            .map_err(|n| Error::NoStableTrim {
+                wind_speed_m_per_s: v,
+                altitude_m: centre_height_m,
+                alpha_min_deg: n.alpha_min_deg,
+                alpha_max_deg: n.alpha_max_deg,
+            })
+    }
+
+    /// What the trim of this balloon needs with its centre at `centre_height_m` in a wind of
+    /// `wind_speed_m_per_s` there (any speed, not the profile's): for `plot trim`'s curves.
+    ///
+    /// # Errors
+    /// [`Error::AltitudeOutOfRange`] outside the troposphere.
+    pub fn trim_input(
+        &self,
+        centre_height_m: f64,
+        wind_speed_m_per_s: f64,
+    ) -> Result<crate::body::TrimInput> {
+        let air = self.atmosphere.at(centre_height_m)?;
+        let volume = balloon::volume_m3(self.diameter_m());
+        let g = self.options.gravity_m_per_s2;
+        let (rho, v) = (air.density_kg_per_m3, wind_speed_m_per_s);
+        Ok(crate::body::TrimInput {
+            dynamic_pressure_pa: 0.5 * rho * v * v,
+            diameter_m: self.diameter_m(),
+            buoyancy_n: rho * g * volume,
+            weight_n: (self.config.balloon_mass_kg() + air.helium_density_kg_per_m3 * volume) * g,
+            sphere_drag_n: crate::drag::sphere_drag_n(
+                rho,
+                v,
                 self.diameter_m(),
-                self.config.balloon_mass_kg(),
-                self.options.gravity_m_per_s2,
-                &air,
-                &self.balloon_wind,
-                centre_height_m,
+                air.viscosity_pa_s,
             ),
         })
+    }
+
+    /// The trim of a lifting body with its centre at `centre_height_m`; `None` for the
+    /// sphere.
+    ///
+    /// # Errors
+    /// As [`Self::balloon_at`].
+    pub fn trim_at(&self, centre_height_m: f64) -> Result<Option<crate::body::Trim>> {
+        if !self.config.body.is_table() {
+            return Ok(None);
+        }
+        let air = self.atmosphere.at(centre_height_m)?;
+        let forces = balloon::forces(
+            self.diameter_m(),
+            self.config.balloon_mass_kg(),
+            self.options.gravity_m_per_s2,
+            &air,
+            &self.balloon_wind,
+            centre_height_m,
+        );
+        self.trim_of(&air, &forces, centre_height_m).map(Some)
+    }
+
+    /// The lowest centre height above which a lifting body has no stable trim, found on a
+    /// 10 m grid (and every level of a measured wind) from the ground to `top_m` and bisected
+    /// to 1 mm; `None` for the sphere or a body that trims all the way [m above ground].
+    ///
+    /// # Errors
+    /// [`Error::NoStableTrim`] when it has none at the ground (it cannot be launched);
+    /// [`Error::AltitudeOutOfRange`] outside the troposphere.
+    pub fn trim_ceiling_m(&self, top_m: f64) -> Result<Option<f64>> {
+        if !self.config.body.is_table() {
+            return Ok(None);
+        }
+        let lo = 0.5 * self.diameter_m();
+        let trims = |h: f64| -> Result<bool> {
+            match self.trim_at(h) {
+                Ok(_) => Ok(true),
+                Err(Error::NoStableTrim { .. }) => Ok(false),
+                Err(e) => Err(e),
+            }
+        };
+        self.trim_at(lo)?;
+        let mut heights: Vec<f64> = (1..)
+            .map(|k| lo + 10.0 * f64::from(k))
+            .take_while(|&h| h < top_m)
+            .collect();
+        if let Some(t) = &self.balloon_wind.table {
+            heights.extend(
+                t.heights_m()
+                    .iter()
+                    .copied()
+                    .filter(|&h| h > lo && h < top_m),
+            );
+        }
+        heights.push(top_m);
+        heights.sort_by(f64::total_cmp);
+        let mut below = lo;
+        for h in heights {
+            if !trims(h)? {
+                let (mut a, mut b) = (below, h);
+                while b - a > 1e-3 {
+                    let m = 0.5 * (a + b);
+                    if trims(m)? {
+                        a = m;
+                    } else {
+                        b = m;
+                    }
+                }
+                return Ok(Some(a));
+            }
+            below = h;
+        }
+        Ok(None)
     }
 
     /// Net lift F_B − W_bal with the balloon resting on the ground (centre at D/2) [N].
@@ -251,7 +394,22 @@ impl Model {
     /// # Errors
     /// [`Error::AltitudeOutOfRange`] for a site outside the troposphere.
     pub fn ground_net_lift_n(&self) -> Result<f64> {
-        Ok(self.balloon_at(0.5 * self.diameter_m())?.forces.net_lift_n)
+        self.still_air_lift_n(0.5 * self.diameter_m())
+    }
+
+    /// F_B − W_bal at centre height `h` above ground, with no trim (a body's lift needs wind)
+    /// [N].
+    fn still_air_lift_n(&self, h: f64) -> Result<f64> {
+        let air = self.atmosphere.at(h)?;
+        let f = balloon::forces(
+            self.diameter_m(),
+            self.config.balloon_mass_kg(),
+            self.options.gravity_m_per_s2,
+            &air,
+            &self.balloon_wind,
+            h,
+        );
+        Ok(f.static_lift_n())
     }
 
     /// Smallest diameter whose net lift at the ground is positive, for this balloon's masses
@@ -300,7 +458,7 @@ impl Model {
         self.check_lifts()?;
         let half = 0.5 * self.diameter_m();
         let f = |h: f64| -> Result<f64> {
-            Ok(self.balloon_at(h)?.forces.net_lift_n - self.tether_weight_n_per_m * (h - half))
+            Ok(self.still_air_lift_n(h)? - self.tether_weight_n_per_m * (h - half))
         };
         let top = crate::units::TROPOPAUSE_ALTITUDE_M - self.config.site.ground_altitude_m;
         root::brent(f, half, top, 1e-9, 200)

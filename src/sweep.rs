@@ -185,7 +185,7 @@ fn failed(d: f64, u: f64, l: f64, e: &Error) -> DesignRow {
         diameter_m: d,
         tether_length_m: l,
         length_fraction: u,
-        outcome: Err(e.to_string()),
+        outcome: Err(e.status()),
         wind: None,
     }
 }

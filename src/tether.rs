@@ -113,6 +113,10 @@ pub struct TetherSolution {
     pub net_lift_n: f64,
     /// Balloon drag F_D [N].
     pub balloon_drag_n: f64,
+    /// A lifting body's aerodynamic lift (0 for the sphere) [N].
+    pub balloon_lift_n: f64,
+    /// A lifting body's trim angle of attack; `None` for the sphere [deg].
+    pub trim_alpha_deg: Option<f64>,
     /// Segment or right-hand-side evaluations spent.
     pub evaluations: usize,
     /// The tether shape, top to bottom (empty unless asked for), in the anchor frame.
@@ -413,6 +417,8 @@ fn march_planar_segments(model: &Model, altitude_m: f64, record_nodes: bool) -> 
         tension_max_n: tmax,
         net_lift_n: f.net_lift_n,
         balloon_drag_n: f.drag_n,
+        balloon_lift_n: f.lift_n,
+        trim_alpha_deg: f.trim_alpha_deg,
         evaluations: n,
         nodes,
         other_equilibria: false,

@@ -154,6 +154,8 @@ fn solution(
         tension_max_n,
         net_lift_n: f.net_lift_n,
         balloon_drag_n: f.drag_n,
+        balloon_lift_n: f.lift_n,
+        trim_alpha_deg: f.trim_alpha_deg,
         evaluations,
         nodes,
         other_equilibria: false,

@@ -8,7 +8,7 @@ use std::path::Path;
 /// ARCHITECTURE.md's layers, inside out; a module may use its own layer's and earlier ones.
 const LAYERS: [(&str, &[&str]); 11] = [
     ("foundation", &["error", "units", "cancel", "numerics"]),
-    ("physics", &["atmosphere", "drag", "balloon"]),
+    ("physics", &["atmosphere", "drag", "balloon", "body"]),
     ("parameters", &["config", "limits"]),
     ("model", &["model"]),
     ("tether", &["tether", "continuum", "turning", "fem"]),

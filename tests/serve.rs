@@ -542,7 +542,15 @@ fn the_page_and_its_helpers() {
         .filter_map(|l| l.split_whitespace().find(|w| w.starts_with("--")))
         .map(|w| w.trim_end_matches(',').to_owned())
         .filter(|f| {
-            !["--out", "--json", "--help", "--config", "--wind-profile"].contains(&f.as_str())
+            ![
+                "--out",
+                "--json",
+                "--help",
+                "--config",
+                "--wind-profile",
+                "--body",
+            ]
+            .contains(&f.as_str())
         })
         .collect();
     let mut served: Vec<String> = flags

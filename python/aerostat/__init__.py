@@ -60,6 +60,7 @@ if TYPE_CHECKING:  # pragma: no cover
         veer_deg_per_km: float
         wind_profile: Union[str, "os.PathLike[str]", Any]
         wind_format: str
+        body: Union[str, "os.PathLike[str]"]
         ground_altitude_m: float
         segment_length_m: float
         initial_step_m: float
@@ -116,6 +117,11 @@ DESIGN_DOC = """
             above sea level, knots; the station elevation becomes the ground altitude); or a
             pandas / polars DataFrame with the CSV's columns.
         wind_format: "csv", "wyoming" or "spc" (default: detected from the file's content).
+        body: a lifting body instead of the sphere: a CSV of its coefficients against the angle
+            of attack, alpha_deg,lift_coefficient,moment_coefficient[,drag_coefficient]
+            (forces on V^(2/3), moment on V about the centre of volume; no drag column: the
+            sphere's drag law); diameter_m is then the equivalent-sphere diameter. Results gain
+            trim_alpha_deg, lift_n (README "Beyond the sphere").
         ground_altitude_m: ground altitude above sea level [m] (0).
         segment_length_m: segment length K of the segment method [m] (0.1).
         initial_step_m, step_factor, min_step_m: the stepped ascent's altitude steps [m], [-], [m]

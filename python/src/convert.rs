@@ -43,6 +43,7 @@ pub fn overrides(design: &Bound<'_, PyDict>) -> PyResult<Overrides> {
         match key.as_str() {
             "config" => o.config_file = Some(value.extract::<PathBuf>()?),
             "wind_profile" => o.wind_profile = Some(value.extract::<PathBuf>()?),
+            "body" => o.body = Some(value.extract::<PathBuf>()?),
             "wind_format" => {
                 let name: String = value.extract()?;
                 o.wind_format = Some(

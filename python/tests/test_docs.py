@@ -6,6 +6,7 @@ from __future__ import annotations
 import doctest
 import inspect
 import re
+from pathlib import Path
 
 import pytest
 
@@ -71,6 +72,8 @@ def test_every_design_keyword_is_accepted_and_applied(cli, tmp_path):
             value = str(profile)
         elif keyword == "wind_format":
             value, extra = "csv", {"wind_profile": str(profile)}
+        elif keyword == "body":
+            value = str(Path(__file__).resolve().parents[2] / "queries/bodies/sphere.csv")
         else:
             default = {
                 "tether_diameter_m": base["tether"]["diameter_m"],
@@ -93,7 +96,7 @@ def test_every_design_keyword_is_accepted_and_applied(cli, tmp_path):
         assert {s: {k: v for k, v in t.items() if v is not None} for s, t in py.items()} == want, keyword
         assert py != base, f"{keyword} changed nothing"
         checked += 1
-    assert checked == len(aerostat._native.design_keywords()) == 24
+    assert checked == len(aerostat._native.design_keywords()) == 25
 
 
 def test_the_module_example_runs():

@@ -60,6 +60,15 @@ pub struct PathPoint {
     pub stress_max_pa: f64,
     /// Deformed tether length [m].
     pub deformed_length_m: f64,
+    /// A lifting body's trim angle of attack [deg] (absent for the sphere).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trim_alpha_deg: Option<f64>,
+    /// A lifting body's aerodynamic lift [N] (absent for the sphere).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lift_n: Option<f64>,
+    /// A lifting body's aerodynamic drag [N] (absent for the sphere).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub drag_n: Option<f64>,
 }
 
 /// What stopped the ascent.
@@ -72,6 +81,9 @@ pub enum AscentLimit {
     Overweight,
     /// The balloon reached the top of the troposphere model (11 km above sea level).
     Tropopause,
+    /// A lifting body reached the height above which it has no statically stable trim
+    /// ([`crate::model::Model::trim_ceiling_m`]): paying out more tether, it would dive.
+    NoStableTrim,
 }
 
 /// The top of the ascent.
@@ -129,6 +141,9 @@ pub struct AscentSummary {
     /// A measured wind's points (absent for the power law).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub wind_profile: Option<crate::config::WindRecord>,
+    /// A lifting body's table (file, checksum; absent for the sphere).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub body: Option<crate::body::BodyRecord>,
     /// The released lengths [m] at which the ascent path has several equilibria: each
     /// `[from, to]` where a jet folds the path (L falls back from a local maximum `to` to a
     /// local minimum `from` as H rises), found from the path's rows. Absent when none.
@@ -191,12 +206,24 @@ fn path_point(model: &Model, s: &TetherSolution) -> PathPoint {
         tension_ground_n: s.tension_ground_n,
         stress_max_pa: model.stress_pa(s.tension_max_n),
         deformed_length_m: s.deformed_length_m,
+        trim_alpha_deg: s.trim_alpha_deg,
+        lift_n: s.trim_alpha_deg.map(|_| s.balloon_lift_n),
+        drag_n: s.trim_alpha_deg.map(|_| s.balloon_drag_n),
     }
 }
 
-/// Highest centre height the atmosphere model covers [m above ground].
-fn ceiling_m(model: &Model) -> f64 {
-    crate::units::TROPOPAUSE_ALTITUDE_M - model.config.site.ground_altitude_m
+/// Highest centre height the ascent can reach [m above ground], and what stops it there: the
+/// top of the atmosphere model, or for a lifting body the height where it loses its stable
+/// trim.
+///
+/// # Errors
+/// [`Error::NoStableTrim`] for a body with no stable trim at the ground.
+fn ceiling(model: &Model) -> Result<(f64, AscentLimit)> {
+    let top = crate::units::TROPOPAUSE_ALTITUDE_M - model.config.site.ground_altitude_m;
+    Ok(match model.trim_ceiling_m(top)? {
+        Some(h) => (h, AscentLimit::NoStableTrim),
+        None => (top, AscentLimit::Tropopause),
+    })
 }
 
 /// The ascent of the design with `method`.
@@ -238,6 +265,7 @@ pub fn ascent(model: &Model, method: Method) -> Result<Ascent> {
             marches,
             evaluations,
             wind_profile: model.config.wind.record(),
+            body: model.config.body.record(),
             multiple_equilibria_m: folds(&path),
         },
         path,

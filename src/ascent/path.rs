@@ -8,7 +8,7 @@ use crate::model::Model;
 use crate::tether::{march_segments, Infeasible, March, Method, TetherSolution};
 
 use super::top::top_by_root;
-use super::{ceiling_m, limit_of, path_point, too_heavy, AscentLimit, MaxAltitude, PathPoint};
+use super::{ceiling, limit_of, path_point, too_heavy, AscentLimit, MaxAltitude, PathPoint};
 
 /// Path rows, the maximum, marches and evaluations.
 pub(super) type PathResult = (Vec<PathPoint>, MaxAltitude, usize, usize);
@@ -16,7 +16,7 @@ pub(super) type PathResult = (Vec<PathPoint>, MaxAltitude, usize, usize);
 /// HATASIM's stepped ascent (Algorithm 1 with its step control).
 pub(super) fn stepped_ascent(model: &Model) -> Result<PathResult> {
     let n = &model.config.numerics;
-    let ceiling = ceiling_m(model);
+    let (ceiling, ceiling_limit) = ceiling(model)?;
     let mut h = 0.5 * model.diameter_m();
     let mut step = n.initial_step_m;
     let mut path = Vec::new();
@@ -27,7 +27,7 @@ pub(super) fn stepped_ascent(model: &Model) -> Result<PathResult> {
         crate::cancel::check()?;
         let trial = h + step;
         let outcome = if trial > ceiling {
-            limit = AscentLimit::Tropopause;
+            limit = ceiling_limit;
             None
         } else {
             marches += 1;

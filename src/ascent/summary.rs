@@ -39,10 +39,24 @@ pub struct ProfileSummary {
     pub safety_factor: f64,
     /// Deformed tether length [m].
     pub deformed_length_m: f64,
-    /// Buoyancy minus weights of the balloon [N].
+    /// Buoyancy minus weights of the balloon, plus a lifting body's lift [N].
     pub net_lift_n: f64,
     /// Drag on the balloon [N].
     pub balloon_drag_n: f64,
+    /// A lifting body's trim angle of attack to the wind [deg] (absent for the sphere).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trim_alpha_deg: Option<f64>,
+    /// A lifting body's pitch attitude, its reference axis above the horizontal [deg]: the
+    /// trim angle in the model's horizontal wind (absent for the sphere).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pitch_deg: Option<f64>,
+    /// A lifting body's aerodynamic lift, included in `net_lift_n` [N] (absent for the
+    /// sphere).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lift_n: Option<f64>,
+    /// A lifting body's table (absent for the sphere).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub body: Option<crate::body::BodyRecord>,
     /// The tether solver.
     pub method: Method,
     /// The model: `hatasim` or `paper`, and the switches that differ from it
@@ -99,6 +113,10 @@ impl ProfileSummary {
             deformed_length_m: d.deformed_length_m,
             net_lift_n: d.net_lift_n,
             balloon_drag_n: d.balloon_drag_n,
+            trim_alpha_deg: solution.trim_alpha_deg,
+            pitch_deg: solution.trim_alpha_deg,
+            lift_n: solution.trim_alpha_deg.map(|_| solution.balloon_lift_n),
+            body: config.body.record(),
             method,
             model: model.options.label(),
             wind_profile: config.wind.record(),

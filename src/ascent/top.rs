@@ -9,7 +9,7 @@ use crate::numerics::{root, SolveError};
 use crate::tether::{Infeasible, March, Method, TetherSolution};
 
 use super::{
-    ceiling_m, march, path_altitude, too_heavy, AscentLimit, MaxAltitude, PathSamples, FOLD_SAMPLES,
+    ceiling, march, path_altitude, too_heavy, AscentLimit, MaxAltitude, PathSamples, FOLD_SAMPLES,
 };
 
 /// Signed squared anchor force φ(H) (see the module doc) with the march it came from.
@@ -44,7 +44,7 @@ pub(super) fn top_by_root(
     hint_m: Option<f64>,
 ) -> Result<(MaxAltitude, TetherSolution, Option<PathSamples>)> {
     let lo = 0.5 * model.diameter_m();
-    let ceiling = ceiling_m(model);
+    let (ceiling, ceiling_limit) = ceiling(model)?;
     // With wind the anchor force is smaller than without, so the no-wind root (inextensible)
     // bounds H_max from above once the stretch is allowed for.
     let no_wind = model.no_wind_max_altitude_m().unwrap_or(ceiling);
@@ -75,7 +75,7 @@ pub(super) fn top_by_root(
             })
     };
     let (mut root_m, mut limit) = if b >= hi && phi(hi)? > 0.0 {
-        (hi, AscentLimit::Tropopause) // still lifting at the top of the model
+        (hi, ceiling_limit) // still lifting at the top of the model (or of a body's trim)
     } else {
         (brent(a, b)?, AscentLimit::TetherOnGround)
     };

@@ -84,6 +84,7 @@ impl InWind {
     pub fn at(&self, length_m: f64, node_spacing_m: f64) -> Result<(Hang, TetherSolution)> {
         let (model, reach) = (&self.model, &self.reach);
         if length_m > reach.top.max_length_m {
+            self.check_grounded(length_m)?;
             let top = if node_spacing_m > 0.0 {
                 let s = at_length(model, reach, reach.top.max_length_m, 0.0, node_spacing_m)?;
                 Reach {
@@ -108,11 +109,32 @@ impl InWind {
                 .into_iter()
                 .map(|s| s.map(|s| (Hang::Free, s)))
                 .collect();
-        out.extend(
-            lengths_m[free..]
-                .iter()
-                .map(|&l| Ok((Hang::Grounded, grounded_at(&self.model, &self.reach, l)))),
-        );
+        out.extend(lengths_m[free..].iter().map(|&l| {
+            self.check_grounded(l)?;
+            Ok((Hang::Grounded, grounded_at(&self.model, &self.reach, l)))
+        }));
         out
+    }
+
+    /// A lifting body whose ascent ended where it lost its trim cannot rest at H_max with
+    /// tether on the ground: more tether than L_max has it dive.
+    ///
+    /// # Errors
+    /// [`crate::Error::NoStableTrim`] (at the trim's ceiling) for such a body beyond L_max.
+    fn check_grounded(&self, length_m: f64) -> Result<()> {
+        let top = &self.reach.top;
+        if top.limit != super::AscentLimit::NoStableTrim || length_m <= top.max_length_m {
+            return Ok(());
+        }
+        let h = top.max_altitude_m + 1e-3;
+        match self.model.trim_at(h) {
+            Err(e) => Err(e),
+            Ok(_) => Err(crate::Error::NoStableTrim {
+                wind_speed_m_per_s: self.model.balloon_wind.speed_m_per_s(h),
+                altitude_m: h,
+                alpha_min_deg: self.model.config.body.alpha_range_deg().0,
+                alpha_max_deg: self.model.config.body.alpha_range_deg().1,
+            }),
+        }
     }
 }

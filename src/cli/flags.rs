@@ -100,6 +100,13 @@ pub struct DesignArgs {
             .try_map(|name| name.parse::<WindFormat>())
     )]
     pub wind_format: Option<WindFormat>,
+    /// A lifting body (kite-balloon, streamlined aerostat) instead of the sphere: a CSV of its
+    /// coefficients against the angle of attack, alpha_deg,lift_coefficient,
+    /// moment_coefficient[,drag_coefficient] (forces on V^(2/3), moments on V about the centre
+    /// of volume; no drag column: the sphere's drag law). The diameter is then the
+    /// equivalent-sphere diameter (6V/π)^(1/3). README "Beyond the sphere".
+    #[arg(long, value_name = "FILE")]
+    pub body: Option<PathBuf>,
     /// Ground altitude above sea level [m] (Table 1: 0).
     #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub ground_altitude_m: Option<f64>,
@@ -154,6 +161,7 @@ impl DesignArgs {
             veer_deg_per_km: self.veer_deg_per_km,
             wind_profile: self.wind_profile.clone(),
             wind_format: self.wind_format,
+            body: self.body.clone(),
             ground_altitude_m: self.ground_altitude_m,
             segment_length_m: self.segment_length_m,
             initial_step_m: self.initial_step_m,

@@ -19,6 +19,9 @@ pub fn limit_text(limit: AscentLimit) -> &'static str {
         }
         AscentLimit::Overweight => "buoyancy no longer carries balloon and tether (Eq 26)",
         AscentLimit::Tropopause => "top of the troposphere model (11 km above sea level)",
+        AscentLimit::NoStableTrim => {
+            "no stable trim above: the body would dive in the stronger wind (no_stable_trim)"
+        }
     }
 }
 
@@ -126,6 +129,9 @@ impl Display for AscentReport<'_> {
             )?;
         }
         wind_source(out, s.wind_profile.as_ref())?;
+        if let Some(b) = &s.body {
+            body_source(out, b)?;
+        }
         above_profile(out, s.max_altitude_m, self.2)?;
         if let Some(path) = self.1 {
             writeln!(out, "  path written to {}", path.display())?;
@@ -199,6 +205,15 @@ impl Display for ProfileReport<'_> {
             "  net lift / balloon drag      {:>12.3} N / {:.3} N",
             m.net_lift_n, m.balloon_drag_n
         )?;
+        if let (Some(alpha), Some(lift)) = (m.trim_alpha_deg, m.lift_n) {
+            writeln!(
+                out,
+                "  body trim α / lift           {alpha:>12.3}° / {lift:.3} N (pitch {alpha:.3}°)"
+            )?;
+        }
+        if let Some(b) = &m.body {
+            body_source(out, b)?;
+        }
         writeln!(out, "  nodes: {}", self.nodes)?;
         if m.multiple_equilibria {
             writeln!(
@@ -214,6 +229,28 @@ impl Display for ProfileReport<'_> {
         }
         Ok(())
     }
+}
+
+/// The line naming a lifting body's table.
+fn body_source(out: &mut Formatter<'_>, b: &aerostat::body::BodyRecord) -> fmt::Result {
+    writeln!(
+        out,
+        "  body: {} ({} rows, α {}…{}°, drag {}{})",
+        b.coefficients_file
+            .as_ref()
+            .map_or("table in the config".into(), |f| f.display().to_string()),
+        b.rows,
+        b.alpha_range_deg[0],
+        b.alpha_range_deg[1],
+        if b.drag_from_table {
+            "from the table"
+        } else {
+            "of the sphere"
+        },
+        b.checksum_fnv1a64
+            .as_ref()
+            .map_or(String::new(), |c| format!(", fnv1a64 {c}"))
+    )
 }
 
 /// The three tether methods compared at one released length, for balloon `diameter_m`.

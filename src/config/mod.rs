@@ -16,6 +16,7 @@ use std::path::Path;
 use crate::error::{non_negative, within, within_open, Error, Result};
 use crate::units;
 
+mod body;
 pub mod igra;
 mod model;
 mod overrides;
@@ -160,6 +161,10 @@ pub struct Config {
     pub numerics: Numerics,
     /// Model profile and switches.
     pub model: ModelSettings,
+    /// The body flown: the sphere (default, absent from a written configuration) or a
+    /// coefficient table ([`crate::body`]).
+    #[serde(skip_serializing_if = "crate::body::Body::is_sphere")]
+    pub body: crate::body::Body,
 }
 
 impl Config {
@@ -199,6 +204,17 @@ impl Config {
             if let (Some(e), false) = (elevation, ground_given) {
                 config.site.ground_altitude_m = e;
             }
+        }
+        if let Some(file) = config.body.coefficients_file.clone() {
+            if !config.body.alpha_deg.is_empty() {
+                return Err(Error::config(format!(
+                    "{}: [body] gives both coefficients_file and alpha_deg: give one",
+                    path.display()
+                )));
+            }
+            let resolved = path.parent().map_or(file.clone(), |dir| dir.join(&file));
+            config.body.shape = crate::body::Shape::Table;
+            config.body.load_coefficients_file(&resolved, &file)?;
         }
         Ok(config)
     }
@@ -292,7 +308,7 @@ impl Config {
         within("model.gravity_m_per_s2", m.gravity_m_per_s2, 0.1, 100.0)?;
         non_negative("model.wind_floor_m", m.wind_floor_m)?;
         within("model.cylinder_exponent", m.cylinder_exponent, 0.0, 2.0)?;
-        Ok(())
+        self.body.validate()
     }
 
     /// The same design with balloon diameter `diameter_m` [m].

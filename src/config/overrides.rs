@@ -44,6 +44,9 @@ pub struct Overrides {
     pub wind_profile: Option<PathBuf>,
     /// The format of `wind_profile` (detected from its content when not given).
     pub wind_format: Option<super::WindFormat>,
+    /// A lifting body's coefficient table (CSV `alpha_deg, lift_coefficient,
+    /// moment_coefficient[, drag_coefficient]`), replacing the sphere ([`crate::body`]).
+    pub body: Option<PathBuf>,
     /// Ground altitude above sea level [m].
     pub ground_altitude_m: Option<f64>,
     /// Segment length K of the segment method [m].
@@ -91,7 +94,7 @@ pub const CONFIG_FIELDS: [(&str, &str); 20] = [
 impl Overrides {
     /// Every override's name, in the command line's flag order (a CLI design flag without its
     /// dashes; the Python API's design keywords).
-    pub const KEYWORDS: [&'static str; 24] = [
+    pub const KEYWORDS: [&'static str; 25] = [
         "config",
         "model",
         "diameter_m",
@@ -108,6 +111,7 @@ impl Overrides {
         "veer_deg_per_km",
         "wind_profile",
         "wind_format",
+        "body",
         "ground_altitude_m",
         "segment_length_m",
         "initial_step_m",
@@ -210,6 +214,10 @@ impl Overrides {
                     c.site.ground_altitude_m = e;
                 }
             }
+        }
+        if let Some(path) = &self.body {
+            c.body.shape = crate::body::Shape::Table;
+            c.body.load_coefficients_file(path, path)?;
         }
         set(&mut c.site.ground_altitude_m, self.ground_altitude_m);
         set(&mut c.numerics.segment_length_m, self.segment_length_m);

@@ -369,7 +369,10 @@ pub fn check_matches(meta: &DbMetadata, config: &Config, path: &Path) -> Result<
         .filter(|d| {
             !(d.starts_with("wind.profile_file ")
                 || d.starts_with("wind.profile_format ")
-                || d.starts_with("wind.source."))
+                || d.starts_with("wind.source.")
+                // a body is its table: its file's name and checksum may differ
+                || d.starts_with("body.coefficients_file ")
+                || d.starts_with("body.checksum_fnv1a64 "))
         })
         .collect();
     if diffs.is_empty() {

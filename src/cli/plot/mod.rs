@@ -32,6 +32,9 @@ pub enum PlotCommand {
     Climate(super::plot::PlotClimateArgs),
     /// The wind rose of a set of profiles at one height.
     Windrose(super::plot::PlotWindroseArgs),
+    /// A lifting body's trim (α, lift, drag) against the wind at the balloon, and its
+    /// pitching moment at four speeds with the trim marked.
+    Trim(super::plot::PlotTrimArgs),
 }
 
 /// `aerostat plot ascent`.
@@ -162,12 +165,14 @@ macro_rules! render {
 mod ascent;
 mod climate;
 mod map;
+mod trim;
 mod verify;
 mod wind;
 
 pub use ascent::ascent;
 pub use climate::{climate, windrose, PlotClimateArgs, PlotWindroseArgs};
 pub use map::{map, map_doc, query};
+pub use trim::{trim, PlotTrimArgs};
 pub use verify::verify;
 pub use wind::{design, envelope, PlotDesignArgs, PlotEnvelopeArgs};
 
@@ -183,6 +188,7 @@ pub fn draw(p: PlotCommand) -> Result<(&'static str, std::path::PathBuf, u8)> {
         PlotCommand::Design(a) => ("design", a.out.clone(), design(a)),
         PlotCommand::Climate(a) => ("climate", a.out.clone(), climate(a)),
         PlotCommand::Windrose(a) => ("windrose", a.out.clone(), windrose(a)),
+        PlotCommand::Trim(a) => ("trim", a.out.clone(), trim(a)),
     };
     Ok((kind, out, drawn?))
 }

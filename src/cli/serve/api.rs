@@ -6,7 +6,9 @@ use anyhow::{anyhow, bail, Context, Result};
 use clap::{CommandFactory, FromArgMatches};
 use std::path::{Path, PathBuf};
 
-use super::scratch::{Scratch, PROFILES_FILE, PROFILES_PARQUET, TARGETS_FILE, WIND_FILE};
+use super::scratch::{
+    Scratch, BODY_FILE, PROFILES_FILE, PROFILES_PARQUET, TARGETS_FILE, WIND_FILE,
+};
 use super::{Reply, Server};
 use crate::cli::args::{Cli, Command};
 use crate::cli::plot::PlotCommand;
@@ -153,7 +155,10 @@ impl Server {
             .collect();
         // every parameter one argument, `--name=value`, or a bare `--name` for a switch: a
         // value can never become a flag of its own
-        for (key, value) in pairs.iter().filter(|(k, _)| !own.contains(&k.as_str())) {
+        for (key, value) in pairs
+            .iter()
+            .filter(|(k, _)| !own.contains(&k.as_str()) && k != "body_table")
+        {
             let long = key.replace('_', "-");
             let Some(arg) = leaf.get_arguments().find(|a| a.get_long() == Some(&long)) else {
                 bail!(
@@ -219,6 +224,16 @@ impl Server {
                      an IGRA 2 station file"
                 );
             }
+        }
+        // a lifting body's coefficient table, given as the text of `body_table` (the page's
+        // upload), for every command that takes `--body`
+        if let Some(table) = value("body_table").filter(|t| !t.is_empty()) {
+            anyhow::ensure!(
+                leaf.get_arguments().any(|a| a.get_long() == Some("body")),
+                "body_table is not a parameter of /api/{name}"
+            );
+            let file = scratch.write(BODY_FILE, table.as_bytes())?;
+            give(&mut argv, &mut given, "--body", &file);
         }
         if matches!(name, "query" | "batch" | "map" | "plot/map" | "plot/query") {
             give(&mut argv, &mut given, "--db", &self.db);
@@ -452,7 +467,7 @@ pub(super) fn flags_doc() -> Vec<u8> {
         .get_arguments()
         .filter_map(|arg| {
             let long = arg.get_long()?;
-            if ["out", "json", "help", "config", "wind-profile"].contains(&long) {
+            if ["out", "json", "help", "config", "wind-profile", "body"].contains(&long) {
                 return None;
             }
             let help = arg.get_help().map(|h| h.to_string()).unwrap_or_default();

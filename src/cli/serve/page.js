@@ -20,6 +20,7 @@ const NOT_DESIGN = new Set(["method"]);
 const page = {
   flags: [],                 // from /api/flags
   windProfile: null,         // {name, text} of an uploaded profile table
+  bodyTable: null,           // {name, text} of an uploaded body coefficient table
   tables: {},                // name → {columns, rows} for the CSV downloads
   ascent: null,              // the last ascent document
   answer: null,              // the last query answer
@@ -182,6 +183,9 @@ class ApiError extends Error {
   }
 }
 
+/** The endpoints a body table applies to (the model's sections; the map is the sphere's). */
+const BODY_ENDPOINTS = new Set(["ascent", "profile", "envelope", "plot/ascent", "plot/envelope"]);
+
 function query(params) {
   return params.map(([k, v]) => `${encodeURIComponent(k)}=${encodeURIComponent(v)}`).join("&");
 }
@@ -190,6 +194,8 @@ function query(params) {
 async function api(name, params, { body, wind = true } = {}) {
   const profile = wind && $("wind-kind-profile")?.checked && page.windProfile;
   const payload = body ?? (profile ? page.windProfile.text : undefined);
+  // a lifting body's table goes to the model's own sections, never to the sphere's database
+  if (page.bodyTable && BODY_ENDPOINTS.has(name)) params = [...params, ["body_table", page.bodyTable.text]];
   const started = performance.now();
   // same-origin only: the browser then marks every call Sec-Fetch-Site: same-origin (and a POST
   // with this server's Origin), which is what the server accepts (README, "Security")
@@ -1026,18 +1032,20 @@ function updateCli() {
   const swept = params.filter(([k]) => !SWEPT.has(k) && !NOT_DESIGN.has(k));
   const wind = $("wind-kind-profile")?.checked && page.windProfile ? [["wind_profile", page.windProfile.name]] : [];
   const L = tetherLength() ?? "1000";
+  const body = page.bodyTable ? [["body", page.bodyTable.name]] : [];
   const lines = [
-    `aerostat ascent ${flags([...params, ...wind])} --out ascent.csv`,
-    `aerostat plot ascent ${flags([...params, ...wind])} -o ascent.svg`,
-    `aerostat profile --length-m ${L} ${flags([...params, ...wind])} --out tether.csv`,
+    `aerostat ascent ${flags([...params, ...wind, ...body])} --out ascent.csv`,
+    `aerostat plot ascent ${flags([...params, ...wind, ...body])} -o ascent.svg`,
+    `aerostat profile --length-m ${L} ${flags([...params, ...wind, ...body])} --out tether.csv`,
   ];
+  if (page.bodyTable) lines.push(`aerostat plot trim ${flags([...params, ...body])} -o trim.svg`);
   const t = targets();
   if (t) {
     lines.push(`aerostat query --x-m ${t[0]} --h-m ${t[1]} ${flags([...swept, ...wind])}`);
     lines.push(`aerostat plot query --x-m ${t[0]} --h-m ${t[1]} ${flags([...swept, ...wind])} -o query.svg`);
   }
   const envRest = params.filter(([k]) => k !== "diameter_m" && k !== "wind_speed_m_per_s" && k !== "method");
-  lines.push(`aerostat envelope --d-m ${value("diameter_m")} --l-m ${L} --wind-m-per-s ${shellWord($("env-wind").value.trim())} --samples ${$("env-samples").value.trim()} ${flags([...envRest, ...wind])} -o envelope.csv`);
+  lines.push(`aerostat envelope --d-m ${value("diameter_m")} --l-m ${L} --wind-m-per-s ${shellWord($("env-wind").value.trim())} --samples ${$("env-samples").value.trim()} ${flags([...envRest, ...wind, ...body])} -o envelope.csv`);
   lines.push(`aerostat design ${flags(robustParams())}`);
   if (page.tables.climate) {
     const set = shellWord($("cl-file").files[0]?.name ?? "profiles.txt");
@@ -1086,6 +1094,14 @@ async function start() {
     page.windProfile = f ? { name: f.name, text: await f.text() } : null;
     $("wind-file-info").textContent = f ? `${f.name}: ${page.windProfile.text.trim().split("\n").length - 1} rows` : "No file chosen: the power law is used.";
     changed({ target: { name: "wind_profile" } });
+  });
+  $("body-file").addEventListener("change", async () => {
+    const f = $("body-file").files[0];
+    page.bodyTable = f ? { name: f.name, text: await f.text() } : null;
+    $("body-file-info").textContent = f
+      ? `${f.name}: a lifting body (the diameter is its equivalent-sphere diameter); the design map stays the sphere's database.`
+      : "No file chosen: the sphere.";
+    changed({ target: { name: "body" } });
   });
   $("reset").addEventListener("click", () => {
     for (const f of page.flags) $("p-" + f.name).value = f.default ?? "";

@@ -14,6 +14,8 @@ pub(super) const WIND_FILE: &str = "wind.csv";
 /// The name of an uploaded set of profiles (a long table in CSV, or an IGRA 2 file: told
 /// apart by their content) in the folder.
 pub(super) const PROFILES_FILE: &str = "profiles.txt";
+/// The name of a lifting body's coefficient table given as the `body_table` parameter.
+pub(super) const BODY_FILE: &str = "body.csv";
 /// The name of an uploaded set of profiles in Parquet (its magic bytes `PAR1`).
 pub(super) const PROFILES_PARQUET: &str = "profiles.parquet";
 
@@ -75,6 +77,7 @@ impl Scratch {
             (WIND_FILE, "the request body (wind profile)"),
             (PROFILES_FILE, "the request body (profiles)"),
             (PROFILES_PARQUET, "the request body (profiles)"),
+            (BODY_FILE, "the body_table parameter"),
         ] {
             m = m.replace(&dir.join(name).display().to_string(), what);
         }
