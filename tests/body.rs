@@ -471,14 +471,25 @@ fn a_profile_without_trim_is_a_no_stable_trim_row_of_a_climate() {
 #[test]
 fn the_three_tether_models_agree_for_a_kite_balloon() {
     let doc = json(&[
-        "verify", "--length-m", "800", "--config", KITE_TOML, "--wind-speed-m-per-s", "6",
+        "verify",
+        "--length-m",
+        "800",
+        "--config",
+        KITE_TOML,
+        "--wind-speed-m-per-s",
+        "6",
         "--json",
     ]);
     assert!(num(&doc, "max_shape_gap_m") < 0.1, "{doc}");
     assert!(num(&doc, "max_tension_gap_percent") < 0.01, "{doc}");
     // and the body matters: the sphere's tether at the same length is elsewhere
     let sphere = json(&[
-        "verify", "--length-m", "800", "--wind-speed-m-per-s", "6", "--json",
+        "verify",
+        "--length-m",
+        "800",
+        "--wind-speed-m-per-s",
+        "6",
+        "--json",
     ]);
     assert_ne!(doc["methods"], sphere["methods"]);
 }

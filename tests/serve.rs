@@ -1353,3 +1353,55 @@ fn the_map_isolines_lie_on_the_model() {
     let failing: Vec<_> = worst.iter().filter(|w| w.1 > tolerance(w.2)).collect();
     assert!(failing.is_empty(), "{failing:?}");
 }
+
+/// A lifting body's table given as the text of `body_table` (the page's upload): the model
+/// endpoints fly it as the CLI's `--body` does, the answer never names the server's copy, and
+/// the sphere's database refuses a body's question.
+#[test]
+fn a_body_table_given_as_text_flies_as_the_cli_s_body() {
+    let db = common::build_small_db("serve-body");
+    let s = serve(&db, &[]);
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("queries/bodies/kite-balloon-illustrative.csv");
+    let table = std::fs::read_to_string(&file).unwrap();
+    let (status, doc) = get_json(
+        s.port,
+        &format!(
+            "/api/profile?length_m=1000&wind_speed_m_per_s=8&body_table={}",
+            encode(&table)
+        ),
+    );
+    assert_eq!(status, 200, "{doc}");
+    let cli = cli_json(&[
+        "profile",
+        "--length-m",
+        "1000",
+        "--wind-speed-m-per-s",
+        "8",
+        "--body",
+        file.to_str().unwrap(),
+    ]);
+    for key in [
+        "altitude_m",
+        "drift_m",
+        "trim_alpha_deg",
+        "lift_n",
+        "tension_top_n",
+    ] {
+        assert_eq!(doc["summary"][key], cli["summary"][key], "{key}");
+    }
+    let named = doc["summary"]["body"]["coefficients_file"]
+        .as_str()
+        .unwrap();
+    assert_eq!(named, "the body_table parameter", "{doc}");
+    let (status, doc) = get_json(
+        s.port,
+        &format!("/api/query?x_m=300&h_m=900&body_table={}", encode(&table)),
+    );
+    // the server's database is the sphere's: a body's question is refused, naming the body
+    assert_ne!(status, 200, "{doc}");
+    assert!(
+        doc["error"].as_str().unwrap().contains("body.shape"),
+        "{doc}"
+    );
+}
