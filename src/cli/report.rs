@@ -511,7 +511,9 @@ impl Display for DesignReport<'_> {
             "requirement", "worst value", "limit", "at m/s", "margin"
         )?;
         for b in &d.worst {
-            let binds = if b.margin < 0.0 {
+            // missed as the search counts a miss: within its tolerance a root on the margin
+            // (an altitude worst between winds) is met
+            let binds = if b.margin < aerostat::robust::search::MISS_MARGIN {
                 "  MISSED"
             } else if b.margin <= aerostat::robust::search::BINDING_MARGIN {
                 "  binds"

@@ -15,7 +15,7 @@ const LENGTH_TOL_M: f64 = 1e-3;
 /// A requirement whose worst margin is at most this binds the answer.
 pub const BINDING_MARGIN: f64 = 1e-3;
 /// Refinement between the winds counts as a miss below this margin.
-const MISS_MARGIN: f64 = -1e-7;
+pub const MISS_MARGIN: f64 = -1e-7;
 /// Rounds of the exchange (winds added where a requirement was missed between samples).
 const EXCHANGE_ROUNDS: usize = 4;
 

@@ -251,6 +251,16 @@ def test_a_measured_wind_profile_upload(page, cli, tmp_path):
     assert "--wind-profile site.csv" in text(page, "cli-commands")
 
 
+def test_a_body_table_upload(page, cli):
+    table = Path(__file__).resolve().parents[2] / "queries/bodies/kite-balloon-illustrative.csv"
+    before = value(page, "h-max")
+    page.find_element(By.ID, "body-file").send_keys(str(table))
+    wait(page, lambda d: value(d, "h-max") != before, "the ascent of the kite-balloon")
+    assert value(page, "h-max") == cli("ascent", "--body", str(table))["summary"]["max_altitude_m"]
+    assert "--body kite-balloon-illustrative.csv" in text(page, "cli-commands")
+    assert "aerostat plot trim" in text(page, "cli-commands")
+
+
 def test_it_works_from_the_keyboard(page):
     # Tab from the top reaches the diameter field; typing there redraws
     seen = []
