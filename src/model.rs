@@ -337,7 +337,7 @@ impl Model {
     }
 
     /// The lowest centre height above which a lifting body has no stable trim, found on a
-    /// 10 m grid (and every level of a measured wind) from the ground to `top_m` and bisected
+    /// 25 m grid (and every level of a measured wind) from the ground to `top_m` and bisected
     /// to 1 mm; `None` for the sphere or a body that trims all the way [m above ground].
     ///
     /// # Errors
@@ -357,7 +357,7 @@ impl Model {
         };
         self.trim_at(lo)?;
         let mut heights: Vec<f64> = (1..)
-            .map(|k| lo + 10.0 * f64::from(k))
+            .map(|k| lo + 25.0 * f64::from(k))
             .take_while(|&h| h < top_m)
             .collect();
         if let Some(t) = &self.balloon_wind.table {

@@ -493,3 +493,67 @@ fn the_three_tether_models_agree_for_a_kite_balloon() {
     ]);
     assert_ne!(doc["methods"], sphere["methods"]);
 }
+
+/// What `aerostat config` writes (a starting point for --config) reads back as the same design:
+/// a body's rows with their file and checksum, a measured wind's levels with their file and
+/// [wind.source].
+#[test]
+fn the_parameters_aerostat_config_writes_read_back() {
+    let dir = scratch("body-config");
+    for flags in [
+        &["--config", KITE_TOML][..],
+        &["--wind-profile", "tests/fixtures/wind-turning.csv"][..],
+    ] {
+        let out = aerostat()
+            .arg("config")
+            .args(flags)
+            .output()
+            .expect("aerostat runs");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let toml = dir.join("written.toml");
+        std::fs::write(&toml, &out.stdout).unwrap();
+        let direct = json(&[&["ascent", "--json"][..], flags].concat());
+        let again = json(&["ascent", "--json", "--config", toml.to_str().unwrap()]);
+        assert_eq!(
+            direct["summary"]["max_altitude_m"],
+            again["summary"]["max_altitude_m"]
+        );
+        assert_eq!(direct["path"], again["path"], "{flags:?}");
+    }
+}
+
+/// A kite-balloon's lift in the wind carries more tether than its buoyancy alone: it flies
+/// above the no-wind maximum altitude (the sphere's bound on H_max, not a body's), up to where
+/// the anchor's vertical force vanishes; the stepped ascent of the segment method agrees (in
+/// L_max to its step's conditioning, as for the sphere: 5 m of 1510 m at 8 m/s).
+#[test]
+fn a_kite_balloon_in_wind_flies_above_its_no_wind_maximum() {
+    let args = [
+        "ascent",
+        "--json",
+        "--body",
+        KITE,
+        "--wind-speed-m-per-s",
+        "8",
+    ];
+    let doc = json(&args);
+    let s = &doc["summary"];
+    assert_eq!(s["limit"], "tether_on_ground", "{s}");
+    assert!(
+        num(s, "max_altitude_m") > num(s, "no_wind_max_altitude_m") + 200.0,
+        "{s}"
+    );
+    let stepped = json(&[&args[..], &["--method", "segments"]].concat());
+    let t = &stepped["summary"];
+    assert!(
+        (num(s, "max_altitude_m") - num(t, "max_altitude_m")).abs() < 1.0,
+        "{s} {t}"
+    );
+    assert!(
+        (num(s, "max_length_m") - num(t, "max_length_m")).abs() / num(s, "max_length_m") < 5e-3
+    );
+}

@@ -49,11 +49,17 @@ pub(super) fn top_by_root(
     // bounds H_max from above once the stretch is allowed for.
     let no_wind = model.no_wind_max_altitude_m().unwrap_or(ceiling);
     let strain = model.ground_net_lift_n()? / model.axial_stiffness_n;
-    let hi = (no_wind + (no_wind - lo) * 2.0 * strain + 1.0).min(ceiling);
+    let mut hi = (no_wind + (no_wind - lo) * 2.0 * strain + 1.0).min(ceiling);
     // shared by the bracket search, Brent's own end evaluations and the final check
     let seen = Recent::default();
     let at = |h: f64| seen.get(h, |h| anchor_force_signed(model, method, h));
     let phi = |h: f64| -> Result<f64> { Ok(at(h)?.0) };
+    // Not a bound for a lifting body: its lift in the wind adds to the anchor's force, so it
+    // can fly above the no-wind root; one still lifting its tether there is bounded by the
+    // ceiling.
+    if model.config.body.is_table() && hi < ceiling && phi(hi)? > 0.0 {
+        hi = ceiling;
+    }
     let (mut a, mut b) = (lo + 1e-9, hi);
     if let Some(g) = hint_m.filter(|g| g.is_finite() && *g > lo && *g < hi) {
         let mut half = 0.005;

@@ -109,7 +109,7 @@ pub struct DesignCommandArgs {
     #[command(flatten)]
     pub requirements: RequirementArgs,
     /// Seed database with a wind axis over exactly A:B (default: data/design-wind-A-B.parquet,
-    /// built once if missing).
+    /// or …-body-CHECKSUM.parquet for a lifting body; built once if missing).
     #[arg(long, value_name = "PATH")]
     pub db: Option<PathBuf>,
     /// Print JSON instead of the report.
@@ -141,9 +141,13 @@ pub struct DesignBatchArgs {
 /// Speeds of a seed database's wind axis.
 pub const SEED_WINDS: usize = 9;
 
-/// The seed database of wind range [a, b] in folder `dir`.
-fn seed_path(dir: &Path, a: f64, b: f64) -> PathBuf {
-    dir.join(format!("design-wind-{a}-{b}.parquet"))
+/// The seed database of wind range [a, b] in folder `dir` (a lifting body's its own, named by
+/// the table's checksum, so that the sphere's and the body's do not rebuild each other).
+fn seed_path(dir: &Path, a: f64, b: f64, config: &Config) -> PathBuf {
+    let body = config.body.record().map_or(String::new(), |r| {
+        format!("-body-{}", r.checksum_fnv1a64.as_deref().unwrap_or("table"))
+    });
+    dir.join(format!("design-wind-{a}-{b}{body}.parquet"))
 }
 
 /// Where the seed databases a robust design needs are kept between runs.
@@ -194,7 +198,7 @@ pub fn seeds_in(
              --seed-cache-entries bounds how many it keeps)"
         ),
     };
-    let path = seed_path(dir, a, b);
+    let path = seed_path(dir, a, b, config);
     let _one_build = SEED_BUILD.lock().unwrap_or_else(|e| e.into_inner());
     if path.exists() {
         match matches(&path) {

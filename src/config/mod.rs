@@ -185,7 +185,10 @@ impl Config {
             .map_err(|e| Error::config_from(format!("cannot read {}: {e}", path.display()), e))?;
         let mut config: Config = toml::from_str(&text)
             .map_err(|e| Error::config_from(format!("{}: {e}", path.display()), e))?;
-        if let Some(file) = config.wind.profile_file.clone() {
+        // a profile as `aerostat config` writes it: its levels, the file they came from and
+        // the record of how it was read ([wind.source]) — the levels are used
+        let recorded = config.wind.source.is_some() && !config.wind.heights_m.is_empty();
+        if let Some(file) = config.wind.profile_file.clone().filter(|_| !recorded) {
             if !config.wind.heights_m.is_empty() || !config.wind.speeds_m_per_s.is_empty() {
                 return Err(Error::config(format!(
                     "{}: [wind] gives both profile_file and heights_m/speeds_m_per_s: give one",
@@ -205,7 +208,10 @@ impl Config {
                 config.site.ground_altitude_m = e;
             }
         }
-        if let Some(file) = config.body.coefficients_file.clone() {
+        // a table as `aerostat config` writes it (its rows, its file and the file's checksum):
+        // the rows are used
+        let recorded = config.body.checksum_fnv1a64.is_some() && !config.body.alpha_deg.is_empty();
+        if let Some(file) = config.body.coefficients_file.clone().filter(|_| !recorded) {
             if !config.body.alpha_deg.is_empty() {
                 return Err(Error::config(format!(
                     "{}: [body] gives both coefficients_file and alpha_deg: give one",
