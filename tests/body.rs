@@ -557,3 +557,20 @@ fn a_kite_balloon_in_wind_flies_above_its_no_wind_maximum() {
         (num(s, "max_length_m") - num(t, "max_length_m")).abs() / num(s, "max_length_m") < 5e-3
     );
 }
+
+/// A small kite-balloon touches down low, has no equilibrium above for a while, and flies
+/// again higher up (its lift grows with the wind): its H_max is the first touchdown, the one
+/// paying out tether reaches — as the stepped ascent, which climbs from the ground, finds.
+#[test]
+fn a_kite_balloon_whose_path_folds_stops_at_its_first_touchdown() {
+    let args = ["ascent", "--json", "--body", KITE, "--diameter-m", "2.75"];
+    let continuous = json(&args);
+    let stepped = json(&[&args[..], &["--method", "segments"]].concat());
+    let (c, s) = (&continuous["summary"], &stepped["summary"]);
+    assert!(num(c, "max_altitude_m") < 200.0, "{c}");
+    assert!(
+        (num(c, "max_altitude_m") - num(s, "max_altitude_m")).abs() < 0.1,
+        "{c} {s}"
+    );
+    assert_eq!(c["limit"], "tether_on_ground");
+}

@@ -85,6 +85,23 @@ pub(super) fn top_by_root(
     } else {
         (brent(a, b)?, AscentLimit::TetherOnGround)
     };
+    // A lifting body's anchor force need not fall with H (its lift grows with the wind): it
+    // can touch down, have no equilibrium for a while and fly again higher up. Paying out
+    // tether the balloon stops at the first touchdown: look for a sign change of φ below the
+    // root on a grid fine near the ground (H_k = lo + (root − lo)(k/64)²) and take the first.
+    let body = model.config.body.is_table();
+    if body {
+        let mut below = lo + 1e-9;
+        for k in 1..BODY_SCAN {
+            let t = k as f64 / BODY_SCAN as f64;
+            let h = lo + (root_m - lo) * t * t;
+            if phi(h)? <= 0.0 {
+                (a, root_m, limit) = (below, brent(below, h)?, AscentLimit::TetherOnGround);
+                break;
+            }
+            below = h;
+        }
+    }
     // A measured profile's jet can fold the ascent path: the tether meets the ground at a
     // first altitude, has no equilibrium above it for a while, and has one again higher up.
     // Paying out tether from the ground the balloon stops at the first, so H_max is the
@@ -93,7 +110,13 @@ pub(super) fn top_by_root(
     // its length lookups, [`PathSamples`]), and take the lowest. (The power law does not fold.)
     let table = model.tether_wind.table.is_some();
     let (top, points) = loop {
-        let top = highest_feasible(&at, root_m)?;
+        let top = match highest_feasible(&at, root_m) {
+            Ok(top) => top,
+            // a body's φ can jump there (its trim moves to another branch): the highest
+            // altitude with an equilibrium below the jump, by bisection
+            Err(e) if body => highest_grounded(&at, a, root_m)?.ok_or(e)?,
+            Err(e) => return Err(e),
+        };
         if !table {
             break (top, None);
         }
@@ -163,6 +186,32 @@ pub(super) fn top_by_root(
         marches: seen.evaluations() as usize,
     };
     Ok((max, top, samples))
+}
+
+/// Samples of a lifting body's φ below the root, looking for a lower one.
+const BODY_SCAN: usize = 64;
+
+/// The highest altitude in [`grounded_m`, `root_m`] whose march reaches the ground (bisection
+/// to 1e-7 m on whether it does), `grounded_m` known to; `None` if it does not.
+fn highest_grounded(
+    at: &impl Fn(f64) -> Result<(f64, March)>,
+    grounded_m: f64,
+    root_m: f64,
+) -> Result<Option<TetherSolution>> {
+    let March::Grounded(mut best) = at(grounded_m)?.1 else {
+        return Ok(None);
+    };
+    let (mut a, mut b) = (grounded_m, root_m);
+    while b - a > 1e-7 {
+        let m = 0.5 * (a + b);
+        match at(m)?.1 {
+            March::Grounded(s) => {
+                (a, best) = (m, s);
+            }
+            March::Infeasible(_) => b = m,
+        }
+    }
+    Ok(Some(best))
 }
 
 /// The highest feasible altitude next to a root of φ (known to ~1e-9 m, it may sit just
