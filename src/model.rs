@@ -239,15 +239,7 @@ impl Model {
     /// [`Error::AltitudeOutOfRange`] outside the troposphere; [`Error::NoStableTrim`] for a
     /// body with no statically stable trim in this wind.
     pub fn balloon_at(&self, centre_height_m: f64) -> Result<BalloonState> {
-        let air = self.atmosphere.at(centre_height_m)?;
-        let forces = balloon::forces(
-            self.diameter_m(),
-            self.config.balloon_mass_kg(),
-            self.options.gravity_m_per_s2,
-            &air,
-            &self.balloon_wind,
-            centre_height_m,
-        );
+        let (air, forces) = self.sphere_at(centre_height_m)?;
         let forces = if self.config.body.is_table() {
             let trim = self.trim_of(&air, &forces, centre_height_m)?;
             forces.trimmed(&trim)
@@ -324,15 +316,7 @@ impl Model {
         if !self.config.body.is_table() {
             return Ok(None);
         }
-        let air = self.atmosphere.at(centre_height_m)?;
-        let forces = balloon::forces(
-            self.diameter_m(),
-            self.config.balloon_mass_kg(),
-            self.options.gravity_m_per_s2,
-            &air,
-            &self.balloon_wind,
-            centre_height_m,
-        );
+        let (air, forces) = self.sphere_at(centre_height_m)?;
         self.trim_of(&air, &forces, centre_height_m).map(Some)
     }
 
@@ -400,16 +384,22 @@ impl Model {
     /// F_B − W_bal at centre height `h` above ground, with no trim (a body's lift needs wind)
     /// [N].
     fn still_air_lift_n(&self, h: f64) -> Result<f64> {
-        let air = self.atmosphere.at(h)?;
-        let f = balloon::forces(
+        Ok(self.sphere_at(h)?.1.static_lift_n())
+    }
+
+    /// The air at centre height `centre_height_m` and the forces of Eqs 7–13 on the balloon
+    /// there as the paper's sphere (before a body's trim).
+    fn sphere_at(&self, centre_height_m: f64) -> Result<(AirState, BalloonForces)> {
+        let air = self.atmosphere.at(centre_height_m)?;
+        let forces = balloon::forces(
             self.diameter_m(),
             self.config.balloon_mass_kg(),
             self.options.gravity_m_per_s2,
             &air,
             &self.balloon_wind,
-            h,
+            centre_height_m,
         );
-        Ok(f.static_lift_n())
+        Ok((air, forces))
     }
 
     /// Smallest diameter whose net lift at the ground is positive, for this balloon's masses
