@@ -229,9 +229,6 @@ impl Model {
 
     /// Forces on the balloon with its centre at `centre_height_m` above ground (Eqs 7–13).
     ///
-    /// # Errors
-    /// [`Error::AltitudeOutOfRange`] outside the troposphere.
-    ///
     /// A lifting body ([`crate::body`]) is trimmed first: its lift joins the vertical force
     /// and its drag replaces the sphere's.
     ///
