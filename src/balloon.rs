@@ -75,10 +75,21 @@ pub fn forces(
     wind: &WindProfile,
     centre_height_m: f64,
 ) -> BalloonForces {
+    let v = wind.speed_m_per_s(centre_height_m);
+    forces_in_wind_of(diameter_m, mass_kg, gravity_m_per_s2, air, v)
+}
+
+/// [`forces`] in a wind of speed `v` at the centre (any speed, not a profile's).
+pub fn forces_in_wind_of(
+    diameter_m: f64,
+    mass_kg: f64,
+    gravity_m_per_s2: f64,
+    air: &AirState,
+    v: f64,
+) -> BalloonForces {
     let volume = volume_m3(diameter_m);
     let buoyancy_n = air.density_kg_per_m3 * gravity_m_per_s2 * volume;
     let weight_n = (mass_kg + air.helium_density_kg_per_m3 * volume) * gravity_m_per_s2;
-    let v = wind.speed_m_per_s(centre_height_m);
     let drag_n = drag::sphere_drag_n(air.density_kg_per_m3, v, diameter_m, air.viscosity_pa_s);
     let net_lift_n = buoyancy_n - weight_n;
     BalloonForces {

@@ -257,19 +257,11 @@ impl Model {
         forces: &BalloonForces,
         centre_height_m: f64,
     ) -> Result<crate::body::Trim> {
-        let v = forces.wind_speed_m_per_s;
-        let input = crate::body::TrimInput {
-            dynamic_pressure_pa: 0.5 * air.density_kg_per_m3 * v * v,
-            diameter_m: self.diameter_m(),
-            buoyancy_n: forces.buoyancy_n,
-            weight_n: forces.weight_n,
-            sphere_drag_n: forces.drag_n,
-        };
         self.config
             .body
-            .trim(&input)
+            .trim(&self.trim_input_of(air, forces))
             .map_err(|n| Error::NoStableTrim {
-                wind_speed_m_per_s: v,
+                wind_speed_m_per_s: forces.wind_speed_m_per_s,
                 altitude_m: centre_height_m,
                 alpha_min_deg: n.alpha_min_deg,
                 alpha_max_deg: n.alpha_max_deg,
@@ -287,21 +279,27 @@ impl Model {
         wind_speed_m_per_s: f64,
     ) -> Result<crate::body::TrimInput> {
         let air = self.atmosphere.at(centre_height_m)?;
-        let volume = balloon::volume_m3(self.diameter_m());
-        let g = self.options.gravity_m_per_s2;
-        let (rho, v) = (air.density_kg_per_m3, wind_speed_m_per_s);
-        Ok(crate::body::TrimInput {
-            dynamic_pressure_pa: 0.5 * rho * v * v,
+        let forces = balloon::forces_in_wind_of(
+            self.diameter_m(),
+            self.config.balloon_mass_kg(),
+            self.options.gravity_m_per_s2,
+            &air,
+            wind_speed_m_per_s,
+        );
+        Ok(self.trim_input_of(&air, &forces))
+    }
+
+    /// What the trim needs of the sphere-law `forces` in `air`: the dynamic pressure of their
+    /// wind, buoyancy, weight and the sphere's drag.
+    fn trim_input_of(&self, air: &AirState, forces: &BalloonForces) -> crate::body::TrimInput {
+        let v = forces.wind_speed_m_per_s;
+        crate::body::TrimInput {
+            dynamic_pressure_pa: 0.5 * air.density_kg_per_m3 * v * v,
             diameter_m: self.diameter_m(),
-            buoyancy_n: rho * g * volume,
-            weight_n: (self.config.balloon_mass_kg() + air.helium_density_kg_per_m3 * volume) * g,
-            sphere_drag_n: crate::drag::sphere_drag_n(
-                rho,
-                v,
-                self.diameter_m(),
-                air.viscosity_pa_s,
-            ),
-        })
+            buoyancy_n: forces.buoyancy_n,
+            weight_n: forces.weight_n,
+            sphere_drag_n: forces.drag_n,
+        }
     }
 
     /// The trim of a lifting body with its centre at `centre_height_m`; `None` for the
