@@ -80,6 +80,7 @@ pub mod error;
 #[cfg(feature = "polars")]
 pub mod explore;
 pub mod fem;
+pub mod input;
 pub mod limits;
 pub mod model;
 pub mod numerics;

@@ -8,6 +8,8 @@
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 
+mod common;
+
 use aerostat::config::{Config, Wind};
 use aerostat::{store, SweepGrid, Targets};
 
@@ -450,5 +452,21 @@ fn the_profile_set_readers_survive_mutated_igra_files_and_long_tables() {
         let base = std::fs::read(fixtures.join(name)).unwrap();
         let path = dir.join(name);
         fuzz(name, &base, &path, 60 + k as u64, profile_set_reads);
+    }
+}
+
+/// A long table in Parquet (zstd and snappy), mutated: the footer walk, the page-header scan and
+/// the crate's reader behind them meet flipped bytes, cut slices and truncation.
+#[test]
+fn the_parquet_long_table_reader_survives_mutated_files() {
+    use parquet::basic::Compression;
+    let dir = scratch("fuzz-parquet-profiles");
+    for (k, codec) in [Compression::ZSTD(Default::default()), Compression::SNAPPY]
+        .into_iter()
+        .enumerate()
+    {
+        let base = common::parquet::long_table(6, 5, codec);
+        let path = dir.join(format!("long{k}.parquet"));
+        fuzz("long.parquet", &base, &path, 70 + k as u64, profile_set_reads);
     }
 }

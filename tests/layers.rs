@@ -7,7 +7,10 @@ use std::path::Path;
 
 /// ARCHITECTURE.md's layers, inside out; a module may use its own layer's and earlier ones.
 const LAYERS: [(&str, &[&str]); 11] = [
-    ("foundation", &["error", "units", "cancel", "numerics"]),
+    (
+        "foundation",
+        &["error", "units", "cancel", "numerics", "input"],
+    ),
     ("physics", &["atmosphere", "drag", "balloon", "body"]),
     ("parameters", &["config", "limits"]),
     ("model", &["model"]),

@@ -18,12 +18,13 @@ impl Body {
     /// [`Error::Config`] naming the file (and the row and column) for a file that cannot be
     /// read, a missing column, a cell that is not a number, and as [`Body::validate`].
     pub fn load_coefficients_file(&mut self, path: &Path, recorded: &Path) -> Result<()> {
-        let bytes = std::fs::read(path).map_err(|e| {
-            Error::config_from(
-                format!("body table {}: cannot read ({e})", path.display()),
-                e,
-            )
-        })?;
+        let bytes = crate::input::text::read_whole(path, crate::input::text::MAX_WHOLE_FILE_BYTES)
+            .map_err(|e| {
+                Error::config_from(
+                    format!("body table {}: cannot read ({e})", path.display()),
+                    e,
+                )
+            })?;
         let text = String::from_utf8_lossy(&bytes);
         let table = parse(&text, &path.display().to_string())?;
         *self = Body {
@@ -37,8 +38,14 @@ impl Body {
             centre_of_gravity: self.centre_of_gravity,
             ..table
         };
-        self.validate()
-            .map_err(|e| Error::config(format!("body table {}: {e}", path.display())))
+        self.validate().map_err(|e| {
+            // the check's own message, without a second "config: "
+            let why = match e {
+                Error::Config(m, _) => m,
+                other => other.to_string(),
+            };
+            Error::config(format!("body table {}: {why}", path.display()))
+        })
     }
 
     /// Check the section: a table's columns of one length (at least two rows), finite, its
@@ -99,8 +106,9 @@ impl Body {
             let a = self.alpha_deg[k];
             if !(a.is_finite() && (-180.0..=180.0).contains(&a)) {
                 return Err(Error::config(format!(
-                    "row {row}: body.alpha_deg = {a} is invalid: must be finite and within \
-                     [-180, 180]"
+                    "row {row}: body.alpha_deg = {} is invalid: must be finite and within \
+                     [-180, 180]",
+                    crate::error::number(a)
                 )));
             }
             if k > 0 && a <= self.alpha_deg[k - 1] {
@@ -118,15 +126,16 @@ impl Body {
                     return Err(Error::config(format!(
                         "row {row}: body.{name} = {} is invalid: must be finite and within \
                          [-100, 100]",
-                        c[k]
+                        crate::error::number(c[k])
                     )));
                 }
             }
             if let Some(&cd) = self.drag_coefficient.get(k) {
                 if !(cd.is_finite() && (0.0..=100.0).contains(&cd)) {
                     return Err(Error::config(format!(
-                        "row {row}: body.drag_coefficient = {cd} is invalid: must be finite \
-                         and within [0, 100]"
+                        "row {row}: body.drag_coefficient = {} is invalid: must be finite \
+                         and within [0, 100]",
+                        crate::error::number(cd)
                     )));
                 }
             }

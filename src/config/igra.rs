@@ -183,6 +183,13 @@ impl<R: BufRead> IgraReader<R> {
             return Some(Ok(p));
         }
         let (k, line) = self.lines.next()?;
+        // a file of soundings the filters skip is read here to its end: the cancel token is
+        // checked on the way
+        if (k + 1).is_multiple_of(4096) {
+            if let Err(e) = crate::cancel::check() {
+                return Some(Err(e));
+            }
+        }
         Some(
             line.map(|l| (k + 1, l))
                 .map_err(|e| Error::config_from(format!("{}: cannot read ({e})", self.name), e)),

@@ -181,8 +181,11 @@ impl Config {
     /// # Errors
     /// [`Error::Config`] naming the file when it cannot be read or parsed.
     pub fn from_toml_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
+        let bytes = crate::input::text::read_whole(path, crate::input::text::MAX_WHOLE_FILE_BYTES)
             .map_err(|e| Error::config_from(format!("cannot read {}: {e}", path.display()), e))?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            Error::config_from(format!("cannot read {}: not UTF-8 text", path.display()), e)
+        })?;
         let mut config: Config = toml::from_str(&text)
             .map_err(|e| Error::config_from(format!("{}: {e}", path.display()), e))?;
         // a profile as `aerostat config` writes it: its levels, the file they came from and

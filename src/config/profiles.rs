@@ -29,6 +29,20 @@ use crate::error::{Error, Result};
 /// it the tether would fly in a wind nobody measured.
 pub const LOWEST_LEVEL_MAX_M: f64 = 500.0;
 
+/// The most levels one profile may have: a radiosonde's full ascent at 1 s is ~6,000; a
+/// long table's profile of more is refused (its rows are counted, never held).
+pub const MAX_LEVELS_PER_PROFILE: usize = 100_000;
+
+/// The longest `profile_id` or `time` cell [bytes].
+pub const MAX_TEXT_CELL_BYTES: usize = 256;
+
+/// The largest weight of a profile: weights are relative (a count of hours, a share), and a
+/// bound keeps their sum finite over any set (10⁹ · 10⁹ profiles is 10¹⁸).
+pub const MAX_WEIGHT: f64 = 1e9;
+
+/// How many rows a reader takes between two checks of the cancel token.
+const CHECK_EVERY_ROWS: usize = 4096;
+
 /// How a set of profiles is stored.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -245,6 +259,12 @@ impl ProfileSet {
         })?;
         let format = if meta.is_dir() {
             SetFormat::Folder
+        } else if !meta.is_file() {
+            return Err(Error::config(format!(
+                "--profiles {}: not a regular file (a device, FIFO or socket): give a file or \
+                 a folder",
+                path.display()
+            )));
         } else if path.extension().is_some_and(|e| e == "parquet") {
             SetFormat::TableParquet
         } else if igra::looks_like(&head(path)?) {
@@ -281,21 +301,25 @@ impl ProfileSet {
 
 fn head(path: &Path) -> Result<String> {
     use std::io::Read;
-    let mut buf = vec![0; 4096];
-    let n = std::fs::File::open(path)
-        .and_then(|mut f| f.read(&mut buf))
+    let mut buf = Vec::with_capacity(4096);
+    crate::input::text::open_regular(path)
+        .and_then(|(f, _)| f.take(4096).read_to_end(&mut buf))
         .map_err(|e| {
             Error::config_from(
                 format!("--profiles {}: cannot read ({e})", path.display()),
                 e,
             )
         })?;
-    Ok(String::from_utf8_lossy(&buf[..n]).into_owned())
+    Ok(String::from_utf8_lossy(&buf).into_owned())
 }
 
-fn open_text(path: &Path) -> Result<std::io::BufReader<std::fs::File>> {
-    std::fs::File::open(path)
-        .map(std::io::BufReader::new)
+/// A text source read a line at a time, each line bounded.
+type Lines = std::io::BufReader<crate::input::text::BoundedLines<std::fs::File>>;
+
+fn open_text(path: &Path) -> Result<Lines> {
+    use crate::input::text::{open_regular, BoundedLines, MAX_LINE_BYTES};
+    open_regular(path)
+        .map(|(f, _)| std::io::BufReader::new(BoundedLines::new(f, MAX_LINE_BYTES)))
         .map_err(|e| {
             Error::config_from(
                 format!("--profiles {}: cannot read ({e})", path.display()),
@@ -317,11 +341,15 @@ fn usable(s: Sounding, id: String, time: Option<String>, weight: f64) -> Item {
             ),
         };
     }
-    if !(weight.is_finite() && weight >= 0.0) {
+    if !(weight.is_finite() && (0.0..=MAX_WEIGHT).contains(&weight)) {
         return Item::Skipped {
             id,
             time,
-            reason: format!("weight = {weight} is invalid: must be finite and ≥ 0"),
+            reason: format!(
+                "weight = {} is invalid: must be within [0, {}]",
+                crate::error::number(weight),
+                crate::error::number(MAX_WEIGHT)
+            ),
         };
     }
     Item::Profile(Profile {
@@ -407,24 +435,27 @@ fn folder<'a>(
         let id = file
             .file_name()
             .map_or(String::new(), |n| n.to_string_lossy().into_owned());
-        let text = match std::fs::read(&file) {
-            Ok(b) => String::from_utf8_lossy(&b).into_owned(),
-            Err(e) => {
-                return Some(Ok(Item::Skipped {
-                    id,
-                    time: None,
-                    reason: format!("cannot read ({e})"),
-                }))
-            }
+        if let Err(e) = crate::cancel::check() {
+            return Some(Err(e));
+        }
+        let cannot = |reason: String| Item::Skipped {
+            id: id.clone(),
+            time: None,
+            reason,
         };
-        if igra::looks_like(&text) {
-            inner = Some(Box::new(
-                igra_items(std::io::Cursor::new(text.into_bytes()), id, filters)
-                    .collect::<Vec<_>>()
-                    .into_iter(),
-            ));
+        // an IGRA 2 station file (often hundreds of MB) is streamed, a sounding read whole
+        if head(&file).is_ok_and(|h| igra::looks_like(&h)) {
+            match open_text(&file) {
+                Ok(lines) => inner = Some(Box::new(igra_items(lines, id, filters))),
+                Err(e) => return Some(Ok(cannot(e.to_string()))),
+            }
             continue;
         }
+        let text =
+            match crate::input::text::read_whole(&file, crate::input::text::MAX_WHOLE_FILE_BYTES) {
+                Ok(b) => String::from_utf8_lossy(&b).into_owned(),
+                Err(e) => return Some(Ok(cannot(format!("cannot read ({e})")))),
+            };
         match sounding::parse(&text, None, &file.display().to_string()) {
             Ok(s) => {
                 let stamp = s.source.time.as_deref().and_then(parse_stamp);
@@ -463,6 +494,8 @@ const TABLE_COLUMNS: &str =
 /// One row of a long table, as read.
 struct TableRow {
     id: String,
+    /// What is wrong with the row as a whole (fields missing or extra, a cell too long).
+    bad: Option<String>,
     height_m: std::result::Result<f64, String>,
     speed_m_per_s: std::result::Result<f64, String>,
     direction_deg: Option<std::result::Result<f64, String>>,
@@ -490,12 +523,23 @@ impl<I: Iterator<Item = Result<TableRow>>> Iterator for Grouper<'_, I> {
                 Err(e) => return Some(Err(e)),
             };
             let mut rows = vec![first];
+            // rows past the bound are counted, not held
+            let mut beyond = 0usize;
             while let Some(Ok(r)) = self.rows.peek() {
                 if r.id != rows[0].id {
                     break;
                 }
+                if (rows.len() + beyond).is_multiple_of(CHECK_EVERY_ROWS) {
+                    if let Err(e) = crate::cancel::check() {
+                        return Some(Err(e));
+                    }
+                }
                 if let Some(Ok(r)) = self.rows.next() {
-                    rows.push(r);
+                    if rows.len() < MAX_LEVELS_PER_PROFILE {
+                        rows.push(r);
+                    } else {
+                        beyond += 1;
+                    }
                 }
             }
             let id = rows[0].id.clone();
@@ -525,6 +569,16 @@ impl<I: Iterator<Item = Result<TableRow>>> Iterator for Grouper<'_, I> {
                     ),
                 }));
             }
+            if beyond > 0 {
+                return Some(Ok(Item::Skipped {
+                    id,
+                    time,
+                    reason: format!(
+                        "{} levels: a profile may have at most {MAX_LEVELS_PER_PROFILE}",
+                        rows.len() + beyond
+                    ),
+                }));
+            }
             return Some(Ok(profile_of_rows(&rows, id, time)));
         }
     }
@@ -542,6 +596,9 @@ fn profile_of_rows(rows: &[TableRow], id: String, time: Option<String>) -> Item 
         Err(e) => return skip(format!("row {}: {e}", rows[0].row)),
     };
     for r in rows {
+        if let Some(why) = &r.bad {
+            return skip(format!("row {}: {why}", r.row));
+        }
         let cell = |c: &std::result::Result<f64, String>| c.clone();
         let (h, v) = match (cell(&r.height_m), cell(&r.speed_m_per_s)) {
             (Ok(h), Ok(v)) => (h, v),
@@ -566,16 +623,18 @@ fn profile_of_rows(rows: &[TableRow], id: String, time: Option<String>) -> Item 
         }
         if !(v.is_finite() && (0.0..=super::wind::MAX_PROFILE_SPEED_M_PER_S).contains(&v)) {
             return skip(format!(
-                "row {}: speed_m_per_s = {v} is invalid: must be within [0, {}]",
+                "row {}: speed_m_per_s = {} is invalid: must be within [0, {}]",
                 r.row,
+                crate::error::number(v),
                 super::wind::MAX_PROFILE_SPEED_M_PER_S
             ));
         }
         if let Some(d) = d {
             if !(0.0..=360.0).contains(&d) {
                 return skip(format!(
-                    "row {}: direction_deg = {d} is invalid: must be within [0, 360]",
-                    r.row
+                    "row {}: direction_deg = {} is invalid: must be within [0, 360]",
+                    r.row,
+                    crate::error::number(d)
                 ));
             }
         }
@@ -643,12 +702,14 @@ fn table_csv<'a>(
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .comment(Some(b'#'))
+        // a row of another length is that row's (and its profile's) fault, not the set's
+        .flexible(true)
         .from_reader(open_text(path)?);
     let header = reader
-        .headers()
+        .byte_headers()
         .map_err(|e| bad(format!("no header ({e})")))?
         .clone();
-    let column = |c: &str| header.iter().position(|h| h == c);
+    let column = |c: &str| header.iter().position(|h| h == c.as_bytes());
     let need = |c: &str| {
         column(c).ok_or_else(|| {
             bad(format!(
@@ -663,20 +724,42 @@ fn table_csv<'a>(
         need("speed_m_per_s")?,
     );
     let (dc, wc, tc) = (column("direction_deg"), column("weight"), column("time"));
+    let fields = header.len();
     let file = name.clone();
     let rows = reader
-        .into_records()
+        .into_byte_records()
         .enumerate()
         .map(move |(k, r)| -> Result<TableRow> {
             let row = k + 1;
+            if row.is_multiple_of(CHECK_EVERY_ROWS) {
+                crate::cancel::check()?;
+            }
             let r = r.map_err(|e| Error::config(format!("--profiles {file}: row {row}: {e}")))?;
+            let mut bad = (r.len() != fields)
+                .then(|| format!("{} fields where the header has {fields}", r.len()));
+            let mut text = |c: usize, name: &str| -> Option<String> {
+                let cell = r.get(c)?;
+                match text_cell(cell, name) {
+                    Ok(t) => Some(t.to_owned()),
+                    Err(e) => {
+                        bad.get_or_insert(e);
+                        None
+                    }
+                }
+            };
+            let id = text(ic, "profile_id").unwrap_or_default();
+            let time = tc.and_then(|c| text(c, "time"));
+            let number = |c: usize, name: &str| {
+                number_cell(r.get(c).and_then(|b| std::str::from_utf8(b).ok()), name)
+            };
             Ok(TableRow {
-                id: r.get(ic).unwrap_or("").to_owned(),
-                height_m: number_cell(r.get(hc), "height_m"),
-                speed_m_per_s: number_cell(r.get(vc), "speed_m_per_s"),
-                direction_deg: dc.map(|c| number_cell(r.get(c), "direction_deg")),
-                weight: wc.map_or(Ok(1.0), |c| number_cell(r.get(c), "weight")),
-                time: tc.and_then(|c| r.get(c)).map(str::to_owned),
+                id,
+                bad,
+                height_m: number(hc, "height_m"),
+                speed_m_per_s: number(vc, "speed_m_per_s"),
+                direction_deg: dc.map(|c| number(c, "direction_deg")),
+                weight: wc.map_or(Ok(1.0), |c| number(c, "weight")),
+                time,
                 row,
             })
         });
@@ -688,23 +771,39 @@ fn table_csv<'a>(
     })
 }
 
+/// A text cell (an id, a time) of at most [`MAX_TEXT_CELL_BYTES`], in UTF-8.
+fn text_cell<'b>(cell: &'b [u8], name: &str) -> std::result::Result<&'b str, String> {
+    if cell.len() > MAX_TEXT_CELL_BYTES {
+        return Err(format!(
+            "{name} is {} bytes long (at most {MAX_TEXT_CELL_BYTES})",
+            cell.len()
+        ));
+    }
+    std::str::from_utf8(cell).map_err(|_| format!("{name} is not UTF-8 text"))
+}
+
 fn table_parquet<'a>(
     path: &Path,
     filters: &'a Filters,
 ) -> Result<impl Iterator<Item = Result<Item>> + Send + 'a> {
-    use arrow_array::{Array, RecordBatch, RecordBatchReader};
-    use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+    use crate::input::columnar::{self, Strings};
+    use arrow_array::{Array, RecordBatch};
     let name = path.display().to_string();
     let bad = |why: String| Error::config(format!("--profiles {name}: {why}"));
-    let file = std::fs::File::open(path)
-        .map_err(|e| Error::config_from(format!("--profiles {name}: cannot read ({e})"), e))?;
-    let reader = ParquetRecordBatchReaderBuilder::try_new(file)
-        .map_err(|e| bad(format!("not a Parquet file ({e})")))?
-        .with_batch_size(8192)
-        .build()
+    let checked = columnar::open(path).map_err(bad)?;
+    let columns = [
+        "profile_id",
+        "height_m",
+        "speed_m_per_s",
+        "direction_deg",
+        "weight",
+        "time",
+    ];
+    let reader = checked
+        .reader(Some(&columns), 8192, Strings::Dictionary)
         .map_err(|e| bad(format!("cannot read ({e})")))?;
     let schema = reader.schema();
-    for c in ["profile_id", "height_m", "speed_m_per_s"] {
+    for c in &columns[..3] {
         if schema.index_of(c).is_err() {
             return Err(bad(format!(
                 "no column {c} (a long table has {TABLE_COLUMNS})"
@@ -714,6 +813,9 @@ fn table_parquet<'a>(
     let file = name.clone();
     let mut offset = 0usize;
     let rows = reader.flat_map(move |batch| -> Vec<Result<TableRow>> {
+        if let Err(e) = crate::cancel::check() {
+            return vec![Err(e)];
+        }
         let batch: RecordBatch = match batch {
             Ok(b) => b,
             Err(e) => {
@@ -727,7 +829,19 @@ fn table_parquet<'a>(
         let out = (0..n)
             .map(|k| {
                 let row = offset + k + 1;
-                let text = |c: &str| col(c).and_then(|a| cell_text(a.as_ref(), k));
+                let mut bad = None;
+                let mut text = |c: &str| {
+                    let cell = col(c).and_then(|a| cell_text(a.as_ref(), k))?;
+                    match text_cell(cell.as_bytes(), c) {
+                        Ok(t) => Some(t.to_owned()),
+                        Err(e) => {
+                            bad.get_or_insert(e);
+                            None
+                        }
+                    }
+                };
+                let id = text("profile_id").unwrap_or_default();
+                let time = text("time");
                 let number = |c: &str| -> std::result::Result<f64, String> {
                     let a = col(c).ok_or_else(|| format!("no column {c}"))?;
                     if a.is_null(k) {
@@ -737,12 +851,13 @@ fn table_parquet<'a>(
                         .ok_or_else(|| format!("{c} is not a number ({})", a.data_type()))
                 };
                 Ok(TableRow {
-                    id: text("profile_id").unwrap_or_default(),
+                    id,
+                    bad,
                     height_m: number("height_m"),
                     speed_m_per_s: number("speed_m_per_s"),
                     direction_deg: col("direction_deg").map(|_| number("direction_deg")),
                     weight: col("weight").map_or(Ok(1.0), |_| number("weight")),
-                    time: text("time"),
+                    time,
                     row,
                 })
             })
@@ -772,14 +887,16 @@ fn cell_number(a: &dyn arrow_array::Array, k: usize) -> Option<f64> {
     })
 }
 
-/// A cell as text: strings, integers (an id), and timestamps and dates in ISO 8601.
-fn cell_text(a: &dyn arrow_array::Array, k: usize) -> Option<String> {
+/// A cell as text: strings (a dictionary's too), integers (an id), and timestamps and dates in
+/// ISO 8601.
+fn cell_text(a: &dyn arrow_array::Array, k: usize) -> Option<std::borrow::Cow<'_, str>> {
     use arrow_array::cast::AsArray;
     use arrow_array::types::{
         Date32Type, Int32Type, Int64Type, TimestampMicrosecondType, TimestampMillisecondType,
         TimestampNanosecondType, TimestampSecondType,
     };
     use arrow_schema::{DataType, TimeUnit};
+    use std::borrow::Cow;
     if a.is_null(k) {
         return None;
     }
@@ -794,16 +911,30 @@ fn cell_text(a: &dyn arrow_array::Array, k: usize) -> Option<String> {
         )
     };
     Some(match a.data_type() {
-        DataType::Utf8 => a.as_string::<i32>().value(k).to_owned(),
-        DataType::LargeUtf8 => a.as_string::<i64>().value(k).to_owned(),
-        DataType::Utf8View => a.as_string_view().value(k).to_owned(),
-        DataType::Int64 => a.as_primitive::<Int64Type>().value(k).to_string(),
-        DataType::Int32 => a.as_primitive::<Int32Type>().value(k).to_string(),
+        DataType::Utf8 => Cow::Borrowed(a.as_string::<i32>().value(k)),
+        DataType::LargeUtf8 => Cow::Borrowed(a.as_string::<i64>().value(k)),
+        DataType::Utf8View => Cow::Borrowed(a.as_string_view().value(k)),
+        DataType::Dictionary(key, _) if **key == DataType::Int32 => {
+            // the value borrowed, never copied per row (one long value shared by every row
+            // is refused by its length, not copied 10⁷ times)
+            let d = a.as_dictionary::<Int32Type>();
+            let at = usize::try_from(d.keys().value(k)).ok()?;
+            let values = d.values();
+            if at >= values.len() {
+                return None;
+            }
+            match values.data_type() {
+                DataType::Utf8 => Cow::Borrowed(values.as_string::<i32>().value(at)),
+                _ => return cell_text(values.as_ref(), at).map(|c| Cow::Owned(c.into_owned())),
+            }
+        }
+        DataType::Int64 => Cow::Owned(a.as_primitive::<Int64Type>().value(k).to_string()),
+        DataType::Int32 => Cow::Owned(a.as_primitive::<Int32Type>().value(k).to_string()),
         DataType::Date32 => {
             let (y, m, d) = civil_from_days(i64::from(a.as_primitive::<Date32Type>().value(k)));
-            format!("{y:04}-{m:02}-{d:02}")
+            Cow::Owned(format!("{y:04}-{m:02}-{d:02}"))
         }
-        DataType::Timestamp(unit, _) => seconds(match unit {
+        DataType::Timestamp(unit, _) => Cow::Owned(seconds(match unit {
             TimeUnit::Second => a.as_primitive::<TimestampSecondType>().value(k),
             TimeUnit::Millisecond => a
                 .as_primitive::<TimestampMillisecondType>()
@@ -817,7 +948,7 @@ fn cell_text(a: &dyn arrow_array::Array, k: usize) -> Option<String> {
                 .as_primitive::<TimestampNanosecondType>()
                 .value(k)
                 .div_euclid(1_000_000_000),
-        }),
+        })),
         _ => return None,
     })
 }
@@ -1010,6 +1141,75 @@ mod tests {
             "{:?}",
             items[1]
         );
+    }
+
+    /// Every reader stops at the cancel token within a few thousand rows, even where the filters
+    /// skip every profile (no item to hand a caller that checks between items).
+    #[test]
+    fn a_cancelled_read_stops_inside_each_reader() {
+        use crate::config::igra::tests::{header, record};
+        let mut csv = String::from("profile_id,height_m,speed_m_per_s,time\n");
+        let mut igra = String::new();
+        for k in 0..20_000 {
+            csv.push_str(&format!("p{k},0,3,2000-01-01\np{k},900,6,2000-01-01\n"));
+            igra.push_str(&header("X", 2000, 1, 1 + k % 28, 0, 2));
+            igra.push('\n');
+            igra.push_str(&record((2, 1), 97_000, 100, 90, 10));
+            igra.push('\n');
+            igra.push_str(&record((1, 0), 85_000, 1500, 90, 20));
+            igra.push('\n');
+        }
+        let parquet = {
+            use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray};
+            let n = 40_000;
+            let columns: Vec<(&str, ArrayRef)> = vec![
+                (
+                    "profile_id",
+                    std::sync::Arc::new(StringArray::from(
+                        (0..n).map(|k| format!("p{}", k / 2)).collect::<Vec<_>>(),
+                    )),
+                ),
+                (
+                    "height_m",
+                    std::sync::Arc::new(Float64Array::from(
+                        (0..n).map(|k| 900.0 * (k % 2) as f64).collect::<Vec<_>>(),
+                    )),
+                ),
+                (
+                    "speed_m_per_s",
+                    std::sync::Arc::new(Float64Array::from(vec![3.0; n])),
+                ),
+                (
+                    "time",
+                    std::sync::Arc::new(StringArray::from(vec!["2000-01-01"; n])),
+                ),
+            ];
+            let batch = RecordBatch::try_from_iter(columns).unwrap();
+            let mut out = Vec::new();
+            let mut w =
+                parquet::arrow::ArrowWriter::try_new(&mut out, batch.schema(), None).unwrap();
+            w.write(&batch).unwrap();
+            w.close().unwrap();
+            out
+        };
+        let d = tempfile::tempdir().unwrap();
+        std::fs::write(d.path().join("t.csv"), &csv).unwrap();
+        std::fs::write(d.path().join("t.parquet"), &parquet).unwrap();
+        std::fs::write(d.path().join("x.txt"), &igra).unwrap();
+        // no profile passes: June only
+        let june = Filters::parse(None, None, None, Some("6"), ["a"; 4]).unwrap();
+        for name in ["t.csv", "t.parquet", "x.txt"] {
+            let set = ProfileSet::open(&d.path().join(name), june.clone()).unwrap();
+            // without a token: read to the end, nothing kept
+            assert_eq!(set.items().unwrap().count(), 0, "{name}");
+            let token = crate::cancel::Token::new();
+            token.cancel();
+            let first = crate::cancel::scope(&token, || set.items().unwrap().next());
+            assert!(
+                matches!(first, Some(Err(Error::Cancelled(_)))),
+                "{name}: {first:?}"
+            );
+        }
     }
 
     #[test]

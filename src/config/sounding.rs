@@ -129,6 +129,15 @@ pub struct Sounding {
     pub source: ProfileSource,
 }
 
+impl Sounding {
+    /// Its levels without spare capacity (a set held in memory, [`crate::climate`]).
+    pub fn shrink_to_fit(&mut self) {
+        self.heights_m.shrink_to_fit();
+        self.speeds_m_per_s.shrink_to_fit();
+        self.directions_deg.shrink_to_fit();
+    }
+}
+
 /// FNV-1a, 64 bits, over `bytes`.
 pub(crate) fn fnv1a64(bytes: impl IntoIterator<Item = u8>) -> u64 {
     let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
@@ -143,12 +152,13 @@ pub(crate) fn fnv1a64(bytes: impl IntoIterator<Item = u8>) -> u64 {
 /// # Errors
 /// [`Error::Config`] naming the file for one that cannot be read, and as [`parse`].
 pub fn read(path: &Path, format: Option<WindFormat>) -> Result<Sounding> {
-    let bytes = std::fs::read(path).map_err(|e| {
-        Error::config_from(
-            format!("wind profile {}: cannot read ({e})", path.display()),
-            e,
-        )
-    })?;
+    let bytes = crate::input::text::read_whole(path, crate::input::text::MAX_WHOLE_FILE_BYTES)
+        .map_err(|e| {
+            Error::config_from(
+                format!("wind profile {}: cannot read ({e})", path.display()),
+                e,
+            )
+        })?;
     let text = String::from_utf8_lossy(&bytes);
     parse(&text, format, &path.display().to_string())
 }
@@ -249,7 +259,8 @@ fn parse_csv(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Sounding> {
             let d = cell(dc, "direction_deg")?;
             if !(0.0..=360.0).contains(&d) {
                 return Err(bad(format!(
-                    "row {row}: direction_deg = {d} is invalid: must be within [0, 360]"
+                    "row {row}: direction_deg = {} is invalid: must be within [0, 360]",
+                    crate::error::number(d)
                 )));
             }
             s.directions_deg.push(d);
@@ -312,6 +323,20 @@ fn wyoming(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Raw> {
         line.get(a.min(line.len())..b.min(line.len()))
             .and_then(value)
     };
+    // a page (HTML) closes its table with </PRE>: one without it was cut short, and would
+    // read as a shorter sounding than it is
+    let html = text.contains("<PRE>") || text.contains("<pre>");
+    if html
+        && !lines[start..]
+            .iter()
+            .any(|l| l.contains("</PRE>") || l.contains("</pre>"))
+    {
+        return Err(bad(
+            "the page ends inside its table (no </PRE> after the levels): it was cut short; \
+             save the whole page"
+                .into(),
+        ));
+    }
     let mut levels = Vec::new();
     for line in lines[start + 1..].iter() {
         let t = line.trim();
@@ -378,6 +403,11 @@ fn spc(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Raw> {
             (w.next().map(str::to_owned), w.next().map(str::to_owned))
         })
         .unwrap_or((None, None));
+    if !lines[raw + 1..].iter().any(|l| l.trim() == "%END%") {
+        return Err(bad(
+            "the %RAW% section has no %END%: the file was cut short".into(),
+        ));
+    }
     let mut levels = Vec::new();
     for (k, line) in lines[raw + 1..].iter().enumerate() {
         let t = line.trim();

@@ -9,7 +9,6 @@
 //! metadata (pandas, polars, DuckDB, pyarrow).
 
 use std::collections::BTreeMap;
-use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -186,18 +185,10 @@ fn to_json<T: Serialize>(value: &T) -> String {
 /// # Errors
 /// [`Error::Database`] for a file that is not Parquet, is truncated, or lacks the metadata.
 pub fn read_metadata(path: &Path) -> Result<DbMetadata> {
-    use parquet::file::reader::FileReader;
     let bad = |why: String| Error::database(format!("{}: {why}", path.display()));
-    let file = File::open(path)
-        .map_err(|e| Error::database_from(format!("{}: cannot open: {e}", path.display()), e))?;
-    let reader = parquet::file::reader::SerializedFileReader::new(file).map_err(|e| {
-        Error::database_from(
-            format!("{}: not a Parquet file or truncated ({e})", path.display()),
-            e,
-        )
-    })?;
-    let kv: BTreeMap<String, String> = reader
-        .metadata()
+    let checked = crate::input::columnar::open(path).map_err(bad)?;
+    let kv: BTreeMap<String, String> = checked
+        .metadata
         .file_metadata()
         .key_value_metadata()
         .map(|v| {
@@ -247,8 +238,8 @@ pub fn read_metadata(path: &Path) -> Result<DbMetadata> {
         .map_err(|e| bad(format!("metadata parameters: {e}")))?;
     // a database of a turning wind built before the tether was solved in three dimensions
     // holds the planar model's rows (and no east_m / north_m columns)
-    let fields = reader
-        .metadata()
+    let fields = checked
+        .metadata
         .file_metadata()
         .schema_descr()
         .columns()
@@ -378,7 +369,7 @@ pub fn check_matches(meta: &DbMetadata, config: &Config, path: &Path) -> Result<
     if diffs.is_empty() {
         Ok(())
     } else {
-        Err(Error::database(format!(
+        Err(Error::DatabaseMismatch(format!(
             "{} was built with other parameters than this query's: {} (rebuild with --rebuild or `aerostat build`)",
             path.display(),
             diffs.join("; ")

@@ -2,7 +2,6 @@
 //! the rectangular (D, u) grid of the columns asked for.
 
 use std::collections::BTreeMap;
-use std::fs::File;
 use std::path::{Path, PathBuf};
 
 use arrow_array::{Float64Array, StringArray};
@@ -88,36 +87,24 @@ pub(super) struct FileColumns {
 }
 
 pub(super) fn read_columns(path: &Path, values: &[Column]) -> Result<FileColumns> {
+    use crate::input::columnar::{self, Strings};
     use arrow_array::Array;
-    use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-    use parquet::arrow::ProjectionMask;
     let bad = |why: String| Error::database(format!("{}: {why}", path.display()));
-    let file = File::open(path)
-        .map_err(|e| Error::database_from(format!("{}: cannot open: {e}", path.display()), e))?;
-    let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| {
-        Error::database_from(
-            format!("{}: not a Parquet file or truncated ({e})", path.display()),
-            e,
-        )
-    })?;
-    let rows = usize::try_from(builder.metadata().file_metadata().num_rows()).unwrap_or(0);
+    let checked = columnar::open(path).map_err(bad)?;
+    let rows = usize::try_from(checked.rows).unwrap_or(0);
     let numeric: Vec<Column> = [Column::DiameterM, Column::TetherLengthM]
         .into_iter()
         .chain(values.iter().copied())
         .collect();
     // decode only what is asked for (and the status), in batches as large as the file
-    let mask = ProjectionMask::columns(
-        builder.parquet_schema(),
-        numeric
-            .iter()
-            .map(|c| c.name())
-            .chain([Column::Status.name()]),
-    );
-    let reader = builder
-        .with_projection(mask)
-        .with_batch_size(rows.clamp(1, 1 << 20))
-        .build()
-        .map_err(|e| bad(e.to_string()))?;
+    let names: Vec<&str> = numeric
+        .iter()
+        .map(|c| c.name())
+        .chain([Column::Status.name()])
+        .collect();
+    let reader = checked
+        .reader(Some(&names), rows.clamp(1, 1 << 20), Strings::AsStored)
+        .map_err(bad)?;
     let mut cols: Vec<Vec<f64>> = numeric.iter().map(|_| Vec::with_capacity(rows)).collect();
     let mut ok = Vec::with_capacity(rows);
     let mut grounded = Vec::with_capacity(rows);

@@ -3,6 +3,9 @@
 //! part of this module.)
 #![allow(dead_code)]
 
+pub mod parquet;
+pub mod server;
+
 use assert_cmd::Command;
 use std::path::{Path, PathBuf};
 

@@ -146,25 +146,19 @@ impl<W: Write + Send> ClimateParquet<W> {
 /// [`Error::Database`] naming the file: not Parquet, not a climate part, a column missing or
 /// of another type.
 pub fn read(path: &Path) -> Result<(String, Vec<ClimateRow>)> {
-    use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+    use aerostat::input::columnar::{self, Strings};
     let bad = |why: String| Error::database(format!("{}: {why}", path.display()));
-    let file = std::fs::File::open(path)
-        .map_err(|e| Error::database_from(format!("{}: cannot open: {e}", path.display()), e))?;
-    let builder = ParquetRecordBatchReaderBuilder::try_new(file)
-        .map_err(|e| bad(format!("not a Parquet file or truncated ({e})")))?;
-    let meta = builder
-        .metadata()
-        .file_metadata()
-        .key_value_metadata()
-        .and_then(|kv| kv.iter().find(|k| k.key == META_KEY))
-        .and_then(|k| k.value.clone())
+    let checked = columnar::open(path).map_err(bad)?;
+    let meta = checked
+        .key_value(META_KEY)
+        .map(str::to_owned)
         .ok_or_else(|| {
             bad(format!(
                 "not an aerostat climate part (no {META_KEY} metadata)"
             ))
         })?;
-    let reader = builder
-        .build()
+    let reader = checked
+        .reader(None, 8192, Strings::AsStored)
         .map_err(|e| bad(format!("cannot read ({e})")))?;
     let mut rows = Vec::new();
     for batch in reader {
