@@ -30,6 +30,25 @@ pub mod availability;
 /// Profiles evaluated together (rayon over each chunk; rows leave in source order).
 pub const CHUNK: usize = 512;
 
+/// The most profiles held in memory at once: the rows of a climate document (JSON, a figure,
+/// Python, the server) and the profiles of an availability design (which visits each many
+/// times). Streamed to a file, a climate has no such bound. 200,000 is 27 years of four
+/// soundings a day, or 23 years of hourly reanalysis, in ~300 MB at most.
+pub const MAX_HELD_PROFILES: usize = 200_000;
+
+/// The most levels an availability design holds in all (~240 MB of heights, speeds and
+/// directions).
+pub const MAX_HELD_LEVELS: usize = 10_000_000;
+
+/// [`Error::InvalidQuestion`] for a set over `what` of [`MAX_HELD_PROFILES`] /
+/// [`MAX_HELD_LEVELS`].
+pub fn too_many(what: &str, limit: usize, instead: &str) -> Error {
+    Error::InvalidQuestion(format!(
+        "the set has over {limit} {what}, more than {instead} holds in memory: select fewer \
+         (by date, hour or month) or split the set"
+    ))
+}
+
 /// The base design and what the climate checks.
 #[derive(Debug, Clone)]
 pub struct Question {

@@ -182,10 +182,11 @@ struct AtDiameter {
     first: Option<f64>,
 }
 
-/// The profiles' weights and configs, checked once.
+/// The profiles a design can fly in (checked once; each one's design is made again where it
+/// is solved, so that memory holds the levels once, not a configuration per profile).
 struct Site<'a> {
     target: &'a Target,
-    profiles: Vec<(&'a Profile, Config)>,
+    profiles: Vec<&'a Profile>,
     grounded_to_m: f64,
 }
 
@@ -196,22 +197,22 @@ impl Site<'_> {
 
     /// max_L A at `d` and the shortest L where A reaches `share`.
     fn reaching(&self, d: f64, share: f64) -> AtDiameter {
+        let base = self.target.config.with_diameter_m(d);
         let sets: Vec<Lengths> = self
             .profiles
             .par_iter()
-            .map(crate::cancel::carry(|(_, c): &(&Profile, Config)| {
-                feasible_lengths(
-                    &c.with_diameter_m(d),
-                    &self.target.requirements,
-                    self.grounded_to_m,
-                )
+            .map(crate::cancel::carry(|p: &&Profile| {
+                match profile_config(&base, p, self.target.ground_from_profiles) {
+                    Ok(c) => feasible_lengths(&c, &self.target.requirements, self.grounded_to_m),
+                    Err(_) => Vec::new(),
+                }
             }))
             .collect();
         let weighted: Vec<(f64, &Lengths)> = self
             .profiles
             .iter()
             .zip(&sets)
-            .map(|((p, _), s)| (p.weight, s))
+            .map(|(p, s)| (p.weight, s))
             .collect();
         let (best, first) = best_length(&weighted, share);
         AtDiameter { d, best, first }
@@ -251,13 +252,11 @@ pub struct AvailabilityDesign {
 /// cancellation.
 pub fn design(target: &Target, profiles: &[Profile]) -> Result<AvailabilityDesign> {
     crate::error::within_open("availability", target.availability, 0.0, 1.0 + 1e-15)?;
-    let mut usable = Vec::new();
-    for p in profiles {
-        if let Ok(c) = profile_config(&target.config, p, target.ground_from_profiles) {
-            usable.push((p, c));
-        }
-    }
-    if usable.iter().map(|(p, _)| p.weight).sum::<f64>() <= 0.0 {
+    let usable: Vec<&Profile> = profiles
+        .iter()
+        .filter(|p| profile_config(&target.config, p, target.ground_from_profiles).is_ok())
+        .collect();
+    if usable.iter().map(|p| p.weight).sum::<f64>() <= 0.0 {
         return Err(Error::InvalidParameter {
             field: "--profiles".into(),
             value: usable.len() as f64,

@@ -189,6 +189,14 @@ impl Climate {
     pub fn document(&self) -> Result<ClimateDoc> {
         let mut rows = Vec::new();
         let summary = self.answer(&mut |chunk| {
+            if rows.len() + chunk.len() > climate::MAX_HELD_PROFILES {
+                return Err(climate::too_many(
+                    "profiles",
+                    climate::MAX_HELD_PROFILES,
+                    "a climate document (JSON or a figure; rows written to a CSV or Parquet \
+                     file have no bound)",
+                ));
+            }
             rows.extend_from_slice(chunk);
             Ok(())
         })?;
@@ -283,9 +291,28 @@ impl Availability {
     /// A source that cannot be read.
     pub fn profiles(&self) -> Result<(Vec<Profile>, Vec<Skipped>)> {
         let (mut used, mut skipped) = (Vec::new(), Vec::new());
+        let mut levels = 0usize;
         for item in self.set.items()? {
             match item? {
-                Item::Profile(p) => used.push(p),
+                Item::Profile(mut p) => {
+                    levels += p.sounding.heights_m.len();
+                    if used.len() == climate::MAX_HELD_PROFILES {
+                        return Err(climate::too_many(
+                            "usable profiles",
+                            climate::MAX_HELD_PROFILES,
+                            "an availability design",
+                        ));
+                    }
+                    if levels > climate::MAX_HELD_LEVELS {
+                        return Err(climate::too_many(
+                            "levels",
+                            climate::MAX_HELD_LEVELS,
+                            "an availability design",
+                        ));
+                    }
+                    p.sounding.shrink_to_fit();
+                    used.push(p);
+                }
                 Item::Skipped { id, reason, .. } => skipped.push((id, reason)),
             }
         }

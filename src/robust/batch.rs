@@ -146,7 +146,8 @@ fn parse_row(
     if let Some(a) = availability {
         if !(a > 0.0 && a <= 1.0) {
             return Err(format!(
-                "availability = {a} is invalid: must be within (0, 1]"
+                "availability = {} is invalid: must be within (0, 1]",
+                crate::error::number(a)
             ));
         }
     }

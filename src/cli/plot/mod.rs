@@ -270,6 +270,7 @@ fn chart<'a, DB: DrawingBackend + 'a, S: AsRef<str>>(
     x_desc: &str,
     y_desc: &str,
 ) -> Result<Chart<'a, DB>> {
+    let (x, y) = (drawable(x, x_desc)?, drawable(y, y_desc)?);
     let mut c = ChartBuilder::on(area)
         .margin(frame.margin)
         .caption(caption.as_ref(), style(frame.caption_size))
@@ -285,6 +286,22 @@ fn chart<'a, DB: DrawingBackend + 'a, S: AsRef<str>>(
         .draw()
         .map_err(err)?;
     Ok(c)
+}
+
+/// `r` if a figure can be drawn over it: finite ends and a finite width (plotters' tick search
+/// never ends on an infinite range; a sum of huge weights could give one).
+fn drawable(r: std::ops::Range<f64>, axis: &str) -> Result<std::ops::Range<f64>> {
+    let ok = r.start.is_finite() && r.end.is_finite() && (r.end - r.start).is_finite();
+    if ok {
+        Ok(r)
+    } else {
+        bail!(
+            "cannot draw the figure: its axis \"{axis}\" would run from {} to {} (a finite, \
+             non-empty range is needed)",
+            aerostat::error::number(r.start),
+            aerostat::error::number(r.end)
+        )
+    }
 }
 
 /// The series legend of `c` in a framed box at `position`.
@@ -314,7 +331,7 @@ fn colour_bar<DB: DrawingBackend>(
         .x_label_area_size(10)
         .y_label_area_size(60)
         .caption(label, style(16))
-        .build_cartesian_2d(0.0..1.0, lo..hi)
+        .build_cartesian_2d(0.0..1.0, drawable(lo..hi, label)?)
         .map_err(err)?;
     chart
         .configure_mesh()
