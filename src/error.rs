@@ -99,6 +99,10 @@ pub enum Error {
     /// Parquet or Arrow reader's error kept as the source).
     #[error("database {0}")]
     Database(String, #[source] Option<Cause>),
+    /// A design database built with other parameters than the question's: the question's
+    /// fault, not the file's (the message names each parameter that differs).
+    #[error("database {0}")]
+    DatabaseMismatch(String),
     /// A SQL statement that does not parse or run over the registered tables (feature
     /// `polars`, [`crate::explore`]); the message is polars' own, which quotes the offending part.
     #[error("sql: {0}")]

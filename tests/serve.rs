@@ -4,110 +4,11 @@
 
 mod common;
 
+use common::server::{get_json, request, request_to, serve};
+
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;
-use std::process::{Child, Command, Stdio};
-
-/// A running server, stopped when dropped.
-struct Served {
-    child: Child,
-    port: u16,
-    /// The server's temporary folder (its TMPDIR), where its requests' scratch folders go.
-    tmp: tempfile::TempDir,
-    /// Its standard error (AEROSTAT_SERVE_LOG is set: a line per request).
-    log: tempfile::NamedTempFile,
-}
-
-impl Served {
-    /// What the server has written to its standard error so far.
-    fn log(&self) -> String {
-        std::fs::read_to_string(self.log.path()).unwrap()
-    }
-}
-
-impl Drop for Served {
-    fn drop(&mut self) {
-        self.child.kill().ok();
-        self.child.wait().ok();
-    }
-}
-
-fn serve(db: &std::path::Path, extra: &[&str]) -> Served {
-    let tmp = tempfile::tempdir().unwrap();
-    let log = tempfile::NamedTempFile::new().unwrap();
-    let mut child = Command::new(assert_cmd::cargo::cargo_bin("aerostat"))
-        .env("TMPDIR", tmp.path())
-        .env("AEROSTAT_SERVE_LOG", "1")
-        .args(["serve", "--port", "0", "--db"])
-        .arg(db)
-        .args(extra)
-        // the test's own folder (a relative --seed-cache is there)
-        .current_dir(db.parent().unwrap())
-        .stdout(Stdio::piped())
-        .stderr(log.reopen().unwrap())
-        .spawn()
-        .unwrap();
-    let mut line = String::new();
-    BufReader::new(child.stdout.take().unwrap())
-        .read_line(&mut line)
-        .unwrap();
-    // "aerostat serve: http://127.0.0.1:PORT/ (…)"
-    let addr = line
-        .split("http://")
-        .nth(1)
-        .unwrap()
-        .split('/')
-        .next()
-        .unwrap();
-    assert!(addr.starts_with("127.0.0.1:"), "{line}");
-    Served {
-        child,
-        port: addr.rsplit(':').next().unwrap().parse().unwrap(),
-        tmp,
-        log,
-    }
-}
-
-/// (status, content type, body) of one request (HTTP/1.0: the body in one piece, where tiny_http
-/// would chunk a large HTTP/1.1 one).
-fn request(port: u16, method: &str, target: &str, body: &[u8]) -> (u16, String, Vec<u8>) {
-    request_to(port, &format!("localhost:{port}"), method, target, body)
-}
-
-/// [`request`] with this `Host` header.
-fn request_to(
-    port: u16,
-    host: &str,
-    method: &str,
-    target: &str,
-    body: &[u8],
-) -> (u16, String, Vec<u8>) {
-    let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
-    write!(
-        s,
-        "{method} {target} HTTP/1.0\r\nHost: {host}\r\nContent-Length: {}\r\n\r\n",
-        body.len()
-    )
-    .unwrap();
-    s.write_all(body).ok();
-    let mut raw = Vec::new();
-    s.read_to_end(&mut raw).unwrap();
-    let split = raw.windows(4).position(|w| w == b"\r\n\r\n").unwrap();
-    let head = String::from_utf8_lossy(&raw[..split]).to_string();
-    let status = head.split(' ').nth(1).unwrap().parse().unwrap();
-    let content_type = head
-        .lines()
-        .find_map(|l| l.strip_prefix("Content-Type: "))
-        .unwrap_or("")
-        .to_owned();
-    (status, content_type, raw[split + 4..].to_vec())
-}
-
-fn get_json(port: u16, target: &str) -> (u16, serde_json::Value) {
-    let (status, content_type, body) = request(port, "GET", target, b"");
-    assert_eq!(content_type, "application/json", "{target}");
-    (status, serde_json::from_slice(&body).unwrap())
-}
+use std::process::{Command, Stdio};
 
 /// The CLI's `--json` for `args`.
 fn cli_json(args: &[&str]) -> serde_json::Value {
@@ -1398,10 +1299,83 @@ fn a_body_table_given_as_text_flies_as_the_cli_s_body() {
         s.port,
         &format!("/api/query?x_m=300&h_m=900&body_table={}", encode(&table)),
     );
-    // the server's database is the sphere's: a body's question is refused, naming the body
-    assert_ne!(status, 200, "{doc}");
+    // the server's database is the sphere's: a body's question is the user's to change (400),
+    // naming the body
+    assert_eq!(status, 400, "{doc}");
     assert!(
         doc["error"].as_str().unwrap().contains("body.shape"),
         "{doc}"
     );
+}
+
+#[test]
+fn a_body_table_longer_than_a_url_goes_as_a_part_of_a_multipart_body() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("serve-body-part");
+    std::fs::create_dir_all(&dir).unwrap();
+    let s = serve(&dir.join("design.parquet"), &[]);
+    // 401 rows (~14 kB): beyond the 8 KiB a request line may hold
+    let mut table = String::from("alpha_deg,lift_coefficient,moment_coefficient\n");
+    for k in 0..=400 {
+        let a = -10.0 + 0.1 * f64::from(k);
+        table.push_str(&format!("{a:.1},{},{}\n", 0.02 * a, -0.004 * (a - 5.0)));
+    }
+    assert!(table.len() > 8 << 10);
+    let file = dir.join("long-body.csv");
+    std::fs::write(&file, &table).unwrap();
+    let wind = "height_m,speed_m_per_s\n0,3\n500,6\n3000,9\n";
+    let body = format!(
+        "--b0undary\r\nContent-Disposition: form-data; name=\"body_table\"; filename=\"b.csv\"\r\n\
+         Content-Type: text/csv\r\n\r\n{table}\r\n--b0undary\r\nContent-Disposition: form-data; \
+         name=\"wind_profile\"\r\n\r\n{wind}\r\n--b0undary--\r\n"
+    );
+    let mut c = TcpStream::connect(("127.0.0.1", s.port)).unwrap();
+    write!(
+        c,
+        "POST /api/profile?length_m=800 HTTP/1.0\r\nHost: localhost\r\nContent-Type: \
+         multipart/form-data; boundary=b0undary\r\nContent-Length: {}\r\n\r\n{body}",
+        body.len()
+    )
+    .unwrap();
+    let mut raw = Vec::new();
+    c.read_to_end(&mut raw).unwrap();
+    let text = String::from_utf8_lossy(&raw);
+    let (head, json) = text.split_once("\r\n\r\n").unwrap();
+    assert!(head.starts_with("HTTP/1.1 200"), "{text}");
+    let doc: serde_json::Value = serde_json::from_str(json).unwrap();
+    let wind_file = dir.join("wind.csv");
+    std::fs::write(&wind_file, wind).unwrap();
+    let cli = cli_json(&[
+        "profile",
+        "--length-m",
+        "800",
+        "--body",
+        file.to_str().unwrap(),
+        "--wind-profile",
+        wind_file.to_str().unwrap(),
+    ]);
+    for key in ["altitude_m", "drift_m", "trim_alpha_deg", "tension_top_n"] {
+        assert_eq!(doc["summary"][key], cli["summary"][key], "{key}");
+    }
+    assert_eq!(doc["summary"]["body"]["rows"], 401);
+    // a part the endpoint does not take, and a part of no known name
+    for (name, says) in [
+        ("profiles", "/api/profile takes no profiles"),
+        ("config", "the parts are wind_profile"),
+    ] {
+        let body =
+            format!("--B\r\nContent-Disposition: form-data; name=\"{name}\"\r\n\r\nx\r\n--B--\r\n");
+        let mut c = TcpStream::connect(("127.0.0.1", s.port)).unwrap();
+        write!(
+            c,
+            "POST /api/profile?length_m=800 HTTP/1.0\r\nHost: localhost\r\nContent-Type: \
+             multipart/form-data; boundary=B\r\nContent-Length: {}\r\n\r\n{body}",
+            body.len()
+        )
+        .unwrap();
+        let mut raw = Vec::new();
+        c.read_to_end(&mut raw).unwrap();
+        let text = String::from_utf8_lossy(&raw);
+        assert!(text.starts_with("HTTP/1.1 400"), "{text}");
+        assert!(text.contains(says), "{text}");
+    }
 }

@@ -75,7 +75,7 @@ fn py_err(e: aerostat::Error) -> PyErr {
         | E::InvalidQuestion(_) => PyValueError::new_err(text),
         E::NoConvergence { .. } => SolverError::new_err(text),
         E::NoFeasibleDesign { .. } => InfeasibleError::new_err(text),
-        E::Database(..) => DatabaseError::new_err(text),
+        E::Database(..) | E::DatabaseMismatch(_) => DatabaseError::new_err(text),
         E::Cancelled(_) => pyo3::exceptions::PyKeyboardInterrupt::new_err(text),
         _ => AerostatError::new_err(text),
     }

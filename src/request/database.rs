@@ -162,16 +162,21 @@ impl Build {
         let pool = pool
             .build()
             .map_err(|e| Error::io_from(format!("cannot start the worker threads: {e}"), e))?;
+        // the pool's threads are not this one: the calling thread's cancel token goes with
+        // the work (a server's time limit stops a seed build as it stops the model)
+        let token = crate::cancel::current();
         pool.install(|| {
-            store::build_until(
-                &self.config,
-                &self.grid,
-                self.wind_axis_m_per_s.as_deref(),
-                self.shard,
-                path,
-                progress,
-                cancel,
-            )
+            crate::cancel::within(token.as_ref(), || {
+                store::build_until(
+                    &self.config,
+                    &self.grid,
+                    self.wind_axis_m_per_s.as_deref(),
+                    self.shard,
+                    path,
+                    progress,
+                    cancel,
+                )
+            })
         })
     }
 }

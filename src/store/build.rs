@@ -83,6 +83,8 @@ pub fn build_until(
         Some(speeds) => run_in_winds_until(config, grid, speeds, shard, progress, cancel)?,
         None => run_until(config, grid, shard, progress, cancel)?,
     };
+    // a request stopped while its sweep ended writes nothing
+    crate::cancel::check()?;
     let meta = DbMetadata {
         parameters: config.clone(),
         grid: grid.clone(),

@@ -48,6 +48,17 @@ enum Output {
 /// The work of one request, run by a worker.
 pub(super) type Job = Box<dyn FnOnce() -> Reply + Send>;
 
+/// The files a request uploads.
+pub(super) enum Body<'a> {
+    /// None (a GET, or an empty POST).
+    None,
+    /// The body itself: the one file the endpoint takes (a batch's targets, a climate's
+    /// profiles, else a wind profile).
+    Raw(&'a [u8]),
+    /// The parts of a `multipart/form-data` body, by name ([`super::form::PARTS`]).
+    Parts(Vec<(String, &'a [u8])>),
+}
+
 /// Whether `/api/NAME` is an endpoint that runs a command.
 pub(super) fn is_endpoint(name: &str) -> bool {
     COMMANDS.contains(&name)
@@ -98,7 +109,7 @@ impl Server {
         &self,
         name: &str,
         pairs: &[(String, String)],
-        body: Option<&[u8]>,
+        body: Body<'_>,
     ) -> Result<Job> {
         let scratch = Scratch::new();
         let value = |key: &str| {
@@ -188,52 +199,83 @@ impl Server {
             argv.push(format!("{flag}={p}"));
             given.push(p);
         };
-        let mut trailing = None;
-        match (&output, name) {
-            (Output::Figure(out, _), _) => give(&mut argv, &mut given, "--out", out),
-            (_, "batch") => {
-                let targets = scratch.write(TARGETS_FILE, body.unwrap_or_default())?;
-                given.push(targets.display().to_string());
-                trailing = Some(targets.display().to_string());
-            }
-            _ => {}
+        if let Output::Figure(out, _) = &output {
+            give(&mut argv, &mut given, "--out", out);
         }
-        // a site's set of profiles given as the body (a long table, CSV or Parquet, or an
-        // IGRA 2 file) of a climate, an availability design or their figures; else a measured
-        // wind profile given as the body of a model request
+        // a site's set of profiles is the body of a climate, an availability design and their
+        // figures; a batch's body its target list; any other's a measured wind profile
         let takes_profiles = matches!(name, "climate" | "plot/climate" | "plot/windrose")
             || (name == "design" && value("availability").is_some());
-        if name != "batch" {
-            if let Some(b) = body.filter(|b| !b.is_empty()) {
-                if takes_profiles {
-                    let file = if b.starts_with(b"PAR1") {
+        let mut parts: Vec<(String, &[u8])> = match body {
+            Body::None => Vec::new(),
+            Body::Raw([]) => Vec::new(),
+            Body::Raw(b) => {
+                let part = if name == "batch" {
+                    "targets"
+                } else if takes_profiles {
+                    "profiles"
+                } else {
+                    "wind_profile"
+                };
+                vec![(part.to_owned(), b)]
+            }
+            Body::Parts(p) => p,
+        };
+        // a lifting body's coefficient table as the text of `body_table` (short tables) or
+        // as a part of that name (any length)
+        if let Some(table) = value("body_table").filter(|t| !t.is_empty()) {
+            anyhow::ensure!(
+                !parts.iter().any(|(n, _)| n == "body_table"),
+                "body_table is given both as a parameter and as a part of the body: give one"
+            );
+            parts.push(("body_table".into(), table.as_bytes()));
+        }
+        let takes = |flag: &str| leaf.get_arguments().any(|a| a.get_long() == Some(flag));
+        let mut trailing = None;
+        for (part, bytes) in parts {
+            match part.as_str() {
+                "targets" if name == "batch" => {
+                    let targets = scratch.write(TARGETS_FILE, bytes)?;
+                    given.push(targets.display().to_string());
+                    trailing = Some(targets.display().to_string());
+                }
+                "profiles" if takes_profiles => {
+                    let file = if bytes.starts_with(b"PAR1") {
                         PROFILES_PARQUET
                     } else {
                         PROFILES_FILE
                     };
-                    let set = scratch.write(file, b)?;
+                    let set = scratch.write(file, bytes)?;
                     give(&mut argv, &mut given, "--profiles", &set);
-                } else {
-                    let profile = scratch.write(WIND_FILE, b)?;
+                }
+                "wind_profile" if takes("wind-profile") && !takes_profiles => {
+                    let profile = scratch.write(WIND_FILE, bytes)?;
                     give(&mut argv, &mut given, "--wind-profile", &profile);
                 }
-            } else if takes_profiles {
-                bail!(
-                    "/api/{name} needs the profiles as the request's body (POST): a long table \
-                     (CSV or Parquet: profile_id, height_m, speed_m_per_s[, direction_deg]) or \
-                     an IGRA 2 station file"
-                );
+                "body_table" if takes("body") => {
+                    let file = scratch.write(BODY_FILE, bytes)?;
+                    give(&mut argv, &mut given, "--body", &file);
+                }
+                other => {
+                    bail!("/api/{name} takes no {other} (as a parameter or a part of the body)")
+                }
             }
         }
-        // a lifting body's coefficient table, given as the text of `body_table` (the page's
-        // upload), for every command that takes `--body`
-        if let Some(table) = value("body_table").filter(|t| !t.is_empty()) {
-            anyhow::ensure!(
-                leaf.get_arguments().any(|a| a.get_long() == Some("body")),
-                "body_table is not a parameter of /api/{name}"
+        if name == "batch" && trailing.is_none() {
+            let targets = scratch.write(TARGETS_FILE, b"")?;
+            given.push(targets.display().to_string());
+            trailing = Some(targets.display().to_string());
+        }
+        if takes_profiles
+            && !given
+                .iter()
+                .any(|g| g.ends_with(PROFILES_FILE) || g.ends_with(PROFILES_PARQUET))
+        {
+            bail!(
+                "/api/{name} needs the profiles as the request's body (POST): a long table \
+                 (CSV or Parquet: profile_id, height_m, speed_m_per_s[, direction_deg]) or \
+                 an IGRA 2 station file"
             );
-            let file = scratch.write(BODY_FILE, table.as_bytes())?;
-            give(&mut argv, &mut given, "--body", &file);
         }
         if matches!(name, "query" | "batch" | "map" | "plot/map" | "plot/query") {
             give(&mut argv, &mut given, "--db", &self.db);

@@ -21,15 +21,26 @@ use clap::Parser;
 use std::io::Write;
 use std::net::{TcpListener, TcpStream};
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::{Arc, Condvar, Mutex};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use super::database::DEFAULT_DB;
 
 mod api;
+mod form;
 mod http;
 mod scratch;
+mod slots;
+
+/// After its answer, what a client still sends is read and dropped for at most this long, so
+/// that closing does not reset the connection before the answer is read (and no longer: a
+/// client dribbling a byte at a time does not hold its thread).
+const DRAIN: Duration = Duration::from_secs(1);
+/// ... and at most this much.
+const DRAIN_BYTES: u64 = 1 << 20;
+/// How long a stopping server waits for the requests in hand to answer.
+const STOP_WAIT: Duration = Duration::from_secs(10);
 
 /// Longest `--time-limit-s` and `--read-timeout-s` [s] (a day).
 const MAX_SECONDS: f64 = 86_400.0;
@@ -111,8 +122,15 @@ struct Server {
     port: u16,
     read: http::ReadLimits,
     time_limit: Duration,
-    /// Free workers.
-    workers: Semaphore,
+    /// The workers, handed out in order of arrival.
+    workers: slots::Workers,
+    /// The open connections.
+    slots: slots::Slots,
+    /// The cancel tokens of the work in hand, by request.
+    active: Mutex<Vec<(u64, aerostat::cancel::Token)>>,
+    next_request: AtomicU64,
+    /// Set by SIGTERM or SIGINT: no new work, the work in hand stopped.
+    stopping: AtomicBool,
     /// `--seed-cache` and `--seed-cache-entries`.
     seed_cache: Option<(PathBuf, usize)>,
 }
@@ -145,44 +163,6 @@ impl Reply {
     }
 }
 
-/// A counting semaphore: the workers.
-struct Semaphore {
-    free: Mutex<usize>,
-    changed: Condvar,
-}
-
-impl Semaphore {
-    fn new(n: usize) -> Self {
-        Self {
-            free: Mutex::new(n),
-            changed: Condvar::new(),
-        }
-    }
-
-    /// Take one before `deadline`; false if none came free.
-    fn acquire_before(&self, deadline: Instant) -> bool {
-        let mut free = self.free.lock().unwrap_or_else(|e| e.into_inner());
-        while *free == 0 {
-            let left = deadline.saturating_duration_since(Instant::now());
-            if left.is_zero() {
-                return false;
-            }
-            free = self
-                .changed
-                .wait_timeout(free, left)
-                .unwrap_or_else(|e| e.into_inner())
-                .0;
-        }
-        *free -= 1;
-        true
-    }
-
-    fn release(&self) {
-        *self.free.lock().unwrap_or_else(|e| e.into_inner()) += 1;
-        self.changed.notify_one();
-    }
-}
-
 pub fn run(a: ServeArgs) -> Result<u8> {
     let loopback = a
         .host
@@ -203,6 +183,8 @@ pub fn run(a: ServeArgs) -> Result<u8> {
     let listener = TcpListener::bind((a.host.as_str(), a.port))
         .map_err(|e| anyhow!("cannot listen on {}:{}: {e}", a.host, a.port))?;
     let addr = listener.local_addr().context("the server has no address")?;
+    // the scratch folders a killed server left behind
+    scratch::sweep_dead();
     let server = Arc::new(Server {
         db: a.db.clone(),
         hosts: ["127.0.0.1", "localhost", "[::1]", a.host.as_str()]
@@ -215,12 +197,17 @@ pub fn run(a: ServeArgs) -> Result<u8> {
             timeout: Duration::from_secs_f64(a.read_timeout_s),
         },
         time_limit: Duration::from_secs_f64(a.time_limit_s),
-        workers: Semaphore::new(usize::from(a.workers)),
+        workers: slots::Workers::new(usize::from(a.workers)),
+        slots: slots::Slots::new(usize::from(a.max_connections)),
+        active: Mutex::new(Vec::new()),
+        next_request: AtomicU64::new(0),
+        stopping: AtomicBool::new(false),
         seed_cache: a
             .seed_cache
             .clone()
             .map(|d| (d, usize::from(a.seed_cache_entries))),
     });
+    stop_on_signals(&server)?;
     let url = format!("http://{addr}/");
     println!(
         "aerostat serve: {url} (database {}; Ctrl-C stops)",
@@ -237,37 +224,92 @@ pub fn run(a: ServeArgs) -> Result<u8> {
             eprintln!("aerostat serve: cannot open a browser ({e}); open {url}");
         }
     }
-    let open = Arc::new(AtomicUsize::new(0));
     let max_connections = usize::from(a.max_connections);
     for stream in listener.incoming() {
         let Ok(mut stream) = stream else { continue };
         // each write goes at once: a small answer is one write (http::write_response)
         stream.set_nodelay(true).ok();
         stream.set_write_timeout(Some(server.read.timeout)).ok();
-        if open.fetch_add(1, Ordering::SeqCst) >= max_connections {
-            open.fetch_sub(1, Ordering::SeqCst);
-            let reply = Reply::error(
-                503,
-                &format!("{max_connections} connections are open (--max-connections): try again"),
-            );
+        let admitted = if server.stopping.load(Ordering::SeqCst) {
+            None
+        } else {
+            server.slots.admit(&stream)
+        };
+        let Some(slot) = admitted else {
+            let why = if server.stopping.load(Ordering::SeqCst) {
+                "the server is stopping".to_owned()
+            } else {
+                format!(
+                    "{max_connections} requests are being answered (--max-connections): try again"
+                )
+            };
+            let reply = Reply::error(503, &why);
             http::write_response(&mut stream, 503, reply.content_type, &[], &reply.body).ok();
             continue;
-        }
-        let (server, open) = (server.clone(), open.clone());
+        };
+        let server = server.clone();
         std::thread::spawn(move || {
-            server.connection(stream);
-            open.fetch_sub(1, Ordering::SeqCst);
+            server.connection(stream, slot);
+            server.slots.leave(slot);
         });
     }
     Ok(0)
 }
 
+/// On SIGTERM or SIGINT: stop taking requests, stop the work in hand (its requests answered
+/// 503), wait for the answers to go out, remove this server's scratch folders, exit 0.
+#[cfg(unix)]
+fn stop_on_signals(server: &Arc<Server>) -> Result<()> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let mut signals = signal_hook::iterator::Signals::new([SIGTERM, SIGINT])
+        .context("cannot watch for SIGTERM and SIGINT")?;
+    let server = server.clone();
+    std::thread::spawn(move || {
+        let Some(signal) = signals.forever().next() else {
+            return;
+        };
+        server.stopping.store(true, Ordering::SeqCst);
+        server.slots.shut_readers();
+        for (_, token) in server
+            .active
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .iter()
+        {
+            token.cancel();
+        }
+        let answered = server.slots.wait_empty(STOP_WAIT);
+        scratch::sweep_own();
+        let name = if signal == SIGINT {
+            "SIGINT"
+        } else {
+            "SIGTERM"
+        };
+        eprintln!(
+            "aerostat serve: stopped on {name}{}",
+            if answered {
+                ""
+            } else {
+                " (some requests were still being answered)"
+            }
+        );
+        std::process::exit(0);
+    });
+    Ok(())
+}
+
+#[cfg(not(unix))]
+fn stop_on_signals(_: &Arc<Server>) -> Result<()> {
+    Ok(())
+}
+
 impl Server {
-    /// Read one request from `stream`, answer it, close.
-    fn connection(&self, mut stream: TcpStream) {
+    /// Read one request from `stream` (in connection slot `slot`), answer it, close.
+    fn connection(&self, mut stream: TcpStream, slot: u64) {
         let started = Instant::now();
         let (reply, line) = match http::read_request(&mut stream, self.read) {
             Ok(request) => {
+                self.slots.set_reading(slot, false);
                 let line = format!("{} {}", request.method, request.target);
                 (self.reply(&request), line)
             }
@@ -294,14 +336,8 @@ impl Server {
         }
         // what the client still sends (a refused body) is read and dropped for a moment, so
         // that closing does not reset the connection before the answer is read
-        stream
-            .set_read_timeout(Some(Duration::from_millis(200)))
-            .ok();
-        std::io::copy(
-            &mut std::io::Read::take(&mut stream, 1 << 20),
-            &mut std::io::sink(),
-        )
-        .ok();
+        self.slots.set_reading(slot, true);
+        drain(&mut stream, Instant::now() + DRAIN);
         if std::env::var_os("AEROSTAT_SERVE_LOG").is_some() {
             eprintln!(
                 "{line} → {} ({:.1} ms)",
@@ -314,6 +350,9 @@ impl Server {
     fn reply(&self, request: &http::Request) -> Reply {
         if let Some(refusal) = self.foreign_host(request) {
             return refusal;
+        }
+        if self.stopping.load(Ordering::SeqCst) {
+            return Reply::error(503, "the server is stopping");
         }
         let get = request.method == "GET";
         let post = request.method == "POST";
@@ -363,7 +402,16 @@ impl Server {
             Ok(p) => p,
             Err(e) => return Reply::error(400, &e),
         };
-        let body = post.then_some(request.body.as_slice());
+        let body = match request.header("content-type") {
+            _ if !post => api::Body::None,
+            Some(ct) if ct.to_ascii_lowercase().starts_with("multipart/form-data") => {
+                match form::parts(ct, &request.body) {
+                    Ok(parts) => api::Body::Parts(parts),
+                    Err(e) => return Reply::error(400, &e),
+                }
+            }
+            _ => api::Body::Raw(&request.body),
+        };
         let job = match self.job(name, &pairs, body) {
             Ok(job) => job,
             Err(e) => return Reply::error(400, &super::message(&e)),
@@ -425,7 +473,7 @@ impl Server {
     }
 
     /// Run `job` on a worker, and stop it at the time limit (503). Waiting for a free worker
-    /// counts toward the limit.
+    /// counts toward the limit; the worker is held until the work has stopped.
     fn within_time_limit(&self, job: api::Job) -> Reply {
         let deadline = Instant::now() + self.time_limit;
         let over = |what: &str| {
@@ -441,9 +489,15 @@ impl Server {
             return over("every worker was busy for");
         }
         let token = aerostat::cancel::Token::new();
+        let id = self.next_request.fetch_add(1, Ordering::SeqCst);
+        let active = || self.active.lock().unwrap_or_else(|e| e.into_inner());
+        active().push((id, token.clone()));
+        if self.stopping.load(Ordering::SeqCst) {
+            token.cancel();
+        }
         let (tx, rx) = std::sync::mpsc::channel();
-        let (work_token, workers) = (token.clone(), &self.workers);
-        std::thread::scope(|scope| {
+        let work_token = token.clone();
+        let reply = std::thread::scope(|scope| {
             scope.spawn(move || {
                 let reply = aerostat::cancel::scope(&work_token, || {
                     std::panic::catch_unwind(std::panic::AssertUnwindSafe(job)).unwrap_or_else(
@@ -452,16 +506,38 @@ impl Server {
                 });
                 tx.send(reply).ok();
             });
-            let reply = rx
-                .recv_timeout(deadline.saturating_duration_since(Instant::now()))
+            rx.recv_timeout(deadline.saturating_duration_since(Instant::now()))
                 .unwrap_or_else(|_| {
                     // the work stops at its next check (the scope waits for it to end)
                     token.cancel();
                     over("the request was stopped after")
-                });
-            workers.release();
-            reply
-        })
+                })
+        });
+        // the work has stopped (the scope joined it): its worker is free again
+        active().retain(|(k, _)| *k != id);
+        self.workers.release();
+        if self.stopping.load(Ordering::SeqCst) {
+            return Reply::error(503, "the server is stopping: its work was stopped");
+        }
+        reply
+    }
+}
+
+/// Read and drop what `stream` still sends, until `until`, the end of the stream, or
+/// [`DRAIN_BYTES`].
+fn drain(stream: &mut TcpStream, until: Instant) {
+    use std::io::Read;
+    let mut buf = [0u8; 4096];
+    let mut left = DRAIN_BYTES;
+    while left > 0 {
+        let wait = until.saturating_duration_since(Instant::now());
+        if wait.is_zero() || stream.set_read_timeout(Some(wait)).is_err() {
+            return;
+        }
+        match stream.read(&mut buf) {
+            Ok(0) | Err(_) => return,
+            Ok(n) => left = left.saturating_sub(n as u64),
+        }
     }
 }
 

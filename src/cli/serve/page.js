@@ -193,9 +193,16 @@ function query(params) {
 /** GET (or POST with the wind profile as the body) /api/NAME?params → the JSON document. */
 async function api(name, params, { body, wind = true } = {}) {
   const profile = wind && $("wind-kind-profile")?.checked && page.windProfile;
-  const payload = body ?? (profile ? page.windProfile.text : undefined);
-  // a lifting body's table goes to the model's own sections, never to the sphere's database
-  if (page.bodyTable && BODY_ENDPOINTS.has(name)) params = [...params, ["body_table", page.bodyTable.text]];
+  let payload = body ?? (profile ? page.windProfile.text : undefined);
+  // a lifting body's table goes to the model's own sections, never to the sphere's database:
+  // as a part of a multipart body (a table of any length; the URL holds 8 KiB), with the wind
+  // profile beside it
+  if (page.bodyTable && BODY_ENDPOINTS.has(name)) {
+    const form = new FormData();
+    form.append("body_table", new Blob([page.bodyTable.text], { type: "text/csv" }), "body.csv");
+    if (payload !== undefined) form.append("wind_profile", new Blob([payload], { type: "text/csv" }), "wind.csv");
+    payload = form;
+  }
   const started = performance.now();
   // same-origin only: the browser then marks every call Sec-Fetch-Site: same-origin (and a POST
   // with this server's Origin), which is what the server accepts (README, "Security")

@@ -1,8 +1,10 @@
 //! A request's scratch files for `aerostat serve`: an uploaded body (a batch's target list, a
 //! wind profile) or a drawn figure, for the commands that read or write a file. They live in a
-//! folder of the request's own (random name, 0700, created only once a file is needed), each
-//! file created exclusively with mode 0600, all removed with the request; their names never
-//! reach the client ([`Scratch::hide`]).
+//! folder of the request's own (`aerostat-serve-PID-` and a random name, 0700, created only once
+//! a file is needed), each file created exclusively with mode 0600, all removed with the
+//! request; their names never reach the client ([`Scratch::hide`]). A server stopped by a
+//! signal removes its own folders ([`sweep_own`]); one killed outright leaves them, and the
+//! next server to start removes the folders of servers that are gone ([`sweep_dead`]).
 
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
@@ -18,6 +20,55 @@ pub(super) const PROFILES_FILE: &str = "profiles.txt";
 pub(super) const BODY_FILE: &str = "body.csv";
 /// The name of an uploaded set of profiles in Parquet (its magic bytes `PAR1`).
 pub(super) const PROFILES_PARQUET: &str = "profiles.parquet";
+
+/// The start of every scratch folder's name, before the server's process id.
+const PREFIX: &str = "aerostat-serve-";
+
+/// The scratch folders in the system's temporary folder, with the process id their name
+/// carries: folders only (never a link), and only this user's.
+fn folders() -> Vec<(u32, PathBuf)> {
+    let Ok(entries) = std::fs::read_dir(std::env::temp_dir()) else {
+        return Vec::new();
+    };
+    entries
+        .flatten()
+        .filter_map(|e| {
+            let name = e.file_name().into_string().ok()?;
+            let pid: u32 = name.strip_prefix(PREFIX)?.split('-').next()?.parse().ok()?;
+            let meta = std::fs::symlink_metadata(e.path()).ok()?;
+            #[cfg(unix)]
+            {
+                // this process's user owns /proc/self (Linux; elsewhere nothing is swept)
+                use std::os::unix::fs::MetadataExt;
+                let own = std::fs::metadata("/proc/self").ok()?.uid();
+                if meta.uid() != own {
+                    return None;
+                }
+            }
+            meta.is_dir().then(|| (pid, e.path()))
+        })
+        .collect()
+}
+
+/// Remove the scratch folders of servers whose process is gone (killed, or crashed).
+pub(super) fn sweep_dead() {
+    let own = std::process::id();
+    for (pid, dir) in folders() {
+        if pid != own && aerostat::output::process_is_gone(pid) {
+            std::fs::remove_dir_all(dir).ok();
+        }
+    }
+}
+
+/// Remove this server's scratch folders (it is stopping).
+pub(super) fn sweep_own() {
+    let own = std::process::id();
+    for (pid, dir) in folders() {
+        if pid == own {
+            std::fs::remove_dir_all(dir).ok();
+        }
+    }
+}
 
 /// A request's private folder (0700, a random name, created exclusively, and only once a file
 /// is needed) and its files, removed with it.
@@ -37,7 +88,8 @@ impl Scratch {
             return Ok(d.path());
         }
         let mut builder = tempfile::Builder::new();
-        builder.prefix("aerostat-serve-");
+        let prefix = format!("{PREFIX}{}-", std::process::id());
+        builder.prefix(&prefix);
         #[cfg(unix)]
         builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o700));
         let created = builder
@@ -71,7 +123,12 @@ impl Scratch {
         let Some(dir) = self.dir.get().map(|d| d.path()) else {
             return message.to_owned();
         };
-        let mut m = message.to_owned();
+        // a message that names the table as "body table FILE" names it once
+        let body = dir.join(BODY_FILE).display().to_string();
+        let mut m = message.replace(
+            &format!("body table {body}"),
+            "the body table (the body_table parameter)",
+        );
         for (name, what) in [
             (TARGETS_FILE, "the request body (target list)"),
             (WIND_FILE, "the request body (wind profile)"),
