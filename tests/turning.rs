@@ -494,3 +494,144 @@ fn a_design_said_to_meet_a_box_in_a_swinging_wind_meets_it_at_every_speed() {
         );
     }
 }
+
+/// A near-calm wind whose direction reverses twice below 3 km (written to the shape of a real
+/// IGRA 2 sounding that aerostat refused, tests/fixtures/wind-near-calm-reversing.csv): near
+/// H_max the tether meets the ground tangentially with its lowest point rising ~2 m per metre
+/// of balloon altitude, and the default tolerance's ~1e-6 error in that point's height had
+/// the marches just below the root end above the ground. The ascent, a profile well below
+/// L_max and the segment method all answer, and agree.
+#[test]
+fn a_near_calm_reversing_wind_has_its_maximum_altitude_and_every_profile_below_it() {
+    let fixture = "tests/fixtures/wind-near-calm-reversing.csv";
+    let design = [
+        "--wind-profile",
+        fixture,
+        "--ground-altitude-m",
+        "311",
+        "--diameter-m",
+        "10",
+        "--json",
+    ];
+    let cont = json(&[&["ascent"][..], &design].concat());
+    let (h, l) = (
+        num(&cont["summary"], "max_altitude_m"),
+        num(&cont["summary"], "max_length_m"),
+    );
+    // the same at a tolerance 1000 times tighter: H_max to 0.1 mm; L_max (ill-conditioned
+    // at a tangency: ΔL ≈ √(2 ΔH T_h / w)) to half a metre
+    let tight = json(
+        &[
+            &["ascent", "--ode-relative-tolerance", "1e-11"][..],
+            &design,
+        ]
+        .concat(),
+    );
+    assert!(
+        (num(&tight["summary"], "max_altitude_m") - h).abs() < 1e-3,
+        "{h}"
+    );
+    assert!(
+        (num(&tight["summary"], "max_length_m") - l).abs() < 0.6,
+        "{l}"
+    );
+    // the segment method (1 m segments: O(K) from the continuous) steps from the ground
+    let seg = json(
+        &[
+            &["ascent", "--method", "segments", "--segment-length-m", "1"][..],
+            &design,
+        ]
+        .concat(),
+    );
+    assert!(
+        (num(&seg["summary"], "max_altitude_m") - h).abs() < 0.5,
+        "{seg}"
+    );
+    // a state well below the top exists and is the one the path passes
+    let p = json(&[&["profile", "--length-m", "2000"][..], &design].concat());
+    let at = num(&p["summary"], "altitude_m");
+    let path = cont["path"].as_array().unwrap();
+    let below = path
+        .windows(2)
+        .find(|w| num(&w[1], "tether_length_m") >= 2000.0)
+        .unwrap();
+    assert!(
+        num(&below[0], "altitude_m") <= at && at <= num(&below[1], "altitude_m"),
+        "{at}"
+    );
+}
+
+/// Random near-calm winds (0.3–6 m/s) whose direction wanders and reverses, on balloons of
+/// 6–11 m over ground at 0–600 m: every reach, ascent and profile answers, and the segment
+/// method agrees on H_max (1 m segments, within their O(K) error: 5e-3 relative, as the
+/// planar check in tests/soundings.rs).
+#[test]
+fn random_near_calm_turning_winds_always_answer_and_agree_with_the_segments() {
+    use aerostat::{ascent, config::WindProfileKind, Config, Method, Model};
+    // xorshift: a failing wind reproduces
+    let mut state: u64 = 0x5eed_ca1a;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut failures = Vec::new();
+    let cases = 10;
+    for case in 0..cases {
+        let n = 5 + (next() * 8.0) as usize;
+        let mut c = Config::default();
+        c.balloon.diameter_m = 6.0 + next() * 5.0;
+        c.site.ground_altitude_m = next() * 600.0;
+        c.wind.profile = WindProfileKind::Table;
+        let (mut h, mut d) = (0.0, next() * 360.0);
+        for k in 0..n {
+            c.wind.heights_m.push(h);
+            c.wind.speeds_m_per_s.push(0.3 + next() * 5.7);
+            c.wind.directions_deg.push(d);
+            h += 300.0 + next() * 10_000.0 / n as f64;
+            // wander, and now and then reverse
+            d = (d + if next() < 0.4 {
+                150.0 + next() * 60.0
+            } else {
+                next() * 80.0 - 40.0
+            })
+            .rem_euclid(360.0);
+            if k + 1 == n || h > 10_000.0 {
+                break;
+            }
+        }
+        let m = Model::new(&c).unwrap();
+        let r = match ascent::reach(&m, Method::Continuous, None) {
+            Ok(r) => r,
+            Err(e) => {
+                failures.push(format!("case {case}: reach: {e}"));
+                continue;
+            }
+        };
+        if let Err(e) = ascent::ascent(&m, Method::Continuous) {
+            failures.push(format!("case {case}: ascent: {e}"));
+        }
+        for f in [0.3, 0.9, 0.999] {
+            let l = f * r.top.max_length_m;
+            if let Err(e) = ascent::profile(&m, Method::Continuous, l, ascent::Lookup::Root, 0.0) {
+                failures.push(format!("case {case}: profile at {l} m: {e}"));
+            }
+        }
+        let mut coarse = c.clone();
+        coarse.numerics.segment_length_m = 1.0;
+        match ascent::max_altitude(&Model::new(&coarse).unwrap(), Method::Segments) {
+            Ok(seg) => {
+                let rel = (seg.max_altitude_m - r.top.max_altitude_m).abs() / r.top.max_altitude_m;
+                if rel > 5e-3 {
+                    failures.push(format!(
+                        "case {case}: H_max {} (continuous) vs {} (segments)",
+                        r.top.max_altitude_m, seg.max_altitude_m
+                    ));
+                }
+            }
+            Err(e) => failures.push(format!("case {case}: segments: {e}")),
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}

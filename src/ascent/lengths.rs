@@ -21,7 +21,7 @@ use crate::numerics::interpolate::lagrange;
 use crate::numerics::root;
 use crate::tether::{March, TetherSolution};
 
-use super::{march, path_altitude, Reach};
+use super::{march_below_top, path_altitude, Reach};
 
 /// Tolerance of the root in u, as in [`super::at_length`].
 const U_TOLERANCE: f64 = 1e-13;
@@ -61,7 +61,7 @@ pub fn at_lengths(model: &Model, reach: &Reach, lengths_m: &[f64]) -> Vec<Result
             }
             let at = |u: f64| -> Result<(f64, Option<TetherSolution>)> {
                 let h = path_altitude(lo, top.max_altitude_m, u);
-                Ok(match march(model, reach.method, h, false, 0.0)? {
+                Ok(match march_below_top(model, reach.method, h, false, 0.0)? {
                     March::Grounded(s) => (s.continuous_length_m - l, Some(s)),
                     March::Infeasible(_) => (top.max_length_m - l, None),
                 })

@@ -195,6 +195,28 @@ pub fn march(
     }
 }
 
+/// [`march`] at an altitude below a maximum altitude already found, where an equilibrium
+/// exists: a continuous march that ends with the vertical force gone just above the ground is
+/// the integrator's error near tangency (module [`top`]'s `highest_feasible`), so it is marched
+/// again with the tightened tolerance, a tether whose force vanishes within 1 mm of the ground
+/// taken as landed there. Elsewhere the march as it is.
+pub(crate) fn march_below_top(
+    model: &Model,
+    method: Method,
+    altitude_m: f64,
+    nodes: bool,
+    node_spacing_m: f64,
+) -> Result<March> {
+    let m = march(model, method, altitude_m, nodes, node_spacing_m)?;
+    if method == Method::Continuous
+        && matches!(m, March::Infeasible(Infeasible::TetherOnGround { .. }))
+    {
+        let spacing = if nodes { node_spacing_m } else { 0.0 };
+        return crate::continuum::march_landing(&top::tightened(model), altitude_m, spacing, 1e-3);
+    }
+    Ok(m)
+}
+
 fn path_point(model: &Model, s: &TetherSolution) -> PathPoint {
     PathPoint {
         tether_length_m: s.released_length_m,
@@ -389,7 +411,7 @@ pub fn at_length(
     } else {
         let f = |u: f64| -> Result<f64> {
             let h = path_altitude(lo, top.max_altitude_m, u);
-            Ok(match march(model, reach.method, h, false, 0.0)? {
+            Ok(match march_below_top(model, reach.method, h, false, 0.0)? {
                 March::Grounded(s) => s.continuous_length_m - length_m,
                 March::Infeasible(_) => top.max_length_m - length_m,
             })
@@ -415,7 +437,7 @@ pub fn at_length(
     } else {
         path_altitude(lo, top.max_altitude_m, u)
     };
-    let mut s = march(model, reach.method, altitude_m, true, node_spacing_m)?
+    let mut s = march_below_top(model, reach.method, altitude_m, true, node_spacing_m)?
         .grounded()
         .ok_or_else(|| Error::NoConvergence {
             what: format!("profile at tether_length_m = {length_m}"),

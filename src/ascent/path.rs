@@ -86,12 +86,13 @@ pub(super) fn continuous_ascent(model: &Model) -> Result<PathResult> {
                 Ok(path_point(model, &s))
             }
             // Below H_max a tether whose vertical force vanishes just above the ground is the
-            // integrator's error, not the physics: a light, stiff tether lands within
-            // micrometres of tangency over the ascent's last millimetres (72 km of it at
-            // 1 kg/m³, 1e12 Pa). Within 1 mm of the ground it is taken as landed there.
+            // integrator's error, not the physics (a light, stiff tether lands within
+            // micrometres of tangency over the ascent's last millimetres, 72 km of it at
+            // 1 kg/m³, 1e12 Pa; a near-calm wind that reverses lands 10 mm off): marched again
+            // tighter, and within 1 mm of the ground taken as landed there
             March::Infeasible(i @ Infeasible::TetherOnGround { .. }) => {
                 marches += 1;
-                match crate::continuum::march_landing(model, h, 0.0, 1e-3)? {
+                match super::march_below_top(model, Method::Continuous, h, false, 0.0)? {
                     March::Grounded(s) => {
                         evaluations += s.evaluations;
                         Ok(path_point(model, &s))

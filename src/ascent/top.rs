@@ -109,9 +109,13 @@ pub(super) fn top_by_root(
     // H(u_k), u_k = k/32 (the same marches give the released lengths that the reach keeps for
     // its length lookups, [`PathSamples`]), and take the lowest. (The power law does not fold.)
     let table = model.tether_wind.table.is_some();
+    let mut settled = 0;
     let (top, points) = loop {
-        let top = match highest_feasible(&at, root_m) {
-            Ok(top) => top,
+        let top = match highest_feasible(model, method, &at, root_m) {
+            Ok((top, settling)) => {
+                settled += settling;
+                top
+            }
             // a body's φ can jump there (its trim moves to another branch): the highest
             // altitude with an equilibrium below the jump, by bisection
             Err(e) if body => highest_grounded(&at, a, root_m)?.ok_or(e)?,
@@ -183,7 +187,7 @@ pub(super) fn top_by_root(
         max_length_m: top.released_length_m,
         drift_at_max_length_m: top.drift_m,
         limit,
-        marches: seen.evaluations() as usize,
+        marches: seen.evaluations() as usize + settled,
     };
     Ok((max, top, samples))
 }
@@ -216,25 +220,95 @@ fn highest_grounded(
 
 /// The highest feasible altitude next to a root of φ (known to ~1e-9 m, it may sit just
 /// beyond ground contact), so that every altitude below H_max has an equilibrium.
+///
+/// Near the root the tether meets the ground tangentially, and the march's own error in the
+/// height of its lowest point decides whether it landed: ~1e-6 of the tether's length at the
+/// default tolerance (10 mm on 5.6 km of tether in a near-calm wind that reverses, where the
+/// lowest point rises 1.9 m per metre of balloon altitude — a band of 5 mm below the root
+/// whose marches end just above the ground). Where the default marches find no equilibrium
+/// within 1 µm below the root, the root is settled again with marches [`TIGHTENING`] times
+/// tighter ([`settle`]), whose band is a thousand times narrower.
 fn highest_feasible(
+    model: &Model,
+    method: Method,
     at: &impl Fn(f64) -> Result<(f64, March)>,
     root_m: f64,
-) -> Result<TetherSolution> {
+) -> Result<(TetherSolution, usize)> {
     let mut h = root_m;
     let mut backoff = 1e-9;
     loop {
         match at(h)?.1 {
-            March::Grounded(s) => return Ok(s),
-            March::Infeasible(i) if backoff > 1e-3 => {
-                return Err(Error::NoConvergence {
-                    what: "maximum altitude".into(),
-                    detail: format!(
-                        "no equilibrium within 1 mm below the root H = {root_m:.3} m: {i}"
-                    ),
-                })
+            March::Grounded(s) => return Ok((s, 0)),
+            March::Infeasible(_) if backoff > 1e-6 && method == Method::Continuous => {
+                return settle(model, root_m)
             }
+            March::Infeasible(i) if backoff > 1e-3 => return Err(no_equilibrium(root_m, &i)),
             March::Infeasible(_) => {
                 h = root_m - backoff;
+                backoff *= 4.0;
+            }
+        }
+    }
+}
+
+/// How much tighter the marches that settle a root near tangency are than the model's own.
+pub(super) const TIGHTENING: f64 = 1e-3;
+
+/// `model` with its integrator's tolerance [`TIGHTENING`] times tighter (not below 1e-14).
+pub(super) fn tightened(model: &Model) -> Model {
+    let mut m = model.clone();
+    let rtol = &mut m.config.numerics.ode_relative_tolerance;
+    *rtol = (*rtol * TIGHTENING).max(1e-14);
+    m
+}
+
+fn no_equilibrium(root_m: f64, i: &Infeasible) -> Error {
+    Error::NoConvergence {
+        what: "maximum altitude".into(),
+        detail: format!("no equilibrium within 1 mm below the root H = {root_m:.3} m: {i}"),
+    }
+}
+
+/// The root of φ near `root_m` found again with tightened marches: an altitude below it where
+/// they land (1 mm, 4 mm, … up to 4 m below), the root between it and the first one above
+/// where they do not, the highest landing altitude next to it; with the tightened marches made.
+fn settle(model: &Model, root_m: f64) -> Result<(TetherSolution, usize)> {
+    let tight = tightened(model);
+    let seen = Recent::default();
+    let at = |h: f64| seen.get(h, |h| anchor_force_signed(&tight, Method::Continuous, h));
+    let phi = |h: f64| -> Result<f64> { Ok(at(h)?.0) };
+    let (mut below, mut step) = (root_m - 1e-3, 1e-3);
+    while phi(below)? <= 0.0 {
+        step *= 4.0;
+        if step > 4.0 {
+            let i = match at(below)?.1 {
+                March::Infeasible(i) => i,
+                March::Grounded(_) => unreachable!("φ ≤ 0 is no landing"),
+            };
+            return Err(no_equilibrium(root_m, &i));
+        }
+        below = root_m - step;
+    }
+    let mut above = root_m;
+    let mut up = 1e-3;
+    while phi(above)? > 0.0 {
+        above = root_m + up;
+        up *= 4.0;
+        if up > 16.0 {
+            break;
+        }
+    }
+    let root = root::brent(phi, below, above, 1e-9, 200)
+        .map(|r| r.x)
+        .map_err(|e| e.into_error("maximum altitude"))?;
+    let mut h = root;
+    let mut backoff = 1e-9;
+    loop {
+        match at(h)?.1 {
+            March::Grounded(s) => return Ok((s, seen.evaluations() as usize)),
+            March::Infeasible(i) if backoff > 1e-3 => return Err(no_equilibrium(root, &i)),
+            March::Infeasible(_) => {
+                h = root - backoff;
                 backoff *= 4.0;
             }
         }
