@@ -58,17 +58,15 @@ pub struct Question {
     pub tether_length_m: f64,
     /// The requirements (the wind range is not used: each profile is its own wind).
     pub requirements: Requirements,
-    /// Whether a sounding's station elevation becomes the ground altitude (no ground
-    /// altitude was set).
-    pub ground_from_profiles: bool,
 }
 
-/// The design of `base` flying in profile `p`: its levels as a measured wind, the station
-/// elevation as the ground altitude when `ground_from_profiles`.
+/// The design of `base` flying in profile `p`: its levels as a measured wind, a sounding's
+/// ground (the altitude given to the set, else its own surface: [`crate::config::sounding`])
+/// as the ground altitude; a profile without one (a long table) flies at `base`'s.
 ///
 /// # Errors
 /// [`Config::validate`]'s, naming the profile's field.
-pub fn profile_config(base: &Config, p: &Profile, ground_from_profiles: bool) -> Result<Config> {
+pub fn profile_config(base: &Config, p: &Profile) -> Result<Config> {
     let mut c = base.clone();
     let s = &p.sounding;
     c.wind.profile = WindProfileKind::Table;
@@ -78,10 +76,8 @@ pub fn profile_config(base: &Config, p: &Profile, ground_from_profiles: bool) ->
     c.wind.directions_deg = s.directions_deg.clone();
     c.wind.source = Some(s.source.clone());
     c.wind.scaled = false;
-    if ground_from_profiles {
-        if let Some(e) = s.source.station_elevation_m {
-            c.site.ground_altitude_m = e;
-        }
+    if let Some(e) = s.source.station_elevation_m {
+        c.site.ground_altitude_m = e;
     }
     c.validate()?;
     Ok(c)
@@ -200,7 +196,7 @@ pub fn evaluate(q: &Question, index: u64, item: &Item) -> ClimateRow {
         Item::Profile(p) => p,
     };
     let mut row = ClimateRow::empty(index, &p.id, p.time.clone(), p.weight);
-    let config = match profile_config(&q.config, p, q.ground_from_profiles) {
+    let config = match profile_config(&q.config, p) {
         Ok(c) => c,
         Err(e) => {
             return ClimateRow {
@@ -212,6 +208,13 @@ pub fn evaluate(q: &Question, index: u64, item: &Item) -> ClimateRow {
         }
     };
     row.ground_altitude_m = Some(config.site.ground_altitude_m);
+    if let Some(offset) = p.sounding.source.surface_offset_m {
+        row.reason = format!(
+            "the sounding's own surface is {} m {} the ground used",
+            crate::error::number(offset.abs()),
+            if offset > 0.0 { "above" } else { "below" }
+        );
+    }
     row.profile_top_m = p.sounding.heights_m.last().copied();
     let solved = InWind::as_given(&config).and_then(|w| {
         let (hang, s) = w.at(q.tether_length_m, 0.0)?;

@@ -163,6 +163,15 @@ impl Error {
         }
     }
 
+    /// The message as a sentence of its own, for a reason beside other text (a profile's
+    /// skip reason): a config error's without its `config: ` prefix.
+    pub fn reason(&self) -> String {
+        match self {
+            Error::Config(message, _) => message.clone(),
+            other => other.to_string(),
+        }
+    }
+
     /// [`Error::Io`] with `message` (which names the file and says what went wrong).
     pub fn io(message: impl Into<String>) -> Self {
         Error::Io(message.into(), None)

@@ -364,7 +364,7 @@ fn the_config_reader_survives_mutated_toml() {
 /// error is a refusal; a panic or a non-finite answer fails the fuzz test).
 fn wind_file_flies(p: &Path) -> bool {
     let mut w = Wind::default();
-    if w.load_profile_file(p).is_err() {
+    if w.load_profile_file(p, None).is_err() {
         return false;
     }
     let c = Config {
@@ -467,6 +467,12 @@ fn the_parquet_long_table_reader_survives_mutated_files() {
     {
         let base = common::parquet::long_table(6, 5, codec);
         let path = dir.join(format!("long{k}.parquet"));
-        fuzz("long.parquet", &base, &path, 70 + k as u64, profile_set_reads);
+        fuzz(
+            "long.parquet",
+            &base,
+            &path,
+            70 + k as u64,
+            profile_set_reads,
+        );
     }
 }

@@ -1379,3 +1379,57 @@ fn a_body_table_longer_than_a_url_goes_as_a_part_of_a_multipart_body() {
         assert!(text.contains(says), "{text}");
     }
 }
+
+/// NOAA's station list as a part beside the profiles: the soundings whose surface has no
+/// height fly at the station's elevation, as the CLI's `--stations`.
+#[test]
+fn a_station_list_goes_as_a_part_beside_the_profiles() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("serve-stations");
+    std::fs::create_dir_all(&dir).unwrap();
+    let s = serve(&dir.join("design.parquet"), &[]);
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/igra2");
+    let (data, list) = (
+        root.join("ZZM00099998-data.txt"),
+        root.join("igra2-station-list.txt"),
+    );
+    let part = |name: &str, path: &std::path::Path| {
+        format!(
+            "--B\r\nContent-Disposition: form-data; name=\"{name}\"; filename=\"f.txt\"\r\n\r\n{}\r\n",
+            std::fs::read_to_string(path).unwrap()
+        )
+    };
+    let body = format!(
+        "{}{}--B--\r\n",
+        part("profiles", &data),
+        part("stations", &list)
+    );
+    let mut c = TcpStream::connect(("127.0.0.1", s.port)).unwrap();
+    write!(
+        c,
+        "POST /api/climate?d_m=5&l_m=1000 HTTP/1.0\r\nHost: localhost\r\nContent-Type: \
+         multipart/form-data; boundary=B\r\nContent-Length: {}\r\n\r\n{body}",
+        body.len()
+    )
+    .unwrap();
+    let mut raw = Vec::new();
+    c.read_to_end(&mut raw).unwrap();
+    let text = String::from_utf8_lossy(&raw);
+    let (head, json) = text.split_once("\r\n\r\n").unwrap();
+    assert!(head.starts_with("HTTP/1.1 200"), "{text}");
+    let doc: serde_json::Value = serde_json::from_str(json).unwrap();
+    let cli = cli_json(&[
+        "climate",
+        "--profiles",
+        data.to_str().unwrap(),
+        "--stations",
+        list.to_str().unwrap(),
+        "--d-m",
+        "5",
+        "--l-m",
+        "1000",
+    ]);
+    assert_eq!(doc["rows"], cli["rows"]);
+    for r in doc["rows"].as_array().unwrap() {
+        assert_eq!(r["ground_altitude_m"], 200.0, "{r}");
+    }
+}

@@ -505,7 +505,7 @@ def _profile_set(profiles: Any) -> str:
     return os.fspath(profiles)
 
 
-def _filters(from_date: Any, to_date: Any, hours: Any, months: Any) -> List[Optional[str]]:
+def _filters(from_date: Any, to_date: Any, hours: Any, months: Any, stations: Any = None) -> List[Optional[str]]:
     def text(v: Any) -> Optional[str]:
         if v is None:
             return None
@@ -513,7 +513,7 @@ def _filters(from_date: Any, to_date: Any, hours: Any, months: Any) -> List[Opti
             return ",".join(str(int(x)) for x in v)
         return str(v)
 
-    return [text(from_date), text(to_date), text(hours), text(months)]
+    return [text(from_date), text(to_date), text(hours), text(months), None if stations is None else os.fspath(stations)]
 
 
 @_document
@@ -526,6 +526,7 @@ def climate(
     to_date: Any = None,
     hours: Any = None,
     months: Any = None,
+    stations: Any = None,
     allow_grounded: bool = False,
     **design_and_limits: Any,
 ) -> Result:
@@ -540,6 +541,8 @@ def climate(
             frame with the long table's columns.
         from_date, to_date: keep profiles from / up to these days ("YYYY-MM-DD", inclusive).
         hours: keep these hours (UTC), e.g. (0, 12) or "0,12".   months: e.g. "6-8" or (12, 1, 2).
+        stations: NOAA's IGRA 2 station list (igra2-station-list.txt): each station's elevation
+            is its soundings' ground (unless ground_altitude_m gives one).
         min_altitude_m … max_north_m: the requirements, as :meth:`Database.design` takes them.
         allow_grounded: count a grounded tether (L > L_max) as flying.
 
@@ -559,7 +562,7 @@ def climate(
             float(diameter_m),
             float(tether_length_m),
             _profile_set(profiles),
-            _filters(from_date, to_date, hours, months),
+            _filters(from_date, to_date, hours, months, stations),
             limits,
             _switch(allow_grounded, "allow_grounded"),
         ),
@@ -576,6 +579,7 @@ def availability_design(
     to_date: Any = None,
     hours: Any = None,
     months: Any = None,
+    stations: Any = None,
     allow_grounded: bool = False,
     objective: str = "diameter",
     d_step_m: float = 0.25,
@@ -587,7 +591,7 @@ def availability_design(
 
     Args:
         availability: the share of the profiles (by weight) to fly in, within (0, 1].
-        profiles, from_date, to_date, hours, months: the set, as :func:`climate` takes it.
+        profiles, from_date, to_date, hours, months, stations: the set, as :func:`climate` takes it.
         min_altitude_m … max_north_m, allow_grounded: the requirements.
         objective: "diameter" (smallest balloon, then shortest tether) or "length".
         d_step_m: the scan's step in diameter [m] before the bisection.
@@ -602,7 +606,7 @@ def availability_design(
         _native.availability_doc(
             _design(design_and_limits),
             _profile_set(profiles),
-            _filters(from_date, to_date, hours, months),
+            _filters(from_date, to_date, hours, months, stations),
             float(availability),
             limits,
             _switch(allow_grounded, "allow_grounded"),

@@ -643,8 +643,9 @@ fn requirements_of(
     }
 }
 
-/// A set of profiles and its filters (`from`, `to`, `hours`, `months` as the CLI's text).
-fn profile_set(path: PathBuf, filters: [Option<String>; 4]) -> aerostat::Result<ProfileSet> {
+/// A set of profiles and its filters (`from`, `to`, `hours`, `months` as the CLI's text),
+/// then the station list's path.
+fn profile_set(path: PathBuf, filters: [Option<String>; 5]) -> aerostat::Result<ProfileSet> {
     let f = Filters::parse(
         filters[0].as_deref(),
         filters[1].as_deref(),
@@ -652,7 +653,7 @@ fn profile_set(path: PathBuf, filters: [Option<String>; 4]) -> aerostat::Result<
         filters[3].as_deref(),
         ["from_date", "to_date", "hours", "months"],
     )?;
-    ProfileSet::open(&path, f)
+    ProfileSet::open(&path, f)?.with_stations(filters[4].as_deref().map(std::path::Path::new))
 }
 
 /// A design's climate over a set of profiles (`aerostat climate --json`): `design`,
@@ -665,7 +666,7 @@ fn climate_doc<'py>(
     diameter_m: f64,
     tether_length_m: f64,
     profiles: PathBuf,
-    filters: [Option<String>; 4],
+    filters: [Option<String>; 5],
     limits: [Option<f64>; 12],
     allow_grounded: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
@@ -693,7 +694,7 @@ fn availability_doc<'py>(
     py: Python<'py>,
     design: &Bound<'py, PyDict>,
     profiles: PathBuf,
-    filters: [Option<String>; 4],
+    filters: [Option<String>; 5],
     availability: f64,
     limits: [Option<f64>; 12],
     allow_grounded: bool,

@@ -58,3 +58,21 @@ def test_bad_keywords_name_the_field():
         aerostat.climate(6.0, 1500.0, profiles=IGRA, months="13")
     with pytest.raises(ValueError, match="d_m"):
         aerostat.climate(0.01, 1500.0, profiles=IGRA)
+
+
+RAW = str(ROOT / "tests/fixtures/igra2/ZZM00099998-data.txt")
+STATIONS = str(ROOT / "tests/fixtures/igra2/igra2-station-list.txt")
+
+
+def test_a_station_list_gives_the_ground_of_every_sounding(cli_json):
+    # without it, the soundings whose surface has no height are skipped with how to give it
+    bare = aerostat.climate(5.0, 1000.0, profiles=RAW)
+    assert bare.rows["status"].tolist() == ["skipped", "free", "free", "skipped"]
+    assert "stations" in bare.rows["reason"].tolist()[0]
+    listed = aerostat.climate(5.0, 1000.0, profiles=RAW, stations=STATIONS)
+    cli = cli_json("climate", "--profiles", RAW, "--stations", STATIONS, "--d-m", "5", "--l-m", "1000")
+    assert listed.to_dict() == cli
+    assert set(listed.rows["ground_altitude_m"].tolist()) == {200.0}
+    # a ground of 0 is a ground given, in the availability design too
+    d = aerostat.availability_design(0.5, profiles=RAW, ground_altitude_m=0.0)
+    assert d["skipped_profiles"] == []

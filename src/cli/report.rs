@@ -57,8 +57,17 @@ fn wind_source(out: &mut Formatter<'_>, wind: Option<&WindRecord>) -> fmt::Resul
             src.levels_skipped
         ));
     }
+    if src.heights_from_pressure > 0 {
+        line.push_str(&format!(
+            ", {} heights from pressure",
+            src.heights_from_pressure
+        ));
+    }
     if let Some(e) = src.station_elevation_m {
-        line.push_str(&format!(", station at {e} m above sea level"));
+        line.push_str(&format!(", ground at {e} m above sea level"));
+    }
+    if let Some(o) = src.surface_offset_m {
+        line.push_str(&format!(" (the sounding's own surface {o:+} m from it)"));
     }
     if let Some(c) = src.cut_above_m {
         line.push_str(&format!(

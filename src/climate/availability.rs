@@ -55,8 +55,6 @@ pub struct Target {
     pub requirements: Requirements,
     /// The availability to reach, within (0, 1].
     pub availability: f64,
-    /// Whether a sounding's station elevation becomes the ground altitude.
-    pub ground_from_profiles: bool,
     /// The diameters searched [m]: from, to, step.
     pub diameters_m: (f64, f64, f64),
 }
@@ -202,7 +200,7 @@ impl Site<'_> {
             .profiles
             .par_iter()
             .map(crate::cancel::carry(|p: &&Profile| {
-                match profile_config(&base, p, self.target.ground_from_profiles) {
+                match profile_config(&base, p) {
                     Ok(c) => feasible_lengths(&c, &self.target.requirements, self.grounded_to_m),
                     Err(_) => Vec::new(),
                 }
@@ -254,7 +252,7 @@ pub fn design(target: &Target, profiles: &[Profile]) -> Result<AvailabilityDesig
     crate::error::within_open("availability", target.availability, 0.0, 1.0 + 1e-15)?;
     let usable: Vec<&Profile> = profiles
         .iter()
-        .filter(|p| profile_config(&target.config, p, target.ground_from_profiles).is_ok())
+        .filter(|p| profile_config(&target.config, p).is_ok())
         .collect();
     if usable.iter().map(|p| p.weight).sum::<f64>() <= 0.0 {
         return Err(Error::InvalidParameter {
@@ -340,7 +338,6 @@ pub fn design(target: &Target, profiles: &[Profile]) -> Result<AvailabilityDesig
         config: target.config.with_diameter_m(d),
         tether_length_m: l.max(f64::MIN_POSITIVE),
         requirements: target.requirements.clone(),
-        ground_from_profiles: target.ground_from_profiles,
     };
     let rows: Vec<ClimateRow> = profiles
         .par_iter()

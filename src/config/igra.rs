@@ -15,16 +15,119 @@
 //! | NUMLEV | 33–36 | | DPDP [0.1 °C] | 35–39 |
 //! | LAT, LON [1e-4 deg] | 56–62, 64–71 | | WDIR [deg], WSPD [0.1 m/s] | 41–45, 47–51 |
 //!
-//! −9999 is missing, −8888 removed by quality control; either makes the value missing. Heights
-//! are geopotential metres above sea level, speeds tenths of m/s, directions where the wind
-//! blows from. The surface level (LVLTYP2 = 1) is the ground when it has a height (the station
-//! elevation, recorded and made the site's ground altitude unless the user set one); else the
-//! first level with a wind is, as for the other soundings ([`super::sounding`]).
+//! −9999 is missing, −8888 removed by quality control; either makes the value missing; a flag
+//! letter after a pressure or height (columns 16 and 22: `97200B  357B`) is not part of it.
+//! Heights are geopotential metres above sea level, speeds tenths of m/s, directions where the
+//! wind blows from; the dew point is TEMP − DPDP, else from RH. Most wind levels (LVLTYP1 = 2)
+//! have a pressure and no height: theirs is computed ([`super::hypsometry`]).
+//!
+//! The ground ([`Ground`]): the altitude given, else the station's elevation in NOAA's station
+//! list (`igra2-station-list.txt`, [`Stations`]), else the surface record's height; a sounding
+//! with none of them is reported, not measured from another level ([`super::sounding`]).
+//!
+//! The station list's columns (NOAA's `igra2-list-format.txt`, 1-based, inclusive): ID 1–11,
+//! LATITUDE 13–20, LONGITUDE 22–30, ELEVATION 32–37 [m; −998.8 missing, −999.9 a floating
+//! station], STATE 39–40, NAME 42–71, FSTYEAR 73–76, LSTYEAR 78–81, NOBS 83–88.
 
+use std::collections::HashMap;
 use std::io::BufRead;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use super::sounding::{levels_above_ground, Level, Raw, Sounding, WindFormat};
 use crate::error::{Error, Result};
+
+/// Station elevations by IGRA 2 id, from NOAA's station list.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stations {
+    /// The list's file.
+    pub path: PathBuf,
+    elevations: HashMap<String, f64>,
+}
+
+impl Stations {
+    /// Read NOAA's station list at `path` (the module's columns); stations without an
+    /// elevation are left out.
+    ///
+    /// # Errors
+    /// [`Error::Config`] naming the file when it cannot be read, a line that is not a station
+    /// record (its number), or a list with no station.
+    pub fn read(path: &Path) -> Result<Self> {
+        let bytes = crate::input::text::read_whole(path, crate::input::text::MAX_WHOLE_FILE_BYTES)
+            .map_err(|e| {
+                Error::config_from(
+                    format!("--stations {}: cannot read ({e})", path.display()),
+                    e,
+                )
+            })?;
+        Self::parse(&String::from_utf8_lossy(&bytes), path)
+    }
+
+    /// The list in `text` (named `path` in messages).
+    ///
+    /// # Errors
+    /// As [`Stations::read`].
+    pub fn parse(text: &str, path: &Path) -> Result<Self> {
+        let mut elevations = HashMap::new();
+        for (k, line) in text.lines().enumerate() {
+            if line.trim().is_empty() {
+                continue;
+            }
+            let id = line.get(0..11).map(str::trim).unwrap_or("");
+            let cell = |a: usize, b: usize| {
+                line.get(a - 1..b.min(line.len()))
+                    .and_then(|t| t.trim().parse::<f64>().ok())
+            };
+            let (Some(_), Some(_)) = (cell(13, 20), cell(22, 30)) else {
+                return Err(Error::config(format!(
+                    "--stations {} line {}: not a station record (ID in columns 1–11, \
+                     LATITUDE 13–20, LONGITUDE 22–30, ELEVATION 32–37)",
+                    path.display(),
+                    k + 1
+                )));
+            };
+            if id.is_empty() {
+                continue;
+            }
+            if let Some(e) = cell(32, 37).filter(|&e| e > -998.0) {
+                elevations.insert(id.to_owned(), e);
+            }
+        }
+        if elevations.is_empty() {
+            return Err(Error::config(format!(
+                "--stations {}: no station with an elevation",
+                path.display()
+            )));
+        }
+        Ok(Self {
+            path: path.to_path_buf(),
+            elevations,
+        })
+    }
+
+    /// The elevation of station `id` [m above sea level], if listed.
+    pub fn elevation_m(&self, id: &str) -> Option<f64> {
+        self.elevations.get(id).copied()
+    }
+}
+
+/// Where an IGRA 2 sounding's ground comes from: the altitude given (for every sounding),
+/// else the station list's elevation of its station, else its surface record.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Ground {
+    /// The ground given [m above sea level].
+    pub given_m: Option<f64>,
+    /// NOAA's station list.
+    pub stations: Option<Arc<Stations>>,
+}
+
+impl Ground {
+    /// The ground of a sounding of `station`, when given or listed.
+    pub fn of(&self, station: &str) -> Option<f64> {
+        self.given_m
+            .or_else(|| self.stations.as_ref()?.elevation_m(station))
+    }
+}
 
 /// The date and hour of one sounding (UTC).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -166,15 +269,17 @@ pub struct IgraReader<R: BufRead> {
     lines: std::iter::Enumerate<std::io::Lines<R>>,
     pending: Option<(usize, String)>,
     name: String,
+    ground: Ground,
 }
 
 impl<R: BufRead> IgraReader<R> {
-    /// The reader of `reader`, the file `name`.
-    pub fn new(reader: R, name: &str) -> Self {
+    /// The reader of `reader`, the file `name`, its soundings' heights above `ground`.
+    pub fn new(reader: R, name: &str, ground: Ground) -> Self {
         Self {
             lines: reader.lines().enumerate(),
             pending: None,
             name: name.to_owned(),
+            ground,
         }
     }
 
@@ -229,7 +334,7 @@ impl<R: BufRead> IgraReader<R> {
                 station: Some(header.station.clone()),
                 time: Some(header.stamp.to_string()),
                 station_elevation_m: None,
-                surface_msl_m: None,
+                marks_surface: true,
             };
             let mut found = 0;
             let mut text = String::new();
@@ -249,14 +354,22 @@ impl<R: BufRead> IgraReader<R> {
                 }
                 text.push_str(&data);
                 text.push('\n');
-                let height = measured(&data, 17, 21);
-                if int(&data, 2, 2) == Some(1) && raw.surface_msl_m.is_none() {
-                    raw.surface_msl_m = height;
-                }
+                let surface = int(&data, 2, 2) == Some(1) && !raw.levels.iter().any(|l| l.surface);
+                let temperature_c = measured(&data, 23, 27).map(|t| t / 10.0);
+                let dew_point_c = match (temperature_c, measured(&data, 35, 39)) {
+                    (Some(t), Some(dpdp)) => Some(t - dpdp / 10.0),
+                    (Some(t), None) => measured(&data, 29, 33)
+                        .and_then(|rh| super::hypsometry::dew_point_c(t, rh / 10.0)),
+                    _ => None,
+                };
                 raw.levels.push(Level {
-                    height_msl_m: height,
+                    pressure_pa: measured(&data, 10, 15).filter(|&p| p > 0.0),
+                    height_msl_m: measured(&data, 17, 21),
+                    temperature_c,
+                    dew_point_c,
                     speed_m_per_s: measured(&data, 47, 51).map(|v| v / 10.0),
                     direction_deg: measured(&data, 41, 45),
+                    surface,
                 });
             }
             if !wanted {
@@ -269,14 +382,14 @@ impl<R: BufRead> IgraReader<R> {
                 ))
             } else {
                 let checksum = super::sounding::fnv1a64(line.bytes().chain(text.bytes()));
-                raw.station_elevation_m = raw.surface_msl_m;
-                levels_above_ground(raw, &|why| Error::config(why))
+                let ground = self.ground.of(&header.station);
+                levels_above_ground(raw, ground, &|why| Error::config(why))
                     .map(|mut s| {
                         s.source.format = WindFormat::Igra;
                         s.source.checksum_fnv1a64 = format!("{checksum:016x}");
                         s
                     })
-                    .map_err(|e| e.to_string())
+                    .map_err(|e| e.reason())
             };
             return Some(Ok(IgraSounding {
                 header: Some(header),
@@ -378,7 +491,7 @@ pub(crate) mod tests {
             record((2, 1), 97_100, 357, 0, 0),
         ]
         .join("\n");
-        let mut r = IgraReader::new(text.as_bytes(), "t.txt");
+        let mut r = IgraReader::new(text.as_bytes(), "t.txt", Ground::default());
         let first = r.next_kept(&|_| true).unwrap().unwrap();
         let h = first.header.unwrap();
         assert_eq!(h.id(), "USM00072357:2018122212");
@@ -409,7 +522,7 @@ pub(crate) mod tests {
             record((1, 0), 85_000, 1500, 90, 20),
         ]
         .join("\n");
-        let mut r = IgraReader::new(text.as_bytes(), "t.txt");
+        let mut r = IgraReader::new(text.as_bytes(), "t.txt", Ground::default());
         let a = r.next_kept(&|_| true).unwrap().unwrap();
         // "garbage" counts as a data record (with no values); the next header cuts the third
         assert_eq!(
@@ -432,7 +545,7 @@ pub(crate) mod tests {
             record((1, 0), 85_000, 1500, 90, 20),
         ]
         .join("\n");
-        let mut r = IgraReader::new(text.as_bytes(), "t.txt");
+        let mut r = IgraReader::new(text.as_bytes(), "t.txt", Ground::default());
         let a = r.next_kept(&|_| true).unwrap().unwrap();
         assert_eq!(
             a.profile.unwrap_err(),
@@ -452,7 +565,7 @@ pub(crate) mod tests {
             record((1, 0), 85_000, 1500, 90, 20),
         ]
         .join("\n");
-        let mut r = IgraReader::new(text.as_bytes(), "t.txt");
+        let mut r = IgraReader::new(text.as_bytes(), "t.txt", Ground::default());
         let july = r.next_kept(&|h| h.stamp.month == 7).unwrap().unwrap();
         assert_eq!(july.header.unwrap().stamp.hour, Some(12));
         assert!(r.next_kept(&|h| h.stamp.month == 7).is_none());

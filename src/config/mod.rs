@@ -17,6 +17,7 @@ use crate::error::{non_negative, within, within_open, Error, Result};
 use crate::units;
 
 mod body;
+pub mod hypsometry;
 pub mod igra;
 mod model;
 mod overrides;
@@ -181,6 +182,17 @@ impl Config {
     /// # Errors
     /// [`Error::Config`] naming the file when it cannot be read or parsed.
     pub fn from_toml_file(path: &Path) -> Result<Self> {
+        Ok(Self::load_toml_file(path, None)?.0)
+    }
+
+    /// Read and parse a TOML file; with it the ground altitude the file sets (`[site]
+    /// ground_altitude_m`, None when it does not). A sounding the file names
+    /// (`[wind] profile_file`) has its heights measured from `ground_m` when given (a flag's),
+    /// else from the file's ground, else from its own surface, which becomes the ground.
+    ///
+    /// # Errors
+    /// [`Error::Config`] naming the file when it cannot be read or parsed.
+    pub fn load_toml_file(path: &Path, ground_m: Option<f64>) -> Result<(Self, Option<f64>)> {
         let bytes = crate::input::text::read_whole(path, crate::input::text::MAX_WHOLE_FILE_BYTES)
             .map_err(|e| Error::config_from(format!("cannot read {}: {e}", path.display()), e))?;
         let text = String::from_utf8(bytes).map_err(|e| {
@@ -188,6 +200,15 @@ impl Config {
         })?;
         let mut config: Config = toml::from_str(&text)
             .map_err(|e| Error::config_from(format!("{}: {e}", path.display()), e))?;
+        let file_ground = toml::from_str::<toml::Table>(&text)
+            .ok()
+            .and_then(|t| t.get("site")?.get("ground_altitude_m")?.as_float())
+            .or_else(|| {
+                toml::from_str::<toml::Table>(&text)
+                    .ok()
+                    .and_then(|t| t.get("site")?.get("ground_altitude_m")?.as_integer())
+                    .map(|i| i as f64)
+            });
         // a profile as `aerostat config` writes it: its levels, the file they came from and
         // the record of how it was read ([wind.source]) — the levels are used
         let recorded = config.wind.source.is_some() && !config.wind.heights_m.is_empty();
@@ -200,14 +221,11 @@ impl Config {
             }
             // relative to the config file
             let resolved = path.parent().map_or(file.clone(), |dir| dir.join(&file));
-            let elevation = config.wind.load_profile_file(&resolved)?;
+            let elevation = config
+                .wind
+                .load_profile_file(&resolved, ground_m.or(file_ground))?;
             config.wind.profile_file = Some(file);
-            // a sounding's station elevation is the ground, unless the file sets one
-            let ground_given = toml::from_str::<toml::Table>(&text)
-                .ok()
-                .and_then(|t| t.get("site")?.get("ground_altitude_m").cloned())
-                .is_some();
-            if let (Some(e), false) = (elevation, ground_given) {
+            if let Some(e) = elevation {
                 config.site.ground_altitude_m = e;
             }
         }
@@ -225,7 +243,7 @@ impl Config {
             config.body.shape = crate::body::Shape::Table;
             config.body.load_coefficients_file(&resolved, &file)?;
         }
-        Ok(config)
+        Ok((config, file_ground))
     }
 
     /// Check every parameter's range (not yet whether the balloon flies: that is physics).

@@ -170,16 +170,33 @@ impl Overrides {
         }))
     }
 
+    /// The ground altitude given [m above sea level]: the flag's, else the config file's
+    /// `[site] ground_altitude_m` when the file sets it (a value equal to the default is
+    /// given all the same); None when neither does.
+    ///
+    /// # Errors
+    /// [`crate::Error::Config`] for a config file that cannot be read.
+    pub fn given_ground_m(&self) -> Result<Option<f64>> {
+        if self.ground_altitude_m.is_some() {
+            return Ok(self.ground_altitude_m);
+        }
+        match &self.config_file {
+            Some(path) => Ok(Config::load_toml_file(path, None)?.1),
+            None => Ok(None),
+        }
+    }
+
     /// The configuration: defaults, then the file, then the values; validated.
     ///
     /// # Errors
     /// [`crate::Error::Config`] for a file or wind profile that cannot be read,
     /// [`crate::Error::InvalidParameter`] for a value out of its range ([`Config::validate`]).
     pub fn resolve(&self) -> Result<Config> {
-        let mut c = match &self.config_file {
-            Some(path) => Config::from_toml_file(path)?,
-            None => Config::default(),
+        let (mut c, file_ground) = match &self.config_file {
+            Some(path) => Config::load_toml_file(path, self.ground_altitude_m)?,
+            None => (Config::default(), None),
         };
+        let given_ground = self.ground_altitude_m.or(file_ground);
         if let Some(m) = self.model {
             c.model.profile = m;
         }
@@ -207,12 +224,10 @@ impl Overrides {
             c.wind.profile_format = self.wind_format;
         }
         if let Some(path) = &self.wind_profile {
-            // a sounding's station elevation is the ground, unless one was set (here, or a
-            // ground altitude other than 0 in the config)
-            if let Some(e) = c.wind.load_profile_file(path)? {
-                if c.site.ground_altitude_m == 0.0 {
-                    c.site.ground_altitude_m = e;
-                }
+            // a sounding's heights are above the ground given (here or in the config file),
+            // else above its own surface, which becomes the ground
+            if let Some(e) = c.wind.load_profile_file(path, given_ground)? {
+                c.site.ground_altitude_m = e;
             }
         }
         if let Some(path) = &self.body {

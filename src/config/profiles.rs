@@ -218,6 +218,9 @@ pub struct Profile {
 }
 
 /// What a set yields: a profile, or one that cannot be used and why.
+// items are yielded one at a time and never held in bulk (a set holds `Profile`s): boxing
+// the large variant would only add an allocation per profile
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum Item {
     /// A usable profile.
@@ -242,6 +245,10 @@ pub struct ProfileSet {
     pub format: SetFormat,
     /// The filters.
     pub filters: Filters,
+    /// The soundings' ground: the altitude given (a request sets it from its design), and
+    /// NOAA's station list ([`igra::Ground`]).
+    #[serde(skip)]
+    pub ground: igra::Ground,
 }
 
 impl ProfileSet {
@@ -276,7 +283,21 @@ impl ProfileSet {
             path: path.to_path_buf(),
             format,
             filters,
+            ground: igra::Ground::default(),
         })
+    }
+
+    /// The set with NOAA's station list read from `path` (the elevations of IGRA 2
+    /// stations, for soundings whose surface has no height).
+    ///
+    /// # Errors
+    /// [`igra::Stations::read`]'s.
+    pub fn with_stations(mut self, path: Option<&Path>) -> Result<Self> {
+        self.ground.stations = match path {
+            Some(p) => Some(std::sync::Arc::new(igra::Stations::read(p)?)),
+            None => None,
+        };
+        Ok(self)
     }
 
     /// The profiles, one at a time, in the order of the source (filtered).
@@ -287,11 +308,12 @@ impl ProfileSet {
     /// [`Item::Skipped`], not an error).
     pub fn items(&self) -> Result<Box<dyn Iterator<Item = Result<Item>> + Send + '_>> {
         Ok(match self.format {
-            SetFormat::Folder => Box::new(folder(&self.path, &self.filters)?),
+            SetFormat::Folder => Box::new(folder(&self.path, &self.filters, &self.ground)?),
             SetFormat::Igra => Box::new(igra_items(
                 open_text(&self.path)?,
                 self.path.display().to_string(),
                 &self.filters,
+                &self.ground,
             )),
             SetFormat::TableCsv => Box::new(table_csv(&self.path, &self.filters)?),
             SetFormat::TableParquet => Box::new(table_parquet(&self.path, &self.filters)?),
@@ -364,8 +386,9 @@ fn igra_items<'a, R: BufRead + Send + 'a>(
     reader: R,
     name: String,
     filters: &'a Filters,
+    ground: &igra::Ground,
 ) -> impl Iterator<Item = Result<Item>> + Send + 'a {
-    let mut r = IgraReader::new(reader, &name);
+    let mut r = IgraReader::new(reader, &name, ground.clone());
     let mut line = 0usize;
     // a sounding without an hour (99) that the other filters keep is reported under --hours
     let hourless = |h: &igra::Header| {
@@ -403,6 +426,7 @@ fn igra_items<'a, R: BufRead + Send + 'a>(
 fn folder<'a>(
     path: &Path,
     filters: &'a Filters,
+    ground: &'a igra::Ground,
 ) -> Result<impl Iterator<Item = Result<Item>> + Send + 'a> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(path)
         .map_err(|e| {
@@ -446,8 +470,8 @@ fn folder<'a>(
         // an IGRA 2 station file (often hundreds of MB) is streamed, a sounding read whole
         if head(&file).is_ok_and(|h| igra::looks_like(&h)) {
             match open_text(&file) {
-                Ok(lines) => inner = Some(Box::new(igra_items(lines, id, filters))),
-                Err(e) => return Some(Ok(cannot(e.to_string()))),
+                Ok(lines) => inner = Some(Box::new(igra_items(lines, id, filters, ground))),
+                Err(e) => return Some(Ok(cannot(e.reason()))),
             }
             continue;
         }
@@ -456,7 +480,7 @@ fn folder<'a>(
                 Ok(b) => String::from_utf8_lossy(&b).into_owned(),
                 Err(e) => return Some(Ok(cannot(format!("cannot read ({e})")))),
             };
-        match sounding::parse(&text, None, &file.display().to_string()) {
+        match sounding::parse(&text, None, &file.display().to_string(), ground.given_m) {
             Ok(s) => {
                 let stamp = s.source.time.as_deref().and_then(parse_stamp);
                 let time = stamp
@@ -480,7 +504,7 @@ fn folder<'a>(
                 return Some(Ok(Item::Skipped {
                     id,
                     time: None,
-                    reason: e.to_string(),
+                    reason: e.reason(),
                 }))
             }
         }
@@ -680,6 +704,8 @@ fn profile_of_rows(rows: &[TableRow], id: String, time: Option<String>) -> Item 
         station: None,
         time: time.clone(),
         station_elevation_m: None,
+        surface_offset_m: None,
+        heights_from_pressure: 0,
         levels_used: s.heights_m.len(),
         levels_skipped: skipped,
         cut_above_m: None,

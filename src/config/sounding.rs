@@ -1,16 +1,24 @@
-//! Measured wind profiles as they come: a CSV table, a University of Wyoming TEXT:LIST sounding
-//! (with or without the HTML page around it) or an SPC/SHARPpy `%RAW%` sounding, read into
-//! heights above ground, speeds and directions, with a record of where they came from.
+//! Measured wind profiles as they come: a CSV table, a University of Wyoming sounding (the
+//! TEXT:LIST table, with or without the HTML page around it, or the site's TEXT:CSV answer) or
+//! an SPC/SHARPpy `%RAW%` sounding, read into heights above ground, speeds and directions, with
+//! a record of where they came from.
 //!
 //! Conventions (README, "Measured winds"):
-//! - Wyoming and SPC heights (HGHT) are geopotential metres above sea level; a height above
-//!   ground is HGHT minus the surface level's HGHT, the surface level being the first with a
-//!   wind. The station elevation (Wyoming's "Station elevation", else the surface HGHT) is
-//!   recorded and becomes the site's ground altitude unless the user set one.
-//! - Speeds are knots (SKNT, WSPD): 1 kt = 1852/3600 m/s exactly. Directions (DRCT, WDIR) are
-//!   where the wind blows *from*, degrees clockwise from north.
-//! - A level with a missing height, speed or direction (blank, or −9999 and below) is skipped,
-//!   as are mandatory levels below the ground (no wind before the surface level); a level not
+//! - Sounding heights (HGHT, GPH) are geopotential metres above sea level. A level with a
+//!   pressure and a wind but no height gets one from the hypsometric equation
+//!   ([`super::hypsometry`]); the record counts them.
+//! - The ground: the altitude the user gave (`--ground-altitude-m`, `site.ground_altitude_m`),
+//!   else the surface level's height — IGRA 2's surface record (LVLTYP2 = 1), else the first
+//!   level with a wind. A height above ground is the height minus the ground; the surface
+//!   record's wind is at 0 m. An IGRA 2 sounding with neither a ground given nor a surface
+//!   height is refused (with how to give the elevation), never measured from another level.
+//!   The ground used is recorded (`station_elevation_m`) and becomes the site's ground
+//!   altitude.
+//! - Speeds are knots (SKNT, WSPD) or m/s (Wyoming's SPED, by its units line; TEXT:CSV):
+//!   1 kt = 1852/3600 m/s exactly. Directions (DRCT, WDIR) are where the wind blows *from*,
+//!   degrees clockwise from north.
+//! - A level with a missing height (and no pressure to compute one), speed or direction
+//!   (blank, or −9999 and below) is skipped, as are levels below the ground; a level not
 //!   above the one before (a duplicate height) is skipped, keeping the first; levels above
 //!   11 km above sea level, where the model's atmosphere ends, are cut off and the record says
 //!   so.
@@ -32,8 +40,12 @@ pub const SOUNDING_TOP_M: f64 = 11_000.0;
 pub enum WindFormat {
     /// `height_m,speed_m_per_s[,direction_deg]`, heights above ground.
     Csv,
-    /// University of Wyoming TEXT:LIST (PRES HGHT TEMP DWPT RELH MIXR DRCT SKNT …).
+    /// University of Wyoming TEXT:LIST (PRES HGHT TEMP DWPT RELH MIXR DRCT SKNT|SPED …).
     Wyoming,
+    /// University of Wyoming TEXT:CSV (`pressure_hPa`, `geopotential height_m`, …,
+    /// `wind direction_degree`, `wind speed_m/s`).
+    #[serde(rename = "wyoming-csv")]
+    WyomingCsv,
     /// SPC / SHARPpy `%TITLE%` … `%RAW%` LEVEL, HGHT, TEMP, DWPT, WDIR, WSPD … `%END%`.
     Spc,
     /// NOAA IGRA 2 station file ([`super::igra`]); as one profile, a file of one sounding.
@@ -42,10 +54,12 @@ pub enum WindFormat {
 
 impl WindFormat {
     /// Every format, by name, for messages and the command line.
-    pub const NAMES: [&'static str; 4] = ["csv", "wyoming", "spc", "igra"];
+    pub const NAMES: [&'static str; 5] = ["csv", "wyoming", "wyoming-csv", "spc", "igra"];
 
-    /// The format a file's text is in: SPC if it has a `%RAW%` line, Wyoming if it has the
-    /// TEXT:LIST header (a line naming PRES, HGHT and SKNT), CSV otherwise.
+    /// The format a file's text is in: IGRA 2 if its first line is a header record, SPC if it
+    /// has a `%RAW%` line, Wyoming if it has the TEXT:LIST header (a line naming PRES, HGHT,
+    /// DRCT and SKNT or SPED), Wyoming's CSV if its first line names `geopotential height_m`
+    /// and `wind speed_m/s`, CSV otherwise.
     pub fn detect(text: &str) -> WindFormat {
         if super::igra::looks_like(text) {
             WindFormat::Igra
@@ -53,9 +67,16 @@ impl WindFormat {
             WindFormat::Spc
         } else if text.lines().any(is_wyoming_header) {
             WindFormat::Wyoming
+        } else if text.lines().next().is_some_and(is_wyoming_csv_header) {
+            WindFormat::WyomingCsv
         } else {
             WindFormat::Csv
         }
+    }
+
+    /// The formats as the hint of a message lists them (`csv|wyoming|…`).
+    pub fn hint() -> String {
+        Self::NAMES.join("|")
     }
 }
 
@@ -64,6 +85,7 @@ impl std::fmt::Display for WindFormat {
         f.write_str(match self {
             WindFormat::Csv => "csv",
             WindFormat::Wyoming => "wyoming",
+            WindFormat::WyomingCsv => "wyoming-csv",
             WindFormat::Spc => "spc",
             WindFormat::Igra => "igra",
         })
@@ -77,6 +99,7 @@ impl std::str::FromStr for WindFormat {
         match s {
             "csv" => Ok(WindFormat::Csv),
             "wyoming" => Ok(WindFormat::Wyoming),
+            "wyoming-csv" => Ok(WindFormat::WyomingCsv),
             "spc" => Ok(WindFormat::Spc),
             "igra" => Ok(WindFormat::Igra),
             _ => Err(Error::config(format!(
@@ -101,9 +124,17 @@ pub struct ProfileSource {
     /// The observation time as the file writes it, if it says.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub time: Option<String>,
-    /// The station elevation [m above sea level] (soundings only).
+    /// The ground the heights are measured from [m above sea level] (soundings only): the
+    /// altitude given, else the sounding's surface level.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub station_elevation_m: Option<f64>,
+    /// The sounding's own surface height minus the ground used [m], when a ground was given
+    /// and the two differ by more than [`SURFACE_TOLERANCE_M`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub surface_offset_m: Option<f64>,
+    /// Levels used whose height was computed from pressure ([`super::hypsometry`]).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub heights_from_pressure: usize,
     /// Levels read into the profile.
     pub levels_used: usize,
     /// Levels skipped: missing values, below the ground, duplicate heights (levels cut off
@@ -114,6 +145,15 @@ pub struct ProfileSource {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cut_above_m: Option<f64>,
 }
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
+}
+
+/// How far a sounding's own surface height may be from the ground given before the record
+/// says so [m]: the station lists round elevations to the metre, and a surface GPH differs
+/// from a geometric elevation by under 0.1 % of it.
+pub const SURFACE_TOLERANCE_M: f64 = 10.0;
 
 /// A profile read from a file.
 #[derive(Debug, Clone, PartialEq)]
@@ -147,11 +187,12 @@ pub(crate) fn fnv1a64(bytes: impl IntoIterator<Item = u8>) -> u64 {
     hash
 }
 
-/// Read the profile in `path`, in `format` or the one detected from its content.
+/// Read the profile in `path`, in `format` or the one detected from its content, a sounding's
+/// heights measured from `ground_m` [m above sea level] when given (the module's conventions).
 ///
 /// # Errors
 /// [`Error::Config`] naming the file for one that cannot be read, and as [`parse`].
-pub fn read(path: &Path, format: Option<WindFormat>) -> Result<Sounding> {
+pub fn read(path: &Path, format: Option<WindFormat>, ground_m: Option<f64>) -> Result<Sounding> {
     let bytes = crate::input::text::read_whole(path, crate::input::text::MAX_WHOLE_FILE_BYTES)
         .map_err(|e| {
             Error::config_from(
@@ -160,23 +201,32 @@ pub fn read(path: &Path, format: Option<WindFormat>) -> Result<Sounding> {
             )
         })?;
     let text = String::from_utf8_lossy(&bytes);
-    parse(&text, format, &path.display().to_string())
+    parse(&text, format, &path.display().to_string(), ground_m)
 }
 
-/// Parse a profile from `text` (named `name` in messages), in `format` or the detected one.
+/// Parse a profile from `text` (named `name` in messages), in `format` or the detected one,
+/// a sounding's heights measured from `ground_m` when given.
 ///
 /// # Errors
 /// [`Error::Config`] naming the file and the row for a CSV that lacks a column or has a cell
-/// that is not a number, and for a sounding with no table or fewer than two usable levels.
-pub fn parse(text: &str, format: Option<WindFormat>, name: &str) -> Result<Sounding> {
+/// that is not a number, and for a sounding with no table, a speed in a unit other than knots
+/// or m/s, no ground (an IGRA 2 surface without a height and none given) or fewer than two
+/// usable levels.
+pub fn parse(
+    text: &str,
+    format: Option<WindFormat>,
+    name: &str,
+    ground_m: Option<f64>,
+) -> Result<Sounding> {
     let format = format.unwrap_or_else(|| WindFormat::detect(text));
     let bad = |why: String| Error::config(format!("wind profile {name}: {why}"));
     let checksum = format!("{:016x}", fnv1a64(text.bytes()));
     let mut sounding = match format {
         WindFormat::Csv => parse_csv(text, &bad)?,
-        WindFormat::Wyoming => levels_above_ground(wyoming(text, &bad)?, &bad)?,
-        WindFormat::Spc => levels_above_ground(spc(text, &bad)?, &bad)?,
-        WindFormat::Igra => return one_igra_sounding(text, &bad),
+        WindFormat::Wyoming => levels_above_ground(wyoming(text, &bad)?, ground_m, &bad)?,
+        WindFormat::WyomingCsv => levels_above_ground(wyoming_csv(text, &bad)?, ground_m, &bad)?,
+        WindFormat::Spc => levels_above_ground(spc(text, &bad)?, ground_m, &bad)?,
+        WindFormat::Igra => return one_igra_sounding(text, ground_m, &bad),
     };
     sounding.source.format = format;
     sounding.source.checksum_fnv1a64 = checksum;
@@ -184,8 +234,16 @@ pub fn parse(text: &str, format: Option<WindFormat>, name: &str) -> Result<Sound
 }
 
 /// The one sounding of an IGRA 2 file given as a single profile.
-fn one_igra_sounding(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Sounding> {
-    let mut reader = super::igra::IgraReader::new(text.as_bytes(), "");
+fn one_igra_sounding(
+    text: &str,
+    ground_m: Option<f64>,
+    bad: &dyn Fn(String) -> Error,
+) -> Result<Sounding> {
+    let ground = super::igra::Ground {
+        given_m: ground_m,
+        stations: None,
+    };
+    let mut reader = super::igra::IgraReader::new(text.as_bytes(), "", ground);
     let first = reader
         .next_kept(&|_| true)
         .ok_or_else(|| bad("no IGRA 2 sounding".into()))??;
@@ -213,6 +271,8 @@ impl Sounding {
                 station: None,
                 time: None,
                 station_elevation_m: None,
+                surface_offset_m: None,
+                heights_from_pressure: 0,
                 levels_used: 0,
                 levels_skipped: 0,
                 cut_above_m: None,
@@ -235,7 +295,8 @@ fn parse_csv(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Sounding> {
         column(name).ok_or_else(|| {
             bad(format!(
                 "no column {name} (the columns are height_m,speed_m_per_s and optionally \
-                 direction_deg; or a Wyoming or SPC sounding, --wind-format wyoming|spc)"
+                 direction_deg; or a sounding, --wind-format {})",
+                WindFormat::hint()
             ))
         })
     };
@@ -270,12 +331,19 @@ fn parse_csv(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Sounding> {
     Ok(s)
 }
 
-/// One level of a sounding as the file gives it: height above sea level, speed (converted
-/// to m/s from the file's unit), direction; None where a value is missing.
+/// One level of a sounding as the file gives it, None where a value is missing: height above
+/// sea level [gpm], speed (converted to m/s from the file's unit), direction, and what the
+/// height can be computed from.
+#[derive(Debug, Clone, Default)]
 pub(super) struct Level {
+    pub(super) pressure_pa: Option<f64>,
     pub(super) height_msl_m: Option<f64>,
+    pub(super) temperature_c: Option<f64>,
+    pub(super) dew_point_c: Option<f64>,
     pub(super) speed_m_per_s: Option<f64>,
     pub(super) direction_deg: Option<f64>,
+    /// The file marks this level the surface (IGRA 2's LVLTYP2 = 1).
+    pub(super) surface: bool,
 }
 
 /// A sounding's levels and what the file says of itself.
@@ -283,10 +351,13 @@ pub(super) struct Raw {
     pub(super) levels: Vec<Level>,
     pub(super) station: Option<String>,
     pub(super) time: Option<String>,
+    /// The station elevation the file states (Wyoming's "Station elevation").
     pub(super) station_elevation_m: Option<f64>,
-    /// The surface level's height when the file marks one (IGRA 2's LVLTYP2 = 1), else the
-    /// first level with a wind is the surface.
-    pub(super) surface_msl_m: Option<f64>,
+    /// The format marks its surface level (IGRA 2): without one, and without a ground given,
+    /// the sounding has no ground. Otherwise the ground is the elevation the file states, else
+    /// the first level with a height and a temperature or a wind (the rows before it are
+    /// mandatory levels below the ground, extrapolated: a height and nothing else).
+    pub(super) marks_surface: bool,
 }
 
 /// A number, or None for a blank or missing value (−9999 and below, or not a number).
@@ -297,9 +368,24 @@ fn value(text: &str) -> Option<f64> {
 
 fn is_wyoming_header(line: &str) -> bool {
     let words: Vec<&str> = line.split_whitespace().collect();
-    ["PRES", "HGHT", "SKNT", "DRCT"]
-        .iter()
-        .all(|w| words.contains(w))
+    ["PRES", "HGHT", "DRCT"].iter().all(|w| words.contains(w))
+        && (words.contains(&"SKNT") || words.contains(&"SPED"))
+}
+
+fn is_wyoming_csv_header(line: &str) -> bool {
+    let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+    cells.contains(&"geopotential height_m") && cells.contains(&"wind speed_m/s")
+}
+
+/// Metres per second in one of a sounding's speed units, by the name its units line gives.
+fn speed_unit(name: &str, bad: &dyn Fn(String) -> Error) -> Result<f64> {
+    match name {
+        "knot" | "knots" | "kt" | "kts" => Ok(M_PER_S_PER_KNOT),
+        "m/s" => Ok(1.0),
+        _ => Err(bad(format!(
+            "the speed column's unit is \"{name}\": aerostat reads knots (knot) or m/s"
+        ))),
+    }
 }
 
 fn wyoming(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Raw> {
@@ -307,22 +393,40 @@ fn wyoming(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Raw> {
     let start = lines
         .iter()
         .position(|l| is_wyoming_header(l))
-        .ok_or_else(|| bad("no Wyoming TEXT:LIST header (PRES HGHT … DRCT SKNT)".into()))?;
+        .ok_or_else(|| bad("no Wyoming TEXT:LIST header (PRES HGHT … DRCT SKNT or SPED)".into()))?;
     let header = lines[start];
     // Each column is 7 characters wide and right-aligned: a field ends where its name does.
     let field = |name: &str| {
-        header.find(name).map(|i| {
-            let end = i + name.len();
+        let words: Vec<&str> = header.split_whitespace().collect();
+        words.contains(&name).then(|| {
+            let end = header.find(name).unwrap_or(0) + name.len();
             (end.saturating_sub(7), end)
         })
     };
-    let (Some(hg), Some(dr), Some(sk)) = (field("HGHT"), field("DRCT"), field("SKNT")) else {
-        return Err(bad("the Wyoming header lacks HGHT, DRCT or SKNT".into()));
+    let (Some(pr), Some(hg), Some(dr)) = (field("PRES"), field("HGHT"), field("DRCT")) else {
+        return Err(bad("the Wyoming header lacks PRES, HGHT or DRCT".into()));
+    };
+    let (sp, speed_name) = match (field("SKNT"), field("SPED")) {
+        (Some(f), _) => (f, "SKNT"),
+        (None, Some(f)) => (f, "SPED"),
+        (None, None) => return Err(bad("the Wyoming header lacks SKNT or SPED".into())),
     };
     let cut = |line: &str, (a, b): (usize, usize)| -> Option<f64> {
         line.get(a.min(line.len())..b.min(line.len()))
             .and_then(value)
     };
+    // the units line (hPa m C … knot|m/s) says the speed's unit; a file without one is read
+    // in the column's own unit (SKNT knots, SPED m/s)
+    let units = lines[start + 1..]
+        .iter()
+        .take(3)
+        .find(|l| l.split_whitespace().any(|w| w == "hPa"));
+    let unit_name = units
+        .and_then(|u| u.get(sp.0.min(u.len())..sp.1.min(u.len())))
+        .map(str::trim)
+        .filter(|u| !u.is_empty())
+        .unwrap_or(if speed_name == "SKNT" { "knot" } else { "m/s" });
+    let per_unit = speed_unit(unit_name, bad)?;
     // a page (HTML) closes its table with </PRE>: one without it was cut short, and would
     // read as a shorter sounding than it is
     let html = text.contains("<PRE>") || text.contains("<pre>");
@@ -337,6 +441,7 @@ fn wyoming(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Raw> {
                 .into(),
         ));
     }
+    let (te, dw, rh) = (field("TEMP"), field("DWPT"), field("RELH"));
     let mut levels = Vec::new();
     for line in lines[start + 1..].iter() {
         let t = line.trim();
@@ -354,10 +459,18 @@ fn wyoming(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Raw> {
         if !t.starts_with(|c: char| c.is_ascii_digit() || c == '.' || c == '-') {
             break; // </PRE>, "Station information …"
         }
+        let temperature_c = te.and_then(|f| cut(line, f));
+        let dew_point_c = dw.and_then(|f| cut(line, f)).or_else(|| {
+            super::hypsometry::dew_point_c(temperature_c?, rh.and_then(|f| cut(line, f))?)
+        });
         levels.push(Level {
+            pressure_pa: cut(line, pr).map(|p| p * 100.0),
             height_msl_m: cut(line, hg),
-            speed_m_per_s: cut(line, sk).map(|v| v * M_PER_S_PER_KNOT),
+            temperature_c,
+            dew_point_c,
+            speed_m_per_s: cut(line, sp).map(|v| v * per_unit),
             direction_deg: cut(line, dr),
+            surface: false,
         });
     }
     let info = |key: &str| -> Option<String> {
@@ -376,7 +489,7 @@ fn wyoming(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Raw> {
         station,
         time: info("Observation time"),
         station_elevation_m: info("Station elevation").and_then(|v| value(&v)),
-        surface_msl_m: None,
+        marks_surface: false,
     })
 }
 
@@ -385,6 +498,66 @@ fn title(text: &str) -> Option<String> {
     let a = text.find("<H2>")? + 4;
     let b = a + text[a..].find("</H2>")?;
     Some(text[a..b].trim().to_owned())
+}
+
+/// The site's TEXT:CSV answer: a header row naming each column with its unit, one row per
+/// level from the surface up, heights above sea level; the time from the first row.
+fn wyoming_csv(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Raw> {
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .from_reader(text.as_bytes());
+    let header = reader
+        .headers()
+        .map_err(|e| bad(format!("no header ({e})")))?
+        .clone();
+    let column = |name: &str| header.iter().position(|h| h == name);
+    let need = |name: &str| {
+        column(name).ok_or_else(|| bad(format!("the Wyoming CSV has no column \"{name}\"")))
+    };
+    let (hc, sc, dc) = (
+        need("geopotential height_m")?,
+        need("wind speed_m/s")?,
+        need("wind direction_degree")?,
+    );
+    let (pc, tc, dpc, rc, timec) = (
+        column("pressure_hPa"),
+        column("temperature_C"),
+        column("dew point temperature_C"),
+        column("relative humidity_%"),
+        column("time"),
+    );
+    let mut levels = Vec::new();
+    let mut time = None;
+    for (k, record) in reader.records().enumerate() {
+        let record = record.map_err(|e| bad(format!("row {}: {e}", k + 1)))?;
+        let cell = |c: Option<usize>| c.and_then(|c| record.get(c)).and_then(value);
+        if time.is_none() {
+            time = timec
+                .and_then(|c| record.get(c))
+                .filter(|t| !t.is_empty())
+                .map(str::to_owned);
+        }
+        let temperature_c = cell(tc);
+        let dew_point_c =
+            cell(dpc).or_else(|| super::hypsometry::dew_point_c(temperature_c?, cell(rc)?));
+        levels.push(Level {
+            pressure_pa: cell(pc).map(|p| p * 100.0),
+            height_msl_m: cell(Some(hc)),
+            temperature_c,
+            dew_point_c,
+            speed_m_per_s: cell(Some(sc)),
+            direction_deg: cell(Some(dc)),
+            surface: false,
+        });
+    }
+    Ok(Raw {
+        levels,
+        station: None,
+        time,
+        station_elevation_m: None,
+        marks_surface: false,
+    })
 }
 
 fn spc(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Raw> {
@@ -426,9 +599,13 @@ fn spc(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Raw> {
             )));
         }
         levels.push(Level {
+            pressure_pa: value(cells[0]).map(|p| p * 100.0),
             height_msl_m: value(cells[1]),
+            temperature_c: value(cells[2]),
+            dew_point_c: value(cells[3]),
             direction_deg: value(cells[4]),
             speed_m_per_s: value(cells[5]).map(|v| v * M_PER_S_PER_KNOT),
+            surface: false,
         });
     }
     Ok(Raw {
@@ -436,28 +613,86 @@ fn spc(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Raw> {
         station,
         time,
         station_elevation_m: None,
-        surface_msl_m: None,
+        marks_surface: false,
     })
 }
 
-/// A sounding's levels as a profile above ground (the module's conventions).
-pub(super) fn levels_above_ground(raw: Raw, bad: &dyn Fn(String) -> Error) -> Result<Sounding> {
+/// How to give a sounding its ground, for the messages that need one.
+pub const GROUND_HINT: &str = "give the station elevation: --ground-altitude-m (for a set of \
+     IGRA 2 soundings also --stations igra2-station-list.txt, NOAA's station list)";
+
+/// A sounding's levels as a profile above `ground_m` when given, else above the surface
+/// level (the module's conventions); heights missing where a pressure is given are computed
+/// first ([`super::hypsometry`]).
+pub(super) fn levels_above_ground(
+    mut raw: Raw,
+    ground_m: Option<f64>,
+    bad: &dyn Fn(String) -> Error,
+) -> Result<Sounding> {
     let mut s = Sounding::empty();
-    let mut surface: Option<f64> = raw.surface_msl_m;
+    let surface_at = raw.levels.iter().position(|l| l.surface);
+    let mut ground = ground_m;
+    if raw.marks_surface {
+        let own = surface_at.and_then(|k| raw.levels[k].height_msl_m);
+        match (ground, own, surface_at) {
+            (None, Some(h), _) => ground = Some(h),
+            (None, None, Some(_)) => {
+                return Err(bad(format!(
+                    "the surface record (LVLTYP2 = 1) has no height (GPH −9999): {GROUND_HINT}"
+                )))
+            }
+            (None, None, None) => {
+                return Err(bad(format!(
+                    "no surface record (LVLTYP2 = 1) to measure the heights from: \
+                     {GROUND_HINT}"
+                )))
+            }
+            (Some(g), Some(h), _) if (h - g).abs() > SURFACE_TOLERANCE_M => {
+                s.source.surface_offset_m = Some(h - g);
+            }
+            (Some(g), None, Some(k)) => raw.levels[k].height_msl_m = Some(g),
+            _ => {}
+        }
+    } else if ground.is_none() {
+        ground = raw.station_elevation_m.or_else(|| {
+            raw.levels
+                .iter()
+                .find(|l| {
+                    l.height_msl_m.is_some()
+                        && (l.temperature_c.is_some() || l.speed_m_per_s.is_some())
+                })
+                .and_then(|l| l.height_msl_m)
+        });
+    }
+    // the heights of levels given by pressure alone
+    let mut columns: Vec<super::hypsometry::Column> = raw
+        .levels
+        .iter()
+        .map(|l| super::hypsometry::Column {
+            pressure_pa: l.pressure_pa,
+            height_m: l.height_msl_m,
+            temperature_c: l.temperature_c,
+            dew_point_c: l.dew_point_c,
+            computed: false,
+        })
+        .collect();
+    super::hypsometry::fill_heights(&mut columns);
     let mut skipped = 0;
-    for level in &raw.levels {
+    let mut computed = 0;
+    for (level, column) in raw.levels.iter().zip(&columns) {
         let (Some(h), Some(v), Some(d)) =
-            (level.height_msl_m, level.speed_m_per_s, level.direction_deg)
+            (column.height_m, level.speed_m_per_s, level.direction_deg)
         else {
             skipped += 1;
             continue;
         };
         if h > SOUNDING_TOP_M {
-            s.source.cut_above_m = Some(SOUNDING_TOP_M - surface.unwrap_or(h));
+            s.source.cut_above_m = Some(SOUNDING_TOP_M - ground.unwrap_or(h));
             break;
         }
-        let ground = *surface.get_or_insert(h);
-        let above = h - ground;
+        let g = *ground.get_or_insert(h);
+        // the surface record is the surface, whatever its height's misfit to the ground
+        let above = if level.surface { 0.0 } else { h - g };
         if v < 0.0
             || above < 0.0
             || !(0.0..=360.0).contains(&d)
@@ -466,6 +701,7 @@ pub(super) fn levels_above_ground(raw: Raw, bad: &dyn Fn(String) -> Error) -> Re
             skipped += 1;
             continue;
         }
+        computed += usize::from(column.computed);
         s.heights_m.push(above);
         s.speeds_m_per_s.push(v);
         s.directions_deg.push(d);
@@ -480,10 +716,96 @@ pub(super) fn levels_above_ground(raw: Raw, bad: &dyn Fn(String) -> Error) -> Re
     }
     s.source.station = raw.station;
     s.source.time = raw.time;
-    s.source.station_elevation_m = raw.station_elevation_m.or(surface);
+    s.source.station_elevation_m = ground;
     s.source.levels_used = s.heights_m.len();
     s.source.levels_skipped = skipped;
+    s.source.heights_from_pressure = computed;
     Ok(s)
+}
+
+/// The standard pressure levels below 11 km [Pa] (WMO's mandatory levels, 1000–250 hPa).
+pub const MANDATORY_LEVELS_PA: [f64; 8] = [
+    100_000.0, 92_500.0, 85_000.0, 70_000.0, 50_000.0, 40_000.0, 30_000.0, 25_000.0,
+];
+
+/// One mandatory level's height as a sounding file gives it and as [`super::hypsometry`]
+/// computes it from the surface's alone.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HeightCheck {
+    /// Its pressure [Pa].
+    pub pressure_pa: f64,
+    /// The file's height [gpm above sea level].
+    pub file_m: f64,
+    /// The height from pressure and temperature [gpm above sea level].
+    pub computed_m: f64,
+}
+
+/// The hypsometric heights checked against a Wyoming or SPC file's own: every height but the
+/// surface level's removed, the heights computed from pressure, temperature and dew point,
+/// and compared at the mandatory levels below 11 km that carry a height in the file
+/// (`examples/hypsometry_check.rs`; README, "Measured winds").
+///
+/// # Errors
+/// [`Error::Config`] for a file that is not a Wyoming or SPC sounding or has no surface.
+pub fn heights_from_surface_check(text: &str, name: &str) -> Result<Vec<HeightCheck>> {
+    let bad = |why: String| Error::config(format!("{name}: {why}"));
+    let raw = match WindFormat::detect(text) {
+        WindFormat::Wyoming => wyoming(text, &bad)?,
+        WindFormat::WyomingCsv => wyoming_csv(text, &bad)?,
+        WindFormat::Spc => spc(text, &bad)?,
+        other => {
+            return Err(bad(format!(
+                "a {other} file: the check reads Wyoming or SPC"
+            )))
+        }
+    };
+    // the surface: the first level with a height, a pressure and a temperature
+    let surface = raw
+        .levels
+        .iter()
+        .position(|l| {
+            l.height_msl_m.is_some() && l.pressure_pa.is_some() && l.temperature_c.is_some()
+        })
+        .ok_or_else(|| bad("no level with a height, a pressure and a temperature".into()))?;
+    let mut columns: Vec<super::hypsometry::Column> = raw
+        .levels
+        .iter()
+        .enumerate()
+        .map(|(k, l)| super::hypsometry::Column {
+            pressure_pa: l.pressure_pa,
+            height_m: if k == surface { l.height_msl_m } else { None },
+            temperature_c: l.temperature_c,
+            dew_point_c: l.dew_point_c,
+            computed: false,
+        })
+        .filter(|c| {
+            c.pressure_pa
+                .is_some_and(|p| p <= raw.levels[surface].pressure_pa.unwrap_or(0.0))
+        })
+        .collect();
+    super::hypsometry::fill_heights(&mut columns);
+    let mut checks = Vec::new();
+    for p in MANDATORY_LEVELS_PA {
+        let file = raw
+            .levels
+            .iter()
+            .find(|l| l.pressure_pa == Some(p))
+            .and_then(|l| l.height_msl_m);
+        let computed = columns
+            .iter()
+            .find(|c| c.pressure_pa == Some(p))
+            .and_then(|c| c.height_m);
+        if let (Some(file_m), Some(computed_m)) = (file, computed) {
+            if file_m <= SOUNDING_TOP_M {
+                checks.push(HeightCheck {
+                    pressure_pa: p,
+                    file_m,
+                    computed_m,
+                });
+            }
+        }
+    }
+    Ok(checks)
 }
 
 #[cfg(test)]
@@ -515,7 +837,7 @@ mod tests {
 
     #[test]
     fn a_wyoming_page_is_read_in_metres_above_ground_and_metres_per_second() {
-        let s = parse(WYOMING, None, "t.html").unwrap();
+        let s = parse(WYOMING, None, "t.html", None).unwrap();
         assert_eq!(s.source.format, WindFormat::Wyoming);
         // worked by hand: surface 250 m (the first level with a wind); 450 m kept once
         assert_eq!(s.heights_m, vec![0.0, 200.0, 700.0]);
@@ -543,7 +865,7 @@ mod tests {
             .take(10)
             .collect::<Vec<_>>()
             .join("\n");
-        let b = parse(&bare, None, "t.txt").unwrap();
+        let b = parse(&bare, None, "t.txt", None).unwrap();
         assert_eq!(b.heights_m, s.heights_m);
         assert_eq!(
             b.source.station_elevation_m,
@@ -568,7 +890,7 @@ mod tests {
 
     #[test]
     fn an_spc_file_is_read_with_its_missing_values_skipped() {
-        let s = parse(SPC, None, "t.oax").unwrap();
+        let s = parse(SPC, None, "t.oax", None).unwrap();
         assert_eq!(s.source.format, WindFormat::Spc);
         assert_eq!(s.heights_m, vec![0.0, 260.0, 372.0]);
         assert_relative_eq!(
@@ -583,7 +905,7 @@ mod tests {
         assert_eq!((s.source.levels_used, s.source.levels_skipped), (3, 2));
         assert_eq!(s.source.cut_above_m, None);
         // forced as CSV it is refused, naming the missing column
-        let e = parse(SPC, Some(WindFormat::Csv), "t.oax")
+        let e = parse(SPC, Some(WindFormat::Csv), "t.oax", None)
             .unwrap_err()
             .to_string();
         assert!(e.contains("no column height_m"), "{e}");
@@ -595,6 +917,7 @@ mod tests {
             "height_m,speed_m_per_s,direction_deg\n0,1,270\n100,2,300\n",
             None,
             "w.csv",
+            None,
         )
         .unwrap();
         assert_eq!(s.source.format, WindFormat::Csv);
@@ -603,6 +926,7 @@ mod tests {
             "height_m,speed_m_per_s,direction_deg\n0,1,400\n",
             None,
             "w.csv",
+            None,
         )
         .unwrap_err()
         .to_string();
@@ -610,11 +934,13 @@ mod tests {
             e.contains("direction_deg = 400") && e.contains("[0, 360]"),
             "{e}"
         );
-        let e = parse("%RAW%\n%END%\n", None, "x").unwrap_err().to_string();
+        let e = parse("%RAW%\n%END%\n", None, "x", None)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("0 usable levels"), "{e}");
         assert_ne!(
-            parse(SPC, None, "a").unwrap().source.checksum_fnv1a64,
-            parse(&SPC.replace("34.00", "35.00"), None, "a")
+            parse(SPC, None, "a", None).unwrap().source.checksum_fnv1a64,
+            parse(&SPC.replace("34.00", "35.00"), None, "a", None)
                 .unwrap()
                 .source
                 .checksum_fnv1a64

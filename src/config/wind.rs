@@ -205,14 +205,15 @@ impl Wind {
 
     /// Use the measured profile in the file `path`: a CSV (`height_m,speed_m_per_s`, optionally
     /// `direction_deg`), a Wyoming or an SPC sounding, in `profile_format` or the format
-    /// detected from the content ([`super::sounding`]). Returns the station elevation of a
-    /// sounding [m above sea level], for the site's ground altitude.
+    /// detected from the content ([`super::sounding`]), a sounding's heights measured from
+    /// `ground_m` when given. Returns the ground of a sounding [m above sea level] (the one
+    /// given, else its surface's), for the site's ground altitude.
     ///
     /// # Errors
     /// [`Error::Config`] for a file that cannot be read, lacks a column or has a cell that is
     /// not a number, naming the file and the row; a sounding with fewer than 2 usable levels.
-    pub fn load_profile_file(&mut self, path: &Path) -> Result<Option<f64>> {
-        let s = super::sounding::read(path, self.profile_format)?;
+    pub fn load_profile_file(&mut self, path: &Path, ground_m: Option<f64>) -> Result<Option<f64>> {
+        let s = super::sounding::read(path, self.profile_format, ground_m)?;
         self.profile = WindProfileKind::Table;
         self.profile_file = Some(path.to_path_buf());
         self.heights_m = s.heights_m;

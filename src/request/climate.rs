@@ -43,8 +43,7 @@ fn site_design(design: &Overrides, names: Names) -> Result<Config> {
 }
 
 /// What an availability design of `config` searches: the diameters from the smallest balloon
-/// that flies to `max_diameter_m` of the limits (default 15 m) every `d_step_m`, the ground
-/// from the profiles unless one was set.
+/// that flies to `max_diameter_m` of the limits (default 15 m) every `d_step_m`.
 ///
 /// # Errors
 /// The balloon's errors (too small to fly at any size).
@@ -57,7 +56,6 @@ pub(super) fn target(
     let d_lo = crate::sweep::smallest_flying_diameter_m(&config, 0.01)?;
     let d_hi = requirements.limits.max_diameter_m.unwrap_or(15.0).max(d_lo);
     Ok(Target {
-        ground_from_profiles: config.site.ground_altitude_m == 0.0,
         config,
         requirements,
         availability,
@@ -125,7 +123,7 @@ impl Climate {
         design: &Overrides,
         diameter_m: f64,
         tether_length_m: f64,
-        set: ProfileSet,
+        mut set: ProfileSet,
         requirements: Requirements,
         shard: Option<Shard>,
         names: Names,
@@ -141,12 +139,13 @@ impl Climate {
         crate::error::within(&names.field("l_m"), tether_length_m, 1e-3, 1e6)?;
         let config = site_design(design, names)?.with_diameter_m(diameter_m);
         config.validate()?;
+        // a ground given is every sounding's ground, the heights measured from it
+        set.ground.given_m = design.given_ground_m()?;
         let model = crate::model::Model::new(&config)?;
         crate::ascent::check_flies(&model)?;
         requirements.validate()?;
         Ok(Self {
             question: Question {
-                ground_from_profiles: config.site.ground_altitude_m == 0.0,
                 config,
                 tether_length_m,
                 requirements,
@@ -262,7 +261,7 @@ impl Availability {
     /// The design's errors, a target outside (0, 1], [`Requirements::validate`].
     pub fn new(
         design: &Overrides,
-        set: ProfileSet,
+        mut set: ProfileSet,
         requirements: Requirements,
         availability: f64,
         d_step_m: f64,
@@ -270,6 +269,7 @@ impl Availability {
     ) -> Result<Self> {
         design.check_swept("design", names)?;
         let config = site_design(design, names)?;
+        set.ground.given_m = design.given_ground_m()?;
         if !(availability > 0.0 && availability <= 1.0) {
             return Err(Error::InvalidParameter {
                 field: names.field("availability"),

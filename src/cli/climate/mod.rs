@@ -39,6 +39,10 @@ pub struct ProfileSetArgs {
     /// Keep profiles in these months, e.g. 6-8 or 12,1,2.
     #[arg(long, value_name = "M-M", requires = "profiles")]
     pub months: Option<String>,
+    /// NOAA's IGRA 2 station list (igra2-station-list.txt): each station's elevation is the
+    /// ground of its soundings (unless --ground-altitude-m gives one).
+    #[arg(long, value_name = "FILE", requires = "profiles")]
+    pub stations: Option<PathBuf>,
 }
 
 impl ProfileSetArgs {
@@ -54,7 +58,9 @@ impl ProfileSetArgs {
             self.months.as_deref(),
             ["--from", "--to", "--hours", "--months"],
         )?;
-        Ok(Some(ProfileSet::open(path, filters)?))
+        Ok(Some(
+            ProfileSet::open(path, filters)?.with_stations(self.stations.as_deref())?,
+        ))
     }
 }
 

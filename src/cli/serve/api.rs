@@ -7,7 +7,7 @@ use clap::{CommandFactory, FromArgMatches};
 use std::path::{Path, PathBuf};
 
 use super::scratch::{
-    Scratch, BODY_FILE, PROFILES_FILE, PROFILES_PARQUET, TARGETS_FILE, WIND_FILE,
+    Scratch, BODY_FILE, PROFILES_FILE, PROFILES_PARQUET, STATIONS_FILE, TARGETS_FILE, WIND_FILE,
 };
 use super::{Reply, Server};
 use crate::cli::args::{Cli, Command};
@@ -251,6 +251,10 @@ impl Server {
                 "wind_profile" if takes("wind-profile") && !takes_profiles => {
                     let profile = scratch.write(WIND_FILE, bytes)?;
                     give(&mut argv, &mut given, "--wind-profile", &profile);
+                }
+                "stations" if takes_profiles && takes("stations") => {
+                    let file = scratch.write(STATIONS_FILE, bytes)?;
+                    give(&mut argv, &mut given, "--stations", &file);
                 }
                 "body_table" if takes("body") => {
                     let file = scratch.write(BODY_FILE, bytes)?;

@@ -4,7 +4,7 @@
 //! 8 KiB).
 
 /// The names a part may have, and what each is.
-pub(super) const PARTS: [(&str, &str); 4] = [
+pub(super) const PARTS: [(&str, &str); 5] = [
     (
         "wind_profile",
         "a measured wind profile (CSV, Wyoming, SPC, IGRA 2)",
@@ -12,6 +12,10 @@ pub(super) const PARTS: [(&str, &str); 4] = [
     (
         "profiles",
         "a site's set of profiles (a long table in CSV or Parquet, or an IGRA 2 file)",
+    ),
+    (
+        "stations",
+        "NOAA's IGRA 2 station list, the elevations of a set's stations",
     ),
     ("targets", "a batch's target list (CSV)"),
     ("body_table", "a lifting body's coefficient table (CSV)"),

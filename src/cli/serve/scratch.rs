@@ -20,6 +20,8 @@ pub(super) const PROFILES_FILE: &str = "profiles.txt";
 pub(super) const BODY_FILE: &str = "body.csv";
 /// The name of an uploaded set of profiles in Parquet (its magic bytes `PAR1`).
 pub(super) const PROFILES_PARQUET: &str = "profiles.parquet";
+/// The name of an uploaded IGRA 2 station list (the `stations` part).
+pub(super) const STATIONS_FILE: &str = "igra2-station-list.txt";
 
 /// The start of every scratch folder's name, before the server's process id.
 const PREFIX: &str = "aerostat-serve-";
@@ -135,6 +137,7 @@ impl Scratch {
             (PROFILES_FILE, "the request body (profiles)"),
             (PROFILES_PARQUET, "the request body (profiles)"),
             (BODY_FILE, "the body_table parameter"),
+            (STATIONS_FILE, "the stations part"),
         ] {
             m = m.replace(&dir.join(name).display().to_string(), what);
         }
