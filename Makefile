@@ -1,7 +1,7 @@
 # Thin wrappers over cargo and the binary. `make` = `make check` = what CI runs.
 CARGO ?= cargo
 
-.PHONY: test-browser screenshots bench-serve check msrv check-polars lint-polars test-polars check-python lint-python test-python python python-example sql-examples fmt fmt-check lint test test-unit test-cli fuzz proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc equivalence equivalence-record bench-db bench-query bench-soundings bench-turning bench-climate bench-body clean
+.PHONY: test-browser screenshots bench-serve check msrv check-polars lint-polars test-polars check-python lint-python test-python python python-example sql-examples fmt fmt-check lint test test-unit test-cli fuzz proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc equivalence equivalence-record bench-db bench-query bench-soundings bench-turning bench-climate bench-body bench-readers clean
 
 check: fmt-check lint msrv test
 
@@ -139,6 +139,9 @@ bench-climate:
 
 bench-body:
 	bash benches/body.sh
+
+bench-readers:
+	bash benches/readers.sh
 
 bench-query:
 	bash benches/scaling.sh query

@@ -169,9 +169,29 @@ pub fn is_header(line: &str) -> bool {
         && int(line, 33, 36).is_some()
 }
 
-/// The integer in columns `a..=b` (1-based), None when blank or not a number.
+/// The integer in columns `a..=b` (1-based), None when blank or not a number (spaces around
+/// it, an optional sign; read byte by byte: the reader's hot path, ~10 fields a record).
 fn int(line: &str, a: usize, b: usize) -> Option<i64> {
-    line.get(a - 1..b.min(line.len()))?.trim().parse().ok()
+    let field = line.as_bytes().get(a - 1..b.min(line.len()))?;
+    let mut digits = field.iter().skip_while(|c| **c == b' ').peekable();
+    let negative = digits.next_if_eq(&&b'-').is_some();
+    if !negative {
+        digits.next_if_eq(&&b'+');
+    }
+    let mut value: i64 = 0;
+    let mut any = false;
+    let mut ended = false;
+    for &c in digits {
+        match c {
+            b'0'..=b'9' if !ended => {
+                value = value.checked_mul(10)?.checked_add(i64::from(c - b'0'))?;
+                any = true;
+            }
+            b' ' => ended = true,
+            _ => return None,
+        }
+    }
+    any.then_some(if negative { -value } else { value })
 }
 
 /// A value of a data record: None for −9999 (missing), −8888 (removed by quality control) or a
@@ -337,6 +357,8 @@ impl<R: BufRead> IgraReader<R> {
                 marks_surface: true,
             };
             let mut found = 0;
+            let mut surface_seen = false;
+            let mut needs_heights = false;
             let mut text = String::new();
             while found < header.levels {
                 let (m, data) = match self.next_line() {
@@ -354,23 +376,37 @@ impl<R: BufRead> IgraReader<R> {
                 }
                 text.push_str(&data);
                 text.push('\n');
-                let surface = int(&data, 2, 2) == Some(1) && !raw.levels.iter().any(|l| l.surface);
-                let temperature_c = measured(&data, 23, 27).map(|t| t / 10.0);
-                let dew_point_c = match (temperature_c, measured(&data, 35, 39)) {
-                    (Some(t), Some(dpdp)) => Some(t - dpdp / 10.0),
-                    (Some(t), None) => measured(&data, 29, 33)
-                        .and_then(|rh| super::hypsometry::dew_point_c(t, rh / 10.0)),
-                    _ => None,
-                };
+                let surface = !surface_seen && int(&data, 2, 2) == Some(1);
+                surface_seen |= surface;
+                let pressure_pa = measured(&data, 10, 15).filter(|&p| p > 0.0);
+                let height_msl_m = measured(&data, 17, 21);
+                let speed_m_per_s = measured(&data, 47, 51).map(|v| v / 10.0);
+                let direction_deg = measured(&data, 41, 45);
+                // a wind level given by pressure alone (not a mandatory level below ground)
+                needs_heights |= pressure_pa.is_some()
+                    && height_msl_m.is_none()
+                    && speed_m_per_s.is_some()
+                    && direction_deg.is_some();
                 raw.levels.push(Level {
-                    pressure_pa: measured(&data, 10, 15).filter(|&p| p > 0.0),
-                    height_msl_m: measured(&data, 17, 21),
-                    temperature_c,
-                    dew_point_c,
-                    speed_m_per_s: measured(&data, 47, 51).map(|v| v / 10.0),
-                    direction_deg: measured(&data, 41, 45),
+                    pressure_pa,
+                    height_msl_m,
+                    speed_m_per_s,
+                    direction_deg,
                     surface,
+                    ..Level::default()
                 });
+            }
+            // the temperatures and dew points only where a height is to be computed
+            if wanted && needs_heights {
+                for (level, data) in raw.levels.iter_mut().zip(text.lines()) {
+                    let t = measured(data, 23, 27).map(|t| t / 10.0);
+                    level.temperature_c = t;
+                    level.dew_point_c = t.and_then(|t| match measured(data, 35, 39) {
+                        Some(dpdp) => Some(t - dpdp / 10.0),
+                        None => measured(data, 29, 33)
+                            .and_then(|rh| super::hypsometry::dew_point_c(t, rh / 10.0)),
+                    });
+                }
             }
             if !wanted {
                 continue;
@@ -457,6 +493,20 @@ pub(crate) mod tests {
             "#{id:<11} {y:04} {m:02} {d:02} {h:02} {:04} {n:>4} {:<8} {:<8} {:>7} {:>8}",
             1115, "ncdc-gts", "ncdc-gts", 352167, -974408
         )
+    }
+
+    #[test]
+    fn fields_are_integers_with_spaces_and_a_sign_or_nothing() {
+        assert_eq!(int("  -9999 ", 1, 8), Some(-9999));
+        assert_eq!(int("97200B", 1, 5), Some(97200));
+        assert_eq!(int("  +12", 1, 5), Some(12));
+        assert_eq!(int("  1 2", 1, 5), None);
+        assert_eq!(int("     ", 1, 5), None);
+        assert_eq!(int("  -  ", 1, 5), None);
+        assert_eq!(int(" 12B ", 1, 5), None);
+        assert_eq!(int("99999999999999999999", 1, 20), None);
+        assert_eq!(int("12", 1, 5), Some(12), "a line shorter than the field");
+        assert_eq!(int("12", 4, 5), None);
     }
 
     #[test]

@@ -850,7 +850,10 @@ fn table_parquet<'a>(
                 )))]
             }
         };
-        let col = |c: &str| batch.column_by_name(c);
+        // each column found once per batch, not once per cell
+        let found: Vec<Option<&arrow_array::ArrayRef>> =
+            columns.iter().map(|c| batch.column_by_name(c)).collect();
+        let col = |c: &str| columns.iter().position(|x| *x == c).and_then(|i| found[i]);
         let n = batch.num_rows();
         let out = (0..n)
             .map(|k| {

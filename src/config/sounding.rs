@@ -664,25 +664,36 @@ pub(super) fn levels_above_ground(
                 .and_then(|l| l.height_msl_m)
         });
     }
-    // the heights of levels given by pressure alone
-    let mut columns: Vec<super::hypsometry::Column> = raw
-        .levels
-        .iter()
-        .map(|l| super::hypsometry::Column {
-            pressure_pa: l.pressure_pa,
-            height_m: l.height_msl_m,
-            temperature_c: l.temperature_c,
-            dew_point_c: l.dew_point_c,
-            computed: false,
-        })
-        .collect();
-    super::hypsometry::fill_heights(&mut columns);
+    // the heights of levels given by pressure alone (none to compute in most files of
+    // Wyoming and SPC: nothing done)
+    let needs_heights = raw.levels.iter().any(|l| {
+        l.height_msl_m.is_none()
+            && l.pressure_pa.is_some()
+            && l.speed_m_per_s.is_some()
+            && l.direction_deg.is_some()
+    });
+    let filled = needs_heights.then(|| {
+        let mut columns: Vec<super::hypsometry::Column> = raw
+            .levels
+            .iter()
+            .map(|l| super::hypsometry::Column {
+                pressure_pa: l.pressure_pa,
+                height_m: l.height_msl_m,
+                temperature_c: l.temperature_c,
+                dew_point_c: l.dew_point_c,
+                computed: false,
+            })
+            .collect();
+        super::hypsometry::fill_heights(&mut columns);
+        columns
+    });
     let mut skipped = 0;
     let mut computed = 0;
-    for (level, column) in raw.levels.iter().zip(&columns) {
-        let (Some(h), Some(v), Some(d)) =
-            (column.height_m, level.speed_m_per_s, level.direction_deg)
-        else {
+    for (k, level) in raw.levels.iter().enumerate() {
+        let (height, from_pressure) = filled.as_ref().map_or((level.height_msl_m, false), |c| {
+            (c[k].height_m, c[k].computed)
+        });
+        let (Some(h), Some(v), Some(d)) = (height, level.speed_m_per_s, level.direction_deg) else {
             skipped += 1;
             continue;
         };
@@ -701,7 +712,7 @@ pub(super) fn levels_above_ground(
             skipped += 1;
             continue;
         }
-        computed += usize::from(column.computed);
+        computed += usize::from(from_pressure);
         s.heights_m.push(above);
         s.speeds_m_per_s.push(v);
         s.directions_deg.push(d);
