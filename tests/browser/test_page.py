@@ -377,3 +377,21 @@ def test_a_site_s_profiles_give_the_availability_and_the_smallest_design(page, c
     assert value(page, "climate-l") == best["design"]["tether_length_m"]
     assert value(page, "climate-availability") >= 95.0
     assert not errors_in_console(page)
+
+
+def test_a_station_list_beside_the_profiles_gives_the_ground_of_every_sounding(page, cli):
+    here = Path(__file__).resolve().parents[1] / "fixtures" / "igra2"
+    data, stations = here / "ZZM00099998-data.txt", here / "igra2-station-list.txt"
+    errors_in_console(page)
+    page.find_element(By.ID, "cl-file").send_keys(str(data))
+    page.find_element(By.ID, "cl-stations").send_keys(str(stations))
+    set_field(page, "length", "1000")
+    set_field(page, "p-diameter_m", "5")
+    set_field(page, "cl-min-alt", "900")
+    page.find_element(By.ID, "climate-run").click()
+    wait(page, lambda d: value(d, "climate-availability") is not None, "the climate")
+    doc = cli("climate", "--profiles", str(data), "--stations", str(stations), "--d-m", "5", "--l-m", "1000", "--min-altitude-m", "900")
+    assert value(page, "climate-availability") == pytest.approx(100 * doc["summary"]["availability"], rel=1e-12)
+    assert doc["summary"]["skipped"] == 0
+    assert "--stations igra2-station-list.txt" in text(page, "cli-commands")
+    assert not errors_in_console(page)

@@ -872,19 +872,29 @@ async function runClimate(event, { design = false } = {}) {
   if (!file) { err.textContent = "Choose the site's profiles first."; return; }
   const params = designParams({ swept: true });
   if (!params) return;
-  const body = await file.arrayBuffer();
+  const bytes = await file.arrayBuffer();
+  // NOAA's station list, when chosen, goes beside the profiles as a part of a multipart body
+  const stations = $("cl-stations").files[0];
+  const list = stations ? await stations.arrayBuffer() : null;
+  const body = () => {
+    if (!list) return bytes;
+    const form = new FormData();
+    form.append("profiles", new Blob([bytes]), file.name);
+    form.append("stations", new Blob([list], { type: "text/plain" }), stations.name);
+    return form;
+  };
   const design0 = params.filter(([k]) => !["wind_speed_m_per_s", "wind_profile", "veer_deg_per_km"].includes(k));
   $("climate-run").disabled = $("climate-design").disabled = true;
   try {
     let d = Number($("p-diameter_m").value || 5), l = Number($("length").value);
     if (design) {
       const target = $("cl-target").value.trim();
-      const doc = await api("design", [["availability", target], ...climateParams(), ...design0], { body, wind: false });
+      const doc = await api("design", [["availability", target], ...climateParams(), ...design0], { body: body(), wind: false });
       d = doc.design.diameter_m; l = doc.design.tether_length_m;
       $("p-diameter_m").value = String(Number(d.toFixed(4)));
       $("length").value = String(Number(l.toFixed(2)));
     }
-    const doc = await api("climate", [["d_m", String(d)], ["l_m", String(l)], ...climateParams(), ...design0], { body, wind: false });
+    const doc = await api("climate", [["d_m", String(d)], ["l_m", String(l)], ...climateParams(), ...design0], { body: body(), wind: false });
     const s = doc.summary;
     summaryList($("climate-summary"), [
       ["balloon diameter D", d, "m", "climate-d"],
@@ -897,8 +907,8 @@ async function runClimate(event, { design = false } = {}) {
     ]);
     page.tables.climate = { name: file.name.replace(/\.[a-z]+$/i, "") + "-climate.csv", rows: doc.rows };
     await Promise.all([
-      climateFigure($("fig-climate"), "climate", [["d_m", String(d)], ["l_m", String(l)], ...climateParams(), ...design0], body),
-      climateFigure($("fig-windrose"), "windrose", [["height_m", String(Math.max(10, Math.round(s.altitude_m ? s.altitude_m.p50 : 500)))], ...climateParams().filter(([k]) => k === "months" || k === "hours")], body),
+      climateFigure($("fig-climate"), "climate", [["d_m", String(d)], ["l_m", String(l)], ...climateParams(), ...design0], body()),
+      climateFigure($("fig-windrose"), "windrose", [["height_m", String(Math.max(10, Math.round(s.altitude_m ? s.altitude_m.p50 : 500)))], ...climateParams().filter(([k]) => k === "months" || k === "hours")], body()),
     ]);
     if (design) changed({});
   } catch (e) {
@@ -1055,7 +1065,8 @@ function updateCli() {
   lines.push(`aerostat envelope --d-m ${value("diameter_m")} --l-m ${L} --wind-m-per-s ${shellWord($("env-wind").value.trim())} --samples ${$("env-samples").value.trim()} ${flags([...envRest, ...wind, ...body])} -o envelope.csv`);
   lines.push(`aerostat design ${flags(robustParams())}`);
   if (page.tables.climate) {
-    const set = shellWord($("cl-file").files[0]?.name ?? "profiles.txt");
+    const list = $("cl-stations").files[0];
+    const set = shellWord($("cl-file").files[0]?.name ?? "profiles.txt") + (list ? ` --stations ${shellWord(list.name)}` : "");
     const rest = swept.filter(([k]) => !["wind_speed_m_per_s", "veer_deg_per_km"].includes(k));
     lines.push(`aerostat climate --profiles ${set} --d-m ${value("diameter_m")} --l-m ${L} ${flags([...climateParams(), ...rest])} -o ${page.tables.climate.name}`);
     lines.push(`aerostat design --profiles ${set} --availability ${shellWord($("cl-target").value.trim())} ${flags([...climateParams(), ...rest])}`);
