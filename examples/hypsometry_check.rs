@@ -21,7 +21,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let name = std::path::Path::new(f)
             .file_name()
             .map_or(f.clone(), |n| n.to_string_lossy().into_owned());
-        for c in aerostat::config::sounding::heights_from_surface_check(&text, &name)? {
+        for c in aerostat::config::wind_file::heights_from_surface_check(&text, &name)? {
             let d = c.computed_m - c.file_m;
             worst = worst.max(d.abs());
             println!(

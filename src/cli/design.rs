@@ -8,10 +8,9 @@ use std::path::{Path, PathBuf};
 
 use aerostat::config::{Config, WindSpec};
 use aerostat::request::{self, DesignBatchRow, DesignBatchStatus, GridSpec, Names};
-use aerostat::robust::{self, DesignDoc, Objective, Place, Requirements, Seeds};
+use aerostat::robust::{self, DesignDoc, Objective, Requirements, Seeds};
 
-use super::climate::ProfileSetArgs;
-use super::flags::{DesignArgs, LimitArgs};
+use super::flags::{DesignArgs, DesignConstraintArgs, ProfileSetArgs};
 use super::{database, output, report};
 
 /// What to minimise.
@@ -23,50 +22,12 @@ pub enum ObjectiveArg {
     Length,
 }
 
-/// The requirements of a design, as `climate` checks them and `design` meets them.
-#[derive(Debug, Args, Clone)]
-pub struct ConstraintArgs {
-    /// Lowest allowed altitude [m above ground], at every wind.
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub min_altitude_m: Option<f64>,
-    /// Highest allowed altitude [m above ground].
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub max_altitude_m: Option<f64>,
-    /// Smallest allowed drift [m].
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub min_drift_m: Option<f64>,
-    /// Largest allowed drift [m].
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub max_drift_m: Option<f64>,
-    /// The cleared box, west edge: the balloon east of the anchor by at least this, at every
-    /// wind [m] (negative: west of the anchor).
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub min_east_m: Option<f64>,
-    /// The cleared box, east edge: the balloon at most this east of the anchor [m].
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub max_east_m: Option<f64>,
-    /// The cleared box, south edge: the balloon north of the anchor by at least this [m]
-    /// (negative: south of the anchor).
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub min_north_m: Option<f64>,
-    /// The cleared box, north edge: the balloon at most this north of the anchor [m].
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub max_north_m: Option<f64>,
-    /// The limits.
-    #[command(flatten)]
-    pub limits: LimitArgs,
-    /// Accept a design whose tether grounds (L > L_max) at some wind of the range (or in
-    /// some profile).
-    #[arg(long)]
-    pub allow_grounded: bool,
-}
-
 /// The requirements of a robust design and what it minimises.
 #[derive(Debug, Args, Clone)]
 pub struct RequirementArgs {
     /// The requirements.
     #[command(flatten)]
-    pub constraints: ConstraintArgs,
+    pub constraints: DesignConstraintArgs,
     /// What to minimise.
     #[arg(long, value_enum, default_value = "diameter")]
     pub objective: ObjectiveArg,
@@ -265,29 +226,6 @@ impl RequirementArgs {
                 ObjectiveArg::Length => Objective::Length,
             },
         )
-    }
-}
-
-impl ConstraintArgs {
-    /// The library's requirements over [a, b], minimising `objective`.
-    pub fn resolve(&self, a: f64, b: f64, objective: Objective) -> Requirements {
-        Requirements {
-            wind_min_m_per_s: a,
-            wind_max_m_per_s: b,
-            min_altitude_m: self.min_altitude_m,
-            max_altitude_m: self.max_altitude_m,
-            min_drift_m: self.min_drift_m,
-            max_drift_m: self.max_drift_m,
-            limits: self.limits.limits(),
-            place: Place {
-                min_east_m: self.min_east_m,
-                max_east_m: self.max_east_m,
-                min_north_m: self.min_north_m,
-                max_north_m: self.max_north_m,
-            },
-            allow_grounded: self.allow_grounded,
-            objective,
-        }
     }
 }
 

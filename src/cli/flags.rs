@@ -6,9 +6,11 @@ use clap::builder::TypedValueParser as _;
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 
+use aerostat::config::profiles::{Filters, ProfileSet};
 use aerostat::config::{Config, ModelProfile, Overrides, WindFormat};
 use aerostat::query::{Limits, Metric};
 use aerostat::request::Names;
+use aerostat::robust::{Objective, Place, Requirements};
 use aerostat::Method;
 
 /// Solver method flag.
@@ -302,5 +304,112 @@ mod tests {
             .map(|a| a.get_id().as_str().to_owned())
             .collect();
         assert_eq!(ids, Overrides::KEYWORDS);
+    }
+}
+
+/// The requirements of a design, as `climate` checks them and `design` meets them (the
+/// query's are [`ConstraintArgs`]).
+#[derive(Debug, Args, Clone)]
+pub struct DesignConstraintArgs {
+    /// Lowest allowed altitude [m above ground], at every wind.
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub min_altitude_m: Option<f64>,
+    /// Highest allowed altitude [m above ground].
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub max_altitude_m: Option<f64>,
+    /// Smallest allowed drift [m].
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub min_drift_m: Option<f64>,
+    /// Largest allowed drift [m].
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub max_drift_m: Option<f64>,
+    /// The cleared box, west edge: the balloon east of the anchor by at least this, at every
+    /// wind [m] (negative: west of the anchor).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub min_east_m: Option<f64>,
+    /// The cleared box, east edge: the balloon at most this east of the anchor [m].
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub max_east_m: Option<f64>,
+    /// The cleared box, south edge: the balloon north of the anchor by at least this [m]
+    /// (negative: south of the anchor).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub min_north_m: Option<f64>,
+    /// The cleared box, north edge: the balloon at most this north of the anchor [m].
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub max_north_m: Option<f64>,
+    /// The limits.
+    #[command(flatten)]
+    pub limits: LimitArgs,
+    /// Accept a design whose tether grounds (L > L_max) at some wind of the range (or in
+    /// some profile).
+    #[arg(long)]
+    pub allow_grounded: bool,
+}
+
+impl DesignConstraintArgs {
+    /// The library's requirements over [a, b], minimising `objective`.
+    pub fn resolve(&self, a: f64, b: f64, objective: Objective) -> Requirements {
+        Requirements {
+            wind_min_m_per_s: a,
+            wind_max_m_per_s: b,
+            min_altitude_m: self.min_altitude_m,
+            max_altitude_m: self.max_altitude_m,
+            min_drift_m: self.min_drift_m,
+            max_drift_m: self.max_drift_m,
+            limits: self.limits.limits(),
+            place: Place {
+                min_east_m: self.min_east_m,
+                max_east_m: self.max_east_m,
+                min_north_m: self.min_north_m,
+                max_north_m: self.max_north_m,
+            },
+            allow_grounded: self.allow_grounded,
+            objective,
+        }
+    }
+}
+
+/// A set of measured profiles and the filters that select from it.
+#[derive(Debug, Args, Clone, Default)]
+pub struct ProfileSetArgs {
+    /// A site's measured profiles: a folder of sounding files (any format --wind-profile
+    /// reads), an IGRA 2 station file, or a long table (CSV or Parquet: profile_id, height_m,
+    /// speed_m_per_s[, direction_deg][, weight][, time]).
+    #[arg(long, value_name = "SOURCE")]
+    pub profiles: Option<PathBuf>,
+    /// Keep profiles from this day on (UTC).
+    #[arg(long, value_name = "YYYY-MM-DD", requires = "profiles")]
+    pub from: Option<String>,
+    /// Keep profiles up to this day (inclusive).
+    #[arg(long, value_name = "YYYY-MM-DD", requires = "profiles")]
+    pub to: Option<String>,
+    /// Keep profiles at these hours (UTC), e.g. 0,12.
+    #[arg(long, value_name = "H,H", requires = "profiles")]
+    pub hours: Option<String>,
+    /// Keep profiles in these months, e.g. 6-8 or 12,1,2.
+    #[arg(long, value_name = "M-M", requires = "profiles")]
+    pub months: Option<String>,
+    /// NOAA's IGRA 2 station list (igra2-station-list.txt): each station's elevation is the
+    /// ground of its soundings (unless --ground-altitude-m gives one).
+    #[arg(long, value_name = "FILE", requires = "profiles")]
+    pub stations: Option<PathBuf>,
+}
+
+impl ProfileSetArgs {
+    /// The set, checked (None without --profiles).
+    pub fn set(&self) -> aerostat::Result<Option<ProfileSet>> {
+        let Some(path) = &self.profiles else {
+            return Ok(None);
+        };
+        let filters = Filters::parse(
+            self.from.as_deref(),
+            self.to.as_deref(),
+            self.hours.as_deref(),
+            self.months.as_deref(),
+            ["--from", "--to", "--hours", "--months"],
+        )?;
+        Ok(Some(
+            ProfileSet::open(path, filters)?.with_stations(self.stations.as_deref())?,
+        ))
     }
 }

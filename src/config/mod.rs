@@ -24,6 +24,7 @@ mod overrides;
 pub mod profiles;
 pub mod sounding;
 mod wind;
+pub mod wind_file;
 
 pub use model::{
     AtmosphereExponents, ModelOptions, ModelProfile, ModelSettings, StopRule, TetherAir,

@@ -480,7 +480,7 @@ fn folder<'a>(
                 Ok(b) => String::from_utf8_lossy(&b).into_owned(),
                 Err(e) => return Some(Ok(cannot(format!("cannot read ({e})")))),
             };
-        match sounding::parse(&text, None, &file.display().to_string(), ground.given_m) {
+        match super::wind_file::parse(&text, None, &file.display().to_string(), ground.given_m) {
             Ok(s) => {
                 let stamp = s.source.time.as_deref().and_then(parse_stamp);
                 let time = stamp

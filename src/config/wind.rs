@@ -213,7 +213,7 @@ impl Wind {
     /// [`Error::Config`] for a file that cannot be read, lacks a column or has a cell that is
     /// not a number, naming the file and the row; a sounding with fewer than 2 usable levels.
     pub fn load_profile_file(&mut self, path: &Path, ground_m: Option<f64>) -> Result<Option<f64>> {
-        let s = super::sounding::read(path, self.profile_format, ground_m)?;
+        let s = super::wind_file::read(path, self.profile_format, ground_m)?;
         self.profile = WindProfileKind::Table;
         self.profile_file = Some(path.to_path_buf());
         self.heights_m = s.heights_m;

@@ -8,61 +8,14 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use aerostat::climate::{self, ClimateRow, Summary};
-use aerostat::config::profiles::{Filters, ProfileSet};
 use aerostat::request::{self, ClimateDesign, Names};
 use aerostat::robust::Objective;
 use aerostat::sweep::Shard;
 
-use super::design::ConstraintArgs;
-use super::flags::DesignArgs;
+use super::flags::{DesignArgs, DesignConstraintArgs, ProfileSetArgs};
 use super::report;
 
 pub mod parquet;
-
-/// A set of measured profiles and the filters that select from it.
-#[derive(Debug, Args, Clone, Default)]
-pub struct ProfileSetArgs {
-    /// A site's measured profiles: a folder of sounding files (any format --wind-profile
-    /// reads), an IGRA 2 station file, or a long table (CSV or Parquet: profile_id, height_m,
-    /// speed_m_per_s[, direction_deg][, weight][, time]).
-    #[arg(long, value_name = "SOURCE")]
-    pub profiles: Option<PathBuf>,
-    /// Keep profiles from this day on (UTC).
-    #[arg(long, value_name = "YYYY-MM-DD", requires = "profiles")]
-    pub from: Option<String>,
-    /// Keep profiles up to this day (inclusive).
-    #[arg(long, value_name = "YYYY-MM-DD", requires = "profiles")]
-    pub to: Option<String>,
-    /// Keep profiles at these hours (UTC), e.g. 0,12.
-    #[arg(long, value_name = "H,H", requires = "profiles")]
-    pub hours: Option<String>,
-    /// Keep profiles in these months, e.g. 6-8 or 12,1,2.
-    #[arg(long, value_name = "M-M", requires = "profiles")]
-    pub months: Option<String>,
-    /// NOAA's IGRA 2 station list (igra2-station-list.txt): each station's elevation is the
-    /// ground of its soundings (unless --ground-altitude-m gives one).
-    #[arg(long, value_name = "FILE", requires = "profiles")]
-    pub stations: Option<PathBuf>,
-}
-
-impl ProfileSetArgs {
-    /// The set, checked (None without --profiles).
-    pub fn set(&self) -> aerostat::Result<Option<ProfileSet>> {
-        let Some(path) = &self.profiles else {
-            return Ok(None);
-        };
-        let filters = Filters::parse(
-            self.from.as_deref(),
-            self.to.as_deref(),
-            self.hours.as_deref(),
-            self.months.as_deref(),
-            ["--from", "--to", "--hours", "--months"],
-        )?;
-        Ok(Some(
-            ProfileSet::open(path, filters)?.with_stations(self.stations.as_deref())?,
-        ))
-    }
-}
 
 /// `aerostat climate`.
 #[derive(Debug, Args)]
@@ -88,7 +41,7 @@ pub struct ClimateArgs {
     pub profiles: ProfileSetArgs,
     /// The requirements each profile is checked against.
     #[command(flatten)]
-    pub requirements: ConstraintArgs,
+    pub requirements: DesignConstraintArgs,
     /// Print {"design", "summary", "rows"} as JSON (rows left out when -o writes them).
     #[arg(long)]
     pub json: bool,

@@ -11,9 +11,8 @@ use aerostat::config::profiles::Item;
 use aerostat::request::{self, Names};
 use aerostat::robust::Objective;
 
-use super::super::climate::ProfileSetArgs;
-use super::super::design::ConstraintArgs;
 use super::super::flags::DesignArgs;
+use super::super::flags::{DesignConstraintArgs, ProfileSetArgs};
 use super::{chart, check_out, colour, err, legend, Frame};
 
 /// `aerostat plot climate`.
@@ -33,7 +32,7 @@ pub struct PlotClimateArgs {
     pub profiles: ProfileSetArgs,
     /// The requirements (drawn: the box, the altitude and drift limits).
     #[command(flatten)]
-    pub requirements: ConstraintArgs,
+    pub requirements: DesignConstraintArgs,
     /// The design parameters (all but the diameter).
     #[command(flatten)]
     pub design: DesignArgs,
