@@ -5,7 +5,7 @@
 //! against the K → 0 limit (continuous, rtol 1e-13); the full Table 1 ascent with each method;
 //! the speed ratio at the defaults and at matched accuracy.
 
-use aerostat::continuum::march_continuous;
+use aerostat::tether::march_continuous;
 use aerostat::tether::march_segments;
 use aerostat::{ascent, Config, Method, Model};
 use std::time::{Duration, Instant};

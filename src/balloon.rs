@@ -40,18 +40,19 @@ impl BalloonForces {
         self.buoyancy_n - self.weight_n
     }
 
-    /// The same balloon as a lifting body trimmed at `trim` ([`crate::body::Body::trim`]):
-    /// its lift added to the vertical force, its drag replacing the sphere's, and the top
-    /// tension and angle of Eq 8 from those.
-    pub fn trimmed(self, trim: &crate::body::Trim) -> Self {
-        let net_lift_n = self.static_lift_n() + trim.lift_n;
+    /// The same balloon as a lifting body trimmed at angle of attack `alpha_deg` with
+    /// aerodynamic lift `lift_n` and drag `drag_n` (the model trims it): the lift added to the
+    /// vertical force, the drag replacing the sphere's, and the top tension and angle of Eq 8
+    /// from those.
+    pub fn trimmed(self, alpha_deg: f64, lift_n: f64, drag_n: f64) -> Self {
+        let net_lift_n = self.static_lift_n() + lift_n;
         Self {
-            drag_n: trim.drag_n,
-            lift_n: trim.lift_n,
+            drag_n,
+            lift_n,
             net_lift_n,
-            tension_n: net_lift_n.hypot(trim.drag_n),
-            angle_rad: trim.drag_n.atan2(net_lift_n),
-            trim_alpha_deg: Some(trim.alpha_deg),
+            tension_n: net_lift_n.hypot(drag_n),
+            angle_rad: drag_n.atan2(net_lift_n),
+            trim_alpha_deg: Some(alpha_deg),
             ..self
         }
     }

@@ -221,7 +221,7 @@ pub fn evaluate(q: &Question, index: u64, item: &Item) -> ClimateRow {
         Ok((hang, w.model.design(&s), w.reach.top))
     });
     match solved {
-        Err(e @ crate::Error::NoStableTrim { .. }) => ClimateRow {
+        Err(e @ crate::error::Error::NoStableTrim { .. }) => ClimateRow {
             status: e.status(),
             reason: e.to_string(),
             meets: Some(false),

@@ -3,7 +3,7 @@
 //! readers and the row access are derived.
 //!
 //! To add a column: add a [`Column`] variant (with its name, unit and description), a field
-//! to [`Design`] filled in [`crate::Model::design`], and its arm in [`Design::value`]; the
+//! to [`Design`] filled in [`crate::model::Model::design`], and its arm in [`Design::value`]; the
 //! store writes and reads it from then on (bump [`crate::store::SCHEMA_VERSION`]).
 
 use serde::{Deserialize, Serialize};
@@ -238,7 +238,7 @@ impl std::fmt::Display for Column {
 }
 
 /// Every quantity of one evaluated design: the balloon, its released length and the
-/// equilibrium there (built by [`crate::Model::design`] from a tether solution).
+/// equilibrium there (built by [`crate::model::Model::design`] from a tether solution).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Design {
     /// Balloon diameter D [m].

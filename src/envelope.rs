@@ -41,7 +41,7 @@ pub struct WindState {
 /// `wind_speed_m_per_s`, with the tether's nodes when `node_spacing_m` > 0.
 ///
 /// # Errors
-/// [`crate::Error::InvalidParameter`] for a bad length or speed, the balloon's own errors
+/// [`crate::error::Error::InvalidParameter`] for a bad length or speed, the balloon's own errors
 /// (too small to lift itself, tether too heavy), or a solver failure.
 pub fn state(
     config: &Config,
@@ -341,7 +341,7 @@ impl Envelope {
 /// a row saying why, not an abort. `node_spacing_m` > 0 keeps each state's nodes.
 ///
 /// # Errors
-/// [`crate::Error::InvalidParameter`] for a bad config, length or speed list, and the
+/// [`crate::error::Error::InvalidParameter`] for a bad config, length or speed list, and the
 /// balloon's own errors (it cannot lift itself) — those fail every speed alike.
 pub fn envelope(
     config: &Config,
@@ -373,7 +373,7 @@ pub fn envelope(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Method;
+    use crate::tether::Method;
     use approx::assert_relative_eq;
 
     #[test]

@@ -7,7 +7,7 @@
 //!
 //! Layers, inside out (ARCHITECTURE.md has the map):
 //! - physics: [`atmosphere`] (Eqs 1–6), [`drag`] (Eqs 12, 13, 21, 22), [`balloon`]
-//!   (Eqs 7–11), [`tether`] (segment method, Eqs 14–25), [`continuum`] (the K → 0 ODE),
+//!   (Eqs 7–11), [`tether`] (segment method, Eqs 14–25; [`tether::continuum`], the K → 0 ODE),
 //!   [`fem`] (elastic catenary finite elements, Eqs 27–37);
 //! - numerics: [`numerics`] (roots and minimisation via argmin, Dormand–Prince 5(4),
 //!   Gauss–Legendre, damped Newton, dense linear solve) — no physics;
@@ -72,7 +72,6 @@ pub mod body;
 pub mod cancel;
 pub mod climate;
 pub mod config;
-pub mod continuum;
 pub mod design;
 pub mod drag;
 pub mod envelope;
@@ -91,7 +90,6 @@ pub mod robust;
 pub mod store;
 pub mod sweep;
 pub mod tether;
-pub mod turning;
 pub mod units;
 pub mod verify;
 

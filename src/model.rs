@@ -239,7 +239,7 @@ impl Model {
         let (air, forces) = self.sphere_at(centre_height_m)?;
         let forces = if self.config.body.is_table() {
             let trim = self.trim_of(&air, &forces, centre_height_m)?;
-            forces.trimmed(&trim)
+            forces.trimmed(trim.alpha_deg, trim.lift_n, trim.drag_n)
         } else {
             forces
         };

@@ -405,13 +405,13 @@ pub fn smallest(parts: &[f64]) -> f64 {
     parts.iter().copied().fold(f64::INFINITY, f64::min)
 }
 
-fn quantities(model: &Model, s: &crate::TetherSolution, max_length_m: f64) -> Quantities {
+fn quantities(model: &Model, s: &crate::tether::TetherSolution, max_length_m: f64) -> Quantities {
     Quantities::of(&model.design(s), max_length_m)
 }
 
 impl Quantities {
     /// The quantities of a design record whose balloon reaches `max_length_m` in its wind.
-    pub fn of(d: &crate::Design, max_length_m: f64) -> Self {
+    pub fn of(d: &crate::design::Design, max_length_m: f64) -> Self {
         Self {
             altitude_m: d.altitude_m,
             drift_m: d.drift_m,

@@ -20,8 +20,8 @@ use crate::config::Config;
 use crate::design::{DesignRow, WindCell};
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::tether::Method;
 use crate::tether::TetherSolution;
-use crate::Method;
 
 /// Consecutive diameters per shard block.
 pub const SHARD_BLOCK: usize = 8;

@@ -8,8 +8,8 @@ use crate::ascent::{self, Lookup};
 use crate::error::{Error, Result};
 use crate::fem::{self, FemOptions, FemSolution};
 use crate::model::Model;
+use crate::tether::Method;
 use crate::tether::{Node, TetherSolution};
-use crate::Method;
 
 /// One method's answer.
 #[derive(Debug, Clone, PartialEq, Serialize)]

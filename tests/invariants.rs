@@ -2,7 +2,7 @@
 
 use aerostat::atmosphere::Atmosphere;
 use aerostat::config::{AtmosphereExponents, Config};
-use aerostat::continuum::march_continuous;
+use aerostat::tether::march_continuous;
 use aerostat::{ascent, Method, Model};
 use proptest::prelude::*;
 

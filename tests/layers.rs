@@ -14,7 +14,7 @@ const LAYERS: [(&str, &[&str]); 11] = [
     ("physics", &["atmosphere", "drag", "balloon", "body"]),
     ("parameters", &["config", "limits"]),
     ("model", &["model"]),
-    ("tether", &["tether", "continuum", "turning", "fem"]),
+    ("tether", &["tether", "fem"]),
     ("one design", &["design", "ascent", "verify"]),
     ("many designs", &["sweep", "envelope"]),
     ("files", &["store", "output", "explore"]),
@@ -114,4 +114,177 @@ fn the_architecture_document_lists_the_same_layers() {
             );
         }
     }
+}
+
+/// The `crate::a::b::…` paths of `text`'s code, whole (identifiers of any case).
+fn paths(text: &str) -> Vec<Vec<String>> {
+    prefixed(text, "crate::")
+}
+
+/// The paths after each `prefix` in `text`'s code (not its comments or test module), each
+/// whole: `super::super::x::Y` after `super::` is `[super, x, Y]`.
+fn prefixed(text: &str, prefix: &str) -> Vec<Vec<String>> {
+    let code = text.split("#[cfg(test)]").next().unwrap_or("");
+    let mut out = Vec::new();
+    for line in code.lines().filter(|l| !l.trim_start().starts_with("//")) {
+        let mut rest = line;
+        while let Some(i) = rest.find(prefix) {
+            let word_before = rest[..i].ends_with(|c: char| c.is_alphanumeric() || c == '_');
+            let mut r = &rest[i + prefix.len()..];
+            let mut path = Vec::new();
+            loop {
+                let name: String = r
+                    .chars()
+                    .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                    .collect();
+                if name.is_empty() {
+                    break;
+                }
+                r = &r[name.len()..];
+                path.push(name);
+                match r.strip_prefix("::") {
+                    Some(next) => r = next,
+                    None => break,
+                }
+            }
+            if !word_before {
+                out.push(path);
+            }
+            rest = r;
+        }
+    }
+    out
+}
+
+/// The module file a path names: the longest prefix of it that is a file of `src/`.
+fn module_file(src: &Path, path: &[String]) -> Option<std::path::PathBuf> {
+    (1..=path.len()).rev().find_map(|n| {
+        let dir = path[..n].iter().fold(src.to_path_buf(), |p, s| p.join(s));
+        [dir.with_extension("rs"), dir.join("mod.rs")]
+            .into_iter()
+            .find(|f| f.is_file())
+    })
+}
+
+/// Below `lib.rs`, a module names an item by its own module (`crate::tether::Method`), never
+/// by the crate root's re-export of it (`crate::Method`): a root re-export is the front door
+/// for users, and an import of it from inside runs back up through `lib.rs`.
+#[test]
+fn no_module_imports_a_root_re_export() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let lib = std::fs::read_to_string(src.join("lib.rs")).unwrap();
+    let mut exported = Vec::new();
+    for line in lib.lines().filter(|l| l.starts_with("pub use ")) {
+        let names = line.rsplit("::").next().unwrap_or("");
+        for n in names.trim_matches(|c| "{};".contains(c)).split(',') {
+            let n = n.trim();
+            let n = n.rsplit(" as ").next().unwrap_or(n).trim();
+            if !n.is_empty() {
+                exported.push(n.to_owned());
+            }
+        }
+    }
+    assert!(exported.iter().any(|n| n == "Method"), "{exported:?}");
+    let mut all = Vec::new();
+    files(&src, &mut all);
+    let mut found = Vec::new();
+    for path in all.iter().filter(|p| !p.ends_with("lib.rs")) {
+        for p in paths(&std::fs::read_to_string(path).unwrap()) {
+            if p.len() != 1 {
+                continue;
+            }
+            // (a name that is also a module's, `crate::ascent`, is the module)
+            let module = src.join(format!("{}.rs", p[0]));
+            if p.len() == 1
+                && exported.contains(&p[0])
+                && !module.is_file()
+                && !src.join(&p[0]).is_dir()
+            {
+                found.push(format!("{} names crate::{}", path.display(), p[0]));
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "root re-exports imported:\n{}",
+        found.join("\n")
+    );
+}
+
+/// No two files of `src/` import each other, directly or round a circle (`crate::` paths,
+/// each resolved to the file of its longest module prefix).
+#[test]
+fn no_files_import_each_other_in_a_circle() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut all = Vec::new();
+    files(&src, &mut all);
+    let mut edges: BTreeMap<std::path::PathBuf, Vec<std::path::PathBuf>> = BTreeMap::new();
+    for path in &all {
+        let text = std::fs::read_to_string(path).unwrap();
+        // the file's module path: src/a/b.rs and src/a/b/mod.rs are a::b
+        let rel = path.strip_prefix(&src).unwrap().with_extension("");
+        let mut module: Vec<String> = rel
+            .components()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned())
+            .collect();
+        if module.last().is_some_and(|m| m == "mod") {
+            module.pop();
+        }
+        // `super::x` from a::b is a::x (`super::super::x` is x)
+        let mut named = paths(&text);
+        for p in prefixed(&text, "super::") {
+            let ups = 1 + p.iter().take_while(|s| *s == "super").count();
+            let rest: Vec<String> = p.iter().skip_while(|s| *s == "super").cloned().collect();
+            if ups <= module.len() {
+                named.push([&module[..module.len() - ups], &rest[..]].concat());
+            }
+        }
+        let mut to: Vec<_> = named
+            .iter()
+            .filter_map(|p| module_file(&src, p))
+            .filter(|f| f != path && !f.ends_with("lib.rs"))
+            .collect();
+        to.sort();
+        to.dedup();
+        edges.insert(path.clone(), to);
+    }
+    // depth-first, colouring: a grey file met again closes a circle
+    fn visit(
+        f: &std::path::PathBuf,
+        edges: &BTreeMap<std::path::PathBuf, Vec<std::path::PathBuf>>,
+        state: &mut BTreeMap<std::path::PathBuf, u8>,
+        stack: &mut Vec<std::path::PathBuf>,
+        circles: &mut Vec<String>,
+    ) {
+        state.insert(f.clone(), 1);
+        stack.push(f.clone());
+        for g in edges.get(f).into_iter().flatten() {
+            match state.get(g).copied().unwrap_or(0) {
+                0 => visit(g, edges, state, stack, circles),
+                1 => {
+                    let at = stack.iter().position(|x| x == g).unwrap_or(0);
+                    let ring: Vec<String> = stack[at..]
+                        .iter()
+                        .chain([g])
+                        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+                        .collect();
+                    circles.push(ring.join(" → "));
+                }
+                _ => {}
+            }
+        }
+        stack.pop();
+        state.insert(f.clone(), 2);
+    }
+    let (mut state, mut stack, mut circles) = (BTreeMap::new(), Vec::new(), Vec::new());
+    for f in edges.keys() {
+        if state.get(f).copied().unwrap_or(0) == 0 {
+            visit(f, &edges, &mut state, &mut stack, &mut circles);
+        }
+    }
+    assert!(
+        circles.is_empty(),
+        "import circles:\n{}",
+        circles.join("\n")
+    );
 }

@@ -3,7 +3,7 @@
 
 use aerostat::ascent::{self, Lookup};
 use aerostat::config::{Config, ModelProfile, ModelSettings};
-use aerostat::continuum::march_continuous;
+use aerostat::tether::march_continuous;
 use aerostat::tether::{march_segments, March};
 use aerostat::{Method, Model};
 use approx::assert_relative_eq;

@@ -296,7 +296,7 @@ fn solve(
 mod tests {
     use super::*;
     use crate::config::Config;
-    use crate::Method;
+    use crate::tether::Method;
 
     #[test]
     fn lengths_solved_together_equal_each_solved_alone() {

@@ -33,10 +33,10 @@ use top::top_by_root;
 
 use serde::Serialize;
 
-use crate::continuum::march_continuous;
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::numerics::root;
+use crate::tether::march_continuous;
 use crate::tether::{march_segments, Infeasible, March, Method, TetherSolution};
 
 /// One equilibrium of the ascent path (CSV/JSON row).
@@ -212,7 +212,7 @@ pub(crate) fn march_below_top(
         && matches!(m, March::Infeasible(Infeasible::TetherOnGround { .. }))
     {
         let spacing = if nodes { node_spacing_m } else { 0.0 };
-        return crate::continuum::march_landing(&top::tightened(model), altitude_m, spacing, 1e-3);
+        return crate::tether::march_landing(&top::tightened(model), altitude_m, spacing, 1e-3);
     }
     Ok(m)
 }

@@ -2,9 +2,9 @@
 //! method's adaptive path in the parameter u (H = D/2 + (H_max − D/2)(1 − (1 − u)²)), bisected
 //! until every interval's midpoint is within `path_tolerance_m` of the linear interpolation.
 
-use crate::continuum::march_continuous;
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::tether::march_continuous;
 use crate::tether::{march_segments, Infeasible, March, Method, TetherSolution};
 
 use super::top::top_by_root;

@@ -120,7 +120,7 @@ impl InWind {
     /// tether on the ground: more tether than L_max has it dive.
     ///
     /// # Errors
-    /// [`crate::Error::NoStableTrim`] (at the trim's ceiling) for such a body beyond L_max.
+    /// [`crate::error::Error::NoStableTrim`] (at the trim's ceiling) for such a body beyond L_max.
     fn check_grounded(&self, length_m: f64) -> Result<()> {
         let top = &self.reach.top;
         if top.limit != super::AscentLimit::NoStableTrim || length_m <= top.max_length_m {
@@ -129,7 +129,7 @@ impl InWind {
         let h = top.max_altitude_m + 1e-3;
         match self.model.trim_at(h) {
             Err(e) => Err(e),
-            Ok(_) => Err(crate::Error::NoStableTrim {
+            Ok(_) => Err(crate::error::Error::NoStableTrim {
                 wind_speed_m_per_s: self.model.balloon_wind.speed_m_per_s(h),
                 altitude_m: h,
                 alpha_min_deg: self.model.config.body.alpha_range_deg().0,

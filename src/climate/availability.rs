@@ -71,7 +71,7 @@ pub fn feasible_lengths(config: &Config, req: &Requirements, grounded_to_m: f64)
     let active = req.active();
     let top = w.reach.top.max_length_m;
     // the smallest requirement margin of a state (−∞ where it is unsolved)
-    let margin = |state: Result<(crate::ascent::Hang, crate::TetherSolution)>| -> f64 {
+    let margin = |state: Result<(crate::ascent::Hang, crate::tether::TetherSolution)>| -> f64 {
         state.map_or(f64::NEG_INFINITY, |(_, s)| {
             req.min_margin(&active, &Quantities::of(&w.model.design(&s), top))
         })

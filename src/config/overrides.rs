@@ -175,7 +175,7 @@ impl Overrides {
     /// given all the same); None when neither does.
     ///
     /// # Errors
-    /// [`crate::Error::Config`] for a config file that cannot be read.
+    /// [`crate::error::Error::Config`] for a config file that cannot be read.
     pub fn given_ground_m(&self) -> Result<Option<f64>> {
         if self.ground_altitude_m.is_some() {
             return Ok(self.ground_altitude_m);
@@ -189,8 +189,8 @@ impl Overrides {
     /// The configuration: defaults, then the file, then the values; validated.
     ///
     /// # Errors
-    /// [`crate::Error::Config`] for a file or wind profile that cannot be read,
-    /// [`crate::Error::InvalidParameter`] for a value out of its range ([`Config::validate`]).
+    /// [`crate::error::Error::Config`] for a file or wind profile that cannot be read,
+    /// [`crate::error::Error::InvalidParameter`] for a value out of its range ([`Config::validate`]).
     pub fn resolve(&self) -> Result<Config> {
         let (mut c, file_ground) = match &self.config_file {
             Some(path) => Config::load_toml_file(path, self.ground_altitude_m)?,

@@ -35,13 +35,13 @@ impl<E: std::fmt::Display> std::fmt::Display for SolveError<E> {
     }
 }
 
-impl SolveError<crate::Error> {
-    /// The library error: the function's own, or [`crate::Error::NoConvergence`] naming `what`
+impl SolveError<crate::error::Error> {
+    /// The library error: the function's own, or [`crate::error::Error::NoConvergence`] naming `what`
     /// failed to converge.
-    pub fn into_error(self, what: &str) -> crate::Error {
+    pub fn into_error(self, what: &str) -> crate::error::Error {
         match self {
             SolveError::Function(inner) => inner,
-            other => crate::Error::NoConvergence {
+            other => crate::error::Error::NoConvergence {
                 what: what.into(),
                 detail: other.to_string(),
             },

@@ -3,9 +3,9 @@
 //! between grid columns; with none of those either, the nearest feasible design.
 
 use crate::ascent;
-use crate::continuum::march_continuous;
 use crate::error::{Error, Result};
 use crate::numerics::root;
+use crate::tether::march_continuous;
 use crate::tether::{March, TetherSolution};
 
 use super::evaluate::{Line, DRIFT_RESIDUAL_M, NO_DESIGN_RESIDUAL};

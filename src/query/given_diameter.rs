@@ -6,8 +6,8 @@ use crate::ascent::{self, Reach};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::numerics::root;
+use crate::tether::Method;
 use crate::tether::TetherSolution;
-use crate::Method;
 
 use super::evaluate::{Line, DRIFT_RESIDUAL_M};
 use super::{invalid, Engine, Found, Given, Query, Status};

@@ -33,7 +33,7 @@ impl<'a> Grid<'a> {
     /// The grid of `table`.
     ///
     /// # Errors
-    /// [`crate::Error::Database`] if a column the engine reads was not loaded.
+    /// [`crate::error::Error::Database`] if a column the engine reads was not loaded.
     pub fn new(table: &'a DesignTable) -> Result<Self> {
         let [xs, hs, stress, sf] = table.columns([
             Column::DriftM,

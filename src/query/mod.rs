@@ -64,8 +64,8 @@ use crate::design::Design;
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::store::DesignTable;
+use crate::tether::Method;
 use crate::tether::TetherSolution;
-use crate::Method;
 
 pub use intersect::Polyline;
 pub use question::{

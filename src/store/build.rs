@@ -25,7 +25,7 @@ pub struct Built {
 /// database to `path`, atomically; `progress` is called once per finished diameter.
 ///
 /// # Errors
-/// [`crate::Error::InvalidParameter`] for a bad grid or config, [`crate::Error::Io`] when the file cannot be
+/// [`crate::error::Error::InvalidParameter`] for a bad grid or config, [`crate::error::Error::Io`] when the file cannot be
 /// written.
 pub fn build(
     config: &Config,
@@ -42,7 +42,7 @@ pub fn build(
 /// [`crate::design::Column::WIND_AXIS`] columns and the speeds in its metadata.
 ///
 /// # Errors
-/// As [`build`], and [`crate::Error::InvalidParameter`] for a bad speed.
+/// As [`build`], and [`crate::error::Error::InvalidParameter`] for a bad speed.
 pub fn build_in_winds(
     config: &Config,
     grid: &SweepGrid,
@@ -67,7 +67,7 @@ pub fn build_in_winds(
 /// hand and nothing is written (the file is written only after the whole sweep).
 ///
 /// # Errors
-/// As [`build_in_winds`], and [`crate::Error::Cancelled`] when `cancel` was set.
+/// As [`build_in_winds`], and [`crate::error::Error::Cancelled`] when `cancel` was set.
 pub fn build_until(
     config: &Config,
     grid: &SweepGrid,
@@ -88,7 +88,7 @@ pub fn build_until(
     let meta = DbMetadata {
         parameters: config.clone(),
         grid: grid.clone(),
-        method: crate::Method::Continuous.name().into(),
+        method: crate::tether::Method::Continuous.name().into(),
         crate_version: env!("CARGO_PKG_VERSION").into(),
         schema_version: SCHEMA_VERSION,
         shard,

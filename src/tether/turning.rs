@@ -1,5 +1,5 @@
 //! The tether in a wind that turns with height: the continuum equations and the segment march
-//! of [`crate::continuum`] and [`crate::tether`] written for vectors, in three dimensions.
+//! of [`crate::tether::continuum`] and [`crate::tether`] written for vectors, in three dimensions.
 //!
 //! # Equations
 //! Frame: east, north, up; r(s) the position of the tether at unstretched arc length s from
@@ -18,7 +18,7 @@
 //!
 //! In a wind of one direction the tether stays in the vertical plane along it, |w_n| = v cos θ
 //! and ŵ_n = (cos θ, −sin θ) in (downwind, up): these are the planar equations of
-//! [`crate::continuum`] (dF_x/ds = q cos θ, dF_z/ds = −w − q sin θ) and of the segment march
+//! [`crate::tether::continuum`] (dF_x/ds = q cos θ, dF_z/ds = −w − q sin θ) and of the segment march
 //! (Eq 15). That is why a wind that does not turn is still solved by the planar marches (the
 //! same numbers as before, placed along the wind's direction); these marches answer a wind
 //! that turns (a veer, or a profile whose levels' directions differ), and the tests check
@@ -32,13 +32,13 @@
 use std::cell::Cell;
 
 use crate::config::StopRule;
-use crate::continuum::{march_options, push_switches, switched};
 use crate::drag::cylinder_piece;
+use crate::error::Error;
 use crate::error::Result;
 use crate::model::{FlowPieces, Model};
 use crate::numerics::ode::{self, Termination};
-use crate::tether::{Infeasible, March, Method, Node, TetherSolution};
-use crate::Error;
+use crate::tether::continuum::{march_options, push_switches, switched};
+use crate::tether::types::{norm, Infeasible, March, Method, Node, TetherSolution};
 
 /// The state's vectors for the integrator's error: the force, and the position (the offset
 /// east and north with the height), each measured against its length, so that the error
@@ -68,7 +68,7 @@ fn normal_wind(u: f64, v: f64, f: [f64; 3], tension_n: f64) -> ([f64; 3], f64) {
 /// A node of the tether at offset `r` (east, north, up relative to the attachment point)
 /// under force `f`; placed relative to the anchor by [`place_nodes`].
 fn node(s: f64, f: [f64; 3], r: [f64; 3]) -> Node {
-    let horizontal = crate::tether::norm(f[0], f[1]);
+    let horizontal = norm(f[0], f[1]);
     Node {
         arc_length_m: s,
         drift_m: 0.0,
@@ -86,7 +86,7 @@ fn place_nodes(nodes: &mut [Node], anchor: [f64; 2]) {
     for n in nodes {
         n.east_m -= anchor[0];
         n.north_m -= anchor[1];
-        n.drift_m = crate::tether::norm(n.east_m, n.north_m);
+        n.drift_m = norm(n.east_m, n.north_m);
     }
 }
 
@@ -135,11 +135,11 @@ fn solution(
         released_length_m: released,
         continuous_length_m: continuous,
         deformed_length_m: deformed,
-        drift_m: crate::tether::norm(east, north),
+        drift_m: norm(east, north),
         east_m: east,
         north_m: north,
         ground_direction: {
-            let h = crate::tether::norm(fg[0], fg[1]);
+            let h = norm(fg[0], fg[1]);
             if h > 0.0 {
                 [fg[0] / h, fg[1] / h]
             } else {
@@ -149,7 +149,7 @@ fn solution(
         tension_top_n: f.tension_n,
         angle_top_rad: f.angle_rad,
         tension_ground_n: norm3(fg[0], fg[1], fg[2]),
-        angle_ground_rad: crate::tether::norm(fg[0], fg[1]).atan2(fg[2]),
+        angle_ground_rad: norm(fg[0], fg[1]).atan2(fg[2]),
         vertical_force_ground_n: fg[2],
         tension_max_n,
         net_lift_n: f.net_lift_n,
@@ -162,8 +162,8 @@ fn solution(
     })
 }
 
-/// The continuum march of [`crate::continuum::march_continuous`] in three dimensions, for a
-/// wind that turns; `land_within_m` as [`crate::continuum`]'s landing tolerance.
+/// The continuum march of [`crate::tether::march_continuous`] in three dimensions, for a
+/// wind that turns; `land_within_m` as [`crate::tether::continuum`]'s landing tolerance.
 ///
 /// # Errors
 /// [`Error::AltitudeOutOfRange`] outside the troposphere; [`Error::NoConvergence`] if the
@@ -287,8 +287,8 @@ pub(crate) fn march_continuous(
             return Ok(March::Infeasible(Infeasible::TetherOnGround {
                 height_m: y[5].max(0.0),
                 arc_length_m: out.t,
-                drift_m: crate::tether::norm(y[3], y[4]),
-                horizontal_force_n: crate::tether::norm(y[0], y[1]),
+                drift_m: norm(y[3], y[4]),
+                horizontal_force_n: norm(y[0], y[1]),
             }))
         }
         other => {
@@ -348,7 +348,7 @@ pub(crate) fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool)
     let seg_weight = model.tether_weight_n_per_m * k;
     let air = (b.air.density_kg_per_m3, b.air.viscosity_pa_s);
     let top = altitude_m - 0.5 * model.diameter_m();
-    let mut stop = crate::tether::StopCheck::new(
+    let mut stop = crate::tether::types::StopCheck::new(
         model.options.stop_rule,
         model.config.numerics.ground_tolerance_m,
         top,
@@ -387,8 +387,8 @@ pub(crate) fn march_segments(model: &Model, altitude_m: f64, record_nodes: bool)
                 return Ok(March::Infeasible(Infeasible::TetherOnGround {
                     height_m: z_upper.max(0.0),
                     arc_length_m: n as f64 * k,
-                    drift_m: crate::tether::norm(r[0], r[1]),
-                    horizontal_force_n: crate::tether::norm(fv[0], fv[1]),
+                    drift_m: norm(r[0], r[1]),
+                    horizontal_force_n: norm(fv[0], fv[1]),
                 }));
             }
             t = norm3(fv[0], fv[1], fv[2]);
@@ -495,7 +495,7 @@ mod tests {
             });
             assert!(!m.tether_wind.turns());
             for h in [300.0, 863.5, 1040.0] {
-                let planar = grounded(crate::continuum::march_continuous(&m, h, 0.0).unwrap());
+                let planar = grounded(crate::tether::march_continuous(&m, h, 0.0).unwrap());
                 let spatial = grounded(march_continuous(&m, h, 0.0, 0.0).unwrap());
                 assert_same(&planar, &spatial, 1e-9);
                 let planar = grounded(crate::tether::march_segments(&m, h, false).unwrap());
@@ -504,7 +504,7 @@ mod tests {
                 assert_same(&planar, &spatial, 1e-11);
             }
             // the drift points where the wind blows: from `direction` towards its opposite
-            let s = grounded(crate::continuum::march_continuous(&m, 863.5, 0.0).unwrap());
+            let s = grounded(crate::tether::march_continuous(&m, 863.5, 0.0).unwrap());
             let bearing = s.bearing_deg();
             let towards = (direction + 180.0) % 360.0;
             assert!((bearing - towards).abs() < 1e-9, "{bearing} vs {towards}");
@@ -528,7 +528,7 @@ mod tests {
             c.numerics.ode_relative_tolerance = 1e-12;
         });
         assert!(!m.tether_wind.turns());
-        let planar = grounded(crate::continuum::march_continuous(&m, 700.0, 0.0).unwrap());
+        let planar = grounded(crate::tether::march_continuous(&m, 700.0, 0.0).unwrap());
         let spatial = grounded(march_continuous(&m, 700.0, 0.0, 0.0).unwrap());
         assert_same(&planar, &spatial, 1e-9);
         assert!((planar.bearing_deg() - 20.0).abs() < 1e-9);
@@ -545,7 +545,7 @@ mod tests {
                 c.numerics.ode_relative_tolerance = 1e-12;
             });
             assert!(m.tether_wind.turns());
-            grounded(crate::continuum::march_continuous(&m, 800.0, 0.0).unwrap())
+            grounded(crate::tether::march_continuous(&m, 800.0, 0.0).unwrap())
         };
         let base = at(270.0, 60.0);
         // veering from the west towards the north-west, the wind aloft blows to the south-east
@@ -697,7 +697,7 @@ mod tests {
             let m = model(|c| table(c, &levels));
             assert!(m.tether_wind.turns());
             for h in [300.0, 600.0] {
-                let s = grounded(crate::continuum::march_continuous(&m, h, 0.0).unwrap());
+                let s = grounded(crate::tether::march_continuous(&m, h, 0.0).unwrap());
                 let (l, e, n, tg) = rk4(&m, h, 0.05);
                 assert_relative_eq!(s.released_length_m, l, max_relative = 2e-6);
                 assert_relative_eq!(s.tension_ground_n, tg, max_relative = 2e-6);
@@ -722,7 +722,7 @@ mod tests {
             [n.east_m - s.east_m, n.north_m - s.north_m, n.altitude_m]
         };
         let m = model(|c| table(c, levels));
-        let exact = grounded(crate::continuum::march_continuous(&m, 900.0, 100.0).unwrap());
+        let exact = grounded(crate::tether::march_continuous(&m, 900.0, 100.0).unwrap());
         let reference = offset(&exact, 600.0);
         let miss = |k: f64| {
             let mk = model(|c| {
@@ -759,7 +759,7 @@ mod tests {
                 ],
             )
         });
-        let s = grounded(crate::continuum::march_continuous(&m, 700.0, 0.0).unwrap());
+        let s = grounded(crate::tether::march_continuous(&m, 700.0, 0.0).unwrap());
         assert!(s.north_m.abs() < 1e-9 * s.drift_m.max(1.0), "{}", s.north_m);
         // the balloon flies in the easterly above: west of its anchor
         assert!(s.east_m < 0.0, "{}", s.east_m);

@@ -39,47 +39,14 @@ use crate::error::Result;
 use std::cell::Cell;
 
 use crate::drag::{cylinder_piece, cylinder_piece_bounds};
+use crate::error::Error;
 use crate::model::{FlowPieces, Model};
 use crate::numerics::ode::{self, Termination};
-use crate::tether::{norm, Infeasible, March, Method, Node, TetherSolution};
-use crate::Error;
+use crate::tether::types::{norm, Infeasible, March, Method, Node, TetherSolution};
 
-/// Integrate the tether below a balloon at centre height `altitude_m`.
-///
-/// `node_spacing_m` > 0 records nodes every that many metres of unstretched length (from the
-/// dense output, plus both ends); 0 records none.
-///
-/// # Errors
-/// [`Error::AltitudeOutOfRange`] outside the troposphere; [`Error::NoConvergence`] if the
-/// integrator fails (step underflow, step limit).
-pub fn march_continuous(model: &Model, altitude_m: f64, node_spacing_m: f64) -> Result<March> {
-    march_landing(model, altitude_m, node_spacing_m, 0.0)
-}
-
-/// [`march_continuous`], with a tether whose vertical force vanishes within `land_within_m`
-/// of the ground taken as landed there tangentially (a grounded solution with F_z ≈ 0 at the
-/// anchor) rather than infeasible. Below H_max that is the integrator's error, not physics: a
-/// light, stiff tether lands within micrometres of tangency over the ascent's last millimetres.
-///
-/// # Errors
-/// As [`march_continuous`].
-pub(crate) fn march_landing(
-    model: &Model,
-    altitude_m: f64,
-    node_spacing_m: f64,
-    land_within_m: f64,
-) -> Result<March> {
-    if model.tether_wind.turns() {
-        return crate::turning::march_continuous(model, altitude_m, node_spacing_m, land_within_m);
-    }
-    Ok(
-        march_planar(model, altitude_m, node_spacing_m, land_within_m)?
-            .placed_along(model.tether_wind.planar_downwind()),
-    )
-}
-
-/// [`march_landing`] in the vertical plane of a wind that does not turn (drift downwind).
-fn march_planar(
+/// [`crate::tether::march_landing`] in the vertical plane of a wind that does not turn (drift
+/// downwind).
+pub(crate) fn march_planar(
     model: &Model,
     altitude_m: f64,
     node_spacing_m: f64,
@@ -311,6 +278,7 @@ pub(crate) fn march_options(
 mod tests {
     use super::*;
     use crate::config::Config;
+    use crate::tether::march_continuous;
     use crate::tether::march_segments;
     use approx::assert_relative_eq;
 
