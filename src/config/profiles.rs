@@ -57,6 +57,18 @@ pub enum SetFormat {
     TableParquet,
 }
 
+impl SetFormat {
+    /// Its name, as outputs write it (the serde name: `table_csv`).
+    pub fn name(self) -> &'static str {
+        match self {
+            SetFormat::Folder => "folder",
+            SetFormat::Igra => "igra",
+            SetFormat::TableCsv => "table_csv",
+            SetFormat::TableParquet => "table_parquet",
+        }
+    }
+}
+
 /// Which profiles of a set are kept, by their time (UTC).
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Filters {
@@ -1086,6 +1098,18 @@ mod tests {
                 Item::Skipped { id, .. } => (id, false),
             })
             .collect()
+    }
+
+    #[test]
+    fn a_set_format_is_named_as_its_serde_name() {
+        for f in [
+            SetFormat::Folder,
+            SetFormat::Igra,
+            SetFormat::TableCsv,
+            SetFormat::TableParquet,
+        ] {
+            assert_eq!(serde_json::to_value(f).unwrap(), f.name());
+        }
     }
 
     #[test]

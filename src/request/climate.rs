@@ -162,7 +162,7 @@ impl Climate {
             tether_length_m: self.question.tether_length_m,
             requirements: requirement_list(&self.question.requirements),
             profiles: self.set.path.display().to_string(),
-            profiles_format: format!("{:?}", self.set.format).to_lowercase(),
+            profiles_format: self.set.format.name().to_owned(),
             filters: serde_json::to_string(&self.set.filters).unwrap_or_default(),
             shard: self
                 .shard

@@ -211,7 +211,7 @@ impl DesignBatch {
         })();
         match answer {
             Ok(d) => DesignBatchRow {
-                status: format!("{:?}", d.status).to_lowercase(),
+                status: d.status.name().to_owned(),
                 diameter_m: Some(d.diameter_m),
                 tether_length_m: Some(d.tether_length_m),
                 binding: d.binding.unwrap_or_default(),
@@ -262,7 +262,7 @@ impl DesignBatch {
                 let base = DesignBatchRow::empty(&set.id, range);
                 match answer {
                     Ok(d) => DesignBatchRow {
-                        status: format!("{:?}", d.status).to_lowercase(),
+                        status: d.status.name().to_owned(),
                         diameter_m: Some(d.diameter_m),
                         tether_length_m: Some(d.tether_length_m),
                         binding: d

@@ -33,6 +33,16 @@ pub enum Feasibility {
     Infeasible,
 }
 
+impl Feasibility {
+    /// Its name, as outputs write it (the serde name).
+    pub fn name(self) -> &'static str {
+        match self {
+            Feasibility::Feasible => "feasible",
+            Feasibility::Infeasible => "infeasible",
+        }
+    }
+}
+
 /// The answer of a robust design.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RobustDesign {
