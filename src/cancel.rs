@@ -39,11 +39,6 @@ impl Token {
     pub fn is_cancelled(&self) -> bool {
         self.0.load(Ordering::Relaxed)
     }
-
-    /// The flag itself, for the APIs that take one (`sweep::run_until`, `store::build_until`).
-    pub fn flag(&self) -> &AtomicBool {
-        &self.0
-    }
 }
 
 thread_local! {

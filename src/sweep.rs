@@ -13,7 +13,6 @@
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::ascent::{self, Hang, InWind, Reach};
 use crate::config::Config;
@@ -312,36 +311,17 @@ pub fn diameter_rows_in_winds(
 /// diameters. Rows come back sorted by wind, then D, then L. A shard takes the (wind,
 /// diameter block) pairs k = w · n_blocks + b with k ≡ I − 1 (mod N).
 ///
+/// Stopped early when this thread's [`crate::cancel`] token is cancelled (checked before each
+/// diameter).
+///
 /// # Errors
-/// [`Error::InvalidParameter`] for a bad grid, config or speed.
+/// [`Error::InvalidParameter`] for a bad grid, config or speed; [`Error::Cancelled`].
 pub fn run_in_winds(
     config: &Config,
     grid: &SweepGrid,
     speeds_m_per_s: &[f64],
     shard: Option<Shard>,
     progress: &(dyn Fn() + Sync),
-) -> Result<Vec<DesignRow>> {
-    run_in_winds_until(
-        config,
-        grid,
-        speeds_m_per_s,
-        shard,
-        progress,
-        &AtomicBool::new(false),
-    )
-}
-
-/// [`run_in_winds`], stopped early once `cancel` is set (checked before each diameter).
-///
-/// # Errors
-/// As [`run_in_winds`], and [`Error::Cancelled`] when `cancel` was set.
-pub fn run_in_winds_until(
-    config: &Config,
-    grid: &SweepGrid,
-    speeds_m_per_s: &[f64],
-    shard: Option<Shard>,
-    progress: &(dyn Fn() + Sync),
-    cancel: &AtomicBool,
 ) -> Result<Vec<DesignRow>> {
     config.validate()?;
     grid.validate()?;
@@ -361,7 +341,7 @@ pub fn run_in_winds_until(
         .par_iter()
         .map(|&i| {
             crate::cancel::within(token.as_ref(), || {
-                if cancel.load(Ordering::Relaxed) || crate::cancel::requested() {
+                if crate::cancel::requested() {
                     return Vec::new();
                 }
                 let rows = diameter_rows_in_winds(
@@ -376,7 +356,7 @@ pub fn run_in_winds_until(
             })
         })
         .collect();
-    cancelled(cancel)?;
+    cancelled()?;
     let mut out = Vec::new();
     for w in 0..speeds_m_per_s.len() {
         for rows in &per_diameter {
@@ -391,27 +371,16 @@ pub fn run_in_winds_until(
 /// Run the sweep (or one shard of it) on the current rayon pool; `progress` is called once per
 /// finished diameter from the worker threads. Rows come back sorted by D then L.
 ///
+/// Stopped early when this thread's [`crate::cancel`] token is cancelled (checked before each
+/// diameter).
+///
 /// # Errors
-/// [`Error::InvalidParameter`] for a bad grid or config.
+/// [`Error::InvalidParameter`] for a bad grid or config; [`Error::Cancelled`].
 pub fn run(
     config: &Config,
     grid: &SweepGrid,
     shard: Option<Shard>,
     progress: &(dyn Fn() + Sync),
-) -> Result<Vec<DesignRow>> {
-    run_until(config, grid, shard, progress, &AtomicBool::new(false))
-}
-
-/// [`run`], stopped early once `cancel` is set (checked before each diameter).
-///
-/// # Errors
-/// As [`run`], and [`Error::Cancelled`] when `cancel` was set.
-pub fn run_until(
-    config: &Config,
-    grid: &SweepGrid,
-    shard: Option<Shard>,
-    progress: &(dyn Fn() + Sync),
-    cancel: &AtomicBool,
 ) -> Result<Vec<DesignRow>> {
     config.validate()?;
     grid.validate()?;
@@ -424,7 +393,7 @@ pub fn run_until(
         .par_iter()
         .map(|&i| {
             crate::cancel::within(token.as_ref(), || {
-                if cancel.load(Ordering::Relaxed) || crate::cancel::requested() {
+                if crate::cancel::requested() {
                     return Vec::new();
                 }
                 let rows = diameter_rows(config, grid.diameter(i), &fractions);
@@ -433,13 +402,13 @@ pub fn run_until(
             })
         })
         .collect();
-    cancelled(cancel)?;
+    cancelled()?;
     Ok(blocks.into_iter().flatten().collect())
 }
 
-/// [`Error::Cancelled`] once `cancel` (or this thread's [`crate::cancel`] token) is set.
-fn cancelled(cancel: &AtomicBool) -> Result<()> {
-    if cancel.load(Ordering::Relaxed) || crate::cancel::requested() {
+/// [`Error::Cancelled`] once this thread's [`crate::cancel`] token is cancelled.
+fn cancelled() -> Result<()> {
+    if crate::cancel::requested() {
         return Err(Error::Cancelled("the sweep was interrupted".into()));
     }
     Ok(())
@@ -460,19 +429,22 @@ mod tests {
     }
 
     #[test]
-    fn a_cancelled_sweep_stops_with_an_error_and_an_unset_flag_changes_nothing() {
+    fn a_cancelled_sweep_stops_with_an_error_and_an_uncancelled_token_changes_nothing() {
         let c = Config::default();
-        let stop = AtomicBool::new(true);
-        assert!(matches!(
-            run_until(&c, &grid(), None, &|| {}, &stop),
-            Err(Error::Cancelled(_))
-        ));
-        assert!(matches!(
-            run_in_winds_until(&c, &grid(), &[2.0, 3.0], None, &|| {}, &stop),
-            Err(Error::Cancelled(_))
-        ));
-        let go = AtomicBool::new(false);
-        let rows = run_until(&c, &grid(), None, &|| {}, &go).unwrap();
+        let stop = crate::cancel::Token::new();
+        stop.cancel();
+        crate::cancel::scope(&stop, || {
+            assert!(matches!(
+                run(&c, &grid(), None, &|| {}),
+                Err(Error::Cancelled(_))
+            ));
+            assert!(matches!(
+                run_in_winds(&c, &grid(), &[2.0, 3.0], None, &|| {}),
+                Err(Error::Cancelled(_))
+            ));
+        });
+        let go = crate::cancel::Token::new();
+        let rows = crate::cancel::scope(&go, || run(&c, &grid(), None, &|| {})).unwrap();
         assert_eq!(rows, run(&c, &grid(), None, &|| {}).unwrap());
         assert_eq!(rows.len(), 3 * 5);
     }

@@ -84,7 +84,7 @@ fn py_err(e: aerostat::Error) -> PyErr {
 /// Run `f` (without the GIL), turning a panic into `AerostatError`; Ctrl-C stops it at the
 /// library's next cancellation check ([`interruptible`]).
 fn guarded<T: Send>(py: Python<'_>, f: impl FnOnce() -> aerostat::Result<T> + Send) -> PyResult<T> {
-    interruptible(py, None, 0, |_, _| f())
+    interruptible(py, None, 0, |_| f())
 }
 
 fn panic_err(panic: Box<dyn std::any::Any + Send>) -> PyErr {
@@ -100,13 +100,13 @@ fn panic_err(panic: Box<dyn std::any::Any + Send>) -> PyErr {
 
 /// Run `work` on a worker thread while this thread waits without the GIL, checks for signals
 /// and reports progress every 50 ms. On a signal (KeyboardInterrupt) the worker's
-/// [`aerostat::cancel`] token is cancelled (the flag `work` is given is the same token's), the
-/// worker stops at its next check and the signal's exception is raised.
+/// [`aerostat::cancel`] token is cancelled, the worker stops at its next check and the
+/// signal's exception is raised.
 fn interruptible<T: Send>(
     py: Python<'_>,
     progress: Option<&Bound<'_, PyAny>>,
     total: usize,
-    work: impl FnOnce(&AtomicBool, &AtomicUsize) -> aerostat::Result<T> + Send,
+    work: impl FnOnce(&AtomicUsize) -> aerostat::Result<T> + Send,
 ) -> PyResult<T> {
     let token = aerostat::cancel::Token::new();
     let done = AtomicUsize::new(0);
@@ -119,7 +119,7 @@ fn interruptible<T: Send>(
     let stop: Option<PyErr> = rayon::in_place_scope(|s| {
         s.spawn(|_| {
             let r = catch_unwind(AssertUnwindSafe(|| {
-                aerostat::cancel::scope(&token, || work(token.flag(), &done))
+                aerostat::cancel::scope(&token, || work(&done))
             }));
             *answer.lock().unwrap_or_else(|p| p.into_inner()) = Some(r);
             *finished.0.lock().unwrap_or_else(|p| p.into_inner()) = true;
@@ -323,11 +323,11 @@ fn build<'py>(
         )
     })?;
     let total = request.grid.diameter_count();
-    let built = interruptible(py, progress, total, |cancel, done| {
+    let built = interruptible(py, progress, total, |done| {
         let tick = || {
             done.fetch_add(1, Ordering::Relaxed);
         };
-        request.answer(&path, &tick, cancel)
+        request.answer(&path, &tick)
     })?;
     let (grid, speeds) = (&request.grid, &request.wind_axis_m_per_s);
     #[derive(serde::Serialize)]
@@ -543,12 +543,12 @@ impl Database {
         })?;
         let targets = Targets::from_records(header, rows);
         let n = targets.len();
-        let answered = interruptible(py, progress, n, |cancel, done| {
+        let answered = interruptible(py, progress, n, |done| {
             let engine = Engine::new(&table, &config)?;
             let mut out = Vec::with_capacity(n);
             let mut start = 0;
             while start < n {
-                if cancel.load(Ordering::Relaxed) {
+                if aerostat::cancel::requested() {
                     return Err(aerostat::Error::Cancelled(
                         "the batch was interrupted".into(),
                     ));
@@ -671,7 +671,7 @@ fn climate_doc<'py>(
     allow_grounded: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     let o = overrides(design)?;
-    let doc = interruptible(py, None, 0, |_, _| {
+    let doc = interruptible(py, None, 0, |_| {
         let request = request::Climate::new(
             &o,
             diameter_m,
@@ -703,7 +703,7 @@ fn availability_doc<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let objective = objective_of(objective)?;
     let o = overrides(design)?;
-    let doc = interruptible(py, None, 0, |_, _| {
+    let doc = interruptible(py, None, 0, |_| {
         let request = request::Availability::new(
             &o,
             profile_set(profiles, filters)?,

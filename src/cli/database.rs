@@ -5,7 +5,6 @@ use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::Path;
-use std::sync::atomic::AtomicBool;
 
 use aerostat::config::Config;
 use aerostat::request::{self, GridSpec, Names};
@@ -43,7 +42,7 @@ pub fn build(request: &request::Build, out: &Path) -> Result<String> {
     } else {
         ProgressBar::hidden()
     };
-    let built = request.answer(out, &|| bar.inc(1), &AtomicBool::new(false))?;
+    let built = request.answer(out, &|| bar.inc(1))?;
     bar.finish_and_clear();
     let (grid, winds, shard) = (&request.grid, &request.wind_axis_m_per_s, request.shard);
     let (seconds, failed) = (built.meta.build_seconds, built.failed);

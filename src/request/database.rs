@@ -2,7 +2,6 @@
 //! a batch of them.
 
 use std::path::Path;
-use std::sync::atomic::AtomicBool;
 
 use crate::config::{Config, Overrides, WindSpec};
 use crate::error::{Error, Result};
@@ -140,17 +139,12 @@ impl Build {
 
     /// Build the database at `path` (its folder made if missing), on a pool of
     /// [`Build::threads`] threads, `progress` called once per diameter, stopped early once
-    /// `cancel` is set.
+    /// this thread's [`crate::cancel`] token is cancelled.
     ///
     /// # Errors
     /// [`Error::Io`] when the folder or the file cannot be written or the threads cannot be
     /// started; the sweep's errors; [`Error::Cancelled`].
-    pub fn answer(
-        &self,
-        path: &Path,
-        progress: &(dyn Fn() + Sync),
-        cancel: &AtomicBool,
-    ) -> Result<Built> {
+    pub fn answer(&self, path: &Path, progress: &(dyn Fn() + Sync)) -> Result<Built> {
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir)
                 .map_err(|e| Error::io_from(format!("cannot create {}: {e}", dir.display()), e))?;
@@ -167,14 +161,13 @@ impl Build {
         let token = crate::cancel::current();
         pool.install(|| {
             crate::cancel::within(token.as_ref(), || {
-                store::build_until(
+                store::build_in_winds(
                     &self.config,
                     &self.grid,
                     self.wind_axis_m_per_s.as_deref(),
                     self.shard,
                     path,
                     progress,
-                    cancel,
                 )
             })
         })

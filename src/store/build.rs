@@ -41,8 +41,12 @@ pub fn build(
 /// each of those reference wind speeds ([`crate::sweep::run_in_winds`]), one dataset with the
 /// [`crate::design::Column::WIND_AXIS`] columns and the speeds in its metadata.
 ///
+/// Stopped when this thread's [`crate::cancel`] token is cancelled: the sweep ends after the
+/// diameters in hand and nothing is written (the file is written only after the whole sweep).
+///
 /// # Errors
-/// As [`build`], and [`crate::error::Error::InvalidParameter`] for a bad speed.
+/// As [`build`], [`crate::error::Error::InvalidParameter`] for a bad speed,
+/// [`crate::error::Error::Cancelled`].
 pub fn build_in_winds(
     config: &Config,
     grid: &SweepGrid,
@@ -51,37 +55,10 @@ pub fn build_in_winds(
     path: &Path,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Built> {
-    let never = std::sync::atomic::AtomicBool::new(false);
-    build_until(
-        config,
-        grid,
-        wind_axis_m_per_s,
-        shard,
-        path,
-        progress,
-        &never,
-    )
-}
-
-/// [`build_in_winds`], stopped once `cancel` is set: the sweep ends after the diameters in
-/// hand and nothing is written (the file is written only after the whole sweep).
-///
-/// # Errors
-/// As [`build_in_winds`], and [`crate::error::Error::Cancelled`] when `cancel` was set.
-pub fn build_until(
-    config: &Config,
-    grid: &SweepGrid,
-    wind_axis_m_per_s: Option<&[f64]>,
-    shard: Option<Shard>,
-    path: &Path,
-    progress: &(dyn Fn() + Sync),
-    cancel: &std::sync::atomic::AtomicBool,
-) -> Result<Built> {
-    use crate::sweep::{run_in_winds_until, run_until};
     let start = std::time::Instant::now();
     let rows = match wind_axis_m_per_s {
-        Some(speeds) => run_in_winds_until(config, grid, speeds, shard, progress, cancel)?,
-        None => run_until(config, grid, shard, progress, cancel)?,
+        Some(speeds) => crate::sweep::run_in_winds(config, grid, speeds, shard, progress)?,
+        None => crate::sweep::run(config, grid, shard, progress)?,
     };
     // a request stopped while its sweep ended writes nothing
     crate::cancel::check()?;

@@ -29,7 +29,7 @@ mod build;
 mod table;
 mod wind;
 
-pub use build::{build, build_in_winds, build_until, Built};
+pub use build::{build, build_in_winds, Built};
 pub use table::{load, load_columns, DesignTable};
 pub use wind::{config_at_wind, load_at_wind, load_axis, wind_index, AxisTable};
 
