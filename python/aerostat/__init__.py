@@ -113,10 +113,13 @@ DESIGN_DOC = """
             results' east_m, north_m say where the balloon is.
         wind_profile: a measured wind profile, replacing the power law: a CSV with columns
             height_m,speed_m_per_s[,direction_deg] (heights above ground; linear between
-            points), a University of Wyoming TEXT:LIST or an SPC/SHARPpy %RAW% sounding (heights
-            above sea level, knots; the station elevation becomes the ground altitude); or a
-            pandas / polars DataFrame with the CSV's columns.
-        wind_format: "csv", "wyoming" or "spc" (default: detected from the file's content).
+            points), a University of Wyoming TEXT:LIST (knots or m/s) or TEXT:CSV answer, an
+            SPC/SHARPpy %RAW% sounding or an IGRA 2 file of one sounding (heights above sea
+            level, measured from ground_altitude_m when given, else from the sounding's surface,
+            which becomes the ground altitude); or a pandas / polars DataFrame with the CSV's
+            columns.
+        wind_format: "csv", "wyoming", "wyoming-csv", "spc" or "igra" (default: detected from
+            the file's content).
         body: a lifting body instead of the sphere: a CSV of its coefficients against the angle
             of attack, alpha_deg,lift_coefficient,moment_coefficient[,drag_coefficient]
             (forces on V^(2/3), moment on V about the centre of volume; no drag column: the
