@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::server::{get_json, request, request_to, serve};
+use common::server::{get_json, post_multipart, request, request_to, serve};
 
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;
@@ -1328,20 +1328,9 @@ fn a_body_table_longer_than_a_url_goes_as_a_part_of_a_multipart_body() {
          Content-Type: text/csv\r\n\r\n{table}\r\n--b0undary\r\nContent-Disposition: form-data; \
          name=\"wind_profile\"\r\n\r\n{wind}\r\n--b0undary--\r\n"
     );
-    let mut c = TcpStream::connect(("127.0.0.1", s.port)).unwrap();
-    write!(
-        c,
-        "POST /api/profile?length_m=800 HTTP/1.0\r\nHost: localhost\r\nContent-Type: \
-         multipart/form-data; boundary=b0undary\r\nContent-Length: {}\r\n\r\n{body}",
-        body.len()
-    )
-    .unwrap();
-    let mut raw = Vec::new();
-    c.read_to_end(&mut raw).unwrap();
-    let text = String::from_utf8_lossy(&raw);
-    let (head, json) = text.split_once("\r\n\r\n").unwrap();
-    assert!(head.starts_with("HTTP/1.1 200"), "{text}");
-    let doc: serde_json::Value = serde_json::from_str(json).unwrap();
+    let (status, answer) = post_multipart(s.port, "/api/profile?length_m=800", "b0undary", &body);
+    assert_eq!(status, 200, "{}", String::from_utf8_lossy(&answer));
+    let doc: serde_json::Value = serde_json::from_slice(&answer).unwrap();
     let wind_file = dir.join("wind.csv");
     std::fs::write(&wind_file, wind).unwrap();
     let cli = cli_json(&[
@@ -1403,20 +1392,9 @@ fn a_station_list_goes_as_a_part_beside_the_profiles() {
         part("profiles", &data),
         part("stations", &list)
     );
-    let mut c = TcpStream::connect(("127.0.0.1", s.port)).unwrap();
-    write!(
-        c,
-        "POST /api/climate?d_m=5&l_m=1000 HTTP/1.0\r\nHost: localhost\r\nContent-Type: \
-         multipart/form-data; boundary=B\r\nContent-Length: {}\r\n\r\n{body}",
-        body.len()
-    )
-    .unwrap();
-    let mut raw = Vec::new();
-    c.read_to_end(&mut raw).unwrap();
-    let text = String::from_utf8_lossy(&raw);
-    let (head, json) = text.split_once("\r\n\r\n").unwrap();
-    assert!(head.starts_with("HTTP/1.1 200"), "{text}");
-    let doc: serde_json::Value = serde_json::from_str(json).unwrap();
+    let (status, answer) = post_multipart(s.port, "/api/climate?d_m=5&l_m=1000", "B", &body);
+    assert_eq!(status, 200, "{}", String::from_utf8_lossy(&answer));
+    let doc: serde_json::Value = serde_json::from_slice(&answer).unwrap();
     let cli = cli_json(&[
         "climate",
         "--profiles",

@@ -115,6 +115,25 @@ pub fn request_to(
     (status, content_type, raw[split + 4..].to_vec())
 }
 
+/// POST `body`, a `multipart/form-data` body whose parts are delimited by `boundary`, to
+/// `target`: the status and the answer's body.
+pub fn post_multipart(port: u16, target: &str, boundary: &str, body: &str) -> (u16, Vec<u8>) {
+    let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
+    write!(
+        s,
+        "POST {target} HTTP/1.0\r\nHost: localhost\r\nContent-Type: multipart/form-data; \
+         boundary={boundary}\r\nContent-Length: {}\r\n\r\n{body}",
+        body.len()
+    )
+    .unwrap();
+    let mut raw = Vec::new();
+    s.read_to_end(&mut raw).unwrap();
+    let split = raw.windows(4).position(|w| w == b"\r\n\r\n").unwrap();
+    let head = String::from_utf8_lossy(&raw[..split]).to_string();
+    let status = head.split(' ').nth(1).unwrap().parse().unwrap();
+    (status, raw[split + 4..].to_vec())
+}
+
 pub fn get_json(port: u16, target: &str) -> (u16, serde_json::Value) {
     let (status, content_type, body) = request(port, "GET", target, b"");
     assert_eq!(content_type, "application/json", "{target}");
