@@ -154,11 +154,8 @@ pub fn parse(text: &str, name: &str) -> Result<Body> {
         .trim(csv::Trim::All)
         .comment(Some(b'#'))
         .from_reader(text.as_bytes());
-    let header = reader
-        .headers()
-        .map_err(|e| bad(format!("no header ({e})")))?
-        .clone();
-    let column = |name: &str| header.iter().position(|h| h == name);
+    let columns = crate::input::text::Columns::of(&mut reader).map_err(bad)?;
+    let column = |name: &str| columns.find(name);
     let need = |name: &str| {
         column(name).ok_or_else(|| bad(format!("no column {name} (the columns are {COLUMNS})")))
     };

@@ -196,11 +196,8 @@ pub(super) fn parse_csv(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Sou
         .trim(csv::Trim::All)
         .comment(Some(b'#'))
         .from_reader(text.as_bytes());
-    let header = reader
-        .headers()
-        .map_err(|e| bad(format!("no header ({e})")))?
-        .clone();
-    let column = |name: &str| header.iter().position(|h| h == name);
+    let columns = crate::input::text::Columns::of(&mut reader).map_err(bad)?;
+    let column = |name: &str| columns.find(name);
     let need = |name: &str| {
         column(name).ok_or_else(|| {
             bad(format!(
@@ -417,11 +414,8 @@ pub(super) fn wyoming_csv(text: &str, bad: &dyn Fn(String) -> Error) -> Result<R
         .trim(csv::Trim::All)
         .flexible(true)
         .from_reader(text.as_bytes());
-    let header = reader
-        .headers()
-        .map_err(|e| bad(format!("no header ({e})")))?
-        .clone();
-    let column = |name: &str| header.iter().position(|h| h == name);
+    let columns = crate::input::text::Columns::of(&mut reader).map_err(bad)?;
+    let column = |name: &str| columns.find(name);
     let need = |name: &str| {
         column(name).ok_or_else(|| bad(format!("the Wyoming CSV has no column \"{name}\"")))
     };

@@ -111,6 +111,29 @@ impl<R: Read> Read for BoundedLines<R> {
     }
 }
 
+/// A CSV table's column names, from its header row, found by name: what every reader of a CSV
+/// table aerostat reads does first.
+#[derive(Debug, Clone)]
+pub struct Columns(csv::StringRecord);
+
+impl Columns {
+    /// The header row of `reader`, or why it has none (`no header (…)`).
+    ///
+    /// # Errors
+    /// The reader's error, as text: the caller names the file.
+    pub fn of<R: Read>(reader: &mut csv::Reader<R>) -> std::result::Result<Self, String> {
+        reader
+            .headers()
+            .map(|h| Self(h.clone()))
+            .map_err(|e| format!("no header ({e})"))
+    }
+
+    /// Where column `name` is, if the table has it.
+    pub fn find(&self, name: &str) -> Option<usize> {
+        self.0.iter().position(|h| h == name)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
