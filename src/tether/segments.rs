@@ -1,6 +1,6 @@
 //! The tether below a balloon at a given altitude: the segment method of the paper
 //! (Eqs 14–25, Algorithm 1) and the result types shared with the continuous method
-//! ([`crate::continuum`]).
+//! ([`crate::tether::continuum`]).
 //!
 //! Frame: h up from the ground anchor, x downwind, unstretched arc length s measured from the
 //! balloon attachment point (at H − D/2) down to the anchor. θ is the tether's angle from the

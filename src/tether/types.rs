@@ -9,7 +9,7 @@ use crate::config::StopRule;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum Method {
-    /// The continuum (K → 0) ODE, adaptive Dormand–Prince ([`crate::continuum`]).
+    /// The continuum (K → 0) ODE, adaptive Dormand–Prince ([`crate::tether::continuum`]).
     #[default]
     Continuous,
     /// The paper's segment march with segment length K.
