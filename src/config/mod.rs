@@ -201,15 +201,11 @@ impl Config {
         })?;
         let mut config: Config = toml::from_str(&text)
             .map_err(|e| Error::config_from(format!("{}: {e}", path.display()), e))?;
-        let file_ground = toml::from_str::<toml::Table>(&text)
-            .ok()
-            .and_then(|t| t.get("site")?.get("ground_altitude_m")?.as_float())
-            .or_else(|| {
-                toml::from_str::<toml::Table>(&text)
-                    .ok()
-                    .and_then(|t| t.get("site")?.get("ground_altitude_m")?.as_integer())
-                    .map(|i| i as f64)
-            });
+        // the ground the file sets, written as a float or an integer
+        let file_ground = toml::from_str::<toml::Table>(&text).ok().and_then(|t| {
+            let v = t.get("site")?.get("ground_altitude_m")?;
+            v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
+        });
         // a profile as `aerostat config` writes it: its levels, the file they came from and
         // the record of how it was read ([wind.source]) — the levels are used
         let recorded = config.wind.source.is_some() && !config.wind.heights_m.is_empty();

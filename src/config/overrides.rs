@@ -170,28 +170,22 @@ impl Overrides {
         }))
     }
 
-    /// The ground altitude given [m above sea level]: the flag's, else the config file's
-    /// `[site] ground_altitude_m` when the file sets it (a value equal to the default is
-    /// given all the same); None when neither does.
-    ///
-    /// # Errors
-    /// [`crate::error::Error::Config`] for a config file that cannot be read.
-    pub fn given_ground_m(&self) -> Result<Option<f64>> {
-        if self.ground_altitude_m.is_some() {
-            return Ok(self.ground_altitude_m);
-        }
-        match &self.config_file {
-            Some(path) => Ok(Config::load_toml_file(path, None)?.1),
-            None => Ok(None),
-        }
-    }
-
     /// The configuration: defaults, then the file, then the values; validated.
     ///
     /// # Errors
     /// [`crate::error::Error::Config`] for a file or wind profile that cannot be read,
     /// [`crate::error::Error::InvalidParameter`] for a value out of its range ([`Config::validate`]).
     pub fn resolve(&self) -> Result<Config> {
+        Ok(self.resolve_with_ground()?.0)
+    }
+
+    /// [`Overrides::resolve`], and the ground altitude given [m above sea level]: the flag's,
+    /// else the config file's `[site] ground_altitude_m` when the file sets it (a value equal
+    /// to the default is given all the same); None when neither does.
+    ///
+    /// # Errors
+    /// As [`Overrides::resolve`].
+    pub fn resolve_with_ground(&self) -> Result<(Config, Option<f64>)> {
         let (mut c, file_ground) = match &self.config_file {
             Some(path) => Config::load_toml_file(path, self.ground_altitude_m)?,
             None => (Config::default(), None),
@@ -246,7 +240,7 @@ impl Overrides {
         );
         set(&mut c.numerics.path_tolerance_m, self.path_tolerance_m);
         c.validate()?;
-        Ok(c)
+        Ok((c, given_ground))
     }
 }
 

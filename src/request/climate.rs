@@ -14,8 +14,9 @@ use crate::sweep::Shard;
 use super::Names;
 
 /// The design checks of both requests: no measured wind of its own (the profiles are the
-/// wind), no veer, and what the diameter is.
-fn site_design(design: &Overrides, names: Names) -> Result<Config> {
+/// wind), no veer, and what the diameter is; with it the ground altitude given, if one was
+/// (every sounding's ground, [`Overrides::resolve_with_ground`]).
+fn site_design(design: &Overrides, names: Names) -> Result<(Config, Option<f64>)> {
     if let Some(p) = &design.wind_profile {
         return Err(Error::InvalidQuestion(format!(
             "{} {} does not apply with {}: each profile of the set is the wind",
@@ -24,7 +25,7 @@ fn site_design(design: &Overrides, names: Names) -> Result<Config> {
             names.field("profiles")
         )));
     }
-    let config = design.resolve()?;
+    let (config, given_ground_m) = design.resolve_with_ground()?;
     if config.wind.veer_deg_per_km != 0.0 {
         return Err(Error::InvalidParameter {
             field: names.field("veer_deg_per_km"),
@@ -39,7 +40,7 @@ fn site_design(design: &Overrides, names: Names) -> Result<Config> {
             names.field("profiles")
         )));
     }
-    Ok(config)
+    Ok((config, given_ground_m))
 }
 
 /// What an availability design of `config` searches: the diameters from the smallest balloon
@@ -137,10 +138,11 @@ impl Climate {
         }
         crate::error::within(&names.field("d_m"), diameter_m, 0.1, 1000.0)?;
         crate::error::within(&names.field("l_m"), tether_length_m, 1e-3, 1e6)?;
-        let config = site_design(design, names)?.with_diameter_m(diameter_m);
+        let (config, given_ground_m) = site_design(design, names)?;
+        let config = config.with_diameter_m(diameter_m);
         config.validate()?;
         // a ground given is every sounding's ground, the heights measured from it
-        set.ground.given_m = design.given_ground_m()?;
+        set.ground.given_m = given_ground_m;
         let model = crate::model::Model::new(&config)?;
         crate::ascent::check_flies(&model)?;
         requirements.validate()?;
@@ -268,8 +270,8 @@ impl Availability {
         names: Names,
     ) -> Result<Self> {
         design.check_swept("design", names)?;
-        let config = site_design(design, names)?;
-        set.ground.given_m = design.given_ground_m()?;
+        let (config, given_ground_m) = site_design(design, names)?;
+        set.ground.given_m = given_ground_m;
         if !(availability > 0.0 && availability <= 1.0) {
             return Err(Error::InvalidParameter {
                 field: names.field("availability"),
