@@ -1,7 +1,7 @@
 # Thin wrappers over cargo and the binary. `make` = `make check` = what CI runs.
 CARGO ?= cargo
 
-.PHONY: test-browser screenshots bench-serve check msrv check-polars lint-polars test-polars check-python lint-python test-python python python-example sql-examples fmt fmt-check lint test test-unit test-cli fuzz proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc equivalence equivalence-record bench-db bench-query bench-soundings bench-turning bench-climate bench-body bench-readers clean
+.PHONY: docs test-browser screenshots bench-serve check msrv check-polars lint-polars test-polars check-python lint-python test-python python python-example sql-examples fmt fmt-check lint test test-unit test-cli fuzz proptest-long build ascent db queries figures bench bench-batch convergence fem-convergence doc equivalence equivalence-record bench-db bench-query bench-soundings bench-turning bench-climate bench-body bench-readers clean
 
 check: fmt-check lint msrv test
 
@@ -16,6 +16,11 @@ lint:
 
 test:
 	$(CARGO) test
+
+# The documents written from the parameter table (src/config/parameters.rs): README's table,
+# Python's docstring and Design type (tests/parameters.rs checks them; this writes them).
+docs:
+	AEROSTAT_BLESS=1 $(CARGO) test --test parameters
 
 # The Rust the README states: each package's rust-version is the highest its dependency tree
 # declares (tests/toolchain/check.py); clippy's incompatible_msrv lint (make lint) holds our

@@ -199,10 +199,10 @@ fn a_body_that_dives_in_strong_wind_has_no_stable_trim_everywhere() {
     assert!(top < num(&sphere["summary"], "max_altitude_m") - 100.0);
     let config = aerostat::config::Overrides {
         config_file: Some(toml.clone()),
-        wind_speed_m_per_s: Some(5.0),
         ..Default::default()
     }
-    .resolve()
+    .with("wind_speed_m_per_s", 5.0)
+    .and_then(|o| o.resolve())
     .unwrap();
     let model = Model::new(&config).unwrap();
     assert!(model.trim_at(top - 0.01).unwrap().is_some());

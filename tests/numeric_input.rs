@@ -19,7 +19,9 @@ const VALUES: [&str; 14] = [
 ];
 
 /// Value names of numeric flags in the help text (`--diameter-m <M>`).
-const NUMERIC: [&str; 17] = [
+const NUMERIC: [&str; 19] = [
+    "DEG",
+    "DEG_PER_KM",
     "ALPHA",
     "BYTES",
     "FACTOR",
@@ -567,6 +569,12 @@ fn a_negative_value_after_a_space_is_the_flags_value() {
         "id,drift_m,altitude_m\na,4000,4000\n",
     )
     .unwrap();
+    // a flag whose range takes a negative value (--veer-deg-per-km) runs the command itself
+    std::fs::write(
+        dir.join("design-targets.csv"),
+        "id,wind_min_m_per_s,wind_max_m_per_s,min_altitude_m\na,2,4,1000\n",
+    )
+    .unwrap();
     let db = db.to_string_lossy().into_owned();
     let cases: Vec<(Vec<&str>, Vec<&str>)> = vec![
         (vec!["ascent"], vec!["--json"]),
@@ -605,7 +613,10 @@ fn a_negative_value_after_a_space_is_the_flags_value() {
             vec!["design"],
             vec!["--wind-m-per-s", "2:4", "--min-altitude-m", "1000"],
         ),
-        (vec!["design-batch"], vec!["targets.csv", "-o", "d.csv"]),
+        (
+            vec!["design-batch"],
+            vec!["design-targets.csv", "-o", "d.csv"],
+        ),
         (vec!["sql"], vec!["--db", &db, "SELECT 1"]),
         (vec!["serve"], vec!["--db", &db]),
         (

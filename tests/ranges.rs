@@ -1,78 +1,41 @@
-//! No in-range value fails to converge: every field of `Config::validate` set, one at a time
-//! on Table 1, to both ends of its documented range and values between, and the FE check over
-//! its documented element counts. An answer may be a refusal that names the physics (a balloon
+//! No in-range value fails to converge: every numeric parameter set, one at a time on Table 1,
+//! to both ends of its range and values between, and the FE check over its documented element
+//! counts. An answer may be a refusal that names the physics (a balloon
 //! too small to lift itself, a tether too heavy, a tropopause in the way), never a solver that
 //! did not converge (issue 23, item 10: `verify --elements 1000` and a light, stiff tether).
 
+use aerostat::config::parameters::{Range, PARAMETERS};
 use aerostat::fem::FemOptions;
 use aerostat::{Config, Error, Method, Model};
 
-/// (field, setter, in-range values) for every numeric range `Config::validate` checks.
+/// (field, setter, in-range values) for every numeric parameter: both ends of its range (an open
+/// end nudged inside), its default and values between, each valid on Table 1 (a value that
+/// another parameter's range refuses, the smallest step above the first, is left out).
 type Setter = fn(&mut Config, f64);
 
 fn fields() -> Vec<(&'static str, Setter, Vec<f64>)> {
-    vec![
-        (
-            "balloon.diameter_m",
-            |c, v| c.balloon.diameter_m = v,
-            vec![3.0, 5.0, 15.0, 100.0, 1000.0],
-        ),
-        (
-            "balloon.envelope_mass_kg",
-            |c, v| c.balloon.envelope_mass_kg = v,
-            vec![0.0, 1.0, 30.0],
-        ),
-        (
-            "balloon.payload_mass_kg",
-            |c, v| c.balloon.payload_mass_kg = v,
-            vec![0.0, 1.0, 20.0],
-        ),
-        (
-            "tether.diameter_m",
-            |c, v| c.tether.diameter_m = v,
-            vec![1e-4, 1e-3, 6e-3, 2e-2],
-        ),
-        (
-            "tether.density_kg_per_m3",
-            |c, v| c.tether.density_kg_per_m3 = v,
-            vec![1.0, 10.0, 100.0, 1000.0, 25_000.0],
-        ),
-        (
-            "tether.elastic_modulus_pa",
-            |c, v| c.tether.elastic_modulus_pa = v,
-            vec![1e6, 1e8, 1e10, 1e12, 1e16, 1e20],
-        ),
-        (
-            "wind.reference_speed_m_per_s",
-            |c, v| c.wind.reference_speed_m_per_s = v,
-            vec![0.0, 0.5, 5.0, 20.0, 40.0],
-        ),
-        (
-            "wind.reference_height_m",
-            |c, v| c.wind.reference_height_m = v,
-            vec![0.01, 1.0, 10.0, 1000.0],
-        ),
-        (
-            "wind.shear_exponent",
-            |c, v| c.wind.shear_exponent = v,
-            vec![0.0, 0.1, 0.5, 1.0],
-        ),
-        (
-            "site.ground_altitude_m",
-            |c, v| c.site.ground_altitude_m = v,
-            vec![-500.0, 0.0, 3000.0, 8000.0],
-        ),
-        (
-            "numerics.ode_relative_tolerance",
-            |c, v| c.numerics.ode_relative_tolerance = v,
-            vec![1e-14, 1e-12, 1e-8, 1e-5, 1e-3],
-        ),
-        (
-            "numerics.path_tolerance_m",
-            |c, v| c.numerics.path_tolerance_m = v,
-            vec![1e-3, 0.05, 10.0, 1000.0],
-        ),
-    ]
+    PARAMETERS
+        .iter()
+        .map(|p| {
+            let (lo, hi) = p.ends(&Config::default());
+            let nudge = |v: f64, toward: f64| v + (toward - v) * 1e-6;
+            let (lo, hi) = match p.range {
+                Range::AboveTo(..) => (nudge(lo, hi), hi),
+                Range::Open(..) => (nudge(lo, hi), nudge(hi, lo)),
+                _ => (lo, hi),
+            };
+            let mut values = vec![lo, p.default_value(), hi, lo + 0.25 * (hi - lo)];
+            if lo > 0.0 {
+                values.push((lo * hi).sqrt());
+            }
+            values.retain(|&v| {
+                let mut c = Config::default();
+                (p.set)(&mut c, v);
+                c.validate().is_ok()
+            });
+            (p.field, p.set, values)
+        })
+        .collect()
 }
 
 /// Err only for a solver that failed; a refusal naming the physics is an answer.

@@ -46,6 +46,10 @@ if TYPE_CHECKING:  # pragma: no cover
 
         config: Union[str, "os.PathLike[str]"]
         model: str
+        wind_profile: Union[str, "os.PathLike[str]", Any]
+        wind_format: str
+        body: Union[str, "os.PathLike[str]"]
+        # <generated: design parameters types (tests/parameters.rs; make docs)>
         diameter_m: float
         envelope_mass_kg: float
         payload_mass_kg: float
@@ -58,9 +62,6 @@ if TYPE_CHECKING:  # pragma: no cover
         shear_exponent: float
         wind_direction_deg: float
         veer_deg_per_km: float
-        wind_profile: Union[str, "os.PathLike[str]", Any]
-        wind_format: str
-        body: Union[str, "os.PathLike[str]"]
         ground_altitude_m: float
         segment_length_m: float
         initial_step_m: float
@@ -69,6 +70,7 @@ if TYPE_CHECKING:  # pragma: no cover
         ground_tolerance_m: float
         ode_relative_tolerance: float
         path_tolerance_m: float
+        # </generated>
 
 
 __version__: str = _native.VERSION
@@ -91,26 +93,11 @@ __all__ = [
     "verify",
 ]
 
-DESIGN_DOC = """
+_FILES_DOC = """
     Design keywords (any of them; the rest keep their Table 1 value, or the config file's):
         config: TOML file with any of [balloon], [tether], [wind], [site], [numerics], [model].
         model: model profile, "hatasim" (the paper's published numbers, default) or "paper"
             (the equations as printed).
-        diameter_m: balloon diameter D [m] (Table 1: 5).
-        envelope_mass_kg: envelope mass [kg] (5).   payload_mass_kg: payload mass [kg] (5).
-        tether_diameter_m: tether diameter d [m] (0.006).
-        tether_density_kg_per_m3: tether density [kg/m^3] (970).
-        elastic_modulus_pa: tether Young's modulus [Pa] (95e9).
-        failure_strength_pa: tether failure strength for the safety factor [Pa] (1.06e9).
-        wind_speed_m_per_s: reference wind speed v_ref [m/s] (3).
-        reference_height_m: height of v_ref [m above ground] (10).
-        shear_exponent: power-law exponent alpha [-] (0.2).
-        wind_direction_deg: the direction the wind blows from at the ground [deg clockwise
-            from north] (270: from the west, the drift points east); a profile whose levels
-            give directions uses those.
-        veer_deg_per_km: the turn of the wind's direction with height [deg/km], clockwise
-            positive (0); a wind that turns puts the tether in three dimensions, and the
-            results' east_m, north_m say where the balloon is.
         wind_profile: a measured wind profile, replacing the power law: a CSV with columns
             height_m,speed_m_per_s[,direction_deg] (heights above ground; linear between
             points), a University of Wyoming TEXT:LIST (knots or m/s) or TEXT:CSV answer, an
@@ -125,14 +112,38 @@ DESIGN_DOC = """
             (forces on V^(2/3), moment on V about the centre of volume; no drag column: the
             sphere's drag law); diameter_m is then the equivalent-sphere diameter. Results gain
             trim_alpha_deg, lift_n (README "Beyond the sphere").
-        ground_altitude_m: ground altitude above sea level [m] (0).
-        segment_length_m: segment length K of the segment method [m] (0.1).
-        initial_step_m, step_factor, min_step_m: the stepped ascent's altitude steps [m], [-], [m]
-            (1, 0.01, 0.01).
-        ground_tolerance_m: ground threshold of the segment stop rule [m] (0.001).
-        ode_relative_tolerance: relative tolerance of the ODE integrator [-] (1e-8).
-        path_tolerance_m: interpolation tolerance of the continuous ascent path [m] (0.05).
 """
+
+# <generated: design parameters doc (tests/parameters.rs; make docs)>
+_PARAMETERS_DOC = """
+        diameter_m: Balloon diameter D [m] (Table 1: 5).
+        envelope_mass_kg: Envelope mass [kg] (Table 1: 5).
+        payload_mass_kg: Payload mass [kg] (Table 1: 5).
+        tether_diameter_m: Tether diameter d [m] (Table 1: 0.006).
+        tether_density_kg_per_m3: Tether density [kg/m³] (Table 1: 970).
+        elastic_modulus_pa: Tether Young's modulus E [Pa] (Table 1: 9.5e10).
+        failure_strength_pa: Tether failure strength for the safety factor [Pa] (1.06e9, UHMWPE).
+        wind_speed_m_per_s: Reference wind speed v_ref [m/s] (Table 1: 3).
+        reference_height_m: Reference height of the wind [m above ground] (Table 1: 10).
+        shear_exponent: Wind shear exponent α [-] (Table 1: 0.2).
+        wind_direction_deg: The direction the wind blows from at the ground [deg clockwise from
+            north] (270, from the west, the drift pointing east); a profile whose levels give
+            directions uses those.
+        veer_deg_per_km: The turn of the wind's direction with height, clockwise (veering) positive
+            [deg/km] (0); a wind that turns puts the tether in three dimensions; 0 with a profile
+            that gives its own directions.
+        ground_altitude_m: Ground altitude [m above sea level] (Table 1: 0).
+        segment_length_m: Segment length K of the segment method [m] (Table 1: 0.1).
+        initial_step_m: Initial altitude step of the stepped ascent [m] (Table 1: 1).
+        step_factor: Step factor after an infeasible altitude [-] (Table 1: 0.01).
+        min_step_m: Smallest altitude step of the stepped ascent [m] (0.01, hard-coded in HATASIM).
+        ground_tolerance_m: Ground threshold ε of the segment stop rule [m] (Table 1: 0.001).
+        ode_relative_tolerance: Relative tolerance of the ODE integrator [-] (1e-8).
+        path_tolerance_m: Interpolation tolerance of the continuous ascent path [m] (0.05).
+"""
+# </generated>
+
+DESIGN_DOC = _FILES_DOC + _PARAMETERS_DOC
 
 # --- results -------------------------------------------------------------------------------
 

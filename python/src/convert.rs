@@ -13,7 +13,9 @@ use aerostat::config::{ModelProfile, Overrides};
 use crate::columns::{Column, Document, Table, Values};
 
 /// The design keywords, every one of them a CLI design flag without its dashes.
-pub const DESIGN_KEYWORDS: [&str; Overrides::KEYWORDS.len()] = Overrides::KEYWORDS;
+pub fn design_keywords() -> Vec<&'static str> {
+    Overrides::keywords().collect()
+}
 
 /// The design given as keywords (`None` values are absent).
 pub fn overrides(design: &Bound<'_, PyDict>) -> PyResult<Overrides> {
@@ -23,7 +25,7 @@ pub fn overrides(design: &Bound<'_, PyDict>) -> PyResult<Overrides> {
         if value.is_none() {
             continue;
         }
-        let number = |slot: &mut Option<f64>| -> PyResult<()> {
+        let number = || -> PyResult<f64> {
             // True is an int to Python, not a diameter
             if value.is_instance_of::<pyo3::types::PyBool>() {
                 return Err(PyValueError::new_err(format!(
@@ -31,14 +33,12 @@ pub fn overrides(design: &Bound<'_, PyDict>) -> PyResult<Overrides> {
                     value.repr().map(|r| r.to_string()).unwrap_or_default()
                 )));
             }
-            let v: f64 = value.extract().map_err(|_| {
+            value.extract().map_err(|_| {
                 PyTypeError::new_err(format!(
                     "{key} = {} is invalid: must be a number",
                     value.repr().map(|r| r.to_string()).unwrap_or_default()
                 ))
-            })?;
-            *slot = Some(v);
-            Ok(())
+            })
         };
         match key.as_str() {
             "config" => o.config_file = Some(value.extract::<PathBuf>()?),
@@ -63,15 +63,16 @@ pub fn overrides(design: &Bound<'_, PyDict>) -> PyResult<Overrides> {
                     }
                 });
             }
-            name => match o.number_mut(name) {
-                Some(slot) => number(slot)?,
-                None => {
-                    return Err(PyTypeError::new_err(format!(
-                        "unknown design keyword {key:?} (known: {})",
-                        DESIGN_KEYWORDS.join(", ")
-                    )))
-                }
-            },
+            name if aerostat::config::parameters::find(name).is_some() => {
+                o.set(name, number()?)
+                    .map_err(|e| PyValueError::new_err(e.to_string()))?;
+            }
+            _ => {
+                return Err(PyTypeError::new_err(format!(
+                    "unknown design keyword {key:?} (known: {})",
+                    design_keywords().join(", ")
+                )))
+            }
         }
     }
     Ok(o)

@@ -363,7 +363,7 @@ fn build<'py>(
 /// The design keywords (the CLI's design flags without their dashes).
 #[pyfunction]
 fn design_keywords() -> Vec<&'static str> {
-    convert::DESIGN_KEYWORDS.to_vec()
+    convert::design_keywords()
 }
 
 /// The resolved parameters of a design (`aerostat config`, as a dict).

@@ -3,11 +3,11 @@
 //! unit in its name.
 
 use clap::builder::TypedValueParser as _;
-use clap::{Args, ValueEnum};
+use clap::{Args, FromArgMatches, ValueEnum};
 use std::path::PathBuf;
 
 use aerostat::config::profiles::{Filters, ProfileSet};
-use aerostat::config::{Config, ModelProfile, Overrides, WindFormat};
+use aerostat::config::{Config, ModelProfile, Overrides, WindFormat, PARAMETERS};
 use aerostat::query::{Limits, Metric};
 use aerostat::request::Names;
 use aerostat::robust::{Objective, Place, Requirements};
@@ -40,58 +40,31 @@ pub enum ModelArg {
     Paper,
 }
 
-/// The design: a TOML file and flags that override it.
-#[derive(Debug, Args, Clone)]
+/// The design: a TOML file, the files and choices, and the numeric flags that override it, one
+/// for each row of [`PARAMETERS`] (the table defines them; [`DesignArgs`] adds them to clap).
+#[derive(Debug, Clone)]
 pub struct DesignArgs {
+    /// The files and choices.
+    pub files: DesignFiles,
+    /// The numeric flags given, by their place in [`PARAMETERS`].
+    numbers: Vec<(usize, f64)>,
+}
+
+/// The design flags that are files or choices.
+#[derive(Debug, Args, Clone)]
+pub struct DesignFiles {
     /// TOML file with any of [balloon], [tether], [wind], [site], [numerics], [model].
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
     /// Model profile [default: hatasim, or the config's].
     #[arg(long, value_enum)]
     pub model: Option<ModelArg>,
-    /// Balloon diameter D [m] (Table 1: 5).
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub diameter_m: Option<f64>,
-    /// Envelope mass [kg] (Table 1: 5).
-    #[arg(long, value_name = "KG", allow_hyphen_values = true)]
-    pub envelope_mass_kg: Option<f64>,
-    /// Payload mass [kg] (Table 1: 5).
-    #[arg(long, value_name = "KG", allow_hyphen_values = true)]
-    pub payload_mass_kg: Option<f64>,
-    /// Tether diameter d [m] (Table 1: 0.006).
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub tether_diameter_m: Option<f64>,
-    /// Tether density [kg/m³] (Table 1: 970).
-    #[arg(long, value_name = "KG_PER_M3", allow_hyphen_values = true)]
-    pub tether_density_kg_per_m3: Option<f64>,
-    /// Tether Young's modulus [Pa] (Table 1: 95e9).
-    #[arg(long, value_name = "PA", allow_hyphen_values = true)]
-    pub elastic_modulus_pa: Option<f64>,
-    /// Tether failure strength for the safety factor [Pa] (1.06e9).
-    #[arg(long, value_name = "PA", allow_hyphen_values = true)]
-    pub failure_strength_pa: Option<f64>,
-    /// Reference wind speed v_ref [m/s] (Table 1: 3).
-    #[arg(long, value_name = "M_PER_S", allow_hyphen_values = true)]
-    pub wind_speed_m_per_s: Option<f64>,
-    /// Reference height of the wind [m above ground] (Table 1: 10).
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub reference_height_m: Option<f64>,
-    /// Wind shear exponent α [-] (Table 1: 0.2).
-    #[arg(long, value_name = "ALPHA", allow_hyphen_values = true)]
-    pub shear_exponent: Option<f64>,
-    /// The direction the wind blows from at the ground [deg clockwise from north]; a profile
-    /// whose levels give directions uses those. From the west, the drift pointing east (270).
-    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
-    pub wind_direction_deg: Option<f64>,
-    /// The turn of the wind's direction with height [deg per km], clockwise (veering)
-    /// positive; a wind that turns puts the tether in three dimensions (0).
-    #[arg(long, value_name = "DEG_PER_KM", allow_hyphen_values = true)]
-    pub veer_deg_per_km: Option<f64>,
     /// A measured wind profile, replacing the power law: a CSV with columns
     /// height_m,speed_m_per_s[,direction_deg] (heights above ground), a University of Wyoming
-    /// TEXT:LIST sounding (the page or its table) or an SPC/SHARPpy %RAW% sounding (heights
-    /// above sea level, knots: converted; the station elevation becomes the ground altitude).
-    /// Linear between levels, the end speeds beyond them.
+    /// TEXT:LIST sounding (the page or its table, knots or m/s) or TEXT:CSV answer, an
+    /// SPC/SHARPpy %RAW% sounding or an IGRA 2 file of one sounding (heights above sea level,
+    /// measured from --ground-altitude-m when given, else from the sounding's surface, which
+    /// becomes the ground altitude). Linear between levels, the end speeds beyond them.
     #[arg(long, value_name = "FILE")]
     pub wind_profile: Option<PathBuf>,
     /// The format of --wind-profile (default: detected from its content).
@@ -109,33 +82,40 @@ pub struct DesignArgs {
     /// equivalent-sphere diameter (6V/π)^(1/3). README "Beyond the sphere".
     #[arg(long, value_name = "FILE")]
     pub body: Option<PathBuf>,
-    /// Ground altitude above sea level [m] (Table 1: 0).
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub ground_altitude_m: Option<f64>,
-    /// Segment length K of the segment method [m] (Table 1: 0.1).
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub segment_length_m: Option<f64>,
-    /// Initial altitude step of the stepped ascent [m] (Table 1: 1).
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub initial_step_m: Option<f64>,
-    /// Step factor after an infeasible altitude [-] (Table 1: 0.01).
-    #[arg(long, value_name = "FACTOR", allow_hyphen_values = true)]
-    pub step_factor: Option<f64>,
-    /// Smallest altitude step of the stepped ascent [m] (0.01).
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub min_step_m: Option<f64>,
-    /// Ground threshold ε of the segment stop rule [m] (Table 1: 0.001).
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub ground_tolerance_m: Option<f64>,
-    /// Relative tolerance of the ODE integrator [-] (1e-8).
-    #[arg(long, value_name = "RTOL", allow_hyphen_values = true)]
-    pub ode_relative_tolerance: Option<f64>,
-    /// Interpolation tolerance of the continuous ascent path [m] (0.05).
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub path_tolerance_m: Option<f64>,
 }
 
 impl DesignArgs {
+    /// The numeric flags after `cmd`'s, in the table's order.
+    fn numeric_flags(cmd: clap::Command) -> clap::Command {
+        PARAMETERS.iter().fold(cmd, |cmd, p| {
+            cmd.arg(
+                clap::Arg::new(p.keyword)
+                    .long(p.keyword.replace('_', "-"))
+                    .value_name(p.value_name)
+                    .help(p.help())
+                    .allow_hyphen_values(true)
+                    .value_parser(clap::value_parser!(f64)),
+            )
+        })
+    }
+
+    fn read_numbers(&mut self, m: &clap::ArgMatches) {
+        for (i, p) in PARAMETERS.iter().enumerate() {
+            if let Ok(Some(&v)) = m.try_get_one::<f64>(p.keyword) {
+                self.numbers.retain(|(j, _)| *j != i);
+                self.numbers.push((i, v));
+            }
+        }
+    }
+
+    /// The value given the numeric flag of `keyword`, if any.
+    pub fn number(&self, keyword: &str) -> Option<f64> {
+        self.numbers
+            .iter()
+            .find(|(i, _)| PARAMETERS[*i].keyword == keyword)
+            .map(|(_, v)| *v)
+    }
+
     /// The configuration: defaults, then the file, then the flags.
     pub fn config(&self) -> anyhow::Result<Config> {
         Ok(self.overrides().resolve()?)
@@ -143,36 +123,23 @@ impl DesignArgs {
 
     /// The flags as the library's [`Overrides`].
     pub fn overrides(&self) -> Overrides {
-        Overrides {
-            config_file: self.config.clone(),
-            model: self.model.map(|m| match m {
+        let f = &self.files;
+        let mut o = Overrides {
+            config_file: f.config.clone(),
+            model: f.model.map(|m| match m {
                 ModelArg::Hatasim => ModelProfile::Hatasim,
                 ModelArg::Paper => ModelProfile::Paper,
             }),
-            diameter_m: self.diameter_m,
-            envelope_mass_kg: self.envelope_mass_kg,
-            payload_mass_kg: self.payload_mass_kg,
-            tether_diameter_m: self.tether_diameter_m,
-            tether_density_kg_per_m3: self.tether_density_kg_per_m3,
-            elastic_modulus_pa: self.elastic_modulus_pa,
-            failure_strength_pa: self.failure_strength_pa,
-            wind_speed_m_per_s: self.wind_speed_m_per_s,
-            reference_height_m: self.reference_height_m,
-            shear_exponent: self.shear_exponent,
-            wind_direction_deg: self.wind_direction_deg,
-            veer_deg_per_km: self.veer_deg_per_km,
-            wind_profile: self.wind_profile.clone(),
-            wind_format: self.wind_format,
-            body: self.body.clone(),
-            ground_altitude_m: self.ground_altitude_m,
-            segment_length_m: self.segment_length_m,
-            initial_step_m: self.initial_step_m,
-            step_factor: self.step_factor,
-            min_step_m: self.min_step_m,
-            ground_tolerance_m: self.ground_tolerance_m,
-            ode_relative_tolerance: self.ode_relative_tolerance,
-            path_tolerance_m: self.path_tolerance_m,
+            wind_profile: f.wind_profile.clone(),
+            wind_format: f.wind_format,
+            body: f.body.clone(),
+            ..Overrides::default()
+        };
+        for &(i, v) in &self.numbers {
+            // every keyword of the table is an override's
+            let _ = o.set(PARAMETERS[i].keyword, v);
         }
+        o
     }
 
     /// The configuration of a command that answers from the database, which sweeps the
@@ -180,6 +147,33 @@ impl DesignArgs {
     pub fn swept_config(&self, command: &str) -> anyhow::Result<Config> {
         self.overrides().check_swept(command, Names::Flags)?;
         self.config()
+    }
+}
+
+impl FromArgMatches for DesignArgs {
+    fn from_arg_matches(m: &clap::ArgMatches) -> Result<Self, clap::Error> {
+        let mut design = Self {
+            files: DesignFiles::from_arg_matches(m)?,
+            numbers: Vec::new(),
+        };
+        design.read_numbers(m);
+        Ok(design)
+    }
+
+    fn update_from_arg_matches(&mut self, m: &clap::ArgMatches) -> Result<(), clap::Error> {
+        self.files.update_from_arg_matches(m)?;
+        self.read_numbers(m);
+        Ok(())
+    }
+}
+
+impl Args for DesignArgs {
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        Self::numeric_flags(DesignFiles::augment_args(cmd))
+    }
+
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        Self::numeric_flags(DesignFiles::augment_args_for_update(cmd))
     }
 }
 
@@ -294,8 +288,8 @@ impl ConstraintArgs {
 mod tests {
     use super::*;
 
-    /// The design flags are the library's design keywords, in order ([`Overrides::KEYWORDS`],
-    /// which the Python API takes).
+    /// The design flags are the library's design keywords, in order ([`Overrides::keywords`],
+    /// which the Python API takes), and each numeric one sets its parameter.
     #[test]
     fn the_design_flags_are_the_library_keywords() {
         let cmd = DesignArgs::augment_args(clap::Command::new("design"));
@@ -303,7 +297,15 @@ mod tests {
             .get_arguments()
             .map(|a| a.get_id().as_str().to_owned())
             .collect();
-        assert_eq!(ids, Overrides::KEYWORDS);
+        assert_eq!(ids, Overrides::keywords().collect::<Vec<_>>());
+        for p in &PARAMETERS {
+            let m = DesignArgs::augment_args(clap::Command::new("design"))
+                .try_get_matches_from(["design", &p.flag(), "-0.5"])
+                .unwrap();
+            let o = DesignArgs::from_arg_matches(&m).unwrap().overrides();
+            assert_eq!(o.number(p.keyword), Some(-0.5), "{}", p.keyword);
+            assert_eq!(o.numbers().count(), 1);
+        }
     }
 }
 

@@ -62,7 +62,7 @@ fn compute(a: &QueryArgs) -> Result<Answer> {
         &request.config,
         &a.db.db,
         a.db.rebuild,
-        a.design.wind_speed_m_per_s,
+        a.design.number("wind_speed_m_per_s"),
     )?;
     Ok(request.answer(&config, &table)?)
 }

@@ -13,14 +13,14 @@
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-use crate::error::{non_negative, within, within_open, Error, Result};
-use crate::units;
+use crate::error::{non_negative, within, Error, Result};
 
 mod body;
 pub mod hypsometry;
 pub mod igra;
 mod model;
 mod overrides;
+pub mod parameters;
 pub mod profiles;
 pub mod sounding;
 mod wind;
@@ -29,7 +29,8 @@ pub mod wind_file;
 pub use model::{
     AtmosphereExponents, ModelOptions, ModelProfile, ModelSettings, StopRule, TetherAir,
 };
-pub use overrides::{Overrides, CONFIG_FIELDS};
+pub use overrides::Overrides;
+pub use parameters::{Parameter, PARAMETERS};
 pub use sounding::{ProfileSource, WindFormat};
 
 pub use wind::{
@@ -248,86 +249,11 @@ impl Config {
     /// # Errors
     /// [`Error::InvalidParameter`] naming the first field out of range.
     pub fn validate(&self) -> Result<()> {
-        // Ranges wide enough for any real tethered balloon, narrow enough that the model's
-        // numbers stay finite (README, "Valid ranges").
-        let b = &self.balloon;
-        within_open("balloon.diameter_m", b.diameter_m, 0.0, 1000.0)?;
-        within("balloon.envelope_mass_kg", b.envelope_mass_kg, 0.0, 1e6)?;
-        within("balloon.payload_mass_kg", b.payload_mass_kg, 0.0, 1e6)?;
-        let t = &self.tether;
-        within("tether.diameter_m", t.diameter_m, 1e-4, 1.0)?;
-        within(
-            "tether.density_kg_per_m3",
-            t.density_kg_per_m3,
-            1.0,
-            25_000.0,
-        )?;
-        within("tether.elastic_modulus_pa", t.elastic_modulus_pa, 1e6, 1e20)?;
-        within_open(
-            "tether.failure_strength_pa",
-            t.failure_strength_pa,
-            0.0,
-            1e12,
-        )?;
-        let w = &self.wind;
-        within(
-            "wind.reference_speed_m_per_s",
-            w.reference_speed_m_per_s,
-            0.0,
-            wind::MAX_WIND_SPEED_M_PER_S,
-        )?;
-        within(
-            "wind.reference_height_m",
-            w.reference_height_m,
-            0.01,
-            1000.0,
-        )?;
-        within("wind.shear_exponent", w.shear_exponent, 0.0, 1.0)?;
-        w.validate_profile()?;
-        within(
-            "site.ground_altitude_m",
-            self.site.ground_altitude_m,
-            units::LOWEST_GROUND_ALTITUDE_M,
-            units::TROPOPAUSE_ALTITUDE_M - 1.0,
-        )?;
-        let n = &self.numerics;
-        within("numerics.segment_length_m", n.segment_length_m, 1e-4, 100.0)?;
-        within("numerics.initial_step_m", n.initial_step_m, 1e-9, 1000.0)?;
-        if !(n.step_factor > 0.0 && n.step_factor < 1.0) {
-            return Err(Error::InvalidParameter {
-                field: "numerics.step_factor".into(),
-                value: n.step_factor,
-                expected: "within (0, 1)".into(),
-            });
+        // the numeric parameters' ranges (README, "Valid ranges"), then what they do not say
+        for p in &parameters::PARAMETERS {
+            p.check(self)?;
         }
-        if !(n.min_step_m.is_finite() && (1e-9..=n.initial_step_m).contains(&n.min_step_m)) {
-            return Err(Error::InvalidParameter {
-                field: "numerics.min_step_m".into(),
-                value: n.min_step_m,
-                expected: format!(
-                    "within [1e-9, numerics.initial_step_m = {}] m",
-                    crate::error::number(n.initial_step_m)
-                ),
-            });
-        }
-        within(
-            "numerics.ground_tolerance_m",
-            n.ground_tolerance_m,
-            0.0,
-            100.0,
-        )?;
-        within(
-            "numerics.ode_relative_tolerance",
-            n.ode_relative_tolerance,
-            1e-14,
-            1e-3,
-        )?;
-        within(
-            "numerics.path_tolerance_m",
-            n.path_tolerance_m,
-            1e-6,
-            1000.0,
-        )?;
+        self.wind.validate_profile()?;
         let m = self.model.resolve();
         within("model.gravity_m_per_s2", m.gravity_m_per_s2, 0.1, 100.0)?;
         non_negative("model.wind_floor_m", m.wind_floor_m)?;

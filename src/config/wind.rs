@@ -236,8 +236,6 @@ impl Wind {
             value,
             expected,
         };
-        within("wind.direction_deg", self.direction_deg, 0.0, 360.0)?;
-        within("wind.veer_deg_per_km", self.veer_deg_per_km, -360.0, 360.0)?;
         if self.veer_deg_per_km != 0.0 && !self.directions_deg.is_empty() {
             return Err(invalid(
                 "wind.veer_deg_per_km".into(),

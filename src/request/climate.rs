@@ -129,7 +129,7 @@ impl Climate {
         shard: Option<Shard>,
         names: Names,
     ) -> Result<Self> {
-        if design.diameter_m.is_some() {
+        if design.number("diameter_m").is_some() {
             return Err(Error::InvalidQuestion(format!(
                 "{} does not apply to a climate: give the balloon as {}",
                 names.field("diameter_m"),

@@ -203,7 +203,7 @@ impl Envelope {
         samples: usize,
         names: Names,
     ) -> Result<Self> {
-        if let (Some(a), Some(b)) = (diameter_m, design.diameter_m) {
+        if let (Some(a), Some(b)) = (diameter_m, design.number("diameter_m")) {
             return Err(Error::InvalidQuestion(format!(
                 "{} = {a} and {} = {b}: give the diameter once",
                 names.field("d_m"),

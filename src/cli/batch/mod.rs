@@ -135,7 +135,7 @@ pub fn run_into(a: BatchArgs, stdout: &mut dyn std::io::Write) -> Result<u8> {
         &request.config,
         &a.db.db,
         a.db.rebuild,
-        a.design.wind_speed_m_per_s,
+        a.design.number("wind_speed_m_per_s"),
     )?;
     let engine = Engine::new(&table, &config)?;
     let label = config.wind.record().map(|r| r.label());
@@ -158,7 +158,7 @@ pub fn run_into(a: BatchArgs, stdout: &mut dyn std::io::Write) -> Result<u8> {
         Some(path) if file_out.is_some() && Format::of(path) == Format::Csv => {
             let key = resume::key(
                 &a.db.db,
-                a.design.wind_speed_m_per_s,
+                a.design.number("wind_speed_m_per_s"),
                 &config,
                 defaults,
                 metric,

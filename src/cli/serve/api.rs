@@ -522,16 +522,15 @@ pub(super) fn flags_doc() -> Vec<u8> {
                 .iter()
                 .map(|v| v.get_name().to_owned())
                 .collect();
+            let name = long.replace('-', "_");
+            let parameter = aerostat::config::parameters::find(&name).map(|(_, p)| p);
             let default = arg
                 .get_default_values()
                 .first()
                 .map(|v| v.to_string_lossy().into_owned())
+                .or_else(|| parameter.map(|p| aerostat::error::number(p.default_value())))
                 .or_else(|| help_default(&help));
-            let name = long.replace('-', "_");
-            let config_field = aerostat::config::CONFIG_FIELDS
-                .iter()
-                .find(|(n, _)| *n == name)
-                .map(|(_, f)| *f);
+            let config_field = parameter.map(|p| p.field);
             // the configuration table the flag sets (the page's panel groups by it)
             let table = config_field
                 .and_then(|f| f.split('.').next())
