@@ -19,7 +19,7 @@
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::ascent::InWind;
+use crate::ascent::{Hang, InWind};
 use crate::config::profiles::{Item, Profile};
 use crate::config::{Config, WindProfileKind};
 use crate::error::{Error, Result};
@@ -83,6 +83,77 @@ pub fn profile_config(base: &Config, p: &Profile) -> Result<Config> {
     Ok(c)
 }
 
+/// How a design fared in one profile (the rows' `status` column).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ProfileStatus {
+    /// All of the tether hangs free ([`Hang::Free`]).
+    Free,
+    /// Part of the tether lies on the ground ([`Hang::Grounded`]).
+    Grounded,
+    /// A lifting body without a stable trim in this wind: counted as a loss.
+    NoStableTrim,
+    /// The profile cannot be used (outside the availability's denominator).
+    Skipped,
+    /// The solver failed: counted as a loss.
+    Error,
+}
+
+impl ProfileStatus {
+    /// Every status, in the order of the rows' documentation.
+    pub const ALL: [ProfileStatus; 5] = [
+        ProfileStatus::Free,
+        ProfileStatus::Grounded,
+        ProfileStatus::NoStableTrim,
+        ProfileStatus::Skipped,
+        ProfileStatus::Error,
+    ];
+
+    /// The name in the outputs (`free`, `no_stable_trim`), the serde name.
+    pub fn name(self) -> &'static str {
+        match self {
+            ProfileStatus::Free => "free",
+            ProfileStatus::Grounded => "grounded",
+            ProfileStatus::NoStableTrim => "no_stable_trim",
+            ProfileStatus::Skipped => "skipped",
+            ProfileStatus::Error => "error",
+        }
+    }
+
+    /// Whether the design was flown (free or grounded).
+    pub fn solved(self) -> bool {
+        matches!(self, ProfileStatus::Free | ProfileStatus::Grounded)
+    }
+}
+
+impl From<Hang> for ProfileStatus {
+    fn from(h: Hang) -> Self {
+        match h {
+            Hang::Free => ProfileStatus::Free,
+            Hang::Grounded => ProfileStatus::Grounded,
+        }
+    }
+}
+
+impl std::str::FromStr for ProfileStatus {
+    type Err = crate::error::Error;
+
+    fn from_str(s: &str) -> Result<Self> {
+        Self::ALL
+            .into_iter()
+            .find(|v| v.name() == s)
+            .ok_or_else(|| {
+                Error::Database(
+                    format!(
+                        "status {s:?} is not a climate row's (one of {})",
+                        Self::ALL.map(Self::name).join(", ")
+                    ),
+                    None,
+                )
+            })
+    }
+}
+
 /// One profile's row (CSV, Parquet and JSON columns, in order).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ClimateRow {
@@ -95,9 +166,8 @@ pub struct ClimateRow {
     pub time: Option<String>,
     /// Its weight.
     pub weight: f64,
-    /// `free`, `grounded`, `skipped` (the profile cannot be used) or `error` (the solver
-    /// failed: counted as a loss).
-    pub status: String,
+    /// How the design fared in this profile.
+    pub status: ProfileStatus,
     /// Why a profile was skipped or failed (empty otherwise).
     pub reason: String,
     /// Balloon altitude H [m above ground].
@@ -141,7 +211,7 @@ impl ClimateRow {
             profile_id: id.to_owned(),
             time,
             weight,
-            status: String::new(),
+            status: ProfileStatus::Error,
             reason: String::new(),
             altitude_m: None,
             drift_m: None,
@@ -163,7 +233,7 @@ impl ClimateRow {
 
     /// Whether the profile was usable (in the availability's denominator).
     pub fn used(&self) -> bool {
-        self.status != "skipped"
+        self.status != ProfileStatus::Skipped
     }
 }
 
@@ -188,7 +258,7 @@ pub fn evaluate(q: &Question, index: u64, item: &Item) -> ClimateRow {
     let p = match item {
         Item::Skipped { id, time, reason } => {
             return ClimateRow {
-                status: "skipped".into(),
+                status: ProfileStatus::Skipped,
                 reason: reason.clone(),
                 ..ClimateRow::empty(index, id, time.clone(), 0.0)
             }
@@ -200,7 +270,7 @@ pub fn evaluate(q: &Question, index: u64, item: &Item) -> ClimateRow {
         Ok(c) => c,
         Err(e) => {
             return ClimateRow {
-                status: "skipped".into(),
+                status: ProfileStatus::Skipped,
                 reason: e.to_string(),
                 weight: 0.0,
                 ..row
@@ -222,14 +292,14 @@ pub fn evaluate(q: &Question, index: u64, item: &Item) -> ClimateRow {
     });
     match solved {
         Err(e @ crate::error::Error::NoStableTrim { .. }) => ClimateRow {
-            status: e.status(),
+            status: ProfileStatus::NoStableTrim,
             reason: e.to_string(),
             meets: Some(false),
-            misses: e.status(),
+            misses: ProfileStatus::NoStableTrim.name().into(),
             ..row
         },
         Err(e) => ClimateRow {
-            status: "error".into(),
+            status: ProfileStatus::Error,
             reason: e.to_string(),
             meets: Some(false),
             misses: "unsolved".into(),
@@ -239,7 +309,7 @@ pub fn evaluate(q: &Question, index: u64, item: &Item) -> ClimateRow {
             let quantities = Quantities::of(&d, top.max_length_m);
             let missed = misses(&q.requirements, &quantities);
             ClimateRow {
-                status: hang.name().into(),
+                status: hang.into(),
                 altitude_m: Some(d.altitude_m),
                 drift_m: Some(d.drift_m),
                 east_m: Some(d.east_m),
@@ -440,9 +510,9 @@ impl SummaryBuilder {
         if r.meets == Some(true) {
             self.met += r.weight;
         }
-        match r.status.as_str() {
-            "error" => self.unsolved += 1,
-            "grounded" => self.grounded += 1,
+        match r.status {
+            ProfileStatus::Error => self.unsolved += 1,
+            ProfileStatus::Grounded => self.grounded += 1,
             _ => {}
         }
         if r.above_profile == Some(true) {
@@ -614,9 +684,10 @@ mod tests {
     }
 
     fn row(index: u64, status: &str, weight: f64, h: f64, misses: &str) -> ClimateRow {
-        let solved = status == "free" || status == "grounded";
+        let status: ProfileStatus = status.parse().unwrap();
+        let solved = status.solved();
         ClimateRow {
-            status: status.into(),
+            status,
             altitude_m: solved.then_some(h),
             drift_m: solved.then_some(2.0 * h),
             east_m: solved.then_some(2.0 * h),
@@ -627,7 +698,7 @@ mod tests {
             safety_factor: solved.then_some(1e3 / h),
             max_length_m: solved.then_some(2000.0),
             max_altitude_m: solved.then_some(1500.0),
-            meets: (status != "skipped").then_some(misses.is_empty()),
+            meets: (status != ProfileStatus::Skipped).then_some(misses.is_empty()),
             misses: misses.into(),
             ..ClimateRow::empty(index, &format!("p{index}"), None, weight)
         }

@@ -63,13 +63,55 @@ pub fn state(
     })
 }
 
+/// How the design stands at one wind speed (an envelope row's `status`: the hang's name, or
+/// why the speed failed).
+#[derive(Debug, Clone, PartialEq)]
+pub enum SpeedStatus {
+    /// Flown: free or grounded.
+    Flown(Hang),
+    /// A lifting body without a stable trim at this speed (`no_stable_trim`).
+    NoStableTrim,
+    /// The speed failed, and why.
+    Failed(String),
+}
+
+impl SpeedStatus {
+    /// The status of a speed that failed with `e`.
+    pub fn of_error(e: &Error) -> Self {
+        match e {
+            Error::NoStableTrim { .. } => SpeedStatus::NoStableTrim,
+            other => SpeedStatus::Failed(other.to_string()),
+        }
+    }
+
+    /// As the outputs write it: `free`, `grounded`, `no_stable_trim`, or the message.
+    pub fn text(&self) -> &str {
+        match self {
+            SpeedStatus::Flown(h) => h.name(),
+            SpeedStatus::NoStableTrim => "no_stable_trim",
+            SpeedStatus::Failed(why) => why,
+        }
+    }
+
+    /// Whether the design was not flown at this speed.
+    pub fn failed(&self) -> bool {
+        !matches!(self, SpeedStatus::Flown(_))
+    }
+}
+
+impl Serialize for SpeedStatus {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.serialize_str(self.text())
+    }
+}
+
 /// One row of an envelope (CSV/JSON): the design's state at one wind speed.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct EnvelopeRow {
     /// Reference wind speed [m/s].
     pub wind_speed_m_per_s: f64,
-    /// `free`, `grounded`, or why this speed failed.
-    pub status: String,
+    /// `free`, `grounded`, `no_stable_trim`, or why this speed failed.
+    pub status: SpeedStatus,
     /// Balloon altitude H [m above ground].
     pub altitude_m: Option<f64>,
     /// Drift X: the balloon's horizontal distance from the anchor [m].
@@ -117,7 +159,7 @@ impl EnvelopeRow {
                 lift_n: trim(Some(s.solution.balloon_lift_n)),
                 drag_n: trim(Some(s.solution.balloon_drag_n)),
                 wind_speed_m_per_s,
-                status: s.hang.name().into(),
+                status: SpeedStatus::Flown(s.hang),
                 altitude_m: Some(s.design.altitude_m),
                 drift_m: Some(s.design.drift_m),
                 east_m: Some(s.design.east_m),
@@ -132,7 +174,7 @@ impl EnvelopeRow {
             },
             Err(e) => Self {
                 wind_speed_m_per_s,
-                status: e.status(),
+                status: SpeedStatus::of_error(e),
                 altitude_m: None,
                 drift_m: None,
                 east_m: None,

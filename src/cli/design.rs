@@ -349,10 +349,10 @@ pub fn batch(a: DesignBatchArgs) -> Result<u8> {
             a.out.display()
         ),
     }
-    let count = |s: DesignBatchStatus| rows.iter().filter(|r| r.outcome == s).count();
+    let count = |f: fn(&DesignBatchStatus) -> bool| rows.iter().filter(|r| f(&r.status)).count();
     let (bad, infeasible) = (
-        count(DesignBatchStatus::Error),
-        count(DesignBatchStatus::Infeasible),
+        count(|s| matches!(s, DesignBatchStatus::Error(_))),
+        count(|s| *s == DesignBatchStatus::Infeasible),
     );
     eprintln!(
         "aerostat design-batch: {} rows, {} feasible, {infeasible} infeasible, {bad} errors → {}",
@@ -383,7 +383,14 @@ fn write_parquet(path: &Path, rows: &[DesignBatchRow]) -> Result<()> {
         ("id", text(|r| &r.id)),
         ("wind_min_m_per_s", number(|r| r.wind_min_m_per_s)),
         ("wind_max_m_per_s", number(|r| r.wind_max_m_per_s)),
-        ("status", text(|r| &r.status)),
+        (
+            "status",
+            Arc::new(
+                rows.iter()
+                    .map(|r| Some(r.status.text()))
+                    .collect::<StringArray>(),
+            ) as ArrayRef,
+        ),
         ("diameter_m", number(|r| r.diameter_m)),
         ("tether_length_m", number(|r| r.tether_length_m)),
         ("binding", text(|r| &r.binding)),

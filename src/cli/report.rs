@@ -412,10 +412,10 @@ impl Display for EnvelopeReport<'_> {
             None => format!("{:>width$}", "-"),
         };
         for r in self.rows {
-            let status = if r.status.len() > 9 {
+            let status = if r.status.failed() {
                 "failed"
             } else {
-                &r.status
+                r.status.text()
             };
             writeln!(
                 out,
@@ -432,8 +432,13 @@ impl Display for EnvelopeReport<'_> {
                 cell(r.max_altitude_m, 1.0, 1, 10),
             )?;
         }
-        for r in self.rows.iter().filter(|r| r.status.len() > 9) {
-            writeln!(out, "  at {} m/s: {}", r.wind_speed_m_per_s, r.status)?;
+        for r in self.rows.iter().filter(|r| r.status.failed()) {
+            writeln!(
+                out,
+                "  at {} m/s: {}",
+                r.wind_speed_m_per_s,
+                r.status.text()
+            )?;
         }
         let folded: Vec<String> = self
             .rows

@@ -98,15 +98,16 @@ pub struct DesignBatch {
     pub profiles: Option<Vec<crate::config::profiles::Profile>>,
 }
 
-/// How a row of a design batch was answered.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// How a row of a design batch was answered (its `status` column: `feasible`, `infeasible`, or
+/// `error: ` and why).
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum DesignBatchStatus {
     /// Every requirement met at every speed.
     Feasible,
     /// The least-violating design only.
     Infeasible,
-    /// The row could not be read or answered.
-    Error,
+    /// The row could not be read or answered, and why.
+    Error(String),
 }
 
 impl DesignBatchStatus {
@@ -116,6 +117,21 @@ impl DesignBatchStatus {
             Feasibility::Feasible => DesignBatchStatus::Feasible,
             Feasibility::Infeasible => DesignBatchStatus::Infeasible,
         }
+    }
+
+    /// As the outputs write it.
+    pub fn text(&self) -> std::borrow::Cow<'_, str> {
+        match self {
+            DesignBatchStatus::Feasible => Feasibility::Feasible.name().into(),
+            DesignBatchStatus::Infeasible => Feasibility::Infeasible.name().into(),
+            DesignBatchStatus::Error(why) => format!("error: {why}").into(),
+        }
+    }
+}
+
+impl Serialize for DesignBatchStatus {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.serialize_str(&self.text())
     }
 }
 
@@ -128,8 +144,8 @@ pub struct DesignBatchRow {
     pub wind_min_m_per_s: Option<f64>,
     /// Highest reference wind speed [m/s].
     pub wind_max_m_per_s: Option<f64>,
-    /// `feasible`, `infeasible` or `error: ` and why.
-    pub status: String,
+    /// How the row was answered.
+    pub status: DesignBatchStatus,
     /// Balloon diameter D [m].
     pub diameter_m: Option<f64>,
     /// Released tether length L [m].
@@ -140,9 +156,6 @@ pub struct DesignBatchRow {
     pub worst_margin: Option<f64>,
     /// An availability row's availability reached, counted on the answer's climate [-].
     pub availability: Option<f64>,
-    /// How the row was answered (not written: [`DesignBatchRow::status`] says it).
-    #[serde(skip)]
-    pub outcome: DesignBatchStatus,
 }
 
 impl DesignBatchRow {
@@ -152,13 +165,12 @@ impl DesignBatchRow {
             id: id.to_owned(),
             wind_min_m_per_s: range.map(|r| r.0),
             wind_max_m_per_s: range.map(|r| r.1),
-            status: String::new(),
+            status: DesignBatchStatus::Error(String::new()),
             diameter_m: None,
             tether_length_m: None,
             binding: String::new(),
             worst_margin: None,
             availability: None,
-            outcome: DesignBatchStatus::Error,
         }
     }
 }
@@ -211,16 +223,15 @@ impl DesignBatch {
         })();
         match answer {
             Ok(d) => DesignBatchRow {
-                status: d.status.name().to_owned(),
+                status: DesignBatchStatus::of(d.status),
                 diameter_m: Some(d.diameter_m),
                 tether_length_m: Some(d.tether_length_m),
                 binding: d.binding.unwrap_or_default(),
                 availability: Some(d.availability),
-                outcome: DesignBatchStatus::of(d.status),
                 ..base
             },
             Err(e) => DesignBatchRow {
-                status: format!("error: {e}"),
+                status: DesignBatchStatus::Error(e),
                 ..base
             },
         }
@@ -262,7 +273,7 @@ impl DesignBatch {
                 let base = DesignBatchRow::empty(&set.id, range);
                 match answer {
                     Ok(d) => DesignBatchRow {
-                        status: d.status.name().to_owned(),
+                        status: DesignBatchStatus::of(d.status),
                         diameter_m: Some(d.diameter_m),
                         tether_length_m: Some(d.tether_length_m),
                         binding: d
@@ -272,11 +283,10 @@ impl DesignBatch {
                             .collect::<Vec<_>>()
                             .join(";"),
                         worst_margin: d.requirements.first().map(|b| b.margin),
-                        outcome: DesignBatchStatus::of(d.status),
                         ..base
                     },
                     Err(e) => DesignBatchRow {
-                        status: format!("error: {e}"),
+                        status: DesignBatchStatus::Error(e.clone()),
                         ..base
                     },
                 }

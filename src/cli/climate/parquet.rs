@@ -75,7 +75,7 @@ fn record(rows: &[ClimateRow]) -> Result<RecordBatch> {
         Arc::new(Float64Array::from_iter_values(
             rows.iter().map(|r| r.weight),
         )),
-        text(|r| &r.status),
+        text(|r| r.status.name()),
         text(|r| &r.reason),
     ];
     for (_, f) in &NUMBERS[..12] {
@@ -217,7 +217,7 @@ pub fn read(path: &Path) -> Result<(String, Vec<ClimateRow>)> {
                 profile_id: id.value(k).to_owned(),
                 time: (!time.is_null(k)).then(|| time.value(k).to_owned()),
                 weight: weight.value(k),
-                status: status.value(k).to_owned(),
+                status: status.value(k).parse()?,
                 reason: reason.value(k).to_owned(),
                 altitude_m: n(0),
                 drift_m: n(1),
@@ -243,6 +243,7 @@ pub fn read(path: &Path) -> Result<(String, Vec<ClimateRow>)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use aerostat::climate::ProfileStatus;
 
     #[test]
     fn rows_written_read_back_equal() {
@@ -251,7 +252,11 @@ mod tests {
             profile_id: format!("p{k}"),
             time: solved.then(|| "2018-12-22T12:00Z".to_owned()),
             weight: 1.5,
-            status: if solved { "free" } else { "skipped" }.into(),
+            status: if solved {
+                ProfileStatus::Free
+            } else {
+                ProfileStatus::Skipped
+            },
             reason: if solved { "" } else { "2 levels" }.into(),
             altitude_m: solved.then_some(1234.5),
             drift_m: solved.then_some(98.25),
