@@ -484,7 +484,7 @@ fn the_page_and_its_helpers() {
         ("diameter_m", "5"),
         ("wind_speed_m_per_s", "3"),
         ("tether_density_kg_per_m3", "970"),
-        ("elastic_modulus_pa", "95e9"),
+        ("elastic_modulus_pa", "9.5e10"),
         ("model", "hatasim"),
         ("method", "continuous"),
     ] {

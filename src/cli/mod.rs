@@ -41,7 +41,46 @@ pub fn message(e: &anyhow::Error) -> String {
             text.push_str(&part);
         }
     }
-    text
+    as_flags(&text)
+}
+
+/// The library's messages name an input by its keyword in backticks (`` `ground_altitude_m` ``,
+/// `` `profiles` ``: the Python keyword, the TOML field); the command line spells each keyword
+/// that is one of its flags as that flag (`--ground-altitude-m`).
+fn as_flags(text: &str) -> String {
+    use clap::CommandFactory;
+    fn longs(cmd: &clap::Command, into: &mut std::collections::BTreeSet<String>) {
+        into.extend(
+            cmd.get_arguments()
+                .filter_map(|a| a.get_long().map(str::to_owned)),
+        );
+        for sub in cmd.get_subcommands() {
+            longs(sub, into);
+        }
+    }
+    if !text.contains('`') {
+        return text.to_owned();
+    }
+    let mut flags = std::collections::BTreeSet::new();
+    longs(&Cli::command(), &mut flags);
+    let parts: Vec<&str> = text.split('`').collect();
+    // a closing backtick is missing: the text is not the library's convention
+    if parts.len() % 2 == 0 {
+        return text.to_owned();
+    }
+    let mut out = String::new();
+    for (k, part) in parts.iter().enumerate() {
+        let flag = part.replace('_', "-");
+        if k % 2 == 0 {
+            out += part;
+        } else if part.chars().all(|c| c.is_ascii_lowercase() || c == '_') && flags.contains(&flag)
+        {
+            out += &format!("--{flag}");
+        } else {
+            out += &format!("`{part}`");
+        }
+    }
+    out
 }
 
 /// Parse the command line and run it; the exit code on success.
@@ -76,6 +115,18 @@ pub fn run() -> Result<u8> {
 
 #[cfg(test)]
 mod tests {
+    /// A keyword in backticks that is a flag becomes the flag; other code stays as it is.
+    #[test]
+    fn keywords_become_flags_on_the_command_line() {
+        assert_eq!(
+            super::as_flags("give `ground_altitude_m` or `stations`; see `aerostat build`"),
+            "give --ground-altitude-m or --stations; see `aerostat build`"
+        );
+        assert_eq!(super::as_flags("`profiles` x: no"), "--profiles x: no");
+        assert_eq!(super::as_flags("an odd ` quote"), "an odd ` quote");
+        assert_eq!(super::as_flags("`no_such_flag`"), "`no_such_flag`");
+    }
+
     use super::*;
 
     #[test]

@@ -31,7 +31,7 @@ impl Body {
             coefficients_file: Some(recorded.to_path_buf()),
             checksum_fnv1a64: Some(format!(
                 "{:016x}",
-                super::sounding::fnv1a64(bytes.iter().copied())
+                crate::input::fnv1a64(bytes.iter().copied())
             )),
             confluence_point: self.confluence_point,
             centre_of_buoyancy: self.centre_of_buoyancy,

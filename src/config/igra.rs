@@ -56,7 +56,7 @@ impl Stations {
         let bytes = crate::input::text::read_whole(path, crate::input::text::MAX_WHOLE_FILE_BYTES)
             .map_err(|e| {
                 Error::config_from(
-                    format!("--stations {}: cannot read ({e})", path.display()),
+                    format!("`stations` {}: cannot read ({e})", path.display()),
                     e,
                 )
             })?;
@@ -80,7 +80,7 @@ impl Stations {
             };
             let (Some(_), Some(_)) = (cell(13, 20), cell(22, 30)) else {
                 return Err(Error::config(format!(
-                    "--stations {} line {}: not a station record (ID in columns 1–11, \
+                    "`stations` {} line {}: not a station record (ID in columns 1–11, \
                      LATITUDE 13–20, LONGITUDE 22–30, ELEVATION 32–37)",
                     path.display(),
                     k + 1
@@ -95,7 +95,7 @@ impl Stations {
         }
         if elevations.is_empty() {
             return Err(Error::config(format!(
-                "--stations {}: no station with an elevation",
+                "`stations` {}: no station with an elevation",
                 path.display()
             )));
         }
@@ -417,7 +417,7 @@ impl<R: BufRead> IgraReader<R> {
                     header.levels
                 ))
             } else {
-                let checksum = super::sounding::fnv1a64(line.bytes().chain(text.bytes()));
+                let checksum = crate::input::fnv1a64(line.bytes().chain(text.bytes()));
                 let ground = self.ground.of(&header.station);
                 levels_above_ground(raw, ground, &|why| Error::config(why))
                     .map(|mut s| {

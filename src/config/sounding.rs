@@ -159,15 +159,6 @@ impl Sounding {
     }
 }
 
-/// FNV-1a, 64 bits, over `bytes`.
-pub(crate) fn fnv1a64(bytes: impl IntoIterator<Item = u8>) -> u64 {
-    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in bytes {
-        hash = (hash ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
-    }
-    hash
-}
-
 impl Sounding {
     /// No levels yet, and a source that [`parse`] completes.
     pub(super) fn empty() -> Self {
@@ -522,8 +513,9 @@ pub(super) fn spc(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Raw> {
 }
 
 /// How to give a sounding its ground, for the messages that need one.
-pub const GROUND_HINT: &str = "give the station elevation: --ground-altitude-m (for a set of \
-     IGRA 2 soundings also --stations igra2-station-list.txt, NOAA's station list)";
+pub const GROUND_HINT: &str = "give the station elevation: the ground altitude \
+     (`ground_altitude_m`; for a set of IGRA 2 soundings also `stations`, NOAA's station list \
+     igra2-station-list.txt)";
 
 /// A sounding's levels as a profile above `ground_m` when given, else above the surface
 /// level (the module's conventions); heights missing where a pressure is given are computed

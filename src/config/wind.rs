@@ -135,7 +135,7 @@ impl WindRecord {
     /// `table <file> <n> points fnv1a64=<hex>`, the checksum over the points' bits, so two
     /// outputs can be told to come from the same profile.
     pub fn label(&self) -> String {
-        let hash = super::sounding::fnv1a64(
+        let hash = crate::input::fnv1a64(
             self.heights_m
                 .iter()
                 .chain(&self.speeds_m_per_s)

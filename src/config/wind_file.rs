@@ -64,7 +64,7 @@ pub fn parse(
 ) -> Result<Sounding> {
     let format = format.unwrap_or_else(|| detect(text));
     let bad = |why: String| Error::config(format!("wind profile {name}: {why}"));
-    let checksum = format!("{:016x}", sounding::fnv1a64(text.bytes()));
+    let checksum = format!("{:016x}", crate::input::fnv1a64(text.bytes()));
     let mut sounding = match format {
         WindFormat::Csv => sounding::parse_csv(text, &bad)?,
         WindFormat::Wyoming => {
@@ -101,8 +101,8 @@ fn one_igra_sounding(
     let soundings = text.lines().filter(|l| igra::is_header(l)).count();
     if soundings > 1 {
         return Err(bad(format!(
-            "an IGRA 2 file of {soundings} soundings: --profiles reads them all; a single \
-             wind profile is a file of one"
+            "an IGRA 2 file of {soundings} soundings: a set of profiles (`profiles`, the \
+             climate's input) reads them all; a single wind profile is a file of one"
         )));
     }
     Ok(s)

@@ -7,7 +7,6 @@
 
 use anyhow::{bail, Context, Result};
 use std::fs::File;
-use std::hash::{Hash, Hasher};
 use std::io::{Read, Seek, Write};
 use std::path::{Path, PathBuf};
 
@@ -63,13 +62,14 @@ pub fn key(
         })
         .collect::<Vec<_>>()
         .join(", ");
-    let mut hasher = std::collections::hash_map::DefaultHasher::new();
-    format!("{config:?}").hash(&mut hasher);
+    // the parameters as `aerostat config` would give them (every value exact), hashed the
+    // same way on every build
+    let config_hash = aerostat::input::fnv1a64(serde_json::to_vec(config).unwrap_or_default());
     format!(
         "aerostat = {}\ndatabase = {db_line}\nwind_speed_m_per_s = {wind_speed_m_per_s:?}\n\
          config = {:016x}\nconstraints = {defaults:?}\nmetric = {metric:?}\n",
         env!("CARGO_PKG_VERSION"),
-        hasher.finish()
+        config_hash
     )
 }
 

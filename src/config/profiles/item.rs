@@ -246,7 +246,7 @@ pub(crate) fn open_text(path: &Path) -> Result<Lines> {
         .map(|(f, _)| std::io::BufReader::new(BoundedLines::new(f, MAX_LINE_BYTES)))
         .map_err(|e| {
             Error::config_from(
-                format!("--profiles {}: cannot read ({e})", path.display()),
+                format!("`profiles` {}: cannot read ({e})", path.display()),
                 e,
             )
         })

@@ -83,7 +83,7 @@ impl ProfileSet {
     pub fn open(path: &Path, filters: Filters) -> Result<Self> {
         let meta = std::fs::metadata(path).map_err(|e| {
             Error::config_from(
-                format!("--profiles {}: cannot read ({e})", path.display()),
+                format!("`profiles` {}: cannot read ({e})", path.display()),
                 e,
             )
         })?;
@@ -91,7 +91,7 @@ impl ProfileSet {
             SetFormat::Folder
         } else if !meta.is_file() {
             return Err(Error::config(format!(
-                "--profiles {}: not a regular file (a device, FIFO or socket): give a file or \
+                "`profiles` {}: not a regular file (a device, FIFO or socket): give a file or \
                  a folder",
                 path.display()
             )));
@@ -151,7 +151,7 @@ fn head(path: &Path) -> Result<String> {
         .and_then(|(f, _)| f.take(4096).read_to_end(&mut buf))
         .map_err(|e| {
             Error::config_from(
-                format!("--profiles {}: cannot read ({e})", path.display()),
+                format!("`profiles` {}: cannot read ({e})", path.display()),
                 e,
             )
         })?;
@@ -189,7 +189,8 @@ fn igra_items<'a, R: BufRead + Send + 'a>(
             return Some(Ok(Item::Skipped {
                 id,
                 time,
-                reason: "no hour (HOUR 99, RELTIME 9999), and --hours selects by hour".into(),
+                reason: "no hour (HOUR 99, RELTIME 9999), and the hours filter selects by hour"
+                    .into(),
             }));
         }
         Some(Ok(match s.profile {
@@ -207,7 +208,7 @@ fn folder<'a>(
     let mut files: Vec<PathBuf> = std::fs::read_dir(path)
         .map_err(|e| {
             Error::config_from(
-                format!("--profiles {}: cannot list ({e})", path.display()),
+                format!("`profiles` {}: cannot list ({e})", path.display()),
                 e,
             )
         })?
@@ -267,8 +268,8 @@ fn folder<'a>(
                         return Some(Ok(Item::Skipped {
                             id,
                             time,
-                            reason: "no time the filters can read (--from, --to, --hours, \
-                                     --months select by time)"
+                            reason: "no time that the date, hour and month filters can \
+                                     read (they select by time)"
                                 .into(),
                         }));
                     }

@@ -9,7 +9,7 @@ use crate::config::profiles::item::{
     open_text, parse_stamp, usable, Filters, Item, CHECK_EVERY_ROWS, MAX_LEVELS_PER_PROFILE,
     MAX_TEXT_CELL_BYTES,
 };
-use crate::config::sounding::{self, ProfileSource, Sounding, WindFormat};
+use crate::config::sounding::{ProfileSource, Sounding, WindFormat};
 use crate::error::{Error, Result};
 
 const TABLE_COLUMNS: &str =
@@ -193,7 +193,7 @@ fn profile_of_rows(rows: &[TableRow], id: String, time: Option<String>) -> Item 
         format: WindFormat::Csv,
         checksum_fnv1a64: format!(
             "{:016x}",
-            sounding::fnv1a64(
+            crate::input::fnv1a64(
                 s.heights_m
                     .iter()
                     .chain(&s.speeds_m_per_s)
@@ -224,7 +224,7 @@ pub(crate) fn table_csv<'a>(
     filters: &'a Filters,
 ) -> Result<impl Iterator<Item = Result<Item>> + Send + 'a> {
     let name = path.display().to_string();
-    let bad = |why: String| Error::config(format!("--profiles {name}: {why}"));
+    let bad = |why: String| Error::config(format!("`profiles` {name}: {why}"));
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .comment(Some(b'#'))
@@ -260,7 +260,7 @@ pub(crate) fn table_csv<'a>(
             if row.is_multiple_of(CHECK_EVERY_ROWS) {
                 crate::cancel::check()?;
             }
-            let r = r.map_err(|e| Error::config(format!("--profiles {file}: row {row}: {e}")))?;
+            let r = r.map_err(|e| Error::config(format!("`profiles` {file}: row {row}: {e}")))?;
             let mut bad = (r.len() != fields)
                 .then(|| format!("{} fields where the header has {fields}", r.len()));
             let mut text = |c: usize, name: &str| -> Option<String> {
@@ -315,7 +315,7 @@ pub(crate) fn table_parquet<'a>(
     use crate::input::columnar::{self, Strings};
     use arrow_array::{Array, RecordBatch};
     let name = path.display().to_string();
-    let bad = |why: String| Error::config(format!("--profiles {name}: {why}"));
+    let bad = |why: String| Error::config(format!("`profiles` {name}: {why}"));
     let checked = columnar::open(path).map_err(bad)?;
     let columns = [
         "profile_id",
@@ -346,7 +346,7 @@ pub(crate) fn table_parquet<'a>(
             Ok(b) => b,
             Err(e) => {
                 return vec![Err(Error::config(format!(
-                    "--profiles {file}: cannot read ({e})"
+                    "`profiles` {file}: cannot read ({e})"
                 )))]
             }
         };
