@@ -63,11 +63,11 @@ fn as_flags(text: &str) -> String {
     }
     let mut flags = std::collections::BTreeSet::new();
     longs(&Cli::command(), &mut flags);
-    let parts: Vec<&str> = text.split('`').collect();
     // a closing backtick is missing: the text is not the library's convention
-    if parts.len() % 2 == 0 {
+    if text.matches('`').count() % 2 == 1 {
         return text.to_owned();
     }
+    let parts: Vec<&str> = text.split('`').collect();
     let mut out = String::new();
     for (k, part) in parts.iter().enumerate() {
         let flag = part.replace('_', "-");
