@@ -6,6 +6,7 @@ use anyhow::{anyhow, bail, Context, Result};
 use clap::{CommandFactory, FromArgMatches};
 use std::path::{Path, PathBuf};
 
+use super::endpoints::{self, Answer, Takes, ENDPOINTS};
 use super::scratch::{
     Scratch, BODY_FILE, PROFILES_FILE, PROFILES_PARQUET, STATIONS_FILE, TARGETS_FILE, WIND_FILE,
 };
@@ -13,14 +14,9 @@ use super::{Reply, Server};
 use crate::cli::args::{Cli, Command};
 use crate::cli::plot::PlotCommand;
 
-/// Commands `GET /api/NAME` runs.
-pub(super) const COMMANDS: [&str; 7] = [
-    "ascent", "profile", "verify", "envelope", "query", "design", "climate",
-];
-
 /// Flags a request may not give: they name files of the server's machine (the database is the
 /// server's own), or choose the output format, which the API fixes.
-const REFUSED: [&str; 9] = [
+const REFUSED_FLAGS: [&str; 9] = [
     "out",
     "o",
     "json",
@@ -61,33 +57,22 @@ pub(super) enum Body<'a> {
 
 /// Whether `/api/NAME` is an endpoint that runs a command.
 pub(super) fn is_endpoint(name: &str) -> bool {
-    COMMANDS.contains(&name)
-        || matches!(name, "batch" | "map")
-        || name
-            .strip_prefix("plot/")
-            .is_some_and(|kind| plot_kinds().iter().any(|k| k == kind))
+    endpoints::find(name).is_some()
 }
 
-/// The 404 message for `/api/NAME`.
+/// The 404 message for `/api/NAME`: the endpoints, and why a command that is not one is not.
 pub(super) fn no_endpoint(name: &str) -> String {
+    let names: Vec<&str> = ENDPOINTS.iter().map(|e| e.name).collect();
+    let why = endpoints::REFUSED
+        .iter()
+        .find(|(c, _)| *c == name)
+        .map_or(String::new(), |(c, why)| {
+            format!("; `aerostat {c}` is not served: {why}")
+        });
     format!(
-        "no endpoint /api/{name} (endpoints: {}, batch, map, flags, plot/KIND with KIND one of {})",
-        COMMANDS.join(", "),
-        plot_kinds().join(", ")
+        "no endpoint /api/{name} (endpoints: {}, flags){why}",
+        names.join(", ")
     )
-}
-
-/// The subcommands of `aerostat plot`.
-fn plot_kinds() -> Vec<String> {
-    cli()
-        .find_subcommand("plot")
-        .map(|p| {
-            p.get_subcommands()
-                .map(|c| c.get_name().to_owned())
-                .filter(|n| n != "help")
-                .collect()
-        })
-        .unwrap_or_default()
 }
 
 /// Whether `arg` names a file (its value is a path).
@@ -111,6 +96,7 @@ impl Server {
         pairs: &[(String, String)],
         body: Body<'_>,
     ) -> Result<Job> {
+        let endpoint = endpoints::find(name).ok_or_else(|| anyhow!("{}", no_endpoint(name)))?;
         let scratch = Scratch::new();
         let value = |key: &str| {
             pairs
@@ -119,17 +105,17 @@ impl Server {
                 .map(|(_, v)| v.as_str())
         };
         // the command words, and the parameters the endpoint consumes itself
-        let (words, output, own): (Vec<&str>, Output, &[&str]) = match name.strip_prefix("plot/") {
-            Some(kind) => {
+        let (output, own): (Output, &[&str]) = match endpoint.answer {
+            Answer::Figure => {
                 let format: &'static str = match value("format").unwrap_or("svg") {
                     "svg" => "svg",
                     "png" => "png",
                     other => bail!("format = {other:?} is invalid: must be svg or png"),
                 };
                 let out = scratch.path(&format!("figure.{format}"))?;
-                (vec!["plot", kind], Output::Figure(out, format), &["format"])
+                (Output::Figure(out, format), &["format"])
             }
-            None if name == "map" => {
+            Answer::MapData => {
                 let number = |key: &str| -> Result<Option<f64>> {
                     value(key)
                         .map(|v| {
@@ -149,13 +135,14 @@ impl Server {
                         "give both x_m and h_m (the targets whose isolines are drawn), or neither"
                     ),
                 };
-                (vec!["plot", "map"], Output::Map(targets), &["x_m", "h_m"])
+                (Output::Map(targets), &["x_m", "h_m"])
             }
-            None => (vec![name], Output::Json, &[]),
+            Answer::Json => (Output::Json, &[]),
         };
+        let words = endpoint.words;
         let root = cli();
         let mut leaf = root;
-        for w in &words {
+        for w in words {
             leaf = leaf
                 .find_subcommand(w)
                 .ok_or_else(|| anyhow!("{}", no_endpoint(name)))?;
@@ -179,7 +166,7 @@ impl Server {
                 );
             };
             anyhow::ensure!(
-                !REFUSED.contains(&key.as_str()) && !names_a_file(arg),
+                !REFUSED_FLAGS.contains(&key.as_str()) && !names_a_file(arg),
                 "{key} cannot be given to the server (it reads or writes files of the server's machine, or is fixed by the API)"
             );
             if arg.get_action().takes_values() {
@@ -204,13 +191,13 @@ impl Server {
         }
         // a site's set of profiles is the body of a climate, an availability design and their
         // figures; a batch's body its target list; any other's a measured wind profile
-        let takes_profiles = matches!(name, "climate" | "plot/climate" | "plot/windrose")
-            || (name == "design" && value("availability").is_some());
+        let takes_profiles = endpoint.takes_profiles(|p| value(p).is_some());
+        let takes_targets = endpoint.takes == Takes::Targets;
         let mut parts: Vec<(String, &[u8])> = match body {
             Body::None => Vec::new(),
             Body::Raw([]) => Vec::new(),
             Body::Raw(b) => {
-                let part = if name == "batch" {
+                let part = if takes_targets {
                     "targets"
                 } else if takes_profiles {
                     "profiles"
@@ -234,7 +221,7 @@ impl Server {
         let mut trailing = None;
         for (part, bytes) in parts {
             match part.as_str() {
-                "targets" if name == "batch" => {
+                "targets" if takes_targets => {
                     let targets = scratch.write(TARGETS_FILE, bytes)?;
                     given.push(targets.display().to_string());
                     trailing = Some(targets.display().to_string());
@@ -265,7 +252,7 @@ impl Server {
                 }
             }
         }
-        if name == "batch" && trailing.is_none() {
+        if takes_targets && trailing.is_none() {
             let targets = scratch.write(TARGETS_FILE, b"")?;
             given.push(targets.display().to_string());
             trailing = Some(targets.display().to_string());
@@ -281,7 +268,7 @@ impl Server {
                  an IGRA 2 station file"
             );
         }
-        if matches!(name, "query" | "batch" | "map" | "plot/map" | "plot/query") {
+        if endpoint.database {
             give(&mut argv, &mut given, "--db", &self.db);
         }
         if matches!(output, Output::Json) {
@@ -302,7 +289,7 @@ impl Server {
                 .join(" ");
             anyhow!("{}", scratch.hide(first.trim_start_matches("error: ")))
         })?;
-        check_files(&matches, &words, &given)?;
+        check_files(&matches, words, &given)?;
         let cli = Cli::from_arg_matches(&matches).map_err(|e| anyhow!("{e}"))?;
         let seeds = match &self.seed_cache {
             Some((dir, entries)) => Seeds::Bounded(dir.clone(), *entries),
@@ -479,22 +466,29 @@ fn percent_decode(s: &str) -> std::result::Result<String, String> {
     String::from_utf8(out).map_err(|_| format!("{s:?} is not UTF-8"))
 }
 
-/// `GET /api/`: the endpoints.
+/// `GET /api/`: the endpoints, from their descriptors.
 pub(super) fn api_index() -> Vec<u8> {
+    let mut endpoints = serde_json::Map::new();
+    for e in &ENDPOINTS {
+        endpoints.insert(e.key(), e.describe().into());
+    }
+    endpoints.insert(
+        "GET /api/flags".into(),
+        "the design flags of aerostat ascent: name, help with unit and Table 1 default, value \
+         name, choices, the configuration field and table each sets"
+            .into(),
+    );
+    endpoints.insert(
+        "POST (any endpoint that takes a wind profile)".into(),
+        "the body is a measured wind profile (CSV height_m,speed_m_per_s, or a sounding)".into(),
+    );
+    let refused: serde_json::Map<String, serde_json::Value> = endpoints::REFUSED
+        .iter()
+        .map(|(c, why)| (format!("aerostat {c}"), (*why).into()))
+        .collect();
     let doc = serde_json::json!({
-        "endpoints": {
-            "GET /api/ascent": "aerostat ascent --json (flags as parameters: ?diameter_m=6&wind_speed_m_per_s=4)",
-            "GET /api/profile": "aerostat profile --json (?length_m=1000)",
-            "GET /api/verify": "aerostat verify --json (?length_m=1000&elements=40)",
-            "GET /api/envelope": "aerostat envelope --json (?d_m=8.4164&l_m=6027.86&wind_m_per_s=1:8)",
-            "GET /api/query": "aerostat query --json on the server's database (?x_m=4000&h_m=4000)",
-            "GET /api/design": "aerostat design --json (?wind_m_per_s=2:4&min_altitude_m=3000)",
-            "POST /api/batch": "aerostat batch --json: the body is the target list (CSV)",
-            "GET /api/map": "the data of aerostat plot map as JSON: the grid, L_max, isolines (?x_m=4000&h_m=4000 adds the targets' isolines)",
-            "GET /api/flags": "the design flags of aerostat ascent: name, help with unit and Table 1 default, value name, choices, the configuration field and table each sets",
-            "GET /api/plot/KIND": "aerostat plot KIND (ascent, map, query, verify, envelope, design): ?format=svg|png",
-            "POST (any model endpoint)": "the body is a measured wind profile (CSV height_m,speed_m_per_s)",
-        },
+        "endpoints": endpoints,
+        "not_served": refused,
         "errors": "400 bad input, 404 no such endpoint, 413 body too large, 422 no feasible design, 500 server trouble, 503 over the time limit; the body is {\"error\": message} with the CLI's message",
     });
     serde_json::to_vec_pretty(&doc).unwrap_or_default()
@@ -596,12 +590,18 @@ mod tests {
 
     #[test]
     fn every_endpoint_is_known_and_no_other() {
-        for e in COMMANDS
-            .iter()
-            .chain(&["batch", "map", "plot/map", "plot/ascent"])
-        {
+        for e in [
+            "ascent",
+            "climate",
+            "batch",
+            "map",
+            "plot/map",
+            "plot/ascent",
+            "plot/trim",
+        ] {
             assert!(is_endpoint(e), "{e}");
         }
+        assert!(no_endpoint("build").contains("writes a database"));
         for e in ["nope", "plot/nope", "build", "sql", "serve", "plot"] {
             assert!(!is_endpoint(e), "{e}");
         }

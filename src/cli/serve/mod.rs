@@ -27,6 +27,7 @@ use std::time::{Duration, Instant};
 use super::args::ServeArgs;
 
 mod api;
+mod endpoints;
 mod form;
 mod http;
 mod scratch;
