@@ -31,4 +31,6 @@ pub use crate::error::Names;
 pub use climate::{Availability, AvailabilityDoc, Climate, ClimateDesign, ClimateDoc};
 pub use database::{Batch, Build, GridSpec, Query};
 pub use robust::{Design, DesignBatch, DesignBatchRow, DesignBatchStatus};
-pub use single::{Answered, Ascent, Envelope, EnvelopeAnswer, Profile, Verify};
+pub use single::{
+    Answered, Ascent, Envelope, EnvelopeAnswer, MomentCurve, Profile, Trim, TrimSweep, Verify,
+};

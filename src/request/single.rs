@@ -259,3 +259,119 @@ impl Envelope {
         })
     }
 }
+
+/// `aerostat plot trim`: a lifting body's trim against the wind at the balloon, at one height,
+/// and its pitching moment against α at four speeds.
+#[derive(Debug, Clone)]
+pub struct Trim {
+    /// The design (a lifting body's).
+    pub design: Overrides,
+    /// Height of the balloon centre whose air is used [m above ground].
+    pub height_m: f64,
+    /// The largest wind speed at the balloon [m/s].
+    pub max_wind_m_per_s: f64,
+}
+
+/// The trims of a [`Trim`] request.
+#[derive(Debug, Clone)]
+pub struct TrimSweep {
+    /// The wind speeds at the balloon [m/s], 0 to the largest, and the trim at each (None: no
+    /// stable trim).
+    pub trims: Vec<(f64, Option<crate::body::Trim>)>,
+    /// The angles of attack the table covers [deg].
+    pub alpha_range_deg: (f64, f64),
+    /// At a quarter, half, three quarters and all of the largest speed: the pitching moment
+    /// about the confluence point against α.
+    pub moments: Vec<MomentCurve>,
+}
+
+/// A body's pitching moment against α at one wind speed.
+#[derive(Debug, Clone)]
+pub struct MomentCurve {
+    /// Wind speed at the balloon [m/s].
+    pub wind_speed_m_per_s: f64,
+    /// (α [deg], moment about the confluence point, nose up [N m]).
+    pub points: Vec<(f64, f64)>,
+    /// The trim at this speed (None: no stable trim).
+    pub trim: Option<crate::body::Trim>,
+}
+
+impl Trim {
+    /// Speeds of the trim curve, 0 to the largest.
+    const SPEEDS: usize = 200;
+    /// Angles of each moment curve.
+    const ANGLES: usize = 400;
+
+    /// The request, checked.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a speed outside [0.1, 100] m/s or a negative height.
+    pub fn new(
+        design: Overrides,
+        height_m: f64,
+        max_wind_m_per_s: f64,
+        names: Names,
+    ) -> Result<Self> {
+        crate::error::within(
+            &names.field("max_wind_m_per_s"),
+            max_wind_m_per_s,
+            0.1,
+            100.0,
+        )?;
+        crate::error::non_negative(&names.field("height_m"), height_m)?;
+        Ok(Self {
+            design,
+            height_m,
+            max_wind_m_per_s,
+        })
+    }
+
+    /// The trims and moments ([`crate::body::Body::trim`]).
+    ///
+    /// # Errors
+    /// The design's errors, a design without a lifting body, a height above the atmosphere.
+    pub fn answer(&self) -> Result<Answered<TrimSweep>> {
+        let config = self.design.resolve()?;
+        let body = &config.body;
+        if !body.is_table() {
+            return Err(Error::InvalidQuestion(
+                "a trim needs a lifting body: give `body` (a coefficient table) or a [body] \
+                 table in `config`"
+                    .into(),
+            ));
+        }
+        let model = Model::new(&config)?;
+        let (lo, hi) = body.alpha_range_deg();
+        let trims = (0..=Self::SPEEDS)
+            .map(|k| {
+                let v = self.max_wind_m_per_s * k as f64 / Self::SPEEDS as f64;
+                let input = model.trim_input(self.height_m, v)?;
+                Ok((v, body.trim(&input).ok()))
+            })
+            .collect::<Result<_>>()?;
+        let moments = [0.25, 0.5, 0.75, 1.0]
+            .iter()
+            .map(|f| {
+                let v = f * self.max_wind_m_per_s;
+                let input = model.trim_input(self.height_m, v)?;
+                let points = (0..=Self::ANGLES)
+                    .filter_map(|k| {
+                        let alpha = lo + (hi - lo) * k as f64 / Self::ANGLES as f64;
+                        body.moment_n_m(&input, alpha).map(|m| (alpha, m))
+                    })
+                    .collect();
+                Ok(MomentCurve {
+                    wind_speed_m_per_s: v,
+                    points,
+                    trim: body.trim(&input).ok(),
+                })
+            })
+            .collect::<Result<_>>()?;
+        let answer = TrimSweep {
+            trims,
+            alpha_range_deg: (lo, hi),
+            moments,
+        };
+        Ok(Answered { config, answer })
+    }
+}

@@ -30,9 +30,13 @@ fn parse_lengths(text: &str, l_max: f64) -> Result<Vec<f64>> {
 
 pub fn ascent(a: PlotAscentArgs) -> Result<u8> {
     check_out(&a.out)?;
-    let config = a.design.config()?;
+    let answered = aerostat::request::Ascent {
+        design: a.design.overrides(),
+        method: Method::Continuous,
+    }
+    .answer()?;
+    let (config, result) = (answered.config, answered.answer);
     let model = Model::new(&config)?;
-    let result = ascent::ascent(&model, Method::Continuous)?;
     let l_max = result.summary.max_length_m;
     let lengths = parse_lengths(&a.lengths_m, l_max)?;
     let profiles: Vec<(f64, Vec<Node>)> = lengths

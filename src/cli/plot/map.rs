@@ -6,7 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use aerostat::design::Column;
-use aerostat::query::{Engine, Query, Status, Target};
+use aerostat::query::{Engine, Status, Target};
 use aerostat::store::DesignTable;
 
 use super::super::database;
@@ -163,19 +163,21 @@ pub fn map(a: PlotMapArgs) -> Result<u8> {
 
 pub fn query(a: PlotQueryArgs) -> Result<u8> {
     check_out(&a.out)?;
-    let config = a.design.swept_config("plot query")?;
-    let q = Query {
-        target: Target {
+    let request = aerostat::request::Query::of(
+        a.design.swept_config("plot query")?,
+        Target {
             drift_m: Some(a.x_m),
             altitude_m: Some(a.h_m),
             ..Default::default()
         },
-        ..Default::default()
-    };
-    q.validate()?;
-    let table = database::open(&config, &a.db.db, a.db.rebuild)?;
-    let engine = Engine::new(&table, &config)?;
-    let answer = engine.answer(&q)?;
+        Default::default(),
+        Default::default(),
+        aerostat::request::Names::Flags,
+    )?;
+    let config = &request.config;
+    let table = database::open(config, &a.db.db, a.db.rebuild)?;
+    let engine = Engine::new(&table, config)?;
+    let answer = engine.answer(&request.query)?;
     let (xl, hl) = (
         isolines_dl(&engine, Column::DriftM, a.x_m)?,
         isolines_dl(&engine, Column::AltitudeM, a.h_m)?,

@@ -3,19 +3,18 @@
 use anyhow::Result;
 use plotters::prelude::*;
 
-use aerostat::Model;
-
 use super::{chart, check_out, err, legend, Frame, PlotVerifyArgs};
 
 pub fn verify(a: PlotVerifyArgs) -> Result<u8> {
     check_out(&a.out)?;
-    let config = a.design.config()?;
-    let model = Model::new(&config)?;
-    let options = aerostat::fem::FemOptions {
+    let c = aerostat::request::Verify {
+        design: a.design.overrides(),
+        length_m: a.length_m,
         elements: a.elements,
-        ..Default::default()
-    };
-    let c = aerostat::verify::compare(&model, a.length_m, &options)?;
+        vertical_start: false,
+    }
+    .answer()?
+    .answer;
     let all = [&c.segments.nodes, &c.continuous.nodes, &c.fem.nodes];
     let top = all
         .iter()
@@ -58,7 +57,7 @@ pub fn verify(a: PlotVerifyArgs) -> Result<u8> {
         .map_err(err)?
         .label("continuous (ODE)")
         .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLUE.stroke_width(2)));
-        let per = options.samples_per_element;
+        let per = aerostat::fem::FemOptions::default().samples_per_element;
         ch.draw_series(
             c.fem
                 .nodes
