@@ -5,21 +5,32 @@
 //! balloons*, Aerospace Science and Technology (2025), doi 10.1016/j.ast.2025.111087
 //! ("the paper"; equation numbers in the docs are the paper's).
 //!
-//! Layers, inside out (ARCHITECTURE.md has the map):
+//! Layers, inside out (ARCHITECTURE.md has the map; `tests/layers.rs` holds this list, the
+//! map and the code to the same layers):
+//! - foundation: [`error`], [`units`], [`cancel`] (the stop flag long loops check),
+//!   [`numerics`] (roots and minimisation via argmin, Dormand–Prince 5(4), Gauss–Legendre,
+//!   damped Newton, dense linear solve — no physics), [`input`] (files aerostat did not write,
+//!   read within bounds);
 //! - physics: [`atmosphere`] (Eqs 1–6), [`drag`] (Eqs 12, 13, 21, 22), [`balloon`]
-//!   (Eqs 7–11), [`tether`] (segment method, Eqs 14–25; [`tether::continuum`], the K → 0 ODE),
-//!   [`fem`] (elastic catenary finite elements, Eqs 27–37);
-//! - numerics: [`numerics`] (roots and minimisation via argmin, Dormand–Prince 5(4),
-//!   Gauss–Legendre, damped Newton, dense linear solve) — no physics;
-//! - model: [`model`] (one resolved design, its stresses and [`design`] record), [`ascent`]
-//!   (ascent path, maximum altitude, profile at a given released length), [`verify`] (the
-//!   three tether models compared);
-//! - drivers: [`sweep`] (the D × L grid, in parallel, at one wind or at each of a wind axis),
-//!   [`query`] (inverse design, batches), [`envelope`] (one design across wind speeds),
-//!   [`robust`] (the design that holds over a range of winds);
-//! - edges: [`store`] (the Parquet database), [`output`] (atomic writes), `explore` (SQL over
-//!   the database and result files; feature `polars`), and the `aerostat` binary, which alone
-//!   prints.
+//!   (Eqs 7–11), [`body`] (a lifting body's coefficients and trim);
+//! - parameters: [`config`] (one struct per physical object, `Default` = Table 1, TOML; the
+//!   parameter table; measured winds), [`limits`];
+//! - model: [`model`] (one resolved design: its forces, stresses and safety factor);
+//! - tether: [`tether`] (segment method, Eqs 14–25; [`tether::continuum`], the K → 0 ODE; the
+//!   3-D marches), [`fem`] (elastic catenary finite elements, Eqs 27–37);
+//! - one design: [`design`] (its record), [`ascent`] (ascent path, maximum altitude, profile at
+//!   a given released length), [`verify`] (the three tether models compared);
+//! - many designs: [`sweep`] (the D × L grid, in parallel, at one wind or at each of a wind
+//!   axis), [`envelope`] (one design across wind speeds);
+//! - files: [`store`] (the Parquet database), [`output`] (atomic writes), `explore` (SQL over
+//!   the database and result files; feature `polars`);
+//! - inverse design: [`query`] (isolines, intersections, nearest designs, batches),
+//!   [`robust`] (the design that holds over a range of winds), [`climate`] (one design in
+//!   every profile of a set; the availability design);
+//! - requests: [`request`] (one type per command, checked on construction, one method that
+//!   answers);
+//! - front ends: the `aerostat` binary (`cli`, `main`), which alone prints; this crate's root
+//!   (`lib`, its re-exports); the Python package (`python/`).
 //!
 //! # Example
 //! A forward solve, a small design database, and one inverse-design question:

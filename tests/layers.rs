@@ -116,6 +116,38 @@ fn the_architecture_document_lists_the_same_layers() {
     }
 }
 
+/// lib.rs's map lists the same layers, in the same order, each with its modules.
+#[test]
+fn the_crate_map_lists_the_same_layers() {
+    let lib =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("src/lib.rs")).unwrap();
+    let doc: String = lib
+        .lines()
+        .take_while(|l| l.starts_with("//!") || l.is_empty())
+        .map(|l| l.trim_start_matches("//!").trim())
+        .collect::<Vec<_>>()
+        .join(" ");
+    let mut at = 0;
+    for (k, (layer, modules)) in LAYERS.iter().enumerate() {
+        let start = doc[at..]
+            .find(&format!("- {layer}: "))
+            .map(|i| at + i)
+            .unwrap_or_else(|| panic!("lib.rs's map lacks the layer {layer}, or out of order"));
+        let end = LAYERS
+            .get(k + 1)
+            .and_then(|(next, _)| doc[start..].find(&format!("- {next}: ")))
+            .map_or(doc.len(), |i| start + i);
+        let row = &doc[start..end];
+        for m in *modules {
+            assert!(
+                row.contains(&format!("`{m}`")),
+                "lib.rs's map: the layer {layer} lacks `{m}`: {row}"
+            );
+        }
+        at = start;
+    }
+}
+
 /// The `crate::a::b::…` paths of `text`'s code, whole (identifiers of any case).
 fn paths(text: &str) -> Vec<Vec<String>> {
     prefixed(text, "crate::")
@@ -208,6 +240,56 @@ fn no_module_imports_a_root_re_export() {
         found.is_empty(),
         "root re-exports imported:\n{}",
         found.join("\n")
+    );
+}
+
+/// No module imports a group from the crate root (`use crate::{a::X, Y}`): a group hides its
+/// paths from the checks above (its layers, its root re-exports, its circles), so each path is
+/// written whole.
+#[test]
+fn no_module_imports_a_group_from_the_crate_root() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut all = Vec::new();
+    files(&src, &mut all);
+    let mut found = Vec::new();
+    for path in &all {
+        let text = std::fs::read_to_string(path).unwrap();
+        if groups(&text) > 0 {
+            found.push(path.display().to_string());
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "crate::{{…}} groups in:\n{}",
+        found.join("\n")
+    );
+}
+
+/// The `crate::{` groups of `text`'s code (not its comments or test module).
+fn groups(text: &str) -> usize {
+    let code = text.split("#[cfg(test)]").next().unwrap_or("");
+    code.lines()
+        .filter(|l| !l.trim_start().starts_with("//"))
+        .filter(|l| l.contains("crate::{"))
+        .count()
+}
+
+/// The probes of the checks: each finds what it is for.
+#[test]
+fn the_checks_find_what_they_are_for() {
+    assert_eq!(groups("use crate::{model::Model, tether::Method};\n"), 1);
+    assert_eq!(
+        groups("// use crate::{a, b};\nuse crate::model::Model;\n"),
+        0
+    );
+    assert_eq!(used("use crate::query::Engine;\n"), ["query"]);
+    assert_eq!(
+        paths("let x = crate::Method::Continuous;\n"),
+        [vec!["Method".to_owned(), "Continuous".to_owned()]]
+    );
+    assert_eq!(
+        prefixed("use super::super::x::Y;\n", "super::"),
+        [vec!["super".to_owned(), "x".to_owned(), "Y".to_owned()]]
     );
 }
 

@@ -6,8 +6,9 @@ use crate::config::{Config, Overrides, WindSpec};
 use crate::envelope::{self, EnvelopeDoc};
 use crate::error::{number, Error, Result};
 use crate::fem::{FemOptions, Start};
+use crate::model::Model;
+use crate::tether::Method;
 use crate::verify::{self, Comparison};
-use crate::{Method, Model};
 
 use super::Names;
 
