@@ -1,7 +1,7 @@
 //! The heights aerostat computes from pressure, checked against a sounding's own: for each
 //! Wyoming or SPC file given, every height but the surface's is removed, the heights are
 //! computed from pressure, temperature and dew point (the hypsometric equation,
-//! `aerostat::config::hypsometry`), and compared with the file's at the mandatory levels
+//! `aerostat::measured::hypsometry`), and compared with the file's at the mandatory levels
 //! below 11 km.
 //!
 //!     cargo run --release --example hypsometry_check -- FILE...
@@ -21,7 +21,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let name = std::path::Path::new(f)
             .file_name()
             .map_or(f.clone(), |n| n.to_string_lossy().into_owned());
-        for c in aerostat::config::wind_file::heights_from_surface_check(&text, &name)? {
+        for c in aerostat::measured::wind_file::heights_from_surface_check(&text, &name)? {
             let d = c.computed_m - c.file_m;
             worst = worst.max(d.abs());
             println!(

@@ -1,5 +1,5 @@
 //! A design's climate: one balloon (D) on one released length (L) in every measured profile of
-//! a site ([`crate::config::profiles`]) — one row per profile (free or grounded, H, X, east,
+//! a site ([`crate::measured::profiles`]) — one row per profile (free or grounded, H, X, east,
 //! north, tensions, stress, safety factor, L_max, H_max, whether it meets every requirement
 //! and which it misses) and a summary: the **availability** (the weighted share of the usable
 //! profiles in which the design meets every requirement), percentiles 5/50/95 of H, X and the
@@ -20,9 +20,9 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::ascent::{Hang, InWind};
-use crate::config::profiles::{Item, Profile};
 use crate::config::{Config, WindProfileKind};
 use crate::error::{Error, Result};
+use crate::measured::profiles::{Item, Profile};
 use crate::robust::{Quantities, Requirement, Requirements};
 
 pub mod availability;
@@ -61,7 +61,7 @@ pub struct Question {
 }
 
 /// The design of `base` flying in profile `p`: its levels as a measured wind, a sounding's
-/// ground (the altitude given to the set, else its own surface: [`crate::config::sounding`])
+/// ground (the altitude given to the set, else its own surface: [`crate::measured::sounding`])
 /// as the ground altitude; a profile without one (a long table) flies at `base`'s.
 ///
 /// # Errors

@@ -13,6 +13,8 @@
 //!   read within bounds);
 //! - physics: [`atmosphere`] (Eqs 1–6), [`drag`] (Eqs 12, 13, 21, 22), [`balloon`]
 //!   (Eqs 7–11), [`body`] (a lifting body's coefficients and trim);
+//! - measured inputs: [`measured`] (wind profiles, soundings, IGRA 2 files, sets of profiles,
+//!   read into levels above the ground);
 //! - parameters: [`config`] (one struct per physical object, `Default` = Table 1, TOML; the
 //!   parameter table; measured winds), [`limits`];
 //! - model: [`model`] (one resolved design: its forces, stresses and safety factor);
@@ -92,6 +94,7 @@ pub mod explore;
 pub mod fem;
 pub mod input;
 pub mod limits;
+pub mod measured;
 pub mod model;
 pub mod numerics;
 pub mod output;

@@ -414,7 +414,7 @@ fn the_sounding_readers_survive_mutated_wyoming_and_spc_files() {
 /// A set of profiles read to its end: accepted when it yields at least one usable profile and
 /// no error (every profile an item, usable or skipped with its reason).
 fn profile_set_reads(p: &Path) -> bool {
-    use aerostat::config::profiles::{Filters, Item, ProfileSet};
+    use aerostat::measured::profiles::{Filters, Item, ProfileSet};
     let Ok(set) = ProfileSet::open(p, Filters::default()) else {
         return false;
     };

@@ -6,12 +6,13 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// ARCHITECTURE.md's layers, inside out; a module may use its own layer's and earlier ones.
-const LAYERS: [(&str, &[&str]); 11] = [
+const LAYERS: [(&str, &[&str]); 12] = [
     (
         "foundation",
         &["error", "units", "cancel", "numerics", "input"],
     ),
     ("physics", &["atmosphere", "drag", "balloon", "body"]),
+    ("measured inputs", &["measured"]),
     ("parameters", &["config", "limits"]),
     ("model", &["model"]),
     ("tether", &["tether", "fem"]),

@@ -100,7 +100,7 @@ fn reading_an_uploaded_set_stops_at_the_time_limit() {
     );
     // an availability design reads the whole set before its search: 150,000 profiles, far
     // longer to read and search than the limit (the reader's checks of the cancel token are
-    // tested one by one in config::profiles)
+    // tested one by one in measured::profiles)
     let body = profiles(150_000);
     let (status, _, answer) = request(s.port, "POST", "/api/design?availability=0.9", &body);
     assert_eq!(status, 503, "{}", String::from_utf8_lossy(&answer));

@@ -8,7 +8,7 @@
 use assert_cmd::Command;
 use std::path::{Path, PathBuf};
 
-use aerostat::config::profiles::{Filters, Item, ProfileSet};
+use aerostat::measured::profiles::{Filters, Item, ProfileSet};
 
 fn fixture(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))

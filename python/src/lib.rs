@@ -23,9 +23,9 @@ use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use aerostat::config::profiles::{Filters, ProfileSet};
 use aerostat::config::{Config, WindSpec};
 use aerostat::design::Column;
+use aerostat::measured::profiles::{Filters, ProfileSet};
 use aerostat::query::batch::{self as qbatch, Targets};
 use aerostat::query::{Engine, Limits, Metric, Target};
 use aerostat::request::{self, Names};

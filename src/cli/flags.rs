@@ -6,8 +6,8 @@ use clap::builder::TypedValueParser as _;
 use clap::{Args, FromArgMatches, ValueEnum};
 use std::path::PathBuf;
 
-use aerostat::config::profiles::{Filters, ProfileSet};
 use aerostat::config::{Config, ModelProfile, Overrides, WindFormat, PARAMETERS};
+use aerostat::measured::profiles::{Filters, ProfileSet};
 use aerostat::query::{Limits, Metric};
 use aerostat::request::Names;
 use aerostat::robust::{Objective, Place, Requirements};

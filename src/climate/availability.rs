@@ -31,9 +31,9 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::ascent::InWind;
-use crate::config::profiles::Profile;
 use crate::config::Config;
 use crate::error::{Error, Result};
+use crate::measured::profiles::Profile;
 use crate::numerics::root;
 use crate::robust::{Objective, Quantities, Requirements};
 
@@ -346,7 +346,7 @@ pub fn design(target: &Target, profiles: &[Profile]) -> Result<AvailabilityDesig
             super::evaluate(
                 &q,
                 k as u64,
-                &crate::config::profiles::Item::Profile(p.clone()),
+                &crate::measured::profiles::Item::Profile(p.clone()),
             )
         }))
         .collect();

@@ -16,22 +16,18 @@ use std::path::Path;
 use crate::error::{non_negative, within, Error, Result};
 
 mod body;
-pub mod hypsometry;
-pub mod igra;
 mod model;
 mod overrides;
 pub mod parameters;
-pub mod profiles;
-pub mod sounding;
 mod wind;
-pub mod wind_file;
 
 pub use model::{
     AtmosphereExponents, ModelOptions, ModelProfile, ModelSettings, StopRule, TetherAir,
 };
 pub use overrides::Overrides;
 pub use parameters::{Parameter, PARAMETERS};
-pub use sounding::{ProfileSource, WindFormat};
+// the types of a measured profile's fields ([`crate::measured`])
+pub use crate::measured::sounding::{ProfileSource, WindFormat};
 
 pub use wind::{
     Wind, WindProfileKind, WindRecord, WindSpec, MAX_WIND_SPEEDS, MAX_WIND_SPEED_M_PER_S,

@@ -4,8 +4,8 @@
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-use super::sounding::{ProfileSource, WindFormat};
 use crate::error::{non_negative, within, Error, Result};
+use crate::measured::sounding::{ProfileSource, WindFormat};
 
 /// Which wind profile a design flies in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -205,7 +205,7 @@ impl Wind {
 
     /// Use the measured profile in the file `path`: a CSV (`height_m,speed_m_per_s`, optionally
     /// `direction_deg`), a Wyoming or an SPC sounding, in `profile_format` or the format
-    /// detected from the content ([`super::sounding`]), a sounding's heights measured from
+    /// detected from the content ([`crate::measured::sounding`]), a sounding's heights measured from
     /// `ground_m` when given. Returns the ground of a sounding [m above sea level] (the one
     /// given, else its surface's), for the site's ground altitude.
     ///
@@ -213,7 +213,7 @@ impl Wind {
     /// [`Error::Config`] for a file that cannot be read, lacks a column or has a cell that is
     /// not a number, naming the file and the row; a sounding with fewer than 2 usable levels.
     pub fn load_profile_file(&mut self, path: &Path, ground_m: Option<f64>) -> Result<Option<f64>> {
-        let s = super::wind_file::read(path, self.profile_format, ground_m)?;
+        let s = crate::measured::wind_file::read(path, self.profile_format, ground_m)?;
         self.profile = WindProfileKind::Table;
         self.profile_file = Some(path.to_path_buf());
         self.heights_m = s.heights_m;
@@ -353,9 +353,7 @@ impl Wind {
     }
 }
 
-/// The highest speed accepted at a level of a measured profile [m/s]: above the fastest
-/// jet streams measured (~130 m/s near the tropopause).
-pub const MAX_PROFILE_SPEED_M_PER_S: f64 = 150.0;
+pub use crate::measured::sounding::MAX_PROFILE_SPEED_M_PER_S;
 
 /// Most speeds a wind axis may hold.
 pub const MAX_WIND_SPEEDS: usize = 10_000;

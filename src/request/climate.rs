@@ -5,9 +5,9 @@ use serde::Serialize;
 
 use crate::climate::availability::{self, AvailabilityDesign, Target};
 use crate::climate::{self, ClimateRow, Question, Summary};
-use crate::config::profiles::{Item, Profile, ProfileSet};
 use crate::config::{Config, Overrides};
 use crate::error::{Error, Result};
+use crate::measured::profiles::{Item, Profile, ProfileSet};
 use crate::robust::Requirements;
 use crate::sweep::Shard;
 

@@ -95,7 +95,7 @@ pub struct DesignBatch {
     /// The rows, each its requirements or what is wrong with it.
     pub sets: Vec<RequirementSet>,
     /// The site's usable profiles (read once), for the availability rows.
-    pub profiles: Option<Vec<crate::config::profiles::Profile>>,
+    pub profiles: Option<Vec<crate::measured::profiles::Profile>>,
 }
 
 /// How a row of a design batch was answered (its `status` column: `feasible`, `infeasible`, or
@@ -184,7 +184,7 @@ impl DesignBatch {
     pub fn new(
         design: &Overrides,
         path: &Path,
-        profiles: Option<crate::config::profiles::ProfileSet>,
+        profiles: Option<crate::measured::profiles::ProfileSet>,
         names: Names,
     ) -> Result<Self> {
         design.check_swept("design-batch", names)?;
@@ -195,7 +195,7 @@ impl DesignBatch {
             Some(set) => {
                 let mut used = Vec::new();
                 for item in set.items()? {
-                    if let crate::config::profiles::Item::Profile(p) = item? {
+                    if let crate::measured::profiles::Item::Profile(p) = item? {
                         used.push(p);
                     }
                 }

@@ -7,7 +7,7 @@ use plotters::prelude::*;
 use std::path::PathBuf;
 
 use aerostat::climate::ClimateRow;
-use aerostat::config::profiles::Item;
+use aerostat::measured::profiles::Item;
 use aerostat::request::{self, Names};
 use aerostat::robust::Objective;
 

@@ -27,6 +27,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 
+/// The highest speed accepted at a level of a measured profile [m/s]: above the fastest
+/// jet streams measured (~130 m/s near the tropopause).
+pub const MAX_PROFILE_SPEED_M_PER_S: f64 = 150.0;
+
 /// Metres per second in one knot.
 pub const M_PER_S_PER_KNOT: f64 = 1852.0 / 3600.0;
 

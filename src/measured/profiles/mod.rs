@@ -443,7 +443,7 @@ mod tests {
 
     #[test]
     fn an_igra_sounding_without_an_hour_is_reported_under_an_hour_filter() {
-        use crate::config::igra::tests::{header, record};
+        use crate::measured::igra::tests::{header, record};
         let mut text = String::new();
         for (day, hour) in [(1, 0), (2, 99), (3, 12)] {
             text.push_str(&header("X", 2000, 1, day, hour, 2));
@@ -473,7 +473,7 @@ mod tests {
     /// skip every profile (no item to hand a caller that checks between items).
     #[test]
     fn a_cancelled_read_stops_inside_each_reader() {
-        use crate::config::igra::tests::{header, record};
+        use crate::measured::igra::tests::{header, record};
         let mut csv = String::from("profile_id,height_m,speed_m_per_s,time\n");
         let mut igra = String::new();
         for k in 0..20_000 {

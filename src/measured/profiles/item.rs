@@ -4,9 +4,9 @@
 use serde::Serialize;
 use std::path::Path;
 
-use crate::config::igra::Stamp;
-use crate::config::sounding::Sounding;
 use crate::error::{Error, Result};
+use crate::measured::igra::Stamp;
+use crate::measured::sounding::Sounding;
 
 /// The lowest level of a usable profile is at most this high above the ground [m]: below
 /// it the tether would fly in a wind nobody measured.

@@ -5,12 +5,12 @@
 use std::collections::HashSet;
 use std::path::Path;
 
-use crate::config::profiles::item::{
+use crate::error::{Error, Result};
+use crate::measured::profiles::item::{
     open_text, parse_stamp, usable, Filters, Item, CHECK_EVERY_ROWS, MAX_LEVELS_PER_PROFILE,
     MAX_TEXT_CELL_BYTES,
 };
-use crate::config::sounding::{ProfileSource, Sounding, WindFormat};
-use crate::error::{Error, Result};
+use crate::measured::sounding::{ProfileSource, Sounding, WindFormat};
 
 const TABLE_COLUMNS: &str =
     "profile_id, height_m, speed_m_per_s, and optionally direction_deg, weight, time";
@@ -145,12 +145,14 @@ fn profile_of_rows(rows: &[TableRow], id: String, time: Option<String>) -> Item 
                 r.row
             ));
         }
-        if !(v.is_finite() && (0.0..=crate::config::wind::MAX_PROFILE_SPEED_M_PER_S).contains(&v)) {
+        if !(v.is_finite()
+            && (0.0..=crate::measured::sounding::MAX_PROFILE_SPEED_M_PER_S).contains(&v))
+        {
             return skip(format!(
                 "row {}: speed_m_per_s = {} is invalid: must be within [0, {}]",
                 r.row,
                 crate::error::number(v),
-                crate::config::wind::MAX_PROFILE_SPEED_M_PER_S
+                crate::measured::sounding::MAX_PROFILE_SPEED_M_PER_S
             ));
         }
         if let Some(d) = d {
