@@ -431,14 +431,12 @@ fn cell_text(a: &dyn arrow_array::Array, k: usize) -> Option<std::borrow::Cow<'_
     if a.is_null(k) {
         return None;
     }
-    let seconds = |s: i64| -> String {
-        let (days, rest) = (s.div_euclid(86_400), s.rem_euclid(86_400));
-        let (y, m, d) = civil_from_days(days);
-        format!(
-            "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
-            rest / 3600,
-            rest / 60 % 60,
-            rest % 60
+    // the calendar of arrow's own temporal conversions (chrono, in the tree through arrow)
+    let seconds = |s: i64| -> Option<String> {
+        Some(
+            arrow_array::temporal_conversions::timestamp_s_to_datetime(s)?
+                .format("%Y-%m-%dT%H:%M:%SZ")
+                .to_string(),
         )
     };
     Some(match a.data_type() {
@@ -461,10 +459,13 @@ fn cell_text(a: &dyn arrow_array::Array, k: usize) -> Option<std::borrow::Cow<'_
         }
         DataType::Int64 => Cow::Owned(a.as_primitive::<Int64Type>().value(k).to_string()),
         DataType::Int32 => Cow::Owned(a.as_primitive::<Int32Type>().value(k).to_string()),
-        DataType::Date32 => {
-            let (y, m, d) = civil_from_days(i64::from(a.as_primitive::<Date32Type>().value(k)));
-            Cow::Owned(format!("{y:04}-{m:02}-{d:02}"))
-        }
+        DataType::Date32 => Cow::Owned(
+            arrow_array::temporal_conversions::date32_to_datetime(
+                a.as_primitive::<Date32Type>().value(k),
+            )?
+            .format("%Y-%m-%d")
+            .to_string(),
+        ),
         DataType::Timestamp(unit, _) => Cow::Owned(seconds(match unit {
             TimeUnit::Second => a.as_primitive::<TimestampSecondType>().value(k),
             TimeUnit::Millisecond => a
@@ -479,23 +480,9 @@ fn cell_text(a: &dyn arrow_array::Array, k: usize) -> Option<std::borrow::Cow<'_
                 .as_primitive::<TimestampNanosecondType>()
                 .value(k)
                 .div_euclid(1_000_000_000),
-        })),
+        })?),
         _ => return None,
     })
-}
-
-/// The civil date of a day count from 1970-01-01 (the proleptic Gregorian calendar).
-fn civil_from_days(z: i64) -> (i64, u32, u32) {
-    let z = z + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z.rem_euclid(146_097);
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 } as u32;
-    let y = yoe + era * 400 + i64::from(m <= 2);
-    (y, m, d)
 }
 
 #[cfg(test)]
@@ -503,10 +490,18 @@ mod tests {
     use super::*;
 
     #[test]
-    fn days_become_dates() {
-        assert_eq!(civil_from_days(0), (1970, 1, 1));
-        assert_eq!(civil_from_days(17_887), (2018, 12, 22));
-        assert_eq!(civil_from_days(-1), (1969, 12, 31));
-        assert_eq!(civil_from_days(11_016), (2000, 2, 29));
+    fn dates_and_timestamps_become_iso_text() {
+        use arrow_array::{Date32Array, TimestampSecondArray};
+        let days = Date32Array::from(vec![0, 17_887, -1, 11_016]);
+        let text: Vec<String> = (0..4)
+            .map(|k| cell_text(&days, k).unwrap().into_owned())
+            .collect();
+        assert_eq!(
+            text,
+            ["1970-01-01", "2018-12-22", "1969-12-31", "2000-02-29"]
+        );
+        let times = TimestampSecondArray::from(vec![17_887 * 86_400 + 43_200, -1]);
+        assert_eq!(cell_text(&times, 0).unwrap(), "2018-12-22T12:00:00Z");
+        assert_eq!(cell_text(&times, 1).unwrap(), "1969-12-31T23:59:59Z");
     }
 }
