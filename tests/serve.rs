@@ -408,6 +408,9 @@ fn the_page_and_its_helpers() {
     for (path, kind) in [
         ("/", "text/html"),
         ("/page.js", "text/javascript"),
+        ("/charts.js", "text/javascript"),
+        ("/map.js", "text/javascript"),
+        ("/exports.js", "text/javascript"),
         ("/page.css", "text/css"),
         ("/api.html", "text/html"),
     ] {
@@ -423,9 +426,15 @@ fn the_page_and_its_helpers() {
         assert!(external.is_empty(), "{path} refers elsewhere: {external:?}");
     }
     let (_, _, html) = request(s.port, "GET", "/", b"");
-    assert!(String::from_utf8(html)
-        .unwrap()
-        .contains(r#"src="/page.js""#));
+    let html = String::from_utf8(html).unwrap();
+    assert!(html.contains(r#"src="/page.js""#));
+    // every script the page loads is served
+    for src in html.split(r#"<script src=""#).skip(1) {
+        let path = src.split('"').next().unwrap();
+        let (status, content_type, _) = request(s.port, "GET", path, b"");
+        assert_eq!(status, 200, "{path}");
+        assert!(content_type.starts_with("text/javascript"), "{path}");
+    }
 
     // /api/flags: exactly the design flags `aerostat ascent --help` lists, with their defaults
     let (status, flags) = get_json(s.port, "/api/flags");

@@ -138,9 +138,9 @@ fn a_surface_without_a_height_takes_the_station_list_and_never_another_level() {
     assert_eq!(status, ["skipped", "free", "free", "skipped"], "{bare}");
     for k in [0, 3] {
         let why = rows[k]["reason"].as_str().unwrap();
-        // a row's reason is data, the same from every front end: the inputs by keyword
+        // a row's reason is data, the same from every front end
         assert!(
-            why.contains("`stations`") && why.contains("`ground_altitude_m`"),
+            why.contains("`stations`") && why.contains("--ground-altitude-m"),
             "{why}"
         );
         assert!(!why.starts_with("config:"), "{why}");

@@ -26,19 +26,18 @@ or one of its subclasses :class:`SolverError`, :class:`DatabaseError`, :class:`I
 
 from __future__ import annotations
 
-import math
 import os
 import sys
-from typing import TYPE_CHECKING, Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import TYPE_CHECKING, Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
 from . import _native
 from ._native import AerostatError, DatabaseError, InfeasibleError, SolverError
+from ._result import Result, _result
+from ._targets import _target_cells
 
 if TYPE_CHECKING:  # pragma: no cover
-    import pandas
-    import polars
     from typing_extensions import TypedDict, Unpack
 
     class Design(TypedDict, total=False):
@@ -144,161 +143,6 @@ _PARAMETERS_DOC = """
 # </generated>
 
 DESIGN_DOC = _FILES_DOC + _PARAMETERS_DOC
-
-# --- results -------------------------------------------------------------------------------
-
-
-def _column(kind: str, data: Any, valid: Any) -> np.ndarray:
-    """One column of a native table as a numpy array (a masked array where cells are missing)."""
-    if kind == "f8":
-        a = np.frombuffer(data, dtype="<f8")
-    elif kind == "i8":
-        a = np.frombuffer(data, dtype="<i8")
-    elif kind == "b1":
-        a = np.frombuffer(data, dtype=np.uint8).astype(bool)
-    elif kind == "null":
-        return np.ma.masked_all((data,), dtype=float)
-    else:
-        a = np.empty(len(data), dtype=object)
-        a[:] = data
-    if valid is not None:
-        missing = np.frombuffer(valid, dtype=np.uint8) == 0
-        return np.ma.MaskedArray(a, mask=missing)
-    return a
-
-
-def _table(native: Tuple[int, list]) -> Dict[str, np.ndarray]:
-    _, columns = native
-    return {name: _column(kind, data, valid) for name, kind, data, valid in columns}
-
-
-def _plain(v: Any) -> Any:
-    """A numpy scalar as the Python value (a masked one as None)."""
-    if v is np.ma.masked:
-        return None
-    if isinstance(v, np.generic):
-        return v.item()
-    return v
-
-
-class Result:
-    """What a function returns: ``.summary`` (a dict of the answer's values) and its tables.
-
-    Each table is a dict of columns (numpy arrays, one per field, named and in the order of the
-    CLI's JSON; a column with missing cells is a masked array, never NaN), reachable as an
-    attribute (``r.path``, ``r.nodes``, ``r.rows``, ``r.solutions``) or ``r.tables[name]``.
-    ``to_pandas()`` / ``to_polars()`` turn a table into a DataFrame (missing cells as <NA> /
-    null); ``to_dict()`` gives the CLI's JSON document as Python objects.
-    """
-
-    __slots__ = ("summary", "values", "main", "_native", "_tables")
-
-    def __init__(self, values: Dict[str, Any], tables: Dict[str, Any], main: Optional[str]):
-        #: The plain fields of the CLI's JSON document.
-        self.values: Dict[str, Any] = values
-        #: The answer's values: the document's ``summary`` when it has one, else its plain fields.
-        self.summary: Dict[str, Any] = (
-            values["summary"] if set(values) == {"summary"} and isinstance(values["summary"], dict) else values
-        )
-        #: The table ``to_pandas()`` / ``to_polars()`` convert by default.
-        self.main: Optional[str] = main if main in tables else next(iter(tables), None)
-        # the native tables, made numpy arrays on first use
-        self._native = tables
-        self._tables: Optional[Dict[str, Dict[str, np.ndarray]]] = None
-
-    @property
-    def tables(self) -> Dict[str, Dict[str, np.ndarray]]:
-        """The tables, name -> {column name -> numpy array}."""
-        if self._tables is None:
-            self._tables = {k: _table(t) for k, t in self._native.items()}
-        return self._tables
-
-    def __getattr__(self, name: str) -> Dict[str, np.ndarray]:
-        if name.startswith("_"):
-            raise AttributeError(name)
-        try:
-            return self.tables[name]
-        except KeyError:
-            raise AttributeError(
-                f"Result has no table {name!r} (tables: {', '.join(self.tables) or 'none'})"
-            ) from None
-
-    def __dir__(self) -> Iterable[str]:
-        return list(super().__dir__()) + list(self.tables)
-
-    def __repr__(self) -> str:
-        shown = {k: v for k, v in self.summary.items() if not isinstance(v, (dict, list))}
-        tables = ", ".join(f"{k}: {_rows(t)} rows" for k, t in self.tables.items())
-        return f"<aerostat.Result {shown}{' | ' + tables if tables else ''}>"
-
-    def _pick(self, table: Optional[str]) -> Dict[str, np.ndarray]:
-        name = table or self.main
-        if name is None or name not in self.tables:
-            raise KeyError(f"no table {name!r} (tables: {', '.join(self.tables) or 'none'})")
-        return self.tables[name]
-
-    def records(self, table: Optional[str] = None) -> List[Dict[str, Any]]:
-        """The rows of a table (default: the main one) as dicts, missing cells as None."""
-        cols = self._pick(table)
-        n = _rows(cols)
-        return [{k: _plain(v[i]) for k, v in cols.items()} for i in range(n)]
-
-    def to_dict(self) -> Dict[str, Any]:
-        """The CLI's ``--json`` document: plain fields and every table as a list of row dicts."""
-        out = dict(self.values)
-        for name in self.tables:
-            out[name] = self.records(name)
-        return out
-
-    def to_pandas(self, table: Optional[str] = None) -> "pandas.DataFrame":
-        """A table (default: the main one) as a pandas DataFrame; missing cells are <NA>."""
-        import pandas as pd
-
-        data = {}
-        for name, a in self._pick(table).items():
-            if isinstance(a, np.ma.MaskedArray):
-                mask = np.ma.getmaskarray(a).copy()
-                raw = np.ma.getdata(a)
-                if raw.dtype.kind == "f":
-                    data[name] = pd.arrays.FloatingArray(raw.astype("f8"), mask)
-                elif raw.dtype.kind == "i":
-                    data[name] = pd.arrays.IntegerArray(raw.astype("i8"), mask)
-                elif raw.dtype.kind == "b":
-                    data[name] = pd.arrays.BooleanArray(raw.astype(bool), mask)
-                else:
-                    data[name] = pd.array([None if m else v for v, m in zip(raw, mask)], dtype=object)
-            else:
-                data[name] = a
-        return pd.DataFrame(data)
-
-    def to_polars(self, table: Optional[str] = None) -> "polars.DataFrame":
-        """A table (default: the main one) as a polars DataFrame; missing cells are null."""
-        import polars as pl
-
-        series = []
-        for name, a in self._pick(table).items():
-            if isinstance(a, np.ma.MaskedArray):
-                raw = np.ma.getdata(a)
-                mask = np.ma.getmaskarray(a)
-                if raw.dtype.kind in "fib":
-                    series.append(pl.Series(name, raw).set(pl.Series(mask), None))
-                else:
-                    series.append(pl.Series(name, [None if m else v for v, m in zip(raw.tolist(), mask.tolist())]))
-            elif a.dtype == object:
-                series.append(pl.Series(name, a.tolist()))
-            else:
-                series.append(pl.Series(name, a))
-        return pl.DataFrame(series)
-
-
-def _rows(cols: Mapping[str, np.ndarray]) -> int:
-    return len(next(iter(cols.values()))) if cols else 0
-
-
-def _result(native: Tuple[Dict[str, Any], Dict[str, Any]], main: Optional[str] = None) -> Result:
-    values, tables = native
-    return Result(values, tables, main)
-
 
 # --- arguments -----------------------------------------------------------------------------
 
@@ -903,102 +747,3 @@ class Database:
         values = (min_altitude_m, max_altitude_m, min_drift_m, max_drift_m, max_stress_pa, min_safety_factor, max_diameter_m, max_length_m, min_east_m, max_east_m, min_north_m, max_north_m)
         limits = [_limit(v, n) for v, n in zip(values, names)]
         return _result(self._db.design_doc(lo, hi, limits, _switch(allow_grounded, "allow_grounded"), objective), "envelope")
-
-
-# --- target lists --------------------------------------------------------------------------
-
-
-def _cell(v: Any) -> str:
-    """A target-list cell as the CSV text the CLI would read (numbers exactly, missing empty)."""
-    if v is None:
-        return ""
-    if isinstance(v, str):
-        return v
-    if isinstance(v, (bool, np.bool_)):
-        return str(bool(v))
-    if isinstance(v, (int, np.integer)):
-        return str(int(v))
-    if isinstance(v, (float, np.floating)):
-        f = float(v)
-        return "" if math.isnan(f) else repr(f)
-    if type(v).__name__ in ("NAType", "NaTType"):
-        return ""
-    return str(v)
-
-
-def _columns_of(targets: Any) -> Tuple[List[str], Callable[[str], list], Callable[[str], np.ndarray]]:
-    """The column names of a DataFrame or dict of columns, their cells and their arrays."""
-    if isinstance(targets, Mapping):
-        names = [str(k) for k in targets]
-        return names, lambda n: list(targets[n]), lambda n: np.asarray(targets[n])
-    columns = getattr(targets, "columns", None)
-    if columns is None:
-        raise TypeError(
-            f"targets: {type(targets).__name__} is not a target list: give a pandas or polars "
-            "DataFrame, a dict of columns, or a CSV path"
-        )
-    labels = {str(c): c for c in columns}  # a pandas label need not be a string
-
-    def cells(n: str) -> list:
-        c = targets[labels[n]]
-        return c.to_list() if hasattr(c, "to_list") else list(c)
-
-    return list(labels), cells, lambda n: targets[labels[n]].to_numpy()
-
-
-def _text_column(cells: List[str]) -> np.ndarray:
-    """A CSV column kept for the caller: numbers when every non-empty cell is one."""
-    try:
-        values = [float(c) if c != "" else math.nan for c in cells]
-    except ValueError:
-        a = np.empty(len(cells), dtype=object)
-        a[:] = cells
-        return a
-    if any(c == "" for c in cells):
-        return np.ma.MaskedArray(np.array(values), mask=[c == "" for c in cells])
-    return np.array(values)
-
-
-def _refuse_unknown(names: List[str], known: set, keep: Sequence[str]) -> None:
-    """The CLI's refusal of a column it does not know, unless the caller keeps it."""
-    kept = [str(k) for k in keep]
-    for k in kept:
-        if k not in names:
-            raise ValueError(f"keep: no column {k!r} in the targets (their columns: {', '.join(names)})")
-    for n in names:
-        if n not in known and n not in kept:
-            raise ValueError(
-                f'targets: unknown column "{n}" (known: {", ".join(_native.batch_columns())}; '
-                f"keep=[{n!r}] carries a column of your own into the result)"
-            )
-
-
-def _target_cells(targets: Any, keep: Sequence[str] = ()) -> Tuple[List[str], List[List[str]], Dict[str, np.ndarray]]:
-    """(header, rows of cells, the caller's kept columns) of a target list."""
-    known = set(_native.batch_columns())
-    if isinstance(keep, str):
-        keep = [keep]
-    if isinstance(targets, (str, os.PathLike)):
-        header, rows = _native.read_csv_cells(os.fspath(targets))
-        _refuse_unknown(header, known, keep)
-        extras = {
-            h: _text_column([r[k] if k < len(r) else "" for r in rows])
-            for k, h in enumerate(header)
-            if h not in known
-        }
-        return header, rows, extras
-    names, cells, array = _columns_of(targets)
-    _refuse_unknown(names, known, keep)
-    lengths = {n: len(cells(n)) for n in names}
-    if len(set(lengths.values())) > 1:
-        raise ValueError(
-            "targets: the columns have different lengths ("
-            + ", ".join(f"{n}: {k}" for n, k in lengths.items())
-            + "): every column needs one value per row"
-        )
-    used = [n for n in names if n in known]
-    columns = [[_cell(v) for v in cells(n)] for n in used]
-    n_rows = len(columns[0]) if columns else (len(cells(names[0])) if names else 0)
-    rows = [list(r) for r in zip(*columns)] if columns else [[] for _ in range(n_rows)]
-    extras = {n: array(n) for n in names if n not in known}
-    return used, rows, extras

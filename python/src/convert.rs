@@ -10,7 +10,8 @@ use pyo3::IntoPyObjectExt;
 
 use aerostat::config::{ModelProfile, Overrides};
 
-use crate::columns::{Column, Document, Table, Values};
+use crate::columns::{Column, Table, Values};
+use crate::document::Document;
 
 /// The design keywords, every one of them a CLI design flag without its dashes.
 pub fn design_keywords() -> Vec<&'static str> {

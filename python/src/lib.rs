@@ -3,15 +3,17 @@
 //! docstrings and result objects; nothing here is a second implementation of the model — each
 //! function resolves the design as the CLI does (`aerostat::config::Overrides`), calls the same
 //! library function and hands back the same document the CLI's `--json` prints, split into plain
-//! values and column tables ([`columns::Document`]).
+//! values and column tables ([`document::Document`]).
 //!
 //! Long calls (`build`, `Database.batch`) run on a worker thread while the calling thread waits
 //! without the GIL and checks for signals every 50 ms: Ctrl-C stops them within a chunk of work
 //! and nothing is written. Every call releases the GIL while it computes. A panic becomes
 //! `aerostat.AerostatError`, never a crash of the interpreter.
 
+#[macro_use]
 mod columns;
 mod convert;
+mod document;
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
@@ -33,8 +35,8 @@ use aerostat::robust::{Objective, Place, Requirements, Seeds};
 use aerostat::store::{self, DbMetadata, DesignTable};
 use aerostat::Method;
 
-use columns::Document;
 use convert::{document, json_to_py, overrides};
+use document::Document;
 
 pyo3::create_exception!(
     _native,

@@ -44,10 +44,12 @@ pub fn message(e: &anyhow::Error) -> String {
     as_flags(&text)
 }
 
-/// The library's messages name an input by its keyword in backticks (`` `ground_altitude_m` ``,
-/// `` `profiles` ``: the Python keyword, the TOML field); the command line spells each keyword
-/// that is one of its flags as that flag (`--ground-altitude-m`).
+/// The library's readers name the inputs that are neither a TOML field nor a design keyword by
+/// their keyword in backticks (`` `profiles` ``, `` `stations` ``: Python's keywords); the
+/// command line spells them as its flags (`--profiles`). Only these: a TOML or CSV parser's
+/// message lists fields in backticks too (`` `diameter_m` ``), and those stay as written.
 fn as_flags(text: &str) -> String {
+    const INPUTS: [&str; 2] = ["profiles", "stations"];
     use clap::CommandFactory;
     fn longs(cmd: &clap::Command, into: &mut std::collections::BTreeSet<String>) {
         into.extend(
@@ -73,8 +75,7 @@ fn as_flags(text: &str) -> String {
         let flag = part.replace('_', "-");
         if k % 2 == 0 {
             out += part;
-        } else if part.chars().all(|c| c.is_ascii_lowercase() || c == '_') && flags.contains(&flag)
-        {
+        } else if INPUTS.contains(part) && flags.contains(&flag) {
             out += &format!("--{flag}");
         } else {
             out += &format!("`{part}`");
@@ -120,7 +121,7 @@ mod tests {
     fn keywords_become_flags_on_the_command_line() {
         assert_eq!(
             super::as_flags("give `ground_altitude_m` or `stations`; see `aerostat build`"),
-            "give --ground-altitude-m or --stations; see `aerostat build`"
+            "give `ground_altitude_m` or --stations; see `aerostat build`"
         );
         assert_eq!(super::as_flags("`profiles` x: no"), "--profiles x: no");
         assert_eq!(super::as_flags("an odd ` quote"), "an odd ` quote");

@@ -517,9 +517,9 @@ pub(super) fn spc(text: &str, bad: &dyn Fn(String) -> Error) -> Result<Raw> {
 }
 
 /// How to give a sounding its ground, for the messages that need one.
-pub const GROUND_HINT: &str = "give the station elevation: the ground altitude \
-     (`ground_altitude_m`; for a set of IGRA 2 soundings also `stations`, NOAA's station list \
-     igra2-station-list.txt)";
+pub const GROUND_HINT: &str = "give the station elevation as the ground altitude \
+     (--ground-altitude-m; ground_altitude_m in Python and in a configuration's [site]), and for \
+     a set of IGRA 2 soundings NOAA's station list igra2-station-list.txt (`stations`)";
 
 /// A sounding's levels as a profile above `ground_m` when given, else above the surface
 /// level (the module's conventions); heights missing where a pressure is given are computed

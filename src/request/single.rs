@@ -336,8 +336,8 @@ impl Trim {
         let body = &config.body;
         if !body.is_table() {
             return Err(Error::InvalidQuestion(
-                "a trim needs a lifting body: give `body` (a coefficient table) or a [body] \
-                 table in `config`"
+                "a trim needs a lifting body: its coefficient table (--body, Python's body) or \
+                 a [body] table in the configuration"
                     .into(),
             ));
         }

@@ -471,7 +471,7 @@ fn drain(stream: &mut TcpStream, until: Instant) {
 }
 
 /// The page and its assets (embedded in the binary: no network at run time).
-const PAGE: [(&str, &str, &str); 4] = [
+const PAGE: [(&str, &str, &str); 7] = [
     ("/", "text/html; charset=utf-8", include_str!("index.html")),
     (
         "/page.css",
@@ -482,6 +482,21 @@ const PAGE: [(&str, &str, &str); 4] = [
         "/page.js",
         "text/javascript; charset=utf-8",
         include_str!("page.js"),
+    ),
+    (
+        "/charts.js",
+        "text/javascript; charset=utf-8",
+        include_str!("charts.js"),
+    ),
+    (
+        "/map.js",
+        "text/javascript; charset=utf-8",
+        include_str!("map.js"),
+    ),
+    (
+        "/exports.js",
+        "text/javascript; charset=utf-8",
+        include_str!("exports.js"),
     ),
     (
         "/api.html",
