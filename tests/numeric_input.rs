@@ -8,6 +8,8 @@
 mod common;
 
 use std::collections::BTreeSet;
+
+use aerostat::config::PARAMETERS;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -19,7 +21,8 @@ const VALUES: [&str; 14] = [
 ];
 
 /// Value names of numeric flags in the help text (`--diameter-m <M>`).
-const NUMERIC: [&str; 19] = [
+const NUMERIC: [&str; 20] = [
+    "A",
     "DEG",
     "DEG_PER_KM",
     "ALPHA",
@@ -59,7 +62,10 @@ fn numeric_flags(command: &[&str]) -> BTreeSet<String> {
             word[0].strip_prefix("--"),
             word[1].strip_prefix('<').and_then(|v| v.strip_suffix('>')),
         ) {
-            if NUMERIC.contains(&value) {
+            // a value name of a numeric kind, or a design parameter's flag whatever its value
+            // name (the table defines them: a new one is covered without an edit here)
+            let parameter = PARAMETERS.iter().any(|p| p.flag() == word[0]);
+            if NUMERIC.contains(&value) || parameter {
                 flags.insert(flag.to_owned());
             }
         }

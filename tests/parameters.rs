@@ -17,7 +17,7 @@ fn readme_table() -> String {
     let mut out = String::from(
         "| flag | TOML field | unit | default | valid range |\n|---|---|---|---|---|\n",
     );
-    for p in &PARAMETERS {
+    for p in PARAMETERS {
         out += &format!(
             "| `{}` | `{}` | {} | {} | {} |\n",
             p.flag(),
@@ -55,7 +55,7 @@ fn wrap(text: &str, first: &str, rest: &str, width: usize) -> String {
 /// Python's docstring lines, one entry a parameter.
 fn python_doc() -> String {
     let mut out = String::from("_PARAMETERS_DOC = \"\"\"\n");
-    for p in &PARAMETERS {
+    for p in PARAMETERS {
         out += &wrap(
             &format!("{}: {}.", p.keyword, p.help()),
             "        ",

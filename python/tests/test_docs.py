@@ -96,7 +96,8 @@ def test_every_design_keyword_is_accepted_and_applied(cli, tmp_path):
         assert {s: {k: v for k, v in t.items() if v is not None} for s, t in py.items()} == want, keyword
         assert py != base, f"{keyword} changed nothing"
         checked += 1
-    assert checked == len(aerostat._native.design_keywords()) == 25
+    # the files and choices, and one a numeric parameter (src/config/parameters.rs)
+    assert checked == len(aerostat._native.design_keywords()) >= 25
 
 
 def test_the_module_example_runs():

@@ -298,7 +298,7 @@ mod tests {
             .map(|a| a.get_id().as_str().to_owned())
             .collect();
         assert_eq!(ids, Overrides::keywords().collect::<Vec<_>>());
-        for p in &PARAMETERS {
+        for p in PARAMETERS {
             let m = DesignArgs::augment_args(clap::Command::new("design"))
                 .try_get_matches_from(["design", &p.flag(), "-0.5"])
                 .unwrap();

@@ -246,7 +246,7 @@ impl Config {
     /// [`Error::InvalidParameter`] naming the first field out of range.
     pub fn validate(&self) -> Result<()> {
         // the numeric parameters' ranges (README, "Valid ranges"), then what they do not say
-        for p in &parameters::PARAMETERS {
+        for p in parameters::PARAMETERS {
             p.check(self)?;
         }
         self.wind.validate_profile()?;

@@ -56,7 +56,11 @@ impl Overrides {
         let (i, _) = parameters::find(keyword).ok_or_else(|| {
             Error::InvalidQuestion(format!(
                 "{keyword:?} is not a numeric design parameter (known: {})",
-                PARAMETERS.map(|p| p.keyword).join(", ")
+                PARAMETERS
+                    .iter()
+                    .map(|p| p.keyword)
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ))
         })?;
         self.numbers.0.insert(i, value);
@@ -156,7 +160,7 @@ mod tests {
     /// An out-of-range value of each override is refused naming its configuration field.
     #[test]
     fn each_override_is_refused_under_its_config_field() {
-        for p in &PARAMETERS {
+        for p in PARAMETERS {
             let o = Overrides::default().with(p.keyword, -1e30).unwrap();
             let message = o.resolve().unwrap_err().to_string();
             assert!(

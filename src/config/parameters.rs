@@ -88,7 +88,7 @@ use Range::{AboveTo, Closed, Open, UpToParameter};
 
 /// Every numeric design parameter, in the order of the command line's flags. The ranges are wide
 /// enough for any real tethered balloon, narrow enough that the model's numbers stay finite.
-pub const PARAMETERS: [Parameter; 20] = [
+pub const PARAMETERS: &[Parameter] = &[
     parameter!(
         "diameter_m",
         balloon.diameter_m,
@@ -389,7 +389,7 @@ mod tests {
     /// changed reads back with that value in that field.
     #[test]
     fn each_field_is_its_toml_path_and_its_accessors() {
-        for p in &PARAMETERS {
+        for p in PARAMETERS {
             let (table, name) = p.field.split_once('.').expect("table.name");
             let v = p.default_value() * 0.5 + 0.25;
             let text = format!("[{table}]\n{name} = {v:e}\n");
@@ -403,7 +403,7 @@ mod tests {
 
     #[test]
     fn the_defaults_are_in_range_and_the_ends_are_checked() {
-        for p in &PARAMETERS {
+        for p in PARAMETERS {
             let c = Config::default();
             p.check(&c).unwrap_or_else(|e| panic!("{e}"));
             let (lo, hi) = p.ends(&c);
@@ -436,7 +436,7 @@ mod tests {
         fields.sort_unstable();
         fields.dedup();
         assert_eq!(fields.len(), PARAMETERS.len());
-        for p in &PARAMETERS {
+        for p in PARAMETERS {
             // a dimensional keyword names its unit (a dimensionless one does not)
             let suffix = match p.unit {
                 "-" => None,
