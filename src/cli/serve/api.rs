@@ -104,41 +104,8 @@ impl Server {
                 .find(|(k, _)| k == key)
                 .map(|(_, v)| v.as_str())
         };
-        // the command words, and the parameters the endpoint consumes itself
-        let (output, own): (Output, &[&str]) = match endpoint.answer {
-            Answer::Figure => {
-                let format: &'static str = match value("format").unwrap_or("svg") {
-                    "svg" => "svg",
-                    "png" => "png",
-                    other => bail!("format = {other:?} is invalid: must be svg or png"),
-                };
-                let out = scratch.path(&format!("figure.{format}"))?;
-                (Output::Figure(out, format), &["format"])
-            }
-            Answer::MapData => {
-                let number = |key: &str| -> Result<Option<f64>> {
-                    value(key)
-                        .map(|v| {
-                            v.parse::<f64>()
-                                .ok()
-                                .filter(|x| x.is_finite() && *x > 0.0)
-                                .ok_or_else(|| {
-                                    anyhow!("{key} = {v:?} is invalid: must be a number > 0 [m]")
-                                })
-                        })
-                        .transpose()
-                };
-                let targets = match (number("x_m")?, number("h_m")?) {
-                    (Some(x), Some(h)) => Some((x, h)),
-                    (None, None) => None,
-                    _ => bail!(
-                        "give both x_m and h_m (the targets whose isolines are drawn), or neither"
-                    ),
-                };
-                (Output::Map(targets), &["x_m", "h_m"])
-            }
-            Answer::Json => (Output::Json, &[]),
-        };
+        // what it answers with, and the parameters the endpoint consumes itself
+        let (output, own) = output_of(endpoint, pairs, &scratch)?;
         let words = endpoint.words;
         let root = cli();
         let mut leaf = root;
@@ -310,6 +277,55 @@ impl Server {
             reply
         }))
     }
+}
+
+/// What `endpoint` answers with, and the parameters it consumes itself (`format`; the map's
+/// targets `x_m`, `h_m`) among the request's `pairs`.
+fn output_of(
+    endpoint: &endpoints::Endpoint,
+    pairs: &[(String, String)],
+    scratch: &Scratch,
+) -> Result<(Output, &'static [&'static str])> {
+    let value = |key: &str| {
+        pairs
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v.as_str())
+    };
+    Ok(match endpoint.answer {
+        Answer::Figure => {
+            let format: &'static str = match value("format").unwrap_or("svg") {
+                "svg" => "svg",
+                "png" => "png",
+                other => bail!("format = {other:?} is invalid: must be svg or png"),
+            };
+            let out = scratch.path(&format!("figure.{format}"))?;
+            (Output::Figure(out, format), &["format"])
+        }
+        Answer::MapData => {
+            let number = |key: &str| -> Result<Option<f64>> {
+                value(key)
+                    .map(|v| {
+                        v.parse::<f64>()
+                            .ok()
+                            .filter(|x| x.is_finite() && *x > 0.0)
+                            .ok_or_else(|| {
+                                anyhow!("{key} = {v:?} is invalid: must be a number > 0 [m]")
+                            })
+                    })
+                    .transpose()
+            };
+            let targets = match (number("x_m")?, number("h_m")?) {
+                (Some(x), Some(h)) => Some((x, h)),
+                (None, None) => None,
+                _ => bail!(
+                    "give both x_m and h_m (the targets whose isolines are drawn), or neither"
+                ),
+            };
+            (Output::Map(targets), &["x_m", "h_m"])
+        }
+        Answer::Json => (Output::Json, &[]),
+    })
 }
 
 /// The parsed command names no file but `given` (the server's own) and sets no switch that
