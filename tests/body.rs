@@ -272,9 +272,14 @@ fn a_body_that_dives_in_strong_wind_has_no_stable_trim_everywhere() {
         "5",
         "--json",
     ]);
-    assert!(code == 0 || code == 1 || code == 2, "{stderr}");
-    let said = format!("{doc}{stderr}");
-    assert!(said.contains("no_stable_trim"), "{said}");
+    // the one speed asked is not flown: an error (exit 2, no document) that says why
+    assert_eq!(code, 2, "{stderr}");
+    assert!(doc.is_null(), "{doc}");
+    assert!(
+        stderr.contains("no wind speed could be solved")
+            && stderr.contains("at 5 m/s: no_stable_trim"),
+        "{stderr}"
+    );
     // database cells: the 4 m balloon has no trim at the ground in 12 m/s, the larger ones
     // (more buoyancy against their drag) fly
     let db = dir.join("dives.parquet");
@@ -360,8 +365,8 @@ fn a_body_has_its_database_and_inverse_design() {
         "--json",
     ]);
     let s = &p["summary"];
-    assert!((num(s, "altitude_m") - 900.0).abs() < 1e-2, "{s}");
-    assert!((num(s, "drift_m") - 300.0).abs() < 1e-2, "{s}");
+    assert!((num(s, "altitude_m") - 900.0).abs() < 1e-3, "{s}");
+    assert!((num(s, "drift_m") - 300.0).abs() < 1e-3, "{s}");
     assert!(s["trim_alpha_deg"].is_number());
     // the sphere's question of a body's database is refused, naming the body
     let (code, _, stderr) = run(&["query", "--db", d, "--x-m", "300", "--h-m", "900"]);
@@ -491,7 +496,14 @@ fn the_three_tether_models_agree_for_a_kite_balloon() {
         "6",
         "--json",
     ]);
-    assert_ne!(doc["methods"], sphere["methods"]);
+    let altitude = |d: &Value| num(&d["methods"]["continuous"], "altitude_m");
+    // the kite's lift carries it well above the sphere (738 m against 482 m)
+    assert!(
+        altitude(&doc) > altitude(&sphere) + 50.0,
+        "kite {} m, sphere {} m",
+        altitude(&doc),
+        altitude(&sphere)
+    );
 }
 
 /// What `aerostat config` writes (a starting point for --config) reads back as the same design:
@@ -558,9 +570,11 @@ fn a_kite_balloon_in_wind_flies_above_its_no_wind_maximum() {
     );
 }
 
-/// A small kite-balloon touches down low, has no equilibrium above for a while, and flies
-/// again higher up (its lift grows with the wind): its H_max is the first touchdown, the one
-/// paying out tether reaches — as the stepped ascent, which climbs from the ground, finds.
+/// A small kite-balloon touches down low: its H_max is the first touchdown, the one paying out
+/// tether reaches — as the stepped ascent, which climbs from the ground, finds. Above it there
+/// is no equilibrium at all (measured to 2 km: the tether marched down from a higher balloon
+/// goes flat ever higher above the ground, its lift's growth with the wind never carrying the
+/// longer tether), so nothing higher up is reachable either.
 #[test]
 fn a_kite_balloon_whose_path_folds_stops_at_its_first_touchdown() {
     let args = ["ascent", "--json", "--body", KITE, "--diameter-m", "2.75"];
@@ -573,4 +587,27 @@ fn a_kite_balloon_whose_path_folds_stops_at_its_first_touchdown() {
         "{c} {s}"
     );
     assert_eq!(c["limit"], "tether_on_ground");
+    // and the fold itself: no equilibrium just above H_max, one again higher up
+    let config = aerostat::config::Overrides {
+        body: Some(KITE.into()),
+        ..Default::default()
+    }
+    .with("diameter_m", 2.75)
+    .and_then(|o| o.resolve())
+    .unwrap();
+    let model = Model::new(&config).unwrap();
+    let top = num(c, "max_altitude_m");
+    // a march that answers (an error is neither answer)
+    let flies = |h: f64| match aerostat::tether::march_continuous(&model, h, 0.0) {
+        Ok(m) => m.grounded().is_some(),
+        Err(e) => panic!("at {h} m: {e}"),
+    };
+    assert!(flies(top - 1.0) && !flies(top + 1.0), "H_max {top} m");
+    let again = (1..400)
+        .map(|k| top + 5.0 * f64::from(k))
+        .find(|&h| flies(h));
+    assert_eq!(
+        again, None,
+        "an equilibrium above the first touchdown at {top} m"
+    );
 }

@@ -373,13 +373,25 @@ fn how_a_profile_was_read_is_not_a_parameter_of_the_database() {
         by_hand.to_str().unwrap(),
         "--ground-altitude-m",
         "300",
+        "--json",
     ]);
-    assert_ne!(
-        same.status.code(),
-        Some(2),
-        "{}",
-        String::from_utf8_lossy(&same.stderr)
-    );
+    let page = query(&["--wind-profile", wyoming.to_str().unwrap(), "--json"]);
+    for (what, out) in [("the CSV", &same), ("the page", &page)] {
+        assert!(
+            matches!(out.status.code(), Some(0 | 1)),
+            "{what}: {:?} {}",
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    // the same levels give the same answer, whichever file they were read from
+    let doc = |o: &std::process::Output| -> serde_json::Value {
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let (a, b) = (doc(&same), doc(&page));
+    assert_eq!(a["status"], b["status"]);
+    assert_eq!(a["solutions"], b["solutions"]);
+    assert!(!a["solutions"].as_array().unwrap().is_empty(), "{a}");
     // another ground is another wind: refused, naming it
     let other = query(&["--wind-profile", by_hand.to_str().unwrap()]);
     assert_eq!(other.status.code(), Some(2));
