@@ -477,7 +477,7 @@ fn bad_sets_and_questions_are_refused_naming_the_field() {
                 "--l-m",
                 "1000",
             ],
-            "",
+            "balloon.diameter_m = 0.5 is too small",
         ),
         (
             vec![
@@ -576,7 +576,35 @@ fn the_climate_figure_draws_a_point_per_profile_and_the_rose_every_sector() {
         .descendants()
         .filter(|n| n.has_tag_name("polygon"))
         .count();
-    assert!(polygons >= 10, "{polygons} wedges");
+    // the (sector, class) pairs the soundings' ground winds fall in, counted here: 16 sectors
+    // centred on north, classes from 0, 2, 5, 10 and 15 m/s (the legend's)
+    let set = aerostat::measured::profiles::ProfileSet::open(
+        Path::new(IGRA),
+        aerostat::measured::profiles::Filters::default(),
+    )
+    .expect("the set");
+    let mut pairs = std::collections::BTreeSet::new();
+    for item in set.items().expect("items") {
+        let aerostat::measured::profiles::Item::Profile(p) = item.expect("an item") else {
+            continue;
+        };
+        let s = &p.sounding;
+        assert_eq!(s.heights_m[0], 0.0);
+        let (speed, from) = (s.speeds_m_per_s[0], s.directions_deg[0]);
+        let sector = ((from / 22.5 + 0.5).floor() as usize) % 16;
+        let class = [0.0, 2.0, 5.0, 10.0, 15.0]
+            .iter()
+            .filter(|&&c| c <= speed)
+            .count()
+            - 1;
+        pairs.insert((sector, class));
+    }
+    assert!(pairs.len() >= 10, "{pairs:?}");
+    assert_eq!(
+        polygons,
+        pairs.len(),
+        "one wedge a (sector, class) pair: {pairs:?}"
+    );
 }
 
 #[test]

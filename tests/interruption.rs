@@ -428,18 +428,26 @@ mod design_batch {
                     .iter()
                     .any(|n| n.contains(".tmp-") || n.ends_with(".lock"))
         };
-        for wait in [Duration::from_millis(300), Duration::from_millis(2500)] {
+        // how long a whole cold run takes here, in a scratch copy: the kills below come at
+        // fractions of it, so each lands inside the run on any machine
+        let copy = tempfile::tempdir().unwrap();
+        std::fs::copy(d.join("req.csv"), copy.path().join("req.csv")).unwrap();
+        let start = std::time::Instant::now();
+        let whole = run().current_dir(copy.path()).status().unwrap();
+        let cold = start.elapsed();
+        assert!(whole.code().is_some_and(|c| c <= 1), "{whole:?}");
+        for fraction in [0.1, 0.4] {
+            let wait = cold.mul_f64(fraction);
             let mut child = run().spawn().unwrap();
             std::thread::sleep(wait);
             let finished = child.try_wait().unwrap().is_some();
             child.kill().ok();
             child.wait().unwrap();
-            if !finished {
-                assert!(
-                    !d.join("out.csv").exists(),
-                    "no partial output after {wait:?}"
-                );
-            }
+            assert!(!finished, "the run ended within {wait:?} of its {cold:?}");
+            assert!(
+                !d.join("out.csv").exists(),
+                "no partial output after {wait:?}"
+            );
         }
         let status = run().status().unwrap();
         assert!(status.code().is_some_and(|c| c <= 1), "{status:?}");

@@ -1189,7 +1189,8 @@ fn the_server_s_own_limits_are_bounded() {
 /// The isolines `/api/map` returns (the lines `plot map` and `plot query` draw) lie on the
 /// model: a sample of 12 vertices (or all) of each kind — the labelled drift and altitude levels and
 /// the two target isolines — evaluated by a forward solve at the vertex's (D, L) misses its
-/// level by at most 0.5 m or 1e-4 of it. The largest misses are printed (`--nocapture`).
+/// level by at most 2 cm (the secant that places a vertex stops at 1 cm; 2.3 mm is measured).
+/// The largest misses are printed (`--nocapture`).
 #[test]
 fn the_map_isolines_lie_on_the_model() {
     use aerostat::{ascent, config::Config, Method, Model};
@@ -1228,7 +1229,7 @@ fn the_map_isolines_lie_on_the_model() {
         ),
     ];
     // (kind, miss, level, D, L) of each kind's largest miss relative to its tolerance
-    let tolerance = |level: f64| 0.5f64.max(1e-4 * level);
+    let tolerance = |_level: f64| 0.02;
     let mut worst = Vec::new();
     for (kind, key, all) in kinds {
         assert!(all.len() >= 5, "{kind}: {} vertices", all.len());

@@ -178,6 +178,13 @@ fn the_power_law_blows_from_its_direction_and_a_veer_turns_it() {
     let last = &path[path.len() - 1];
     assert!(num(last, "north_m") < -10.0, "{last}");
     assert!(num(last, "east_m") > 0.0);
+    // and H_max: 1070.6 m against the unturned wind's 1052.1 m (measured at this commit)
+    let plain = json(&["ascent", "--json"]);
+    let (hv, hp) = (
+        num(&veer["summary"], "max_altitude_m"),
+        num(&plain["summary"], "max_altitude_m"),
+    );
+    assert!(hv > hp + 10.0, "veered {hv} m, unturned {hp} m");
     // a veer with a profile that gives its own directions is refused, naming the field
     let out = aerostat()
         .args([

@@ -14,8 +14,8 @@ import aerostat
 
 try:
     import tomllib
-except ModuleNotFoundError:  # Python < 3.11
-    tomllib = pytest.importorskip("tomli")
+except ModuleNotFoundError:  # Python < 3.11: the test extra installs tomli (never a silent skip)
+    import tomli as tomllib
 
 FUNCTIONS = [
     aerostat.ascent,

@@ -744,10 +744,11 @@ mod tests {
     }
 
     /// A wind that reverses (from the west below 300 m, from the east above 400 m, u linear
-    /// between) keeps the tether in the east–west plane; an independent planar integration
-    /// with a signed wind, which the speed-only planar model cannot express, gives the same.
+    /// between) keeps the tether in the east–west plane, which the speed-only planar model
+    /// cannot express (its wind has no sign); the independent fixed-step RK4 of the 3-D
+    /// equations (`rk4` above) gives the same tether.
     #[test]
-    fn a_reversing_wind_stays_in_its_plane_and_matches_a_signed_planar_integration() {
+    fn a_reversing_wind_stays_in_its_plane_and_matches_the_fixed_step_integration() {
         let m = model(|c| {
             table(
                 c,

@@ -162,9 +162,22 @@ mod tests {
         let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
         assert_eq!(mode(&dir), 0o700);
         assert_eq!(mode(&p), 0o600);
-        // never written through an existing name (a link planted there stays untouched)
+        // never written through an existing name
         assert!(scratch.write(TARGETS_FILE, b"again").is_err());
         assert_eq!(std::fs::read(&p).unwrap(), b"id\n");
+        // a link planted under a name the request will write: the write fails, the file the
+        // link points to (outside the folder) stays as it was
+        let outside = tempfile::tempdir().unwrap();
+        let victim = outside.path().join("victim.txt");
+        std::fs::write(&victim, b"keep me").unwrap();
+        std::os::unix::fs::symlink(&victim, dir.join(WIND_FILE)).unwrap();
+        assert!(scratch.write(WIND_FILE, b"overwritten").is_err());
+        assert_eq!(std::fs::read(&victim).unwrap(), b"keep me");
+        // and a dangling link does not create its target either
+        let absent = outside.path().join("created.txt");
+        std::os::unix::fs::symlink(&absent, dir.join(BODY_FILE)).unwrap();
+        assert!(scratch.write(BODY_FILE, b"x").is_err());
+        assert!(!absent.exists());
         let message = format!("cannot read {}: row 2", p.display());
         assert_eq!(
             scratch.hide(&message),
