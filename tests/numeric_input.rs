@@ -73,6 +73,38 @@ fn numeric_flags(command: &[&str]) -> BTreeSet<String> {
     flags
 }
 
+/// A set of profiles (an IGRA 2 file with heights) and a lifting body's table, for the commands
+/// that need them.
+const SET: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/tests/fixtures/climate/igra2-station.txt"
+);
+const KITE: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/queries/bodies/kite-balloon-illustrative.csv"
+);
+
+/// The subcommands `aerostat WORDS --help` lists (without `help`).
+fn subcommands(words: &[&str]) -> Vec<String> {
+    let out = Command::new(bin())
+        .args(words)
+        .arg("--help")
+        .output()
+        .unwrap();
+    let help = String::from_utf8(out.stdout).unwrap();
+    help.split("Commands:")
+        .nth(1)
+        .unwrap_or("")
+        .split("\n\n")
+        .next()
+        .unwrap_or("")
+        .lines()
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|c| *c != "help")
+        .map(str::to_owned)
+        .collect()
+}
+
 /// What one run gave.
 struct Run {
     code: i32,
@@ -446,6 +478,35 @@ fn every_own_flag_of_the_other_commands() {
             ],
             vec!["e.svg"],
         ),
+        (
+            vec!["climate"],
+            vec!["--profiles", SET, "--d-m", "6", "--l-m", "1000", "--json"],
+            vec![],
+        ),
+        (
+            vec!["plot", "climate"],
+            vec![
+                "--profiles",
+                SET,
+                "--d-m",
+                "6",
+                "--l-m",
+                "1000",
+                "-o",
+                "c.svg",
+            ],
+            vec!["c.svg"],
+        ),
+        (
+            vec!["plot", "windrose"],
+            vec!["--profiles", SET, "-o", "r.svg"],
+            vec!["r.svg"],
+        ),
+        (
+            vec!["plot", "trim"],
+            vec!["--body", KITE, "-o", "t.svg"],
+            vec!["t.svg"],
+        ),
     ];
     for (command, base, files) in cases {
         let flags: BTreeSet<String> = numeric_flags(&command)
@@ -664,7 +725,40 @@ fn a_negative_value_after_a_space_is_the_flags_value() {
                 "d.svg",
             ],
         ),
+        (
+            vec!["climate"],
+            vec!["--profiles", SET, "--d-m", "6", "--l-m", "1000", "--json"],
+        ),
+        (
+            vec!["plot", "climate"],
+            vec![
+                "--profiles",
+                SET,
+                "--d-m",
+                "6",
+                "--l-m",
+                "1000",
+                "-o",
+                "c.svg",
+            ],
+        ),
+        (
+            vec!["plot", "windrose"],
+            vec!["--profiles", SET, "-o", "r.svg"],
+        ),
+        (vec!["plot", "trim"], vec!["--body", KITE, "-o", "t.svg"]),
     ];
+    // every command of the CLI is tried (its --help lists them; `plot`'s kinds each)
+    let tried: BTreeSet<String> = cases.iter().map(|(c, _)| c.join(" ")).collect();
+    let mut commands = subcommands(&[]);
+    commands.retain(|c| c != "plot");
+    commands.extend(
+        subcommands(&["plot"])
+            .into_iter()
+            .map(|k| format!("plot {k}")),
+    );
+    let untried: Vec<&String> = commands.iter().filter(|c| !tried.contains(*c)).collect();
+    assert!(untried.is_empty(), "commands no case tries: {untried:?}");
     let limit = Duration::from_secs(60);
     let mut failures = Vec::new();
     let mut runs = 0;

@@ -269,10 +269,11 @@ fn a_robust_design_holds_at_41_winds_and_a_smaller_balloon_fails() {
     assert_eq!(a.status, Feasibility::Feasible);
     let (d, l) = (a.diameter_m, a.tether_length_m);
     let active = req.active();
+    // off the search's own 41 speeds: 400 speeds, none of them one of its
     let worst_at = |d: f64, l: f64| {
-        (0..=40)
+        (0..400)
             .map(|k| {
-                let v = 2.0 + 3.0 * k as f64 / 40.0;
+                let v = 2.0 + 3.0 * (k as f64 + 0.5) / 400.0;
                 let q = robust::quantities_at(&config, d, l, v).unwrap();
                 req.min_margin(&active, &q)
             })
@@ -318,13 +319,16 @@ fn a_robust_design_holds_at_41_winds_and_a_smaller_balloon_fails() {
     assert!(b.requirements.iter().any(|r| r.margin < 0.0));
 }
 
-/// The smallest margin of `req` at (d, l) over 41 winds evenly over the range, on the model.
-fn worst_over_41_winds(config: &Config, req: &Requirements, d: f64, l: f64) -> f64 {
+/// The smallest margin of `req` at (d, l) over 400 winds of the range, on the model, none of
+/// them one of the 41 the search checks its answer at (those would re-check its own grid),
+/// with both ends.
+fn worst_off_the_search_grid(config: &Config, req: &Requirements, d: f64, l: f64) -> f64 {
     let active = req.active();
-    (0..=40)
-        .map(|k| {
-            let v = req.wind_min_m_per_s
-                + (req.wind_max_m_per_s - req.wind_min_m_per_s) * k as f64 / 40.0;
+    let (a, b) = (req.wind_min_m_per_s, req.wind_max_m_per_s);
+    (0..400)
+        .map(|k| a + (b - a) * (k as f64 + 0.5) / 400.0)
+        .chain([a, b])
+        .map(|v| {
             robust::quantities_at(config, d, l, v)
                 .map_or(f64::NEG_INFINITY, |q| req.min_margin(&active, &q))
         })
@@ -382,7 +386,7 @@ fn every_kind_of_requirement_and_both_objectives_hold_at_41_winds() {
     ] {
         let a = solve(&req);
         assert_eq!(a.status, Feasibility::Feasible, "{name}");
-        let worst = worst_over_41_winds(&config, &req, a.diameter_m, a.tether_length_m);
+        let worst = worst_off_the_search_grid(&config, &req, a.diameter_m, a.tether_length_m);
         assert!(worst >= -1e-6, "{name}: worst margin {worst}");
         assert!(binds(&a, name), "{name} does not bind: {:?}", a.binding());
     }
@@ -396,7 +400,7 @@ fn every_kind_of_requirement_and_both_objectives_hold_at_41_winds() {
     };
     let a = solve(&hard);
     assert_eq!(a.status, Feasibility::Infeasible);
-    assert!(worst_over_41_winds(&config, &hard, a.diameter_m, a.tether_length_m) < 0.0);
+    assert!(worst_off_the_search_grid(&config, &hard, a.diameter_m, a.tether_length_m) < 0.0);
 
     // the shortest tether: no shorter one flies any balloon of the seeds' range
     let req = requirements();
@@ -407,7 +411,7 @@ fn every_kind_of_requirement_and_both_objectives_hold_at_41_winds() {
     });
     assert_eq!(by_length.status, Feasibility::Feasible);
     let (d, l) = (by_length.diameter_m, by_length.tether_length_m);
-    assert!(worst_over_41_winds(&config, &req, d, l) >= -1e-6);
+    assert!(worst_off_the_search_grid(&config, &req, d, l) >= -1e-6);
     assert!(l <= by_diameter.tether_length_m && d >= by_diameter.diameter_m);
     let active = req.active();
     let shorter = l * (1.0 - 1e-3);
@@ -433,7 +437,7 @@ fn every_kind_of_requirement_and_both_objectives_hold_at_41_winds() {
         .requirements
         .iter()
         .all(|b| b.requirement.name() != "free"));
-    let worst = worst_over_41_winds(
+    let worst = worst_off_the_search_grid(
         &config,
         &grounded_req,
         grounded.diameter_m,

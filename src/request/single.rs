@@ -271,6 +271,8 @@ pub struct Trim {
     pub height_m: f64,
     /// The largest wind speed at the balloon [m/s].
     pub max_wind_m_per_s: f64,
+    /// How the front end names the height (a refusal names it).
+    height_field: String,
 }
 
 /// The trims of a [`Trim`] request.
@@ -319,11 +321,18 @@ impl Trim {
             0.1,
             100.0,
         )?;
-        crate::error::non_negative(&names.field("height_m"), height_m)?;
+        let height_field = names.field("height_m");
+        crate::error::within(
+            &height_field,
+            height_m,
+            0.0,
+            crate::units::TROPOPAUSE_ALTITUDE_M - crate::units::LOWEST_GROUND_ALTITUDE_M,
+        )?;
         Ok(Self {
             design,
             height_m,
             max_wind_m_per_s,
+            height_field,
         })
     }
 
@@ -341,6 +350,8 @@ impl Trim {
                     .into(),
             ));
         }
+        let top = crate::units::TROPOPAUSE_ALTITUDE_M - config.site.ground_altitude_m;
+        crate::error::within(&self.height_field, self.height_m, 0.0, top)?;
         let model = Model::new(&config)?;
         let (lo, hi) = body.alpha_range_deg();
         let trims = (0..=Self::SPEEDS)

@@ -50,7 +50,7 @@ pub struct ClimateArgs {
     pub out: Option<PathBuf>,
     /// Evaluate one part of the set: I/N (blocks of profiles, round robin); needs
     /// -o PART.parquet, combined by --merge.
-    #[arg(long, value_name = "I/N")]
+    #[arg(long, value_name = "I/N", allow_hyphen_values = true)]
     pub shard: Option<String>,
     /// Combine Parquet parts (files, or folders of them) written with --shard: their rows in
     /// the source's order and the summary of them all.

@@ -18,10 +18,20 @@ pub struct PlotTrimArgs {
     #[arg(long, short = 'o', value_name = "FILE", default_value = "trim.svg")]
     pub out: PathBuf,
     /// Height of the balloon centre whose air is used [m above ground].
-    #[arg(long, value_name = "M", default_value_t = 500.0)]
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 500.0,
+        allow_hyphen_values = true
+    )]
     pub height_m: f64,
     /// The largest wind speed at the balloon drawn [m/s].
-    #[arg(long, value_name = "M_PER_S", default_value_t = 20.0)]
+    #[arg(
+        long,
+        value_name = "M_PER_S",
+        default_value_t = 20.0,
+        allow_hyphen_values = true
+    )]
     pub max_wind_m_per_s: f64,
     /// The design (with --body or a [body] table).
     #[command(flatten)]
