@@ -24,13 +24,38 @@ const LAYERS: [(&str, &[&str]); 12] = [
     ("front ends", &["cli", "main", "lib"]),
 ];
 
+/// `text` without its `#[cfg(test)]` items (a test module, a test-only function or import),
+/// each skipped to its end — the code after one is read like the code before it.
+fn code_of(text: &str) -> String {
+    let mut out = String::new();
+    let mut lines = text.lines();
+    while let Some(line) = lines.next() {
+        if line.trim_start() != "#[cfg(test)]" {
+            out.push_str(line);
+            out.push('\n');
+            continue;
+        }
+        // the item: to the end of its first line when that ends it, else to its closing brace
+        let mut depth = 0i64;
+        for item in lines.by_ref() {
+            let code = item.split("//").next().unwrap_or("");
+            depth += code.matches('{').count() as i64 - code.matches('}').count() as i64;
+            let attribute = item.trim_start().starts_with("#[");
+            if !attribute && depth <= 0 && (code.contains('}') || code.trim_end().ends_with(';')) {
+                break;
+            }
+        }
+    }
+    out
+}
+
 fn layer_of(module: &str) -> Option<usize> {
     LAYERS.iter().position(|(_, ms)| ms.contains(&module))
 }
 
 /// The `crate::NAME` paths the code of `text` names (not its comments or its test module).
 fn used(text: &str) -> Vec<String> {
-    let code = text.split("#[cfg(test)]").next().unwrap_or("");
+    let code = code_of(text);
     let mut out = Vec::new();
     for line in code.lines().filter(|l| !l.trim_start().starts_with("//")) {
         let mut rest = line;
@@ -157,7 +182,7 @@ fn paths(text: &str) -> Vec<Vec<String>> {
 /// The paths after each `prefix` in `text`'s code (not its comments or test module), each
 /// whole: `super::super::x::Y` after `super::` is `[super, x, Y]`.
 fn prefixed(text: &str, prefix: &str) -> Vec<Vec<String>> {
-    let code = text.split("#[cfg(test)]").next().unwrap_or("");
+    let code = code_of(text);
     let mut out = Vec::new();
     for line in code.lines().filter(|l| !l.trim_start().starts_with("//")) {
         let mut rest = line;
@@ -268,7 +293,7 @@ fn no_module_imports_a_group_from_the_crate_root() {
 
 /// The `crate::{` groups of `text`'s code (not its comments or test module).
 fn groups(text: &str) -> usize {
-    let code = text.split("#[cfg(test)]").next().unwrap_or("");
+    let code = code_of(text);
     code.lines()
         .filter(|l| !l.trim_start().starts_with("//"))
         .filter(|l| l.contains("crate::{"))
@@ -279,6 +304,15 @@ fn groups(text: &str) -> usize {
 #[test]
 fn the_checks_find_what_they_are_for() {
     assert_eq!(groups("use crate::{model::Model, tether::Method};\n"), 1);
+    // code after a test item is read; the test item is not
+    let after = "#[cfg(test)]\nmod tests {\n    use crate::cli::X;\n}\nuse crate::query::Y;\n";
+    assert_eq!(used(after), ["query"]);
+    let one = "#[cfg(test)]\nfn parse() -> u8 {\n    crate::cli::run()\n}\nfn f() { crate::model::g() }\n";
+    assert_eq!(used(one), ["model"]);
+    assert_eq!(
+        used("#[cfg(test)]\nuse crate::cli::Z;\nuse crate::units::U;\n"),
+        ["units"]
+    );
     assert_eq!(
         groups("// use crate::{a, b};\nuse crate::model::Model;\n"),
         0
