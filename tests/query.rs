@@ -799,39 +799,77 @@ fn fixture(name: &str) -> Vec<std::collections::HashMap<String, String>> {
         .collect()
 }
 
-#[test]
-fn the_small_database_and_its_batch_match_those_built_before_the_performance_work() {
-    // rows: L within 4e-6 and every value within 2e-5 relative of the build before (same cells;
-    // a drift grows faster than L). Not 1e-9 since
-    // the continuum march switches at the pieces of the drag curve (issue 24): the lengths are
-    // fractions of L_max, which is set where the tether meets the ground tangentially and so
-    // known only to ~√ of the altitude's error (L_max at rtol 1e-12 moved by 3e-6 relative,
-    // as much as at 1e-8); every row moved with it, by up to the `worst` printed below.
-    let before = fixture("small-db-before.csv");
-    let table = store::load(db()).unwrap();
-    assert_eq!(table.tether_length_m.len(), before.len());
-    let mut worst = 0.0f64;
-    for (k, row) in before.iter().enumerate() {
-        let was = |c: &str| row[c].parse::<f64>().ok();
-        let (l, then) = (table.tether_length_m[k], was("tether_length_m").unwrap());
-        assert!(
-            (l - then).abs() <= 4e-6 * then,
-            "row {k}: L {l} vs {then} before"
-        );
-        assert_eq!(table.ok[k], row["status"] == "ok", "row {k}");
+/// The small database's rows as text: L and every value column, shortest round-trip digits
+/// (an unsolved cell's values empty), and the status.
+fn small_db_rows(table: &aerostat::DesignTable) -> String {
+    let mut out = String::from("tether_length_m");
+    for c in Column::VALUES {
+        out += &format!(",{}", c.name());
+    }
+    out += ",ok\n";
+    for k in 0..table.tether_length_m.len() {
+        out += &format!("{:?}", table.tether_length_m[k]);
         for c in Column::VALUES {
-            let (now, then) = (table.column(c).unwrap()[k], was(c.name()));
-            match then {
-                Some(then) => {
-                    let rel = (now - then).abs() / now.abs().max(then.abs()).max(1e-12);
+            let v = table.column(c).unwrap()[k];
+            out += &if v.is_nan() {
+                ",".to_owned()
+            } else {
+                format!(",{v:?}")
+            };
+        }
+        out += &format!(",{}\n", table.ok[k]);
+    }
+    out
+}
+
+/// The small test database is the one pinned in `small-db-pinned.csv`, every value to 1e-9
+/// relative (the last digits a platform's libm may move), every status exactly: a change of
+/// the forward model that moves a cell shows here. `AEROSTAT_BLESS=1 cargo test --test query
+/// pinned` records it anew, naming the commit — for a change meant to move the numbers.
+#[test]
+fn the_small_database_is_its_pinned_build() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/small-db-pinned.csv");
+    let table = store::load(db()).unwrap();
+    let now = small_db_rows(&table);
+    if std::env::var_os("AEROSTAT_BLESS").is_some() {
+        let commit = std::process::Command::new("git")
+            .args(["rev-parse", "--short", "HEAD"])
+            .output()
+            .ok()
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
+            .unwrap_or_default();
+        let note = format!(
+            "# rows of the small test database (tests/common: D 3-9 m every 0.25 m x 21 \
+             lengths) as built at commit {commit}; tests/query.rs holds today's build to them\n"
+        );
+        std::fs::write(&path, note + &now).unwrap();
+    }
+    let pinned = std::fs::read_to_string(&path).unwrap();
+    let pinned: Vec<&str> = pinned.lines().filter(|l| !l.starts_with('#')).collect();
+    let now: Vec<&str> = now.lines().collect();
+    assert_eq!(now.len(), pinned.len(), "rows");
+    assert_eq!(now[0], pinned[0], "columns");
+    let mut worst = 0.0f64;
+    for (k, (a, b)) in now.iter().zip(&pinned).enumerate().skip(1) {
+        let (a, b): (Vec<&str>, Vec<&str>) = (a.split(',').collect(), b.split(',').collect());
+        assert_eq!(a.len(), b.len(), "row {k}");
+        assert_eq!(a.last(), b.last(), "row {k}: status");
+        for (c, (x, y)) in a.iter().zip(&b).enumerate() {
+            match (x.parse::<f64>(), y.parse::<f64>()) {
+                (Ok(x), Ok(y)) => {
+                    let rel = (x - y).abs() / x.abs().max(y.abs()).max(1e-300);
                     worst = worst.max(rel);
-                    assert!(rel <= 2e-5, "row {k} {c}: {now} vs {then} before");
+                    assert!(rel <= 1e-9, "row {k} column {c}: {x} vs {y} pinned");
                 }
-                None => assert!(now.is_nan(), "row {k} {c}: {now}, null before"),
+                _ => assert_eq!(x, y, "row {k} column {c}"),
             }
         }
     }
-    println!("largest relative change of a row value: {worst:.2e}");
+    println!("largest relative change from the pin: {worst:.2e}");
+}
+
+#[test]
+fn the_small_database_s_batch_matches_the_one_before_the_performance_work() {
     // batch: the same statuses and solution counts; exact answers still exact and the same
     // design, nearest ones within 1 cm of the distance they had (the maxima curve's noise)
     let dir = tempfile::tempdir().unwrap();
