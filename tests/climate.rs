@@ -431,8 +431,26 @@ fn the_availability_design_is_the_smallest_balloon_of_a_brute_force_grid() {
         )
     };
     assert!(at(d, l) >= target, "the answer meets the target");
-    // brute force: no design of a grid of smaller balloons (0.05 to 1.5 m smaller) and
-    // lengths (every 100 m to 3 km, beyond every L_max here) reaches the target
+    // then the shortest tether: 1 m shorter misses it
+    let shorter = at(d, l - 1.0);
+    assert!(
+        shorter < target,
+        "L = {} m reaches {shorter}: not the shortest",
+        l - 1.0
+    );
+    // the smallest balloon: 2 mm smaller reaches the target at no length of a 10 m grid to
+    // 3 km (beyond every L_max here)
+    let barely = d - 2e-3;
+    for k in 1..=300 {
+        let l = 10.0 * f64::from(k);
+        let a = at(barely, l);
+        assert!(
+            a < target,
+            "D = {barely} m, L = {l} m reaches {a} ≥ {target}: the search missed it"
+        );
+    }
+    // brute force further down: no design of a grid of smaller balloons (0.05 to 1.5 m
+    // smaller) and lengths (every 100 m to 3 km) reaches the target
     for smaller in [d - 0.05, d - 0.2, d - 0.5, d - 1.0, d - 1.5] {
         for k in 1..=30 {
             let l = 100.0 * f64::from(k);
@@ -727,4 +745,81 @@ fn a_design_batch_row_with_an_availability_is_the_availability_design() {
         assert!(same(&row[l], &doc["design"]["tether_length_m"]));
         assert!(same(&row[a], &doc["availability"]));
     }
+}
+
+/// Each profile's feasible lengths, as the availability design finds them (16 samples and
+/// roots), are the lengths a 2,000-length scan finds feasible, to the scan's spacing: at the
+/// answer's diameter of the target test above, where one profile is feasible only in the last
+/// 60 m below its L_max (there the free requirement's margin is 0 at L_max itself, which a
+/// root search took for the boundary: the interval shrank to the point L_max).
+#[test]
+fn each_profile_s_feasible_lengths_are_those_of_a_dense_scan() {
+    use aerostat::climate::availability::feasible_lengths;
+    use aerostat::measured::profiles::{Filters, Item, ProfileSet};
+    use aerostat::robust::{Quantities, Requirements};
+    let set = ProfileSet::open(Path::new(IGRA), Filters::default()).expect("the set");
+    let req = Requirements {
+        wind_min_m_per_s: 0.0,
+        wind_max_m_per_s: 0.0,
+        min_altitude_m: Some(1000.0),
+        max_altitude_m: None,
+        min_drift_m: None,
+        max_drift_m: None,
+        limits: aerostat::Limits {
+            max_stress_pa: Some(200e6),
+            ..Default::default()
+        },
+        place: Default::default(),
+        allow_grounded: false,
+        objective: Default::default(),
+    };
+    let base = aerostat::Config::default().with_diameter_m(5.8829296875);
+    let mut profiles = 0;
+    for item in set.items().expect("items") {
+        let Item::Profile(p) = item.expect("an item") else {
+            continue;
+        };
+        let Ok(c) = aerostat::climate::profile_config(&base, &p) else {
+            continue;
+        };
+        let intervals = feasible_lengths(&c, &req, 20_000.0);
+        let w = aerostat::ascent::InWind::as_given(&c).expect("flies");
+        let top = w.reach.top.max_length_m;
+        let spacing = top / 2000.0;
+        for k in 1..=2000 {
+            let l = top * f64::from(k) / 2000.0;
+            let feasible = w.at(l, 0.0).is_ok_and(|(_, s)| {
+                let q = Quantities::of(&w.model.design(&s), top);
+                aerostat::climate::misses(
+                    &req,
+                    &Quantities {
+                        tether_length_m: l,
+                        ..q
+                    },
+                )
+                .is_empty()
+            });
+            let inside = |slack: f64| {
+                intervals
+                    .iter()
+                    .any(|&(a, b)| l >= a - slack && l <= b + slack)
+            };
+            // within the scan's spacing of an end either way; never far off
+            if feasible {
+                assert!(
+                    inside(spacing),
+                    "{}: L = {l} m feasible, intervals {intervals:?}",
+                    p.id
+                );
+            } else {
+                assert!(
+                    !inside(-spacing),
+                    "{}: L = {l} m infeasible, intervals {intervals:?}",
+                    p.id
+                );
+            }
+        }
+        profiles += 1;
+    }
+    assert!(profiles >= 20, "{profiles} profiles");
 }

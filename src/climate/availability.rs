@@ -95,10 +95,30 @@ pub fn feasible_lengths(config: &Config, req: &Requirements, grounded_to_m: f64)
         );
     }
     let ms: Vec<f64> = w.at_lengths(&ls).into_iter().map(margin).collect();
-    // the boundary between an infeasible `a` and a feasible `b`, on the feasible side
-    let boundary = |a: f64, b: f64| -> f64 {
+    // the boundary between an infeasible `a` and a feasible `b` (its margin `mb`, as sampled),
+    // on the feasible side; the sampled margins are the bracket's ends (a march at exactly
+    // L_max, the tangency, may fail alone where the sampled ascent solved it: the bracket is
+    // the samples')
+    let boundary = |a: f64, b: f64, ma: f64, mb: f64| -> f64 {
+        // feasible at `b` by a tie alone (the free requirement at exactly L_max: its margin is
+        // 0 there): the root would be `b` itself, whatever lies between; bracket just inside
+        let (b, mb) = if mb == 0.0 {
+            let inside = b - (b - a) * 1e-6;
+            match at(inside) {
+                m if m > 0.0 => (inside, m),
+                _ => return b,
+            }
+        } else {
+            (b, mb)
+        };
         let f = |l: f64| -> std::result::Result<f64, std::convert::Infallible> {
-            let m = at(l);
+            let m = if l == a {
+                ma
+            } else if l == b {
+                mb
+            } else {
+                at(l)
+            };
             Ok(if m.is_finite() { m } else { -1e6 })
         };
         let (lo, hi) = if a < b { (a, b) } else { (b, a) };
@@ -119,17 +139,18 @@ pub fn feasible_lengths(config: &Config, req: &Requirements, grounded_to_m: f64)
     // the first sample: feasible from the tether's shortest lengths, or from a root below it
     let tiny = ls[0] * 1e-3;
     if ms[0] >= 0.0 {
-        start = Some(if at(tiny) >= 0.0 {
+        let m_tiny = at(tiny);
+        start = Some(if m_tiny >= 0.0 {
             tiny
         } else {
-            boundary(tiny, ls[0])
+            boundary(tiny, ls[0], m_tiny, ms[0])
         });
     }
     for k in 1..ls.len() {
         match (ms[k - 1] >= 0.0, ms[k] >= 0.0) {
-            (false, true) => start = Some(boundary(ls[k - 1], ls[k])),
+            (false, true) => start = Some(boundary(ls[k - 1], ls[k], ms[k - 1], ms[k])),
             (true, false) => {
-                let e = boundary(ls[k], ls[k - 1]);
+                let e = boundary(ls[k], ls[k - 1], ms[k], ms[k - 1]);
                 if let Some(s) = start.take() {
                     out.push((s, e));
                 }
@@ -256,7 +277,7 @@ pub fn design(target: &Target, profiles: &[Profile]) -> Result<AvailabilityDesig
         .collect();
     if usable.iter().map(|p| p.weight).sum::<f64>() <= 0.0 {
         return Err(Error::InvalidParameter {
-            field: "--profiles".into(),
+            field: "profiles".into(),
             value: usable.len() as f64,
             expected: "at least one usable profile with a weight > 0".into(),
         });
