@@ -4,6 +4,8 @@
 //! profiles as an IGRA 2 file and as a long table, a weight against a repeated profile, shards
 //! against the whole.
 
+mod common;
+
 use assert_cmd::Command;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -822,4 +824,35 @@ fn each_profile_s_feasible_lengths_are_those_of_a_dense_scan() {
         profiles += 1;
     }
     assert!(profiles >= 20, "{profiles} profiles");
+}
+
+/// The long table as Parquet is the long table: `climate` on long.parquet gives the rows of
+/// long.csv, value for value (the Parquet reader, `SetFormat::TableParquet`).
+#[test]
+fn the_long_table_as_parquet_gives_the_climate_of_its_csv() {
+    let dir = scratch("long-parquet");
+    let text = std::fs::read_to_string(LONG).expect("the long table");
+    let parquet = dir.join("long.parquet");
+    std::fs::write(&parquet, common::parquet::long_table_of_csv(&text)).expect("written");
+    let run_on = |set: &str| {
+        json(
+            &[
+                &[
+                    "climate",
+                    "--profiles",
+                    set,
+                    "--ground-altitude-m",
+                    "357",
+                    "--json",
+                ][..],
+                &DESIGN,
+            ]
+            .concat(),
+        )
+    };
+    let (csv, pq) = (run_on(LONG), run_on(parquet.to_str().expect("a path")));
+    let rows = csv["rows"].as_array().expect("rows");
+    assert!(rows.len() >= 20, "{} rows", rows.len());
+    assert_eq!(csv["rows"], pq["rows"], "the same rows from the two files");
+    assert_eq!(csv["summary"], pq["summary"]);
 }

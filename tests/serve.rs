@@ -252,6 +252,33 @@ fn a_site_s_profiles_posted_answer_as_the_cli() {
     ]);
     assert_eq!(doc["design"], cli["design"]);
     assert_eq!(doc["availability"], cli["availability"]);
+    // the long table as Parquet bytes (PAR1): the rows of its CSV, by the CLI
+    let long =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/climate/long.csv");
+    let parquet = common::parquet::long_table_of_csv(&std::fs::read_to_string(&long).unwrap());
+    assert!(parquet.starts_with(b"PAR1"));
+    let (status, _, body) = request(
+        s.port,
+        "POST",
+        "/api/climate?d_m=6&l_m=1500&ground_altitude_m=357",
+        &parquet,
+    );
+    assert_eq!(status, 200, "{}", String::from_utf8_lossy(&body));
+    let posted: serde_json::Value = serde_json::from_slice(&body).unwrap();
+    let cli = cli_json(&[
+        "climate",
+        "--profiles",
+        long.to_str().unwrap(),
+        "--ground-altitude-m",
+        "357",
+        "--d-m",
+        "6",
+        "--l-m",
+        "1500",
+    ]);
+    assert!(posted["rows"].as_array().unwrap().len() >= 20);
+    assert_eq!(posted["rows"], cli["rows"]);
+    assert_eq!(posted["summary"], cli["summary"]);
     for target in [
         "/api/plot/windrose?height_m=300",
         "/api/plot/climate?d_m=6&l_m=1500",

@@ -181,6 +181,30 @@ pub fn long_table(profiles: usize, levels: usize, codec: Compression) -> Vec<u8>
     written(columns, codec)
 }
 
+/// A long table CSV (`profile_id,time,height_m,speed_m_per_s,direction_deg`, as
+/// tests/fixtures/climate/long.csv) as Parquet, the same columns and values (zstd).
+pub fn long_table_of_csv(csv_text: &str) -> Vec<u8> {
+    let mut r = csv::Reader::from_reader(csv_text.as_bytes());
+    let (mut ids, mut times, mut h, mut v, mut d) = (vec![], vec![], vec![], vec![], vec![]);
+    for rec in r.records() {
+        let rec = rec.expect("a row");
+        let num = |k: usize| rec[k].parse::<f64>().expect("a number");
+        ids.push(rec[0].to_owned());
+        times.push(rec[1].to_owned());
+        h.push(num(2));
+        v.push(num(3));
+        d.push(num(4));
+    }
+    let columns: Vec<(&str, ArrayRef)> = vec![
+        ("profile_id", Arc::new(StringArray::from(ids))),
+        ("time", Arc::new(StringArray::from(times))),
+        ("height_m", Arc::new(Float64Array::from(h))),
+        ("speed_m_per_s", Arc::new(Float64Array::from(v))),
+        ("direction_deg", Arc::new(Float64Array::from(d))),
+    ];
+    written(columns, Compression::ZSTD(Default::default()))
+}
+
 /// `rows` rows of one profile `a` (a dictionary of one id), every height and speed 0, in zstd:
 /// ~12 bytes a thousand rows (written a million rows at a time).
 pub fn bomb(rows: usize) -> Vec<u8> {
