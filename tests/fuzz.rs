@@ -397,6 +397,51 @@ fn the_wind_profile_reader_survives_mutated_tables() {
     );
 }
 
+/// A profile with directions (three columns): the mutants that read fly the 3-D march.
+#[test]
+fn the_wind_profile_reader_survives_mutated_tables_with_directions() {
+    let dir = scratch("fuzz-wind-directions");
+    let base = "height_m,speed_m_per_s,direction_deg\n0,2,270\n100,4.5,290\n1000,7,330\n\
+                5000,9.5,20\n";
+    fuzz(
+        "wind profile with directions",
+        base.as_bytes(),
+        &dir.join("w.csv"),
+        5,
+        wind_file_flies,
+    );
+}
+
+/// Whether the lifting body's coefficient table `p` is read, valid, and gives a finite maximum
+/// altitude (an error — the reader's, the checks', no stable trim — is a refusal).
+fn body_table_flies(p: &Path) -> bool {
+    let mut c = Config::default();
+    c.body.shape = aerostat::body::Shape::Table;
+    if c.body.load_coefficients_file(p, p).is_err() || c.validate().is_err() {
+        return false;
+    }
+    let Ok(m) = aerostat::Model::new(&c) else {
+        return false;
+    };
+    match aerostat::ascent::max_altitude(&m, aerostat::Method::Continuous) {
+        Ok(top) => {
+            assert!(top.max_altitude_m.is_finite() && top.max_length_m.is_finite());
+            true
+        }
+        Err(_) => false,
+    }
+}
+
+#[test]
+fn the_body_table_reader_survives_mutated_tables() {
+    let dir = scratch("fuzz-body");
+    let base = std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("queries/bodies/kite-balloon-illustrative.csv"),
+    )
+    .unwrap();
+    fuzz("body table", &base, &dir.join("b.csv"), 6, body_table_flies);
+}
+
 #[test]
 fn the_sounding_readers_survive_mutated_wyoming_and_spc_files() {
     let dir = scratch("fuzz-sounding");
