@@ -412,18 +412,24 @@ fn a_cleared_box_binds_the_robust_design_as_the_drift_does_in_a_wind_of_one_dire
 }
 
 /// In a turning wind the design keeps the balloon in the box at every wind of the range: the
-/// answer's own envelope (21 speeds, solved forward) stays inside it, and the box binds.
+/// balloon stays inside it at 401 speeds of an independent envelope, and the box binds.
 #[test]
 fn a_robust_design_in_a_veering_wind_keeps_the_balloon_in_its_box() {
     let veer = ["--veer-deg-per-km", "40"];
     let db = seed_db("box-veer", &veer);
     let free = design(&db, &["--min-altitude-m", "500", "--veer-deg-per-km", "40"]);
     assert_eq!(free["status"], "feasible", "{free}");
-    let southmost = free["envelope"]
-        .as_array()
-        .expect("envelope rows")
+    let at = |doc: &Value| {
+        (
+            num(&doc["design"], "diameter_m"),
+            num(&doc["design"], "tether_length_m"),
+        )
+    };
+    let (d, l) = at(&free);
+    // an independent envelope, off the search's 41 speeds
+    let southmost = envelope_at(d, l, "2:5", "401", &veer)
         .iter()
-        .filter_map(|r| r["north_m"].as_f64())
+        .map(|p| p.1)
         .fold(f64::INFINITY, f64::min);
     assert!(
         southmost < -200.0,
@@ -447,57 +453,120 @@ fn a_robust_design_in_a_veering_wind_keeps_the_balloon_in_its_box() {
         .expect("binding rows")
         .iter()
         .any(|b| b["requirement"] == "min_north_m"));
-    for r in boxed["envelope"].as_array().expect("envelope rows") {
-        assert!(num(r, "north_m") >= bound - 1e-3, "{r}");
-        assert!(num(r, "altitude_m") >= 500.0 - 1e-3, "{r}");
+    let (d, l) = at(&boxed);
+    let rows = envelope_at(d, l, "2:5", "401", &veer);
+    assert_eq!(rows.len(), 401, "every speed flown");
+    for (v, north, altitude) in rows {
+        assert!(
+            north >= bound - 1e-3,
+            "at {v} m/s: north {north} m, bound {bound} m"
+        );
+        assert!(
+            altitude >= 500.0 - 1e-3,
+            "at {v} m/s: altitude {altitude} m"
+        );
     }
 }
 
+/// The balloon's places at `winds` (an `envelope` spec) and `samples` speeds for the design
+/// (d, l) in `wind`: (speed, north, altitude) of every row flown, solved afresh by `envelope`.
+fn envelope_at(d: f64, l: f64, winds: &str, samples: &str, wind: &[&str]) -> Vec<(f64, f64, f64)> {
+    let doc = json(
+        &[
+            &[
+                "envelope",
+                "--d-m",
+                &d.to_string(),
+                "--l-m",
+                &l.to_string(),
+                "--wind-m-per-s",
+                winds,
+                "--samples",
+                samples,
+                "--json",
+            ][..],
+            wind,
+        ]
+        .concat(),
+    );
+    doc["rows"]
+        .as_array()
+        .expect("rows")
+        .iter()
+        .filter(|r| r["altitude_m"].is_number())
+        .map(|r| {
+            (
+                num(r, "wind_speed_m_per_s"),
+                num(r, "north_m"),
+                num(r, "altitude_m"),
+            )
+        })
+        .collect()
+}
+
 /// Where the balloon's place jumps with the wind (the fixture's light air swinging round: a
-/// fold of the path between 4.25 and 4.4 m/s moves it 2 km), a design said to meet a box
-/// must meet it on the answer's own envelope; the search checks 41 speeds before it accepts.
+/// fold of the path between 4.25 and 4.4 m/s moves it 2 km), a design said to meet a box meets
+/// it at every speed: the box is half the southmost place of the unboxed design, the boxed
+/// design is feasible and binds on it, and an independent envelope — 401 speeds over the range
+/// and 251 across the fold, none of them the search's own 41 — stays inside.
 #[test]
 fn a_design_said_to_meet_a_box_in_a_swinging_wind_meets_it_at_every_speed() {
     let wind = ["--wind-profile", TURNING];
     let db = seed_db("box-turning", &wind);
-    let bound = -268.0;
-    let out = aerostat()
-        .args([
-            "design",
-            "--wind-m-per-s",
-            "2:5",
-            "--json",
-            "--db",
-            db.to_str().unwrap(),
-        ])
-        .args([
-            "--min-altitude-m",
-            "400",
-            "--min-north-m",
-            &bound.to_string(),
-        ])
-        .args(wind)
-        .output()
-        .expect("aerostat runs");
+    let at = |doc: &Value| {
+        (
+            num(&doc["design"], "diameter_m"),
+            num(&doc["design"], "tether_length_m"),
+        )
+    };
+    let free = design(&db, &[&["--min-altitude-m", "400"][..], &wind].concat());
+    assert_eq!(free["status"], "feasible", "{free}");
+    let (d, l) = at(&free);
+    let southmost = envelope_at(d, l, "2:5", "401", &wind)
+        .iter()
+        .map(|p| p.1)
+        .fold(f64::INFINITY, f64::min);
     assert!(
-        matches!(out.status.code(), Some(0 | 1)),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+        southmost < -100.0,
+        "the swing takes it south: {southmost} m"
     );
-    let doc: Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
-    if doc["status"] == "feasible" {
-        for r in doc["envelope"].as_array().expect("envelope rows") {
-            assert!(num(r, "north_m") >= bound - 1e-3, "{r}");
-        }
-    } else {
-        // the least-violating design names the box as what it misses
+    let bound = 0.5 * southmost;
+    let boxed = design(
+        &db,
+        &[
+            &[
+                "--min-altitude-m",
+                "400",
+                "--min-north-m",
+                &bound.to_string(),
+            ][..],
+            &wind,
+        ]
+        .concat(),
+    );
+    assert_eq!(boxed["status"], "feasible", "{boxed}");
+    assert!(
+        boxed["binding"]
+            .as_array()
+            .expect("binding rows")
+            .iter()
+            .any(|b| b["requirement"] == "min_north_m"),
+        "{boxed}"
+    );
+    let (d, l) = at(&boxed);
+    let rows: Vec<(f64, f64, f64)> = [("2:5", "401"), ("4.2:4.45", "251")]
+        .iter()
+        .flat_map(|(w, n)| envelope_at(d, l, w, n, &wind))
+        .collect();
+    assert!(rows.len() > 600, "{} speeds flown", rows.len());
+    for (v, north, altitude) in rows {
         assert!(
-            doc["binding"]
-                .as_array()
-                .expect("rows")
-                .iter()
-                .any(|b| b["requirement"] == "min_north_m"),
-            "{doc}"
+            north >= bound - 1e-3,
+            "at {v} m/s: north {north} m, bound {bound} m"
+        );
+        assert!(
+            altitude >= 400.0 - 1e-3,
+            "at {v} m/s: altitude {altitude} m"
         );
     }
 }
