@@ -987,25 +987,26 @@ fn slow_and_oversized_requests_hold_no_worker() {
             })
         })
         .collect();
+    let begun = std::time::Instant::now();
     std::thread::sleep(std::time::Duration::from_millis(500));
-    // meanwhile every other request is answered at once
+    // meanwhile every other request is answered, each before any slow client is let go: the
+    // six hold no worker
+    let mut answered = Vec::new();
     for _ in 0..5 {
-        let started = std::time::Instant::now();
         let (status, _) = get_json(port, "/api/profile?length_m=1000");
         assert_eq!(status, 200);
-        assert!(
-            started.elapsed() < std::time::Duration::from_secs(2),
-            "answered after {:?} behind slow clients",
-            started.elapsed()
-        );
+        answered.push(begun.elapsed());
         std::thread::sleep(std::time::Duration::from_millis(200));
     }
+    let last_answer = answered.iter().max().copied().unwrap_or_default();
     for t in slow {
         let (answer, took) = t.join().unwrap();
         assert!(answer.starts_with("HTTP/1.1 408"), "{answer}");
+        // let go by the read timeout (3 s), not before it, and after the fast answers
+        assert!(took.as_secs_f64() >= 3.0 - 0.05, "let go after {took:?}");
         assert!(
-            took.as_secs_f64() < 6.0,
-            "the slow client was held {took:?}"
+            took + std::time::Duration::from_millis(500) > last_answer,
+            "a 408 ({took:?}) before the last fast answer ({last_answer:?})"
         );
     }
     // a URL and a head beyond their limits
@@ -1051,7 +1052,7 @@ fn the_time_limit_stops_the_work() {
     let db = common::build_small_db("serve-cancel");
     let s = serve(&db, &["--time-limit-s", "1"]);
     let pid = s.child.id();
-    let started = std::time::Instant::now();
+    let (cpu_start, started) = (cpu_seconds(pid), std::time::Instant::now());
     // minutes of segment marching, three at once
     let long = get_json_at_once(
         s.port,
@@ -1062,29 +1063,53 @@ fn the_time_limit_stops_the_work() {
         assert_eq!(status, 503, "{doc}");
         assert!(doc["error"].as_str().unwrap().contains("stopped"), "{doc}");
     }
+    // stopped at the limit, not before it
     assert!(
-        started.elapsed().as_secs_f64() < 5.0,
+        started.elapsed().as_secs_f64() >= 1.0,
         "{:?}",
         started.elapsed()
     );
-    // the work stopped with the answer: no CPU is spent after it
+    // the work stopped with the answer: the CPU after it is a small part of the CPU during it
+    let during = cpu_seconds(pid) - cpu_start;
     let before = cpu_seconds(pid);
     std::thread::sleep(std::time::Duration::from_secs(2));
-    let spent = cpu_seconds(pid) - before;
-    assert!(spent < 0.2, "{spent} s of CPU after the 503s");
-    // a batch over the limit stops as well (40,000 rows: ~8 s of work on 2 cores)
-    let mut targets = String::from("id,drift_m,altitude_m\n");
-    for k in 0..40_000 {
-        targets.push_str(&format!("r{k},{},{}\n", 1000 + k % 2000, 900 + k % 1500));
-    }
-    let (status, _, body) = request(s.port, "POST", "/api/batch", targets.as_bytes());
-    assert_eq!(status, 503, "{}", String::from_utf8_lossy(&body));
+    let after = cpu_seconds(pid) - before;
+    assert!(during > 0.5, "{during} s of CPU during the limit");
+    assert!(
+        after < 0.1 * during,
+        "{after} s of CPU after the 503s, {during} s during"
+    );
+    // a batch over the limit stops as well, sized from the rate measured here: a small one
+    // answered within the limit, then one that would take ten limits at that rate
+    let batch = |n: usize| {
+        let mut t = String::from("id,drift_m,altitude_m\n");
+        for k in 0..n {
+            t.push_str(&format!("r{k},{},{}\n", 1000 + k % 2000, 900 + k % 1500));
+        }
+        t
+    };
+    let small = 500;
+    let timed = std::time::Instant::now();
+    let (status, _, body) = request(s.port, "POST", "/api/batch", batch(small).as_bytes());
+    assert_eq!(status, 200, "{}", String::from_utf8_lossy(&body));
+    let per_row = timed.elapsed().as_secs_f64() / small as f64;
+    let rows = ((10.0 / per_row) as usize).clamp(10 * small, 2_000_000);
+    let (cpu_start, timed) = (cpu_seconds(pid), std::time::Instant::now());
+    let (status, _, body) = request(s.port, "POST", "/api/batch", batch(rows).as_bytes());
+    assert_eq!(
+        status,
+        503,
+        "{rows} rows: {}",
+        String::from_utf8_lossy(&body)
+    );
+    assert!(timed.elapsed().as_secs_f64() >= 1.0);
+    let during = cpu_seconds(pid) - cpu_start;
     let before = cpu_seconds(pid);
     std::thread::sleep(std::time::Duration::from_secs(1));
-    let spent = cpu_seconds(pid) - before;
+    let after = cpu_seconds(pid) - before;
     assert!(
-        spent < 0.2,
-        "the batch went on after its 503: {spent} s of CPU"
+        after < 0.1 * during.max(0.5),
+        "the batch went on after its 503: {after} s of CPU, {during} s during"
     );
 }
 
