@@ -1,5 +1,6 @@
 """Ctrl-C during any long call (build, batch, ascent, envelope, verify): KeyboardInterrupt within a
-second, nothing written.
+tenth of the call's own time here (measured on a shorter call, not a wall-clock bound), nothing
+written.
 The interrupt is what Ctrl-C delivers, a SIGINT to the main thread, sent from a timer thread."""
 
 from __future__ import annotations
@@ -34,30 +35,50 @@ def interrupt_after(seconds: float) -> list:
     return sent
 
 
+def timed(call) -> float:
+    """Seconds `call()` takes here."""
+    started = time.perf_counter()
+    call()
+    return time.perf_counter() - started
+
+
 def test_interrupting_a_batch(small_db):
     db = aerostat.open(small_db)
-    # ~50k nearest-design rows: many seconds of work
-    n = 50_000
-    targets = {"drift_m": [100.0 + (k % 977) * 7.0 for k in range(n)], "altitude_m": [8000.0 - (k % 613) for k in range(n)]}
+
+    def targets(n: int) -> dict:
+        return {"drift_m": [100.0 + (k % 977) * 7.0 for k in range(n)], "altitude_m": [8000.0 - (k % 613) for k in range(n)]}
+
+    # the rate here, from a small batch; the interrupted batch would take 20 times the delay
+    small = 2_000
+    per_row = timed(lambda: db.batch(targets(small))) / small
+    delay = 0.5
+    n = max(small, int(20 * delay / per_row))
+    whole = n * per_row
+    batch = targets(n)
     started = time.perf_counter()
-    sent = interrupt_after(0.5)
+    sent = interrupt_after(delay)
     with pytest.raises(KeyboardInterrupt):
-        db.batch(targets)
+        db.batch(batch)
     stopped = time.perf_counter()
-    assert sent, "the batch finished before the interrupt: make it longer"
-    assert stopped - sent[0] < 1.0, f"stopped {stopped - sent[0]:.2f} s after the interrupt"
-    assert stopped - started > 0.4
+    assert sent, f"the batch of {n} rows (~{whole:.1f} s here) finished within {delay} s"
+    assert stopped - sent[0] < 0.1 * whole, f"stopped {stopped - sent[0]:.2f} s after the interrupt, of ~{whole:.1f} s"
+    assert stopped - started >= delay
     # the database still answers afterwards
     assert db.query(drift_m=478, altitude_m=864).summary["status"] == "exact"
 
 
 def test_interrupting_a_build_leaves_no_file(tmp_path):
+    # what 7,400 diameters take here (a minute or so), from 74 of them
+    whole = 100 * timed(lambda: aerostat.build(tmp_path / "small.parquet", d_step_m=0.1))
+    (tmp_path / "small.parquet").unlink()
     path = tmp_path / "big.parquet"
-    sent = interrupt_after(0.5)
+    delay = min(0.5, whole / 20)
+    sent = interrupt_after(delay)
     with pytest.raises(KeyboardInterrupt):
-        aerostat.build(path, d_step_m=0.001)  # 7,400 diameters: a minute of work
+        aerostat.build(path, d_step_m=0.001)
     stopped = time.perf_counter()
-    assert sent and stopped - sent[0] < 1.0, f"stopped {stopped - sent[0]:.2f} s after the interrupt"
+    assert sent, f"the build (~{whole:.1f} s here) finished within {delay:.2f} s"
+    assert stopped - sent[0] < 0.1 * whole, f"stopped {stopped - sent[0]:.2f} s after the interrupt, of ~{whole:.1f} s"
     assert list(tmp_path.iterdir()) == []
 
 
@@ -76,20 +97,24 @@ def test_a_progress_callback_sees_the_build_and_can_stop_it(tmp_path):
 
 
 @pytest.mark.parametrize(
-    "call",
+    "call, scale",
     [
-        # minutes of segment marching (0.1 mm segments)
-        lambda: aerostat.ascent(method="segments", segment_length_m=0.0001),
-        # 10,000 speeds at the tightest ODE tolerance: ~20 s
-        lambda: aerostat.envelope(5, 1000, wind_m_per_s=(1, 8), samples=10_000, ode_relative_tolerance=1e-14),
-        lambda: aerostat.profile(1500, method="segments", segment_length_m=0.0001),
+        # minutes of segment marching (0.1 mm segments); 100 times shorter at 1 cm
+        (lambda k: aerostat.ascent(method="segments", segment_length_m=0.0001 * k), 100),
+        # 10,000 speeds at the tightest ODE tolerance (~20 s); 100 speeds
+        (lambda k: aerostat.envelope(5, 1000, wind_m_per_s=(1, 8), samples=10_000 // k, ode_relative_tolerance=1e-14), 100),
+        (lambda k: aerostat.profile(1500, method="segments", segment_length_m=0.0001 * k), 100),
     ],
     ids=["ascent", "envelope", "profile"],
 )
-def test_interrupting_a_long_model_call(call):
-    sent = interrupt_after(0.5)
+def test_interrupting_a_long_model_call(call, scale):
+    # what the whole call takes here, from one `scale` times shorter; the interrupt comes at a
+    # twentieth of it (at most half a second) and the stop within a tenth of it
+    whole = scale * timed(lambda: call(scale))
+    delay = min(0.5, whole / 20)
+    sent = interrupt_after(delay)
     with pytest.raises(KeyboardInterrupt):
-        call()
+        call(1)
     stopped = time.perf_counter()
-    assert sent, "the call finished before the interrupt: make it longer"
-    assert stopped - sent[0] < 1.0, f"stopped {stopped - sent[0]:.2f} s after the interrupt"
+    assert sent, f"the call (~{whole:.1f} s here) finished within {delay:.2f} s"
+    assert stopped - sent[0] < 0.1 * whole, f"stopped {stopped - sent[0]:.2f} s after the interrupt, of ~{whole:.1f} s"

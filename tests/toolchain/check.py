@@ -19,11 +19,20 @@ def version(text):
     return tuple(int(p) for p in text.split(".")[:2])
 
 
-def floor(package, features):
-    """The highest rust_version declared in `package`'s normal and build dependency closure."""
+def host():
+    """This machine's target triple (`rustc -vV`): the dependency tree is the one built here."""
+    out = subprocess.run(["rustc", "-vV"], check=True, capture_output=True, text=True).stdout
+    return next(l.split(":", 1)[1].strip() for l in out.splitlines() if l.startswith("host:"))
+
+
+def floor(package, features, undeclared=None):
+    """The highest rust_version declared in `package`'s normal and build dependency closure on
+    this platform (a crate only another platform builds is not counted); the crates that declare
+    none are added to `undeclared`."""
     meta = json.loads(
         subprocess.run(
-            ["cargo", "metadata", "--format-version", "1", "--locked", *features],
+            ["cargo", "metadata", "--format-version", "1", "--locked",
+             "--filter-platform", host(), *features],
             cwd=ROOT, check=True, capture_output=True, text=True,
         ).stdout
     )
@@ -44,6 +53,12 @@ def floor(package, features):
         for i in seen - {root}
         if packages[i]["rust_version"]
     ]
+    if undeclared is not None:
+        undeclared.update(
+            f"{packages[i]['name']} {packages[i]['version']}"
+            for i in seen - {root}
+            if not packages[i]["rust_version"]
+        )
     return max(declared)
 
 
@@ -54,7 +69,8 @@ def declared(manifest):
 
 def main():
     failures = []
-    default = floor("aerostat", [])
+    undeclared = set()
+    default = floor("aerostat", [], undeclared)
     polars = floor("aerostat", ["--features", "polars"])
     python = floor("aerostat-python", [])
     show = lambda v: ".".join(map(str, v))
@@ -66,7 +82,7 @@ def main():
                 f"{show(need[0])}: set it to {show(need[0])}"
             )
     readme = (ROOT / "README.md").read_text()
-    for phrase in [f"{show(default[0])} or newer", f"{show(polars[0])} or newer"]:
+    for phrase in [f"{show(default[0])} or newer", f"{show(polars[0])} or newer", "declare none"]:
         if phrase not in readme:
             failures.append(f"README.md does not say \"{phrase}\"")
     if f"{show(max(default, python)[0])} or newer" not in (ROOT / "python/README.md").read_text():
@@ -74,7 +90,9 @@ def main():
     print(
         f"toolchain: default build needs Rust {show(default[0])} ({default[1]} {default[2]}), "
         f"--features polars {show(polars[0])} ({polars[1]} {polars[2]}), "
-        f"the Python package {show(max(default, python)[0])}"
+        f"the Python package {show(max(default, python)[0])}; "
+        f"{len(undeclared)} crates of the default build declare no rust-version (not counted): "
+        + ", ".join(sorted(undeclared))
     )
     for f in failures:
         print(f"toolchain: {f}", file=sys.stderr)
