@@ -729,8 +729,34 @@ fn no_parameter_reaches_a_file_in_any_spelling() {
     std::fs::write(&victim, "SECRET-FIRST-LINE\nsecond\n").unwrap();
     let v = victim.to_str().unwrap();
     // (endpoint, the command's words, the parameters it needs, a value-taking parameter)
-    let endpoints: [(&str, &[&str], &str, &str); 8] = [
+    let endpoints: [(&str, &[&str], &str, &str); 14] = [
         ("ascent", &["ascent"], "", "method"),
+        ("map", &["plot", "map"], "", "wind_speed_m_per_s"),
+        (
+            "plot/query",
+            &["plot", "query"],
+            "x_m=4000&h_m=4000&",
+            "wind_speed_m_per_s",
+        ),
+        (
+            "plot/verify",
+            &["plot", "verify"],
+            "length_m=800&elements=4&",
+            "elements",
+        ),
+        (
+            "plot/envelope",
+            &["plot", "envelope"],
+            "l_m=1000&wind_m_per_s=1%3A3&samples=3&",
+            "samples",
+        ),
+        (
+            "plot/design",
+            &["plot", "design"],
+            "wind_m_per_s=2%3A3&",
+            "shear_exponent",
+        ),
+        ("plot/trim", &["plot", "trim"], "", "height_m"),
         ("profile", &["profile"], "length_m=1000&", "method"),
         (
             "verify",
@@ -820,6 +846,48 @@ fn no_parameter_reaches_a_file_in_any_spelling() {
         );
         let (status, _, _) = request(s.port, "POST", &t, &igra);
         assert_eq!(status, 400, "{t}");
+        tried += 1;
+    }
+    // the other endpoints whose body is a set of profiles: the climate's figures and the
+    // availability design, every file flag in the value of a switch and of a parameter
+    for (endpoint, words, needed) in [
+        ("plot/climate", &["plot", "climate"][..], "d_m=6&l_m=1000&"),
+        ("plot/windrose", &["plot", "windrose"][..], ""),
+        (
+            "design",
+            &["design"][..],
+            "availability=0.8&min_altitude_m=500&",
+        ),
+    ] {
+        let files = file_flags(words);
+        for h in switches(words).iter().chain(&["shear_exponent".to_owned()]) {
+            for (long, short) in &files {
+                let mut spellings = vec![format!("--{long}={v}"), format!("--{long}")];
+                if let Some(c) = short {
+                    spellings.push(format!("-{c}{v}"));
+                }
+                for sp in spellings {
+                    let t = format!("/api/{endpoint}?{needed}{h}={}", encode(&sp));
+                    let (status, _, body) = request(s.port, "POST", &t, &igra);
+                    let body = String::from_utf8_lossy(&body);
+                    assert_eq!(status, 400, "{t}: {body}");
+                    assert!(!body.contains("SECRET"), "{t} leaked the file: {body}");
+                    tried += 1;
+                }
+            }
+        }
+    }
+    // a body table carrying flag text is a table (a file of the server's), never arguments
+    for text in [
+        format!("--out={v}"),
+        format!("alpha_deg\n-o{v}\n"),
+        format!("--config {v}"),
+    ] {
+        let t = format!("/api/ascent?body_table={}", encode(&text));
+        let (status, _, body) = request(s.port, "GET", &t, b"");
+        let body = String::from_utf8_lossy(&body);
+        assert_eq!(status, 400, "{t}: {body}");
+        assert!(!body.contains("SECRET"), "{t} leaked the file: {body}");
         tried += 1;
     }
     // and the batch, whose target list is the body
