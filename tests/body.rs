@@ -611,3 +611,123 @@ fn a_kite_balloon_whose_path_folds_stops_at_its_first_touchdown() {
         "an equilibrium above the first touchdown at {top} m"
     );
 }
+
+/// A lifting body in a wind that turns with height flies the 3-D march trimmed at its own
+/// wind: the segment and continuous methods agree on its place (to their O(K) error), it is
+/// carried out of the plane as the sphere is, and its lift holds it ~100 m above the sphere.
+#[test]
+fn a_kite_balloon_in_a_turning_wind_flies_in_three_dimensions() {
+    let at = |extra: &[&str]| {
+        let doc = json(
+            &[
+                &[
+                    "profile",
+                    "--veer-deg-per-km",
+                    "60",
+                    "--length-m",
+                    "1000",
+                    "--json",
+                ][..],
+                extra,
+            ]
+            .concat(),
+        );
+        doc["summary"].clone()
+    };
+    let (c, s) = (
+        at(&["--body", KITE]),
+        at(&["--body", KITE, "--method", "segments"]),
+    );
+    for key in ["altitude_m", "east_m", "north_m"] {
+        assert!((num(&c, key) - num(&s, key)).abs() < 0.05, "{key}: {c} {s}");
+    }
+    assert!(c["trim_alpha_deg"].is_number(), "{c}");
+    assert!(
+        num(&c, "north_m") < -100.0,
+        "carried south by the veer: {c}"
+    );
+    let sphere = at(&[]);
+    assert!(
+        num(&c, "altitude_m") > num(&sphere, "altitude_m") + 50.0,
+        "kite {c}, sphere {sphere}"
+    );
+    // the same body in the unturned wind stays in its plane
+    let planar = json(&["profile", "--body", KITE, "--length-m", "1000", "--json"]);
+    assert_eq!(num(&planar["summary"], "north_m"), 0.0);
+}
+
+/// A lifting body's availability design: the answer's climate (by `climate`, each profile
+/// solved afresh) meets the target, and a balloon 5 cm smaller misses it at every length of a
+/// 50 m grid.
+#[test]
+fn a_kite_balloon_s_availability_design_is_met_and_minimal() {
+    let set = "tests/fixtures/climate/igra2-station.txt";
+    let req = ["--min-altitude-m", "1000", "--max-stress-pa", "200e6"];
+    let doc = json(
+        &[
+            &[
+                "design",
+                "--profiles",
+                set,
+                "--availability",
+                "0.8",
+                "--body",
+                KITE,
+                "--json",
+            ][..],
+            &req,
+        ]
+        .concat(),
+    );
+    assert_eq!(doc["status"], "feasible", "{doc}");
+    let (d, l) = (
+        num(&doc["design"], "diameter_m"),
+        num(&doc["design"], "tether_length_m"),
+    );
+    let availability = |d: f64, l: f64| {
+        let c = json(
+            &[
+                &[
+                    "climate",
+                    "--profiles",
+                    set,
+                    "--body",
+                    KITE,
+                    "--d-m",
+                    &d.to_string(),
+                    "--l-m",
+                    &l.to_string(),
+                    "--json",
+                ][..],
+                &req,
+            ]
+            .concat(),
+        );
+        num(&c["summary"], "availability")
+    };
+    assert!(availability(d, l) >= 0.8);
+    for k in 1..=60 {
+        let l = 50.0 * f64::from(k);
+        let a = availability(d - 0.05, l);
+        assert!(a < 0.8, "D = {} m, L = {l} m reaches {a}", d - 0.05);
+    }
+    // and the body matters: the sphere's answer is another balloon
+    let sphere = json(
+        &[
+            &[
+                "design",
+                "--profiles",
+                set,
+                "--availability",
+                "0.8",
+                "--json",
+            ][..],
+            &req,
+        ]
+        .concat(),
+    );
+    assert!(
+        (num(&sphere["design"], "diameter_m") - d).abs() > 0.05,
+        "{sphere}"
+    );
+}
