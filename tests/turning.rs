@@ -640,7 +640,7 @@ fn a_near_calm_reversing_wind_has_its_maximum_altitude_and_every_profile_below_i
 /// Random near-calm winds (0.3–6 m/s) whose direction wanders and reverses, on balloons of
 /// 6–11 m over ground at 0–600 m: every reach, ascent and profile answers, and the segment
 /// method agrees on H_max (1 m segments, within their O(K) error: 5e-3 relative, as the
-/// planar check in tests/soundings.rs).
+/// planar check in tests/soundings.rs), as does the continuous method 1000 times tighter (1e-5).
 #[test]
 fn random_near_calm_turning_winds_always_answer_and_agree_with_the_segments() {
     use aerostat::{ascent, config::WindProfileKind, Config, Method, Model};
@@ -707,6 +707,23 @@ fn random_near_calm_turning_winds_always_answer_and_agree_with_the_segments() {
                 }
             }
             Err(e) => failures.push(format!("case {case}: segments: {e}")),
+        }
+        // and the continuous method at a tolerance 1000 times tighter: H_max to 1e-5 relative
+        // (9e-7 measured, 2.7 mm at 3 km: the top is a root where the tether meets the ground
+        // tangentially, src/ascent/top.rs, known less well than L or X)
+        let mut tight = c.clone();
+        tight.numerics.ode_relative_tolerance = 1e-11;
+        match ascent::reach(&Model::new(&tight).unwrap(), Method::Continuous, None) {
+            Ok(t) => {
+                let gap = (t.top.max_altitude_m - r.top.max_altitude_m).abs();
+                if gap > 1e-5 * t.top.max_altitude_m {
+                    failures.push(format!(
+                        "case {case}: H_max {} (rtol 1e-8) vs {} (rtol 1e-11)",
+                        r.top.max_altitude_m, t.top.max_altitude_m
+                    ));
+                }
+            }
+            Err(e) => failures.push(format!("case {case}: tight reach: {e}")),
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");
