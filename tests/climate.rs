@@ -856,3 +856,84 @@ fn the_long_table_as_parquet_gives_the_climate_of_its_csv() {
     assert_eq!(csv["rows"], pq["rows"], "the same rows from the two files");
     assert_eq!(csv["summary"], pq["summary"]);
 }
+
+/// The availability design's other questions, each checked by the answer's climate: with
+/// `--objective length` the shortest tether (1 m shorter misses, and no diameter of a grid
+/// around the answer reaches the target 5 m shorter); with `--allow-grounded` the smallest
+/// balloon and then its shortest tether, counted with grounding allowed.
+#[test]
+fn the_availability_design_s_length_objective_and_grounding_are_met_and_minimal() {
+    let req = ["--min-altitude-m", "1000", "--max-stress-pa", "200e6"];
+    let answer = |extra: &[&str]| {
+        let doc = json(
+            &[
+                &[
+                    "design",
+                    "--profiles",
+                    IGRA,
+                    "--availability",
+                    "0.8",
+                    "--json",
+                ][..],
+                &req,
+                extra,
+            ]
+            .concat(),
+        );
+        assert_eq!(doc["status"], "feasible", "{doc}");
+        (
+            num(&doc["design"], "diameter_m"),
+            num(&doc["design"], "tether_length_m"),
+        )
+    };
+    let at = |d: f64, l: f64, extra: &[&str]| {
+        let doc = json(
+            &[
+                &[
+                    "climate",
+                    "--profiles",
+                    IGRA,
+                    "--json",
+                    "--d-m",
+                    &d.to_string(),
+                    "--l-m",
+                    &l.to_string(),
+                ][..],
+                &req,
+                extra,
+            ]
+            .concat(),
+        );
+        num(&doc["summary"], "availability")
+    };
+    let (d, l) = answer(&["--objective", "length"]);
+    assert!(at(d, l, &[]) >= 0.8);
+    assert!(
+        at(d, l - 1.0, &[]) < 0.8,
+        "1 m shorter still reaches the target"
+    );
+    for k in -12..=12 {
+        let dk = d + 0.125 * f64::from(k);
+        if dk > 0.0 {
+            let a = at(dk, l - 5.0, &[]);
+            assert!(a < 0.8, "D = {dk} m reaches {a} with L = {} m", l - 5.0);
+        }
+    }
+    // the length objective is a longer balloon's question: a shorter tether than the default's
+    let (d0, l0) = answer(&[]);
+    assert!(
+        l < l0 && d > d0,
+        "length objective ({d}, {l}) against the default ({d0}, {l0})"
+    );
+    let grounded = ["--allow-grounded"];
+    let (dg, lg) = answer(&grounded);
+    assert!(at(dg, lg, &grounded) >= 0.8);
+    assert!(
+        at(dg, lg - 1.0, &grounded) < 0.8,
+        "1 m shorter still reaches the target"
+    );
+    assert!(
+        dg <= d0 + 1e-9,
+        "grounding allowed needs no larger balloon: {dg} against {d0}"
+    );
+}
