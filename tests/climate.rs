@@ -31,6 +31,27 @@ fn json(args: &[&str]) -> Value {
     doc
 }
 
+/// The availability `climate` gives the design (d, l) over the IGRA fixture, with `extra`.
+fn availability_at(d: f64, l: f64, extra: &[&str]) -> f64 {
+    let doc = json(
+        &[
+            &[
+                "climate",
+                "--profiles",
+                IGRA,
+                "--json",
+                "--d-m",
+                &d.to_string(),
+                "--l-m",
+                &l.to_string(),
+            ][..],
+            extra,
+        ]
+        .concat(),
+    );
+    num(&doc["summary"], "availability")
+}
+
 fn scratch(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
     std::fs::remove_dir_all(&dir).ok();
@@ -411,27 +432,7 @@ fn the_availability_design_is_the_smallest_balloon_of_a_brute_force_grid() {
     );
     assert!(num(&doc, "availability") >= target);
     // the answer's climate, by `climate`
-    let at = |d: f64, l: f64| -> f64 {
-        num(
-            &json(
-                &[
-                    &[
-                        "climate",
-                        "--profiles",
-                        IGRA,
-                        "--json",
-                        "--d-m",
-                        &d.to_string(),
-                        "--l-m",
-                        &l.to_string(),
-                    ][..],
-                    &req,
-                ]
-                .concat(),
-            )["summary"],
-            "availability",
-        )
-    };
+    let at = |d: f64, l: f64| availability_at(d, l, &req);
     assert!(at(d, l) >= target, "the answer meets the target");
     // then the shortest tether: 1 m shorter misses it
     let shorter = at(d, l - 1.0);
@@ -886,26 +887,7 @@ fn the_availability_design_s_length_objective_and_grounding_are_met_and_minimal(
             num(&doc["design"], "tether_length_m"),
         )
     };
-    let at = |d: f64, l: f64, extra: &[&str]| {
-        let doc = json(
-            &[
-                &[
-                    "climate",
-                    "--profiles",
-                    IGRA,
-                    "--json",
-                    "--d-m",
-                    &d.to_string(),
-                    "--l-m",
-                    &l.to_string(),
-                ][..],
-                &req,
-                extra,
-            ]
-            .concat(),
-        );
-        num(&doc["summary"], "availability")
-    };
+    let at = |d: f64, l: f64, extra: &[&str]| availability_at(d, l, &[&req[..], extra].concat());
     let (d, l) = answer(&["--objective", "length"]);
     assert!(at(d, l, &[]) >= 0.8);
     assert!(

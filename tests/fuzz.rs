@@ -367,14 +367,21 @@ fn wind_file_flies(p: &Path) -> bool {
     if w.load_profile_file(p, None).is_err() {
         return false;
     }
-    let c = Config {
+    flies(&Config {
         wind: w,
         ..Config::default()
-    };
+    })
+}
+
+/// Whether the design `c` is valid and gives a finite maximum altitude (an error — the checks',
+/// a balloon that cannot fly, no stable trim — is a refusal; a non-finite answer fails).
+fn flies(c: &Config) -> bool {
     if c.validate().is_err() {
         return false;
     }
-    let m = aerostat::Model::new(&c).unwrap();
+    let Ok(m) = aerostat::Model::new(c) else {
+        return false;
+    };
     match aerostat::ascent::max_altitude(&m, aerostat::Method::Continuous) {
         Ok(top) => {
             assert!(top.max_altitude_m.is_finite() && top.max_length_m.is_finite());
@@ -417,19 +424,7 @@ fn the_wind_profile_reader_survives_mutated_tables_with_directions() {
 fn body_table_flies(p: &Path) -> bool {
     let mut c = Config::default();
     c.body.shape = aerostat::body::Shape::Table;
-    if c.body.load_coefficients_file(p, p).is_err() || c.validate().is_err() {
-        return false;
-    }
-    let Ok(m) = aerostat::Model::new(&c) else {
-        return false;
-    };
-    match aerostat::ascent::max_altitude(&m, aerostat::Method::Continuous) {
-        Ok(top) => {
-            assert!(top.max_altitude_m.is_finite() && top.max_length_m.is_finite());
-            true
-        }
-        Err(_) => false,
-    }
+    c.body.load_coefficients_file(p, p).is_ok() && flies(&c)
 }
 
 #[test]
