@@ -616,10 +616,28 @@ fn the_library_session_answers_as_the_command_does() {
     use aerostat::explore::Session;
     let mut session = Session::new();
     session.register_database("design", small_db()).unwrap();
-    let frame = session
-        .query("SELECT diameter_m FROM design WHERE tether_length_m = 0")
-        .unwrap();
+    let sql = "SELECT diameter_m, altitude_m FROM design WHERE tether_length_m = 0 \
+               ORDER BY diameter_m";
+    let frame = session.query(sql).unwrap();
     assert_eq!(frame.height(), 25, "one zero-length row per diameter");
+    // the command on the same database prints the frame's rows, byte for byte
+    let mut library = Vec::new();
+    aerostat::explore::write_ndjson(&frame, &mut library).unwrap();
+    let out = aerostat()
+        .args(["sql", sql, "--json"])
+        .args(db_arg())
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(library).unwrap()
+    );
     let e = session.register_database("design", small_db()).unwrap_err();
     assert!(e.to_string().contains("registered twice"), "{e}");
     let e = session
